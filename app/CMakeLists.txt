@@ -1,0 +1,20 @@
+# Executables that wire a HAL backend to the core. Command lines, config files, reports live here.
+find_package(CLI11 QUIET CONFIG)
+if(NOT CLI11_FOUND)
+  # Debian's libcli11-dev is header-only; fall back to the header when its CMake config is absent.
+  find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+  add_library(CLI11::CLI11 INTERFACE IMPORTED)
+  target_include_directories(CLI11::CLI11 INTERFACE ${CLI11_INCLUDE_DIR})
+endif()
+
+# Build identity (--version; the head of every log and report).
+configure_file(common/build_info.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp @ONLY)
+add_library(irbl_app_common STATIC ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
+target_include_directories(irbl_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(irbl_app_common PUBLIC irbl_core CLI11::CLI11)
+irbl_warnings(irbl_app_common)
+
+add_executable(irbl-selfcheck selfcheck_main.cpp)
+target_link_libraries(irbl-selfcheck PRIVATE irbl_app_common irbl_core)
+irbl_warnings(irbl-selfcheck)
+install(TARGETS irbl-selfcheck RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,45 @@
+# irbl_core: pure computation (no OS headers, no threads, no I/O, no heap after init). Eigen only.
+#
+# Each module (core/src/<module>/) is an OBJECT library irbl_core_<module> so a module's tests can
+# be built alone; irbl_core is the one static library made of all of them (exported as irbl::core).
+set(IRBL_CORE_MODULES "" CACHE INTERNAL "")
+
+function(irbl_core_module name)
+  cmake_parse_arguments(M "" "" "SOURCES" ${ARGN})
+  add_library(irbl_core_${name} OBJECT ${M_SOURCES})
+  target_include_directories(irbl_core_${name} PUBLIC ${PROJECT_SOURCE_DIR}/core/include)
+  target_link_libraries(irbl_core_${name} PUBLIC Eigen3::Eigen)
+  irbl_core_warnings(irbl_core_${name})
+  set(IRBL_CORE_MODULES ${IRBL_CORE_MODULES} ${name} CACHE INTERNAL "")
+endfunction()
+
+# Modules, in dependency order. A module folder is added when it has a CMakeLists.txt.
+foreach(module support geometry cell map control estimation pipeline)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
+    add_subdirectory(src/${module})
+  endif()
+endforeach()
+
+add_library(irbl_core STATIC)
+add_library(irbl::core ALIAS irbl_core)
+set_target_properties(irbl_core PROPERTIES EXPORT_NAME core OUTPUT_NAME irbl_core)
+foreach(module ${IRBL_CORE_MODULES})
+  target_sources(irbl_core PRIVATE $<TARGET_OBJECTS:irbl_core_${module}>)
+endforeach()
+target_include_directories(irbl_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/core/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(irbl_core PUBLIC Eigen3::Eigen)
+target_compile_features(irbl_core PUBLIC cxx_std_20)
+
+install(TARGETS irbl_core EXPORT irblTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# irbl_reference: NLopt-backed reference solvers for tests and offline tools. Never linked into the
+# RT path (stock NLopt allocates on every nlopt_optimize call).
+file(GLOB IRBL_REFERENCE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.cpp)
+if(IRBL_WITH_REFERENCE AND IRBL_REFERENCE_SOURCES)
+  add_library(irbl_reference STATIC ${IRBL_REFERENCE_SOURCES})
+  target_include_directories(irbl_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/reference/include)
+  target_link_libraries(irbl_reference PUBLIC irbl_core NLopt::nlopt)
+  irbl_warnings(irbl_reference)
+endif()

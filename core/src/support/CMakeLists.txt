@@ -1,0 +1,1 @@
+irbl_core_module(support SOURCES self_check.cpp)

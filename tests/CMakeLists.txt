@@ -1,0 +1,67 @@
+# Tests: GoogleTest via ctest. Native builds use Debian's GTest package; cross builds compile
+# Debian's googletest sources with the cross compiler and run under qemu (CMAKE_CROSSCOMPILING_EMULATOR).
+include(GoogleTest)
+if(CMAKE_CROSSCOMPILING)
+  set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
+  set(BUILD_GMOCK ON CACHE BOOL "" FORCE)
+  add_subdirectory(/usr/src/googletest ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
+  add_library(GTest::gtest ALIAS gtest)
+  add_library(GTest::gtest_main ALIAS gtest_main)
+  add_library(GTest::gmock ALIAS gmock)
+else()
+  find_package(GTest REQUIRED CONFIG)
+  # Property tests (RapidCheck) are host-only: Debian ships no cross build of it.
+  find_package(rapidcheck CONFIG QUIET)
+endif()
+
+# Test support: allocation guard (replaced global operator new/delete) + Eigen no-malloc scope.
+# OBJECT library so the replacement operators are always linked in.
+add_library(irbl_test_support OBJECT support/alloc_guard.cpp)
+target_include_directories(irbl_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(irbl_test_support PUBLIC GTest::gtest Eigen3::Eigen)
+irbl_warnings(irbl_test_support)
+
+# irbl_add_test(<name> SOURCES ... [LIBS ...] [LABEL l] [PROPERTY]) : one gtest executable.
+# Every test executable gets the allocation guard. One label per test (gtest_discover_tests splits
+# lists): "core" = core unit tests, also run on the cross targets under qemu; "unit" = host-only
+# unit tests; "property" (RapidCheck, host-only); "timing"; "e2e".
+function(irbl_add_test name)
+  cmake_parse_arguments(T "PROPERTY" "LABEL" "SOURCES;LIBS" ${ARGN})
+  if(T_PROPERTY AND NOT TARGET rapidcheck_gtest)
+    return()
+  endif()
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE irbl_test_support GTest::gtest_main ${T_LIBS})
+  if(T_PROPERTY)
+    target_link_libraries(${name} PRIVATE rapidcheck rapidcheck_gtest)
+  endif()
+  irbl_warnings(${name})
+  if(NOT T_LABEL)
+    set(T_LABEL unit)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${T_LABEL})
+endfunction()
+
+add_subdirectory(support_tests)
+foreach(module geometry cell map control estimation pipeline hal app sim)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+
+if(IRBL_BUILD_BENCH AND NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(bench)
+endif()
+
+# Out-of-tree consumer: cmake --install this build into a scratch prefix, then configure, build
+# and run a tiny project that does find_package(irbl) and links irbl::core.
+# Not under sanitizers: the installed archive would need the consumer to link the ASan runtime.
+if(NOT CMAKE_CROSSCOMPILING AND NOT IRBL_SANITIZE)
+  add_test(NAME install_consumer
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+            -DCONSUMER_SRC=${CMAKE_CURRENT_SOURCE_DIR}/install_consumer
+            -DWORK_DIR=${CMAKE_BINARY_DIR}/install_consumer_test
+            -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run_consumer.cmake)
+  set_tests_properties(install_consumer PROPERTIES LABELS "install" TIMEOUT 300)
+endif()

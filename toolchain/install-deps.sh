@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Installs the Debian bookworm packages this project needs, and only the missing ones.
+# Idempotent: a second run installs nothing. Works as root or through sudo.
+# Usage: toolchain/install-deps.sh [--ros]   (--ros adds the optional ROS 1 bridge packages)
+set -euo pipefail
+
+packages=(
+  # compilers and build
+  build-essential g++ clang clang-tidy clang-format cmake ninja-build ccache make file git pkg-config
+  # core and reference solver
+  libeigen3-dev libnlopt-cxx-dev libnlopt-dev
+  # tests and benchmarks
+  googletest libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
+  # app side: command line, config, reports, captures, plots
+  libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libpcap-dev python3 python3-matplotlib libsystemd-dev
+  # cross builds for the ARM boards and running their tests in user-mode emulation
+  g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user-static
+)
+if [[ "${1:-}" == "--ros" ]]; then
+  packages+=(ros-base-dev librosbag-dev libsensor-msgs-dev libnav-msgs-dev libvisualization-msgs-dev)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [[ ${#missing[@]} -eq 0 ]]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then
+  if command -v sudo >/dev/null 2>&1; then SUDO="sudo"; else
+    echo "install-deps: need root or sudo to install: ${missing[*]}" >&2; exit 1
+  fi
+fi
+
+echo "install-deps: installing ${#missing[@]} missing packages: ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "install-deps: done"
