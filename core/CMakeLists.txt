@@ -35,11 +35,20 @@ install(TARGETS irbl_core EXPORT irblTargets ARCHIVE DESTINATION ${CMAKE_INSTALL
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 # irbl_reference: NLopt-backed reference solvers for tests and offline tools. Never linked into the
-# RT path (stock NLopt allocates on every nlopt_optimize call).
-file(GLOB IRBL_REFERENCE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.cpp)
-if(IRBL_WITH_REFERENCE AND IRBL_REFERENCE_SOURCES)
-  add_library(irbl_reference STATIC ${IRBL_REFERENCE_SOURCES})
-  target_include_directories(irbl_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/reference/include)
-  target_link_libraries(irbl_reference PUBLIC irbl_core NLopt::nlopt)
-  irbl_warnings(irbl_reference)
+# RT path (stock NLopt allocates on every nlopt_optimize call). One library per core module
+# (core/reference/<module>/*.cpp -> irbl_reference_<module>), so a module's tests build alone;
+# irbl_reference links them all. They see core headers but link no core objects themselves.
+if(IRBL_WITH_REFERENCE)
+  add_library(irbl_reference INTERFACE)
+  foreach(module ${IRBL_CORE_MODULES})
+    file(GLOB ref_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reference/${module}/*.cpp)
+    if(ref_sources)
+      add_library(irbl_reference_${module} STATIC ${ref_sources})
+      target_include_directories(irbl_reference_${module} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/reference/include
+                                                                 ${PROJECT_SOURCE_DIR}/core/include)
+      target_link_libraries(irbl_reference_${module} PUBLIC Eigen3::Eigen NLopt::nlopt)
+      irbl_warnings(irbl_reference_${module})
+      target_link_libraries(irbl_reference INTERFACE irbl_reference_${module})
+    endif()
+  endforeach()
 endif()

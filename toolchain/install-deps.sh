@@ -11,6 +11,8 @@ packages=(
   libeigen3-dev libnlopt-cxx-dev libnlopt-dev
   # tests and benchmarks
   googletest libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
+  # peers measured side by side in benchmarks
+  liboctomap-dev
   # app side: command line, config, reports, captures, plots
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libpcap-dev python3 python3-matplotlib libsystemd-dev
   # cross builds for the ARM boards and running their tests in user-mode emulation
