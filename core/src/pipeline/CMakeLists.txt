@@ -1,0 +1,1 @@
+irbl_core_module(pipeline SOURCES failsafe_monitor.cpp)

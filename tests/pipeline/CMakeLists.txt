@@ -1,0 +1,1 @@
+irbl_add_test(test_pipeline_failsafe SOURCES failsafe_monitor_test.cpp LIBS irbl_core_pipeline irbl_core_support LABEL core)
