@@ -3,7 +3,9 @@
 # (captures). The core never includes any of this.
 add_library(irbl_hal INTERFACE)
 target_include_directories(irbl_hal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(irbl_hal INTERFACE irbl_core)
+# Interfaces see core headers (capacities, fixed-size types) but link no core code.
+target_include_directories(irbl_hal INTERFACE ${PROJECT_SOURCE_DIR}/core/include)
+target_link_libraries(irbl_hal INTERFACE Eigen3::Eigen)
 
 add_subdirectory(linux)
 add_subdirectory(sim)

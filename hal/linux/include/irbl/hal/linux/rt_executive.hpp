@@ -1,0 +1,92 @@
+#pragma once
+// RtExecutive: one periodic POSIX thread per rate group (PX4's work-queue idea, F Prime's rate
+// groups). Each thread sleeps with clock_nanosleep(TIMER_ABSTIME) on absolute deadlines, runs its
+// tasks in order, and records PX4-style perf counters. SCHED_FIFO priority and CPU affinity are
+// applied when the process may (root or CAP_SYS_NICE / RLIMIT_RTPRIO); otherwise the group runs at
+// normal priority and start() says so. Groups, tasks and counters are fixed at init.
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <thread>
+
+#include "irbl/support/perf_counter.hpp"
+#include "irbl/support/static_vector.hpp"
+
+namespace irbl::hal::linux_backend {
+
+/// Work done by a rate group every `divider`-th cycle. run() must not block, allocate or throw.
+class RtTask {
+ public:
+  virtual ~RtTask() = default;
+  virtual void run(std::int64_t now_ns) = 0;
+};
+
+struct RateGroupConfig {
+  const char* name = "";
+  std::int64_t period_ns = 0;
+  std::int64_t budget_ns = 0;  ///< execution-time budget of the whole group per cycle
+  int priority = 0;            ///< SCHED_FIFO priority (1..99); 0 = normal scheduling
+  int cpu = -1;                ///< CPU to pin to; -1 = any
+};
+
+/// What start() managed to apply (each item falls back with a warning, never aborts).
+struct RtSetupReport {
+  bool memory_locked = false;
+  int groups_fifo = 0;
+  int groups_pinned = 0;
+  std::string warnings;
+};
+
+class RtExecutive {
+ public:
+  static constexpr std::size_t kMaxGroups = 8;
+  static constexpr std::size_t kMaxTasksPerGroup = 4;
+
+  struct TaskSlot {
+    RtTask* task = nullptr;
+    std::uint32_t divider = 1;
+    PerfCounter perf;
+  };
+  struct Group {
+    RateGroupConfig cfg;
+    StaticVector<TaskSlot, kMaxTasksPerGroup> tasks;
+    PerfCounter perf;
+    std::atomic<std::uint32_t> consecutive_misses{0};
+    std::atomic<std::uint64_t> deadline_misses{0};
+    std::thread thread;
+  };
+
+  RtExecutive() = default;
+  RtExecutive(const RtExecutive&) = delete;
+  RtExecutive& operator=(const RtExecutive&) = delete;
+  ~RtExecutive();
+
+  /// Init only. Returns the group index, or -1 when full or the config is invalid.
+  int add_group(const RateGroupConfig& cfg);
+  /// Init only. The task runs every `divider`-th cycle of the group, measured against `budget_ns`.
+  bool add_task(int group, RtTask& task, const char* name, std::uint32_t divider, std::int64_t budget_ns);
+
+  /// Locks memory, spawns the group threads with a common time origin. Call once.
+  RtSetupReport start();
+  /// Asks every thread to finish its cycle and joins them.
+  void stop();
+
+  [[nodiscard]] std::size_t group_count() const { return group_count_; }
+  [[nodiscard]] const Group& group(std::size_t i) const { return groups_[i]; }
+  [[nodiscard]] std::uint32_t consecutive_misses(std::size_t i) const {
+    return groups_[i].consecutive_misses.load(std::memory_order_relaxed);
+  }
+
+ private:
+  void thread_main(std::size_t index, std::int64_t origin_ns);
+
+  std::array<Group, kMaxGroups> groups_{};
+  std::size_t group_count_ = 0;
+  std::atomic<bool> running_{false};
+  std::atomic<int> fifo_ok_{0};
+  std::atomic<int> pinned_ok_{0};
+  bool started_ = false;
+};
+
+}  // namespace irbl::hal::linux_backend

@@ -1,0 +1,146 @@
+#include "irbl/hal/linux/rt_executive.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+#include <time.h>
+
+#include <cstring>
+
+namespace irbl::hal::linux_backend {
+namespace {
+
+std::int64_t now_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+timespec to_timespec(std::int64_t ns) {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(ns / 1'000'000'000);
+  ts.tv_nsec = static_cast<long>(ns % 1'000'000'000);
+  return ts;
+}
+
+// Touch the stack a rate group will use so its pages are resident before the first cycle
+// (with mlockall(MCL_FUTURE) they then stay resident: no page fault on the RT path).
+void prefault_stack() {
+  constexpr std::size_t kBytes = 256 * 1024;
+  unsigned char buf[kBytes];
+  std::memset(buf, 0, kBytes);
+  asm volatile("" : : "r"(buf) : "memory");  // keep the writes: the point is the page faults
+}
+
+}  // namespace
+
+RtExecutive::~RtExecutive() { stop(); }
+
+int RtExecutive::add_group(const RateGroupConfig& cfg) {
+  if (started_ || group_count_ >= kMaxGroups || cfg.period_ns <= 0) return -1;
+  Group& g = groups_[group_count_];
+  g.cfg = cfg;
+  g.perf = PerfCounter(cfg.name, cfg.period_ns, cfg.budget_ns);
+  return static_cast<int>(group_count_++);
+}
+
+bool RtExecutive::add_task(int group, RtTask& task, const char* name, std::uint32_t divider, std::int64_t budget_ns) {
+  if (started_ || group < 0 || static_cast<std::size_t>(group) >= group_count_ || divider == 0) return false;
+  Group& g = groups_[static_cast<std::size_t>(group)];
+  TaskSlot slot;
+  slot.task = &task;
+  slot.divider = divider;
+  slot.perf = PerfCounter(name, g.cfg.period_ns * divider, budget_ns);
+  return g.tasks.push_back(slot) == ContainerStatus::kOk;
+}
+
+RtSetupReport RtExecutive::start() {
+  RtSetupReport rep;
+  if (started_) return rep;
+  started_ = true;
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
+    rep.memory_locked = true;
+  } else {
+    rep.warnings += std::string("mlockall failed (") + std::strerror(errno) +
+                    "): pages may fault on the RT path; run as root or raise LimitMEMLOCK\n";
+  }
+  running_.store(true);
+  const std::int64_t origin = now_ns() + 20'000'000;  // common phase for all groups, 20 ms ahead
+  for (std::size_t i = 0; i < group_count_; ++i) {
+    groups_[i].thread = std::thread([this, i, origin] { thread_main(i, origin); });
+  }
+  // Wait until every thread has tried its scheduling setup (they do it before the first sleep).
+  const std::int64_t until = origin + 10'000'000;
+  while (now_ns() < until) std::this_thread::yield();
+  rep.groups_fifo = fifo_ok_.load();
+  rep.groups_pinned = pinned_ok_.load();
+  int wanted_fifo = 0;
+  for (std::size_t i = 0; i < group_count_; ++i) wanted_fifo += groups_[i].cfg.priority > 0;
+  if (rep.groups_fifo < wanted_fifo) {
+    rep.warnings += "SCHED_FIFO refused for " + std::to_string(wanted_fifo - rep.groups_fifo) +
+                    " rate group(s) (not root, no CAP_SYS_NICE or RLIMIT_RTPRIO): running at normal priority\n";
+  }
+  return rep;
+}
+
+void RtExecutive::stop() {
+  running_.store(false);
+  for (std::size_t i = 0; i < group_count_; ++i) {
+    if (groups_[i].thread.joinable()) groups_[i].thread.join();
+  }
+}
+
+void RtExecutive::thread_main(std::size_t index, std::int64_t origin_ns) {
+  Group& g = groups_[index];
+  if (g.cfg.priority > 0) {
+    sched_param sp{};
+    sp.sched_priority = g.cfg.priority;
+    if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0) fifo_ok_.fetch_add(1);
+  }
+  if (g.cfg.cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(static_cast<unsigned>(g.cfg.cpu), &set);
+    if (pthread_setaffinity_np(pthread_self(), sizeof(set), &set) == 0) pinned_ok_.fetch_add(1);
+  }
+  char name[16] = {};
+  std::strncpy(name, g.cfg.name, sizeof(name) - 1);
+  pthread_setname_np(pthread_self(), name);
+  prefault_stack();
+
+  const std::int64_t period = g.cfg.period_ns;
+  std::int64_t deadline = origin_ns;
+  std::uint64_t cycle = 0;
+  std::uint32_t missed = 0;
+  while (running_.load(std::memory_order_relaxed)) {
+    const timespec ts = to_timespec(deadline);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    }
+    const std::int64_t woke = now_ns();
+    for (TaskSlot& slot : g.tasks) {
+      if (cycle % slot.divider != 0) continue;
+      const std::int64_t t0 = now_ns();
+      slot.task->run(woke);
+      slot.perf.record(now_ns() - t0, woke - deadline, 0);
+    }
+    const std::int64_t end = now_ns();
+    const std::int64_t exec = end - woke;
+    g.perf.record(exec, woke - deadline, missed);
+    const bool late = (g.cfg.budget_ns > 0 && exec > g.cfg.budget_ns);
+    deadline += period;
+    missed = 0;
+    if (end > deadline) {  // overran into the next period(s): skip them rather than run late bursts
+      missed = static_cast<std::uint32_t>((end - deadline) / period) + 1;
+      deadline += static_cast<std::int64_t>(missed) * period;
+    }
+    if (late || missed > 0) {
+      g.consecutive_misses.fetch_add(1, std::memory_order_relaxed);
+      g.deadline_misses.fetch_add(1, std::memory_order_relaxed);
+    } else {
+      g.consecutive_misses.store(0, std::memory_order_relaxed);
+    }
+    ++cycle;
+  }
+}
+
+}  // namespace irbl::hal::linux_backend

@@ -1,0 +1,1 @@
+irbl_add_test(test_hal_rt_executive SOURCES rt_executive_test.cpp LIBS irbl_hal_linux LABEL timing)

@@ -1,0 +1,57 @@
+// RtExecutive on real threads: run counts follow the periods (tolerant bounds for a shared VM),
+// dividers hold, an overrunning task is seen as consecutive deadline misses.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <thread>
+
+#include "irbl/hal/linux/rt_executive.hpp"
+
+namespace {
+
+using irbl::hal::linux_backend::RateGroupConfig;
+using irbl::hal::linux_backend::RtExecutive;
+using irbl::hal::linux_backend::RtTask;
+
+struct CountingTask : RtTask {
+  std::atomic<std::uint64_t> runs{0};
+  std::int64_t busy_ns = 0;
+  void run(std::int64_t now_ns) override {
+    runs.fetch_add(1);
+    if (busy_ns > 0) {
+      timespec ts{};
+      do {
+        clock_gettime(CLOCK_MONOTONIC, &ts);
+      } while (static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec - now_ns < busy_ns);
+    }
+  }
+};
+
+TEST(RtExecutive, PeriodsDividersAndMisses) {
+  RtExecutive ex;
+  CountingTask fast, slow_div, overrun;
+  overrun.busy_ns = 30'000'000;  // 30 ms work in a 10 ms period: every cycle misses
+  const int g0 = ex.add_group(RateGroupConfig{"fast", 5'000'000, 4'000'000, 0, -1});
+  const int g1 = ex.add_group(RateGroupConfig{"over", 10'000'000, 8'000'000, 0, -1});
+  ASSERT_GE(g0, 0);
+  ASSERT_GE(g1, 0);
+  ASSERT_TRUE(ex.add_task(g0, fast, "fast", 1, 4'000'000));
+  ASSERT_TRUE(ex.add_task(g0, slow_div, "fast/5", 5, 4'000'000));
+  ASSERT_TRUE(ex.add_task(g1, overrun, "over", 1, 8'000'000));
+  EXPECT_FALSE(ex.add_task(7, fast, "bad", 1, 0));
+  EXPECT_EQ(ex.add_group(RateGroupConfig{"bad", 0, 0, 0, -1}), -1);
+  ex.start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  ex.stop();
+  // 600 ms at 5 ms: ~120 cycles (less the 20 ms start offset); generous bounds for a loaded VM.
+  EXPECT_GT(fast.runs.load(), 60u);
+  EXPECT_LT(fast.runs.load(), 130u);
+  // Divider 5 runs on cycles 0, 5, 10, ...
+  EXPECT_EQ(slow_div.runs.load(), (fast.runs.load() + 4) / 5);
+  EXPECT_GE(ex.group(1).perf.missed_wakeups(), overrun.runs.load() - 1);
+  EXPECT_GE(ex.consecutive_misses(1), overrun.runs.load() - 1);
+  EXPECT_GE(ex.group(1).perf.overruns(), 1u);
+  EXPECT_EQ(ex.group(0).tasks[0].perf.runs(), fast.runs.load());
+}
+
+}  // namespace
