@@ -7,14 +7,38 @@ if(NOT CLI11_FOUND)
   target_include_directories(CLI11::CLI11 INTERFACE ${CLI11_INCLUDE_DIR})
 endif()
 
+# toml++ (config files) is used header-only: Debian builds its library for the host only.
+find_path(TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED CONFIG)
+
 # Build identity (--version; the head of every log and report).
 configure_file(common/build_info.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp @ONLY)
 add_library(irbl_app_common STATIC ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
 target_include_directories(irbl_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
-target_link_libraries(irbl_app_common PUBLIC irbl_core CLI11::CLI11)
+target_link_libraries(irbl_app_common PUBLIC irbl_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# The flight configuration file (TOML), validated against the cell parameters.
+if(TARGET irbl_core_cell)
+  add_library(irbl_flight_config STATIC common/flight_config.cpp)
+  target_include_directories(irbl_flight_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+  target_include_directories(irbl_flight_config SYSTEM PRIVATE ${TOMLPP_INCLUDE_DIR})
+  target_link_libraries(irbl_flight_config PUBLIC irbl_core)
+  irbl_warnings(irbl_flight_config)
+endif()
 irbl_warnings(irbl_app_common)
 
 add_executable(irbl-selfcheck selfcheck_main.cpp)
 target_link_libraries(irbl-selfcheck PRIVATE irbl_app_common irbl_core)
 irbl_warnings(irbl-selfcheck)
 install(TARGETS irbl-selfcheck RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+add_library(irbl_flight_log STATIC flight_log_reader.cpp)
+target_include_directories(irbl_flight_log PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(irbl_flight_log PUBLIC irbl_hal)
+irbl_warnings(irbl_flight_log)
+
+add_executable(irbl-logconv logconv_main.cpp)
+target_link_libraries(irbl-logconv PRIVATE irbl_flight_log irbl_app_common)
+irbl_warnings(irbl-logconv)
+install(TARGETS irbl-logconv RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+add_subdirectory(sim)

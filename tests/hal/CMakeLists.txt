@@ -1,1 +1,4 @@
 irbl_add_test(test_hal_rt_executive SOURCES rt_executive_test.cpp LIBS irbl_hal_linux LABEL timing)
+if(TARGET irbl_flight_log)
+  irbl_add_test(test_hal_flight_log SOURCES file_log_writer_test.cpp LIBS irbl_hal_linux irbl_flight_log LABEL unit)
+endif()

@@ -1,0 +1,60 @@
+#pragma once
+// Flight configuration: one TOML file for rates, budgets, RT placement, cell parameters, FoV,
+// robot radius, sensor mounting, ESC mapping and failsafe limits. Loaded and validated at start;
+// any error names the offending key (unknown keys are errors too: a typo must not fly silently).
+#include <array>
+#include <string>
+
+#include "irbl/cell/cell_params.hpp"
+#include "irbl/geometry/types.hpp"
+#include "irbl/pipeline/failsafe_monitor.hpp"
+
+namespace irbl::app {
+
+struct RateGroupSpec {
+  double rate_hz = 0;
+  double budget_us = 0;
+  int priority = 0;  ///< SCHED_FIFO priority when permitted (0 = normal scheduling)
+  int cpu = -1;      ///< pinned CPU, -1 = any
+};
+
+struct LidarConfig {
+  double pitch_deg = 0.0;               ///< sensor pitch in the body frame (f_a of the paper's FoV)
+  Vec3 offset = Vec3(0.0, 0.0, 0.1);    ///< sensor origin in the body frame (m)
+  std::string host_ip = "192.168.1.50";
+  std::string sensor_ip = "192.168.1.12";
+  int point_port = 56300;               ///< Livox SDK2 default ports (see shared/specs)
+  int imu_port = 56400;
+  int control_port = 56100;
+  bool require_crc = true;
+};
+
+struct EscConfig {
+  std::string interface = "can0";
+  int motor_count = 4;
+  std::array<int, 8> esc_index{0, 1, 2, 3, 4, 5, 6, 7};  ///< DroneCAN RawCommand array slot of motor i
+  int node_id = 100;                                     ///< our DroneCAN node ID
+};
+
+struct FlightConfig {
+  RateGroupSpec attitude{400, 1000, 80, -1};
+  RateGroupSpec position{100, 3000, 70, -1};
+  RateGroupSpec cell{20, 25000, 60, -1};
+  RateGroupSpec map{10, 50000, 50, -1};
+  RateGroupSpec planner{2, 200000, 0, -1};  ///< runs in the map thread (both touch the global map)
+  cell::CellParams cell_params;
+  LidarConfig lidar;
+  EscConfig esc;
+  pipeline::FailsafeConfig failsafe;
+  Vec3 goal = Vec3(0.0, 0.0, 1.5);
+};
+
+/// Loads `path` into `out` (starting from defaults). Returns an empty string on success, else a
+/// one-line error naming the key, e.g. "cell.d_u: must be >= 0 (got -1)".
+std::string load_flight_config(const std::string& path, FlightConfig& out);
+/// Same from TOML text (tests, embedded defaults).
+std::string parse_flight_config(const std::string& toml_text, FlightConfig& out);
+/// Semantic checks shared by both (rates, budgets vs periods, cell params).
+std::string validate_flight_config(const FlightConfig& cfg);
+
+}  // namespace irbl::app

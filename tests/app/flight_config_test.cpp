@@ -1,0 +1,77 @@
+// Flight config: defaults are valid, every error names its key, presets map to the paper's FoVs.
+#include <gtest/gtest.h>
+
+#include "flight_config.hpp"
+
+namespace {
+
+using irbl::app::FlightConfig;
+using irbl::app::parse_flight_config;
+
+TEST(FlightConfig, DefaultsAreValid) {
+  FlightConfig c;
+  EXPECT_EQ(irbl::app::validate_flight_config(c), "");
+  EXPECT_EQ(parse_flight_config("", c), "");
+}
+
+TEST(FlightConfig, ReadsValuesAndPresets) {
+  FlightConfig c;
+  const std::string text = R"(
+[rates.attitude]
+rate_hz = 500
+budget_us = 800
+[cell]
+d_u = 0.25
+fov = "lim"
+delta = 0.5
+[lidar]
+pitch_deg = -20
+offset = [0.1, 0.0, 0.05]
+[esc]
+motor_count = 4
+esc_index = [3, 2, 1, 0]
+[failsafe]
+lidar_silence_ms = 250
+[mission]
+goal = [10.0, -5.0, 2.0]
+)";
+  ASSERT_EQ(parse_flight_config(text, c), "");
+  EXPECT_DOUBLE_EQ(c.attitude.rate_hz, 500);
+  EXPECT_DOUBLE_EQ(c.cell_params.d_u, 0.25);
+  EXPECT_DOUBLE_EQ(c.cell_params.delta, 0.5);
+  EXPECT_DOUBLE_EQ(c.cell_params.fov.fx_deg, 180);
+  EXPECT_DOUBLE_EQ(c.cell_params.fov.fz_deg, 59);
+  EXPECT_DOUBLE_EQ(c.cell_params.fov.fa_deg, -20);
+  EXPECT_DOUBLE_EQ(c.lidar.offset.x(), 0.1);
+  EXPECT_EQ(c.esc.esc_index[0], 3);
+  EXPECT_EQ(c.failsafe.lidar_silence_ns, 250'000'000);
+  EXPECT_DOUBLE_EQ(c.goal.y(), -5.0);
+}
+
+TEST(FlightConfig, ErrorsNameTheKey) {
+  struct Case {
+    const char* text;
+    const char* key;
+  };
+  const Case cases[] = {
+      {"[cell]\nd_u = -1.0\n", "cell.d_u"},
+      {"[cell]\nd_uu = 1.0\n", "cell.d_uu: unknown key"},
+      {"[cell]\nfov = \"wide\"\n", "cell.fov"},
+      {"[cell]\nfov = [180, 59]\n", "cell.fov"},
+      {"[rates.position]\nrate_hz = 100\nbudget_us = 20000\n", "rates.position.budget_us"},
+      {"[rates.map]\nrate_hz = \"fast\"\n", "rates.map.rate_hz"},
+      {"[esc]\nmotor_count = 12\n", "esc.motor_count"},
+      {"[lidar]\npoint_port = 70000\n", "lidar.point_port"},
+      {"[failsafe]\nmax_consecutive_misses = 0\n", "failsafe.max_consecutive_misses"},
+      {"[mission]\ngoal = [1, 2, nan]\n", "mission.goal"},
+      {"[bogus]\nx = 1\n", "bogus: unknown key"},
+      {"[cell\n", "syntax error at line 1"},
+  };
+  for (const Case& cs : cases) {
+    FlightConfig c;
+    const std::string err = parse_flight_config(cs.text, c);
+    EXPECT_NE(err.find(cs.key), std::string::npos) << "input: " << cs.text << " error: " << err;
+  }
+}
+
+}  // namespace
