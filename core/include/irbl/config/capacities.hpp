@@ -8,6 +8,10 @@ namespace irbl::cap {
 // --- cell (paper sec. III-A) ---------------------------------------------------------------------
 /// Neighbours (other robots seen by the LiDAR) that one cell can take into set A (eqs. 1-3).
 inline constexpr std::size_t kMaxNeighbours = 16;
+/// Retro-reflective (marker) returns one LiDAR frame may hand to the marker detector.
+inline constexpr std::size_t kMaxMarkerPoints = 4096;
+/// Marker clusters (neighbour detections) per frame, before tracking.
+inline constexpr std::size_t kMaxMarkerDetections = 32;
 /// Obstacle points given to CIRI after cropping to the ball r_s + delta and voxel down-sampling.
 /// When more arrive, the nearest are kept (the closest obstacle is never dropped).
 inline constexpr std::size_t kMaxObstaclePoints = 4096;
@@ -17,6 +21,17 @@ inline constexpr std::size_t kMaxPolytopeFaces = 96;
 inline constexpr std::size_t kMaxCellSamples = 16384;
 /// CIRI outer iterations (separating half-spaces + MVIE) per cell step.
 inline constexpr std::size_t kMaxCiriIterations = 8;
+
+// --- geometry kernel (Seidel LP, MVIE, CIRI) ---------------------------------------------------
+/// Half-spaces one Seidel LP / MVIE call can take (CIRI candidate faces before redundancy removal
+/// + bounds). The LP keeps its per-level workspace on the caller's stack (~35 kB at 256).
+inline constexpr std::size_t kMaxLpConstraints = 256;
+/// Faces CIRI may generate in one iteration (bounds + separating half-spaces) before redundant
+/// faces are removed and the result is cut to kMaxPolytopeFaces.
+inline constexpr std::size_t kMaxCiriCandidateFaces = 240;
+/// Distinct voxels the obstacle-point selector can hold (>= kMaxScanPoints: one frame never
+/// overflows). Its open-addressing table has twice as many slots.
+inline constexpr std::size_t kMaxSelectionVoxels = 32768;
 
 // --- maps and planning (issue: voxel grid, global map, A*) ---------------------------------------
 /// Local robot-centric rolling grid: 0.1 m voxels, 20 x 20 x 6 m.
@@ -34,6 +49,18 @@ inline constexpr std::size_t kMaxScanPoints = 24000;
 /// A* node pool and path length.
 inline constexpr std::size_t kMaxPlannerNodes = 200000;
 inline constexpr std::size_t kMaxPathPoints = 1024;
+/// Edge (voxels) of the local map's occupied-count blocks, used to skip empty space in queries.
+/// Every local map dimension must be a multiple of it.
+inline constexpr std::size_t kLocalMapSummaryEdge = 4;
+/// Edge (voxels) of one global-map block (8^3 voxels, 1 KiB: state + inflation count).
+inline constexpr std::size_t kGlobalMapBlockEdge = 8;
+/// Global-map block pool, allocated at init: by default every block of the mission area
+/// (ceil(500/8) * ceil(500/8) * ceil(60/8) = 31,752 blocks, 32 MiB). A smaller pool bounds memory
+/// below the full area; blocks are taken on first write and refused (kPoolExhausted) when empty.
+inline constexpr std::size_t kGlobalMapMaxBlocks = 63 * 63 * 8;
+/// Voxel offsets within the global map's inflation radius (the inflation count is 8-bit, so at
+/// most 255: radius <= ~3.9 voxels, 0.78 m at 0.2 m).
+inline constexpr std::size_t kMaxInflationOffsets = 255;
 
 // --- control (issue: MPC, SE(3), mixer) ---------------------------------------------------------
 /// MPC prediction horizon N_t (eq. 9).

@@ -1,0 +1,234 @@
+// MVIE by log-barrier Newton on (c, L); see mvie.hpp for the formulation.
+//
+// Unknowns x = [c_0 c_1 c_2 | L_00 L_10 L_20 L_11 L_21 L_22] (9). For face (n, d):
+//   v = L^T n (v_k = sum_{j>=k} L_jk n_j),  slack s = d - n . c - ||v||,
+//   ds/dc = -n,  ds/dL_jk = -u_k n_j (u = v/||v||),  d2||v||/dL_jk dL_j'k' = n_j n_j' P_kk' / ||v||
+// with P = I - u u^T, so -log s has the PSD Hessian g g^T / s^2 + J^T P J / (||v|| s).
+#include "irbl/geometry/mvie.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "irbl/config/capacities.hpp"
+#include "irbl/geometry/seidel_lp.hpp"
+
+namespace irbl::geom {
+namespace {
+
+using Vec9 = Eigen::Matrix<double, 9, 1>;
+using Mat9 = Eigen::Matrix<double, 9, 9>;
+
+// (row, col) of L for the entries x[3 + a], a = 0..5.
+constexpr std::array<std::size_t, 6> kRow = {0, 1, 2, 1, 2, 2};
+constexpr std::array<std::size_t, 6> kCol = {0, 0, 0, 1, 1, 2};
+constexpr std::array<int, 3> kDiag = {3, 6, 8};  // x index of L_00, L_11, L_22
+
+Mat3 unpack_l(const Vec9& x) {
+  Mat3 l = Mat3::Zero();
+  for (std::size_t a = 0; a < 6; ++a) l(static_cast<int>(kRow[a]), static_cast<int>(kCol[a])) = x[static_cast<int>(3 + a)];
+  return l;
+}
+
+Vec9 pack(const Vec3& c, const Mat3& l) {
+  Vec9 x;
+  x.head<3>() = c;
+  for (std::size_t a = 0; a < 6; ++a) x[static_cast<int>(3 + a)] = l(static_cast<int>(kRow[a]), static_cast<int>(kCol[a]));
+  return x;
+}
+
+
+// sum log of positive values, with one log per 16 factors (log dominates the cost otherwise);
+// the slacks of a metre-scale polytope are far from under/overflow in groups of 16.
+struct LogSum {
+  double acc = 0.0;
+  double prod = 1.0;
+  int count = 0;
+  void add(double v) {
+    prod *= v;
+    if (++count == 16) flush();
+  }
+  void flush() {
+    acc += std::log(prod);
+    prod = 1.0;
+    count = 0;
+  }
+  double total() {
+    flush();
+    return acc;
+  }
+};
+
+// t f0 - sum log s_i; +inf outside the domain.
+double barrier(const Vec9& x, std::span<const HalfSpace> faces, double t) {
+  if (!(x[3] > 0.0) || !(x[6] > 0.0) || !(x[8] > 0.0)) return std::numeric_limits<double>::infinity();
+  LogSum logs;
+  for (const HalfSpace& h : faces) {
+    const double n0 = h.n[0], n1 = h.n[1], n2 = h.n[2];
+    const double v0 = x[3] * n0 + x[4] * n1 + x[5] * n2;
+    const double v1 = x[6] * n1 + x[7] * n2;
+    const double v2 = x[8] * n2;
+    const double s = h.d - n0 * x[0] - n1 * x[1] - n2 * x[2] - std::sqrt(v0 * v0 + v1 * v1 + v2 * v2);
+    if (!(s > 0.0)) return std::numeric_limits<double>::infinity();
+    logs.add(s);
+  }
+  return -t * std::log(x[3] * x[6] * x[8]) - logs.total();
+}
+
+// Gradient and Hessian of the barrier, plain arrays (lower triangle accumulated, then mirrored).
+void gradient_hessian(const Vec9& x, std::span<const HalfSpace> faces, double t, Vec9& g, Mat9& hess) {
+  double gg[9] = {};
+  double hh[9][9] = {};
+  for (const int k : kDiag) {
+    const auto kk = static_cast<std::size_t>(k);
+    gg[kk] -= t / x[k];
+    hh[kk][kk] += t / (x[k] * x[k]);
+  }
+  for (const HalfSpace& h : faces) {
+    const double n[3] = {h.n[0], h.n[1], h.n[2]};
+    const double v[3] = {x[3] * n[0] + x[4] * n[1] + x[5] * n[2], x[6] * n[1] + x[7] * n[2], x[8] * n[2]};
+    const double vn = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    const double s = h.d - n[0] * x[0] - n[1] * x[1] - n[2] * x[2] - vn;
+    const double inv_s = 1.0 / s;
+    const double u[3] = {v[0] / vn, v[1] / vn, v[2] / vn};
+    double gs[9];  // gradient of s
+    gs[0] = -n[0];
+    gs[1] = -n[1];
+    gs[2] = -n[2];
+    for (std::size_t a = 0; a < 6; ++a) gs[3 + a] = -u[kCol[a]] * n[kRow[a]];
+    const double w = inv_s * inv_s;
+    for (std::size_t i = 0; i < 9; ++i) {
+      gg[i] -= gs[i] * inv_s;
+      const double gi = gs[i] * w;
+      for (std::size_t j = 0; j <= i; ++j) hh[i][j] += gi * gs[j];
+    }
+    // + J^T P J / (||v|| s), P = I - u u^T, J maps L entries (row r, col k) to v_k with weight n_r.
+    const double f = inv_s / vn;
+    for (std::size_t a = 0; a < 6; ++a) {
+      const std::size_t ka = kCol[a];
+      const double na = n[kRow[a]] * f;
+      for (std::size_t b = 0; b <= a; ++b) {
+        const std::size_t kb = kCol[b];
+        const double p = (ka == kb ? 1.0 : 0.0) - u[ka] * u[kb];
+        hh[3 + a][3 + b] += na * n[kRow[b]] * p;
+      }
+    }
+  }
+  for (int i = 0; i < 9; ++i) {
+    const auto ii = static_cast<std::size_t>(i);
+    g[i] = gg[ii];
+    for (int j = 0; j <= i; ++j) {
+      const double v = hh[ii][static_cast<std::size_t>(j)];
+      hess(i, j) = v;
+      hess(j, i) = v;
+    }
+  }
+}
+
+bool valid_faces(std::span<const HalfSpace> faces) {
+  if (faces.empty() || faces.size() > cap::kMaxLpConstraints) return false;
+  for (const HalfSpace& h : faces) {
+    if (!h.n.allFinite() || !std::isfinite(h.d) || !(h.n.squaredNorm() > 1e-24)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+double ellipsoid_max_violation(std::span<const HalfSpace> faces, const Ellipsoid& e) {
+  double worst = -std::numeric_limits<double>::infinity();
+  for (const HalfSpace& h : faces) {
+    const double v = (e.L.transpose() * h.n).norm() + h.n.dot(e.c) - h.d;
+    if (v > worst) worst = v;
+  }
+  return worst;
+}
+
+MvieStatus mvie(std::span<const HalfSpace> faces, Ellipsoid& out, const MvieParams& params,
+                const Ellipsoid* warm_start, MvieInfo* info) {
+  if (!valid_faces(faces)) return MvieStatus::kInvalidInput;
+  if (!(params.gap > 0.0) || !(params.mu > 1.0)) return MvieStatus::kInvalidInput;
+  Vec3 center = Vec3::Zero();
+  double radius = 0.0;
+  const LpStatus lp = chebyshev_center(faces, center, radius);
+  if (info != nullptr) *info = MvieInfo{};
+  if (lp == LpStatus::kInfeasible) return MvieStatus::kInfeasible;
+  if (lp != LpStatus::kOptimal) return MvieStatus::kInvalidInput;
+  if (info != nullptr) info->chebyshev_radius = radius;
+
+  // Start: the Chebyshev ball shrunk by 10 % (slack >= 0.1 r on every face).
+  Vec9 x = pack(center, Mat3::Identity() * (0.9 * radius));
+  if (warm_start != nullptr && warm_start->c.allFinite() && warm_start->L.allFinite()) {
+    Ellipsoid w = *warm_start;
+    w.L = w.L.triangularView<Eigen::Lower>();
+    w.L *= 0.97;
+    const bool positive = (w.L.diagonal().array() > 0.0).all();
+    if (positive && ellipsoid_max_violation(faces, w) < 0.0 &&
+        w.L.diagonal().prod() > std::pow(0.9 * radius, 3)) {
+      x = pack(w.c, w.L);
+    }
+  }
+
+  const double m = static_cast<double>(faces.size());
+  double t = m;  // initial gap 1 (in log det L)
+  const double t_final = m / params.gap;
+  std::size_t steps = 0;
+  std::uint32_t outer = 0;
+  bool converged = false;
+  Vec9 g;
+  Mat9 hess;
+  while (steps < params.max_newton_steps) {
+    // Centre for this t.
+    bool centred = false;
+    double fx = barrier(x, faces, t);
+    while (steps < params.max_newton_steps) {
+      gradient_hessian(x, faces, t, g, hess);
+      const Eigen::LLT<Mat9> llt(hess);
+      if (llt.info() != Eigen::Success) break;
+      const Vec9 dx = -llt.solve(g);
+      const double decrement2 = -g.dot(dx);
+      ++steps;
+      if (!(decrement2 >= 0.0) || !std::isfinite(decrement2)) break;
+      if (decrement2 * 0.5 < 1e-7) {
+        centred = true;
+        break;
+      }
+      double alpha = 1.0;
+      bool moved = false;
+      for (int ls = 0; ls < 40; ++ls) {
+        const Vec9 xn = x + alpha * dx;
+        const double fn = barrier(xn, faces, t);
+        if (fn <= fx - 0.25 * alpha * decrement2) {
+          x = xn;
+          fx = fn;
+          moved = true;
+          break;
+        }
+        alpha *= 0.5;
+      }
+      if (!moved) {  // no progress possible at this t: numerically centred
+        centred = true;
+        break;
+      }
+    }
+    ++outer;
+    if (!centred) break;
+    if (t >= t_final) {
+      converged = true;
+      break;
+    }
+    t = std::min(t * params.mu, t_final);
+  }
+
+  out.c = x.head<3>();
+  out.L = unpack_l(x);
+  if (info != nullptr) {
+    info->newton_steps = static_cast<std::uint32_t>(steps);
+    info->outer_steps = outer;
+  }
+  return converged ? MvieStatus::kOk : MvieStatus::kNotConverged;
+}
+
+}  // namespace irbl::geom

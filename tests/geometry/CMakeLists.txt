@@ -1,0 +1,7 @@
+irbl_add_test(test_geometry_lp SOURCES seidel_lp_test.cpp LIBS irbl_core_geometry LABEL core)
+irbl_add_test(test_geometry_mvie SOURCES mvie_test.cpp LIBS irbl_core_geometry LABEL core)
+if(TARGET irbl_reference_geometry)
+  irbl_add_test(test_geometry_mvie_nlopt SOURCES mvie_nlopt_test.cpp LIBS irbl_core_geometry irbl_reference_geometry LABEL unit)
+endif()
+irbl_add_test(test_geometry_ciri SOURCES ciri_test.cpp LIBS irbl_core_geometry LABEL core)
+irbl_add_test(test_geometry_point_selection SOURCES obstacle_point_selection_test.cpp LIBS irbl_core_geometry LABEL core)
