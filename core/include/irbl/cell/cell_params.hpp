@@ -1,0 +1,105 @@
+#pragma once
+// Parameters of one iRBL cell (paper sec. III; defaults = the paper's simulation values, sec. IV-B:
+// d_u = 0.3 m, beta^D = 0.5, epsilon = 0.5, d1 = d2 = d3 = d4 = 1 m, r_s = 5 m, k_wp = k_beta = 1,
+// delta = 0.2 m). Loading from a config file is done by the app; validate() names the bad field.
+#include <cstddef>
+#include <cstdint>
+
+#include "irbl/cell/field_of_view.hpp"
+
+namespace irbl::cell {
+
+/// Which computation the step runs.
+enum class CellMode : std::uint8_t {
+  kIrbl3D,  ///< iRBL: 3D cell, FoV from params, p-bar by the rule of eq. (7)
+  kRbl2D,   ///< RBL-2D baseline: planar cell at the robot's height, FoV {360,0,0}, p-bar = waypoint
+};
+
+/// How the obstacle set C is built from the obstacle points.
+enum class ObstacleSetMethod : std::uint8_t {
+  kCiri,                  ///< CIRI (irbl::geom::Ciri), seeds {p, previous proj_W(c_B)} (sec. III-A)
+  kSeparatingHalfSpaces,  ///< greedy nearest-first tangent planes of the delta-spheres (fallback)
+};
+
+enum class ParamField : std::uint8_t {
+  kNone,
+  kDu,
+  kBetaD,
+  kCwvdEpsilon,
+  kRotationOffset,
+  kD1,
+  kD2,
+  kD3,
+  kD4,
+  kRs,
+  kKBeta,
+  kKWp,
+  kDelta,
+  kSampleSpacing,
+  kMinSamples,
+  kCellRateHz,
+  kBetaSearchMin,
+  kBetaSearchMax,
+  kBetaSearchIterations,
+  kFovFx,
+  kFovFz,
+  kFovFa,
+  kMode,
+  kObstacleSet,
+  kCiriMaxIterations,
+  kCiriMinVolumeGain,
+};
+
+enum class ParamError : std::uint8_t {
+  kOk,
+  kNotFinite,    ///< NaN or infinity
+  kNegative,     ///< must be >= 0
+  kNotPositive,  ///< must be > 0
+  kOutOfRange,   ///< outside its documented interval (or inconsistent with another field)
+};
+
+struct ParamCheck {
+  ParamField field = ParamField::kNone;
+  ParamError error = ParamError::kOk;
+  [[nodiscard]] bool ok() const { return error == ParamError::kOk; }
+};
+
+struct CellParams {
+  double d_u = 0.3;                      ///< eq. (6): uncertainty margin between c_B and the boundary of B (m)
+  double beta_d = 0.5;                   ///< eq. (5): beta^D, the nominal spreading factor
+  double cwvd_epsilon = 0.5;             ///< eqs. (1)-(3): epsilon; must be <= 0.5 for disjoint cells (see cwvd.hpp)
+  double rotation_offset = 0.1;          ///< eq. (7): varepsilon (rad), keeps R(pi/2 - varepsilon) short of pi/2.
+                                         ///< The paper gives no value; 0.1 rad (~5.7 deg) is our choice.
+  bool rotate_counter_clockwise = true;  ///< eq. (7): right-hand rule shared by all robots (about +z)
+  double d1 = 1.0;                       ///< eq. (5) (m)
+  double d2 = 1.0;                       ///< eq. (5) (m)
+  double d3 = 1.0;                       ///< eq. (7) (m)
+  double d4 = 1.0;                       ///< eq. (7) (m)
+  double r_s = 5.0;                      ///< radius of the ball S (m)
+  double k_beta = 1.0;                   ///< eq. (5) gain (1/s)
+  double k_wp = 1.0;                     ///< eq. (7) gain (1/s)
+  double delta = 0.2;                    ///< robot radius delta_i (m): CWVD Delta_ij and obstacle inflation
+  double sample_spacing = 0.2;           ///< requested grid spacing h of B's samples (m); coarsened if needed
+  std::size_t min_samples = 512;         ///< refine h (halving, up to 3 times) while B has fewer samples
+  double cell_rate_hz = 20.0;            ///< step rate: the rules are integrated exactly over 1/rate
+  double beta_search_min = 0.02;         ///< eq. (6): bracket of the bounded beta_min search
+  double beta_search_max = 25.0;
+  std::size_t beta_search_iterations = 18;  ///< golden-section iterations on log(beta)
+  FieldOfView fov = FieldOfView::half();    ///< used in kIrbl3D; kRbl2D forces FieldOfView::planar_2d()
+  CellMode mode = CellMode::kIrbl3D;
+  ObstacleSetMethod obstacle_set = ObstacleSetMethod::kCiri;
+  std::size_t ciri_max_iterations = 4;  ///< CIRI outer iterations (<= cap::kMaxCiriIterations)
+  double ciri_min_volume_gain = 0.01;   ///< CIRI stops when the MVIE volume grows less than this
+
+  [[nodiscard]] double dt() const { return 1.0 / cell_rate_hz; }
+  [[nodiscard]] bool planar() const { return mode == CellMode::kRbl2D || fov.planar(); }
+  [[nodiscard]] FieldOfView effective_fov() const { return mode == CellMode::kRbl2D ? FieldOfView::planar_2d() : fov; }
+
+  /// First bad field, or {kNone, kOk}. Never throws.
+  [[nodiscard]] ParamCheck validate() const;
+};
+
+[[nodiscard]] const char* to_string(ParamField f);
+[[nodiscard]] const char* to_string(ParamError e);
+
+}  // namespace irbl::cell

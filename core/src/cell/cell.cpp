@@ -1,0 +1,300 @@
+#include "irbl/cell/cell.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "irbl/cell/ball_centroid.hpp"
+#include "irbl/cell/beta_rule.hpp"
+#include "irbl/cell/cwvd.hpp"
+#include "irbl/cell/heading_rule.hpp"
+#include "irbl/cell/projection.hpp"
+
+namespace irbl::cell {
+
+namespace {
+
+// beta never reaches 0 in the state: eq. (5)'s decay is exponential, and 1/beta must stay finite.
+constexpr double kBetaFloor = 1e-9;
+
+bool finite_input(const CellInput& in) {
+  if (!in.position.allFinite() || !in.heading.allFinite() || !in.waypoint.allFinite()) return false;
+  if (in.velocity.has_value() && !in.velocity->allFinite()) return false;
+  if (!(in.heading.norm() > 1e-9)) return false;
+  for (const NeighbourEstimate& nb : in.neighbours) {
+    if (!nb.position.allFinite() || !std::isfinite(nb.radius) || nb.radius < 0.0) return false;
+  }
+  for (const Vec3& q : in.obstacle_points) {
+    if (!q.allFinite()) return false;
+  }
+  return true;
+}
+
+// Degraded statuses: the first one seen is reported.
+void note(CellStatus& current, CellStatus s) {
+  if (current == CellStatus::kOk) current = s;
+}
+
+}  // namespace
+
+const char* to_string(CellStatus s) {
+  switch (s) {
+    case CellStatus::kOk:
+      return "ok";
+    case CellStatus::kNeighboursTruncated:
+      return "neighbours_truncated";
+    case CellStatus::kNeighbourTooClose:
+      return "neighbour_too_close";
+    case CellStatus::kCiriNotConverged:
+      return "ciri_not_converged";
+    case CellStatus::kInvalidParams:
+      return "invalid_params";
+    case CellStatus::kInvalidInput:
+      return "invalid_input";
+    case CellStatus::kNeighbourCoincident:
+      return "neighbour_coincident";
+    case CellStatus::kTooManyObstaclePoints:
+      return "too_many_obstacle_points";
+    case CellStatus::kSeedInObstacle:
+      return "seed_in_obstacle";
+    case CellStatus::kObstacleFaceCapacity:
+      return "obstacle_face_capacity";
+    case CellStatus::kObstacleSetFailed:
+      return "obstacle_set_failed";
+    case CellStatus::kEmptyCell:
+      return "empty_cell";
+  }
+  return "unknown";
+}
+
+void Cell::reset() {
+  initialised_ = false;
+  seed_b_valid_ = false;
+  wp_state_ = WaypointRuleState{};
+  beta_ = 0.0;
+}
+
+CellStatus Cell::fail(CellStatus s, const CellInput& in, CellOutput& out) {
+  const Vec3 p = in.position.allFinite() ? in.position : last_position_;
+  const double hn = in.heading.allFinite() ? in.heading.norm() : 0.0;
+  const Vec3 h = hn > 1e-9 ? Vec3(in.heading / hn) : last_heading_;
+  out.c_b = p;
+  out.c_s = p;
+  out.proj_w = p;
+  out.desired_position = p;  // hold position
+  out.desired_heading = h;
+  out.beta = beta_;
+  out.beta_next = beta_;
+  out.p_bar = wp_state_.p_bar;
+  out.p_bar_next = wp_state_.p_bar;
+  out.diag.status = s;
+  seed_b_valid_ = false;  // restart CIRI from {p, p}
+  return s;
+}
+
+CellStatus Cell::build_region(const CellInput& in, const CellParams& params, CellOutput& out) {
+  region_.center = in.position;
+  region_.radius = params.r_s;
+  region_.planar = params.planar();
+  region_.faces.clear();
+
+  // At most kMaxNeighbours: keep the nearest (insertion into a short sorted list).
+  std::array<std::uint32_t, cap::kMaxNeighbours> chosen{};
+  std::array<double, cap::kMaxNeighbours> chosen_d2{};
+  std::size_t n_chosen = 0;
+  for (std::size_t i = 0; i < in.neighbours.size(); ++i) {
+    const double d2 = (in.neighbours[i].position - in.position).squaredNorm();
+    if (n_chosen == cap::kMaxNeighbours && d2 >= chosen_d2[n_chosen - 1]) continue;
+    std::size_t k = n_chosen < cap::kMaxNeighbours ? n_chosen++ : n_chosen - 1;
+    while (k > 0 && chosen_d2[k - 1] > d2) {
+      chosen[k] = chosen[k - 1];
+      chosen_d2[k] = chosen_d2[k - 1];
+      --k;
+    }
+    chosen[k] = static_cast<std::uint32_t>(i);
+    chosen_d2[k] = d2;
+  }
+  if (in.neighbours.size() > cap::kMaxNeighbours) note(out.diag.status, CellStatus::kNeighboursTruncated);
+
+  for (std::size_t k = 0; k < n_chosen; ++k) {
+    const NeighbourEstimate& nb = in.neighbours[chosen[k]];
+    geom::HalfSpace h;
+    const CwvdStatus s = cwvd_halfspace(in.position, params.delta, nb.position, nb.radius, params.cwvd_epsilon, &h);
+    if (s == CwvdStatus::kCoincident) return CellStatus::kNeighbourCoincident;
+    if (s == CwvdStatus::kInvalidInput) return CellStatus::kInvalidInput;
+    if (s == CwvdStatus::kInsideDelta) note(out.diag.status, CellStatus::kNeighbourTooClose);
+    (void)region_.faces.push_back(h);  // capacity: kMaxNeighbours CWVD + kMaxPolytopeFaces C faces
+  }
+  out.diag.cwvd_faces = static_cast<std::uint32_t>(n_chosen);
+  out.diag.neighbours_used = static_cast<std::uint32_t>(n_chosen);
+  return CellStatus::kOk;
+}
+
+CellStatus Cell::build_obstacle_set(const CellInput& in, const CellParams& params, CellOutput& out) {
+  const Vec3& p = in.position;
+  const geom::Polytope* c_set = &obstacle_faces_;
+  if (params.obstacle_set == ObstacleSetMethod::kCiri) {
+    bounds_.clear();
+    const Vec3 half = Vec3::Constant(params.r_s);
+    (void)bounds_.add_box(p - half, p + half);
+    // Seeds (sec. III-A): {p, p} at start, then {p, proj_W(c_B) of the previous step}.
+    Vec3 seed_b = p;
+    if (seed_b_valid_ && (seed_b_ - p).norm() < params.r_s) seed_b = seed_b_;
+    if (params.planar()) seed_b.z() = p.z();
+    geom::CiriParams cp;
+    cp.robot_radius = params.delta;
+    cp.max_iterations = params.ciri_max_iterations;
+    cp.min_volume_gain = params.ciri_min_volume_gain;
+    const geom::CiriStatus s = ciri_.inflate(p, seed_b, in.obstacle_points, bounds_, cp, ciri_result_);
+    out.diag.ciri_iterations = ciri_result_.iterations;
+    out.diag.seed_b_clipped = ciri_result_.seed_b_clipped;
+    switch (s) {
+      case geom::CiriStatus::kOk:
+        break;
+      case geom::CiriStatus::kMvieNotConverged:
+        note(out.diag.status, CellStatus::kCiriNotConverged);
+        break;
+      case geom::CiriStatus::kSeedInObstacle:
+        return CellStatus::kSeedInObstacle;
+      case geom::CiriStatus::kFaceCapacity:
+        if (ciri_result_.points_unseparated != 0) return CellStatus::kObstacleFaceCapacity;
+        break;  // every sphere is still excluded: C is safe
+      case geom::CiriStatus::kInvalidInput:
+        return CellStatus::kObstacleSetFailed;
+    }
+    c_set = &ciri_result_.polytope;
+  } else {
+    obstacle_faces_.clear();
+    std::uint32_t added = 0;
+    const SeparationStatus s =
+        separator_.build(p, in.obstacle_points, params.delta, params.r_s, obstacle_faces_, added);
+    switch (s) {
+      case SeparationStatus::kOk:
+        break;
+      case SeparationStatus::kSeedInObstacle:
+        return CellStatus::kSeedInObstacle;
+      case SeparationStatus::kFaceCapacity:
+        return CellStatus::kObstacleFaceCapacity;
+      case SeparationStatus::kInvalidInput:
+        return CellStatus::kObstacleSetFailed;
+    }
+  }
+  for (const geom::HalfSpace& h : c_set->faces()) {
+    if (region_.faces.push_back(h) != ContainerStatus::kOk) return CellStatus::kObstacleFaceCapacity;
+  }
+  out.diag.obstacle_faces = static_cast<std::uint32_t>(c_set->size());
+  out.diag.face_count = static_cast<std::uint32_t>(region_.faces.size());
+  return CellStatus::kOk;
+}
+
+CellStatus Cell::step(const CellInput& in, const CellParams& params, CellOutput& out) {
+  out = CellOutput{};
+  out.param_check = params.validate();
+  if (!out.param_check.ok()) return fail(CellStatus::kInvalidParams, in, out);
+  if (!finite_input(in)) return fail(CellStatus::kInvalidInput, in, out);
+  if (in.obstacle_points.size() > cap::kMaxObstaclePoints) return fail(CellStatus::kTooManyObstaclePoints, in, out);
+
+  const Vec3 p = in.position;
+  const Vec3 h = in.heading.normalized();
+  last_position_ = p;
+  last_heading_ = h;
+  const bool planar = params.planar();
+  const bool rbl2d = params.mode == CellMode::kRbl2D;
+  Vec3 wp = in.waypoint;
+  if (planar) wp.z() = p.z();
+  if (!initialised_) {
+    beta_ = params.beta_d;
+    wp_state_ = WaypointRuleState{wp, false};
+    seed_b_valid_ = false;
+    initialised_ = true;
+  }
+  if (rbl2d) wp_state_ = WaypointRuleState{wp, false};  // RBL-2D: p_bar = goal, no replanner (item 8)
+  if (planar) wp_state_.p_bar.z() = p.z();
+
+  // 1-2: B's constraints.
+  if (const CellStatus s = build_region(in, params, out); s != CellStatus::kOk) return fail(s, in, out);
+  if (const CellStatus s = build_obstacle_set(in, params, out); s != CellStatus::kOk) return fail(s, in, out);
+
+  // 3: samples, psi, centroids.
+  switch (samples_.build(region_, params.sample_spacing, params.min_samples)) {
+    case SampleStatus::kOk:
+      break;
+    case SampleStatus::kEmpty:
+      return fail(CellStatus::kEmptyCell, in, out);
+    case SampleStatus::kInvalidInput:
+      return fail(CellStatus::kInvalidInput, in, out);
+  }
+  const std::span<const Vec3> q = samples_.points();
+  out.diag.sample_count = static_cast<std::uint32_t>(q.size());
+  out.diag.effective_spacing = samples_.spacing();
+
+  const Vec3 p_bar = wp_state_.p_bar;
+  double beta = std::max(beta_, kBetaFloor);
+  dist_.compute(q, p_bar);
+  Vec3 c_b = density_centroid(q, dist_, beta);
+  std::uint32_t evals = 1;
+  // eq. (6): beta <- max(beta, beta_min). dist(c_B(beta), dB) grows with beta (the centroid spreads
+  // from the point of B nearest p_bar toward B's plain centroid), so beta_min > beta only when c_B is
+  // closer than d_u to the boundary; only then is the bounded search run, on [beta, beta_search_max].
+  if (region_.boundary_distance(c_b) < params.d_u && beta < params.beta_search_max) {
+    const BetaMinResult r =
+        search_beta_min(q, dist_, region_, params.d_u, std::max(beta, params.beta_search_min), params.beta_search_max,
+                        static_cast<std::uint32_t>(params.beta_search_iterations));
+    evals += r.evaluations;
+    out.diag.beta_min = r.beta_min;
+    if (r.beta_min > beta) {
+      beta = r.beta_min;
+      c_b = r.centroid;
+      out.diag.beta_min_active = true;
+    }
+  }
+  const Vec3 c_s = ball_centroid(p, params.r_s, p_bar, beta, planar);
+
+  // 4: proj_W(c_B) and the MPC targets (eqs. 9-10).
+  const FieldOfView fov = params.effective_fov();
+  const FovFrame frame(p, h, fov);
+  const ProjectionResult proj = project_to_visible(q, c_b, frame);
+  const Vec3 proj_w = proj.found ? proj.point : p;  // p is in W by definition (step i)
+  const HeadingDecision hd = heading_rule(p, h, c_b, proj_w, fov.cos_half_horizontal());
+
+  // 5: the rules, integrated exactly over one period.
+  const double dt = params.dt();
+  const double beta_next = std::max(kBetaFloor, advance_beta(beta, beta_decay_active(p, c_b, c_s, params.d1, params.d2),
+                                                             params.beta_d, params.k_beta, dt));
+  if (!rbl2d) {
+    bool reset = false;
+    if (wp_state_.rotated) {
+      dist_wp_.compute(q, wp);
+      const Vec3 c_b_bar = density_centroid(q, dist_wp_, beta);  // c_bar_B: p_bar = wp
+      ++evals;
+      reset = p_bar_reset_due(wp_state_, p, c_b, c_b_bar);
+    }
+    if (reset) {
+      wp_state_ = WaypointRuleState{wp, false};  // eq. (7), second line
+      out.diag.p_bar_reset = true;
+    } else {
+      advance_p_bar(wp_state_, p, wp, rotation_active(p, c_b, c_s, params.d3, params.d4), params.rotation_offset,
+                    params.rotate_counter_clockwise, params.k_wp, dt);
+    }
+  }
+  beta_ = beta_next;
+  seed_b_ = proj_w;
+  seed_b_valid_ = true;
+
+  out.c_b = c_b;
+  out.c_s = c_s;
+  out.proj_w = proj_w;
+  out.desired_heading = hd.desired_heading;
+  out.desired_position = hd.desired_position;
+  out.beta = beta;
+  out.p_bar = p_bar;
+  out.beta_next = beta_;
+  out.p_bar_next = wp_state_.p_bar;
+  out.diag.centroid_evaluations = evals;
+  out.diag.centroid_visible = proj.centroid_visible;
+  out.diag.advancing = hd.advance;
+  out.diag.p_bar_rotated = wp_state_.rotated;
+  return out.diag.status;
+}
+
+}  // namespace irbl::cell

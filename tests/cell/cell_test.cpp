@@ -1,0 +1,225 @@
+// irbl::cell::Cell::step end to end: safety of B by brute force over the raw inputs, the hold
+// output of every failure, RBL-2D restrictions.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "cell_fixtures.hpp"
+#include "irbl/cell/cell.hpp"
+#include "irbl/cell/cwvd.hpp"
+#include "irbl/cell/rbl2d.hpp"
+
+namespace {
+
+using irbl::Vec3;
+using namespace irbl::cell;
+
+CellParams test_params() {
+  CellParams p;
+  p.sample_spacing = 0.3;  // ~20k grid points in S -> coarsened to the capacity; fast in Debug
+  return p;
+}
+
+// Brute force: every sample of B (and c_B, p^D) against S, each neighbour's CWVD face recomputed
+// from the raw positions, and every obstacle point.
+void expect_cell_safe(const Cell& cell, const CellInput& in, const CellParams& params, const CellOutput& out) {
+  std::vector<irbl::geom::HalfSpace> cwvd;
+  for (const auto& nb : in.neighbours) {
+    irbl::geom::HalfSpace h;
+    ASSERT_NE(cwvd_halfspace(in.position, params.delta, nb.position, nb.radius, params.cwvd_epsilon, &h),
+              CwvdStatus::kCoincident);
+    cwvd.push_back(h);
+  }
+  auto check = [&](const Vec3& q, double tol) {
+    ASSERT_LE((q - in.position).norm(), params.r_s + tol);
+    for (const auto& h : cwvd) {
+      ASSERT_LE(h.signed_distance(q), tol);
+    }
+    const double min2 = (params.delta - tol) * (params.delta - tol);
+    for (const Vec3& o : in.obstacle_points) {  // plain doubles: this loop dominates in Debug+ASan
+      const double dx = q.x() - o.x(), dy = q.y() - o.y(), dz = q.z() - o.z();
+      ASSERT_GE(dx * dx + dy * dy + dz * dz, min2);
+    }
+  };
+  ASSERT_GT(cell.samples().size(), 0u);
+  for (const Vec3& q : cell.samples()) check(q, 0.0);
+  check(out.c_b, 1e-9);
+  check(out.proj_w, 1e-9);
+  check(out.desired_position, 1e-9);
+}
+
+TEST(Cell, FreeSpaceStepsTowardTheWaypoint) {
+  auto cell = std::make_unique<Cell>();
+  const CellParams params = test_params();
+  CellInput in;
+  in.position = Vec3(1, 2, 3);
+  in.heading = Vec3::UnitX();
+  in.waypoint = Vec3(20, 2, 3);
+  CellOutput out;
+  ASSERT_EQ(cell->step(in, params, out), CellStatus::kOk);
+  EXPECT_GT(out.c_b.x(), in.position.x() + 0.5);  // pulled toward wp
+  EXPECT_NEAR(out.c_b.y(), 2.0, 1e-6);            // symmetric cell
+  EXPECT_GT(out.c_s.x(), in.position.x());
+  EXPECT_TRUE(out.diag.advancing);
+  EXPECT_LE(out.diag.sample_count, irbl::cap::kMaxCellSamples);
+  EXPECT_GE(out.diag.effective_spacing, params.sample_spacing);
+  EXPECT_EQ(out.diag.cwvd_faces, 0u);
+  EXPECT_DOUBLE_EQ(out.beta, params.beta_d);
+  EXPECT_LT((out.p_bar - in.waypoint).norm(), 1e-12);
+  EXPECT_LT((out.desired_heading - (out.c_b - in.position).normalized()).norm(), 1e-12);
+  expect_cell_safe(*cell, in, params, out);
+}
+
+TEST(Cell, ForestAndNeighboursAreExcludedFromB) {
+  for (const ObstacleSetMethod method : {ObstacleSetMethod::kCiri, ObstacleSetMethod::kSeparatingHalfSpaces}) {
+    auto cell = std::make_unique<Cell>();
+    CellParams params = test_params();
+    params.obstacle_set = method;
+    const Vec3 p(0, 0, 1);
+    const std::vector<Vec3> cloud = irbl::cell::test::forest_cloud(p, 600, 6.0, 0.8, 42);
+    const auto nbs = irbl::cell::test::neighbour_ring(p, 5, 1.5);
+    CellInput in;
+    in.position = p;
+    in.heading = Vec3(1, 1, 0).normalized();
+    in.neighbours = nbs;
+    in.obstacle_points = cloud;
+    in.waypoint = Vec3(15, 10, 1);
+    CellOutput out;
+    for (int k = 0; k < 2; ++k) {  // the second step use the CIRI seed {p, proj_W}
+      const CellStatus s = cell->step(in, params, out);
+      ASSERT_FALSE(is_failure(s)) << to_string(s);
+      expect_cell_safe(*cell, in, params, out);
+      EXPECT_EQ(out.diag.cwvd_faces, 5u);
+      EXPECT_GT(out.diag.obstacle_faces, 0u);
+      EXPECT_EQ(out.diag.face_count, out.diag.cwvd_faces + out.diag.obstacle_faces);
+      in.position += 0.1 * (out.desired_position - in.position);
+    }
+  }
+}
+
+TEST(Cell, HoldsAndTurnsWhenTheCentroidIsBehind) {
+  auto cell = std::make_unique<Cell>();
+  CellParams params = test_params();
+  params.fov = FieldOfView::full();
+  CellInput in;
+  in.position = Vec3::Zero();
+  in.heading = Vec3::UnitX();
+  in.waypoint = Vec3(-10, 0.5, 0);
+  CellOutput out;
+  ASSERT_EQ(cell->step(in, params, out), CellStatus::kOk);
+  EXPECT_FALSE(out.diag.advancing);
+  EXPECT_LT(out.c_b.x(), 0.0);
+  EXPECT_LT((out.desired_position - in.position).norm(), 1e-15);  // eq. (10): hold
+  EXPECT_LT(out.desired_heading.x(), 0.0);                          // turn toward c_B
+  // proj_W is the nearest visible point: in the front half-space, i.e. x >= 0 in the yaw frame.
+  EXPECT_GE(out.proj_w.x(), -1e-9);
+  EXPECT_FALSE(out.diag.centroid_visible);
+}
+
+TEST(Cell, FailuresAreTypedWithHoldOutput) {
+  auto cell = std::make_unique<Cell>();
+  const CellParams params = test_params();
+  CellInput good;
+  good.position = Vec3(1, 1, 1);
+  good.heading = Vec3::UnitY();
+  good.waypoint = Vec3(5, 5, 1);
+  CellOutput out;
+  ASSERT_EQ(cell->step(good, params, out), CellStatus::kOk);
+
+  auto expect_hold = [&](const CellInput& in, CellStatus expected) {
+    CellOutput o;
+    EXPECT_EQ(cell->step(in, params, o), expected) << to_string(expected);
+    EXPECT_EQ(o.diag.status, expected);
+    EXPECT_TRUE(is_failure(expected));
+    EXPECT_TRUE(o.desired_position.allFinite());
+    EXPECT_LT((o.desired_position - good.position).norm(), 1e-15);
+    EXPECT_TRUE(o.desired_heading.allFinite());
+  };
+  CellInput in = good;
+  in.position.x() = NAN;
+  expect_hold(in, CellStatus::kInvalidInput);  // holds at the last finite position
+  in = good;
+  in.heading = Vec3::Zero();
+  expect_hold(in, CellStatus::kInvalidInput);
+  in = good;
+  in.waypoint.z() = INFINITY;
+  expect_hold(in, CellStatus::kInvalidInput);
+  in = good;
+  in.velocity = Vec3(NAN, 0, 0);
+  expect_hold(in, CellStatus::kInvalidInput);
+  const NeighbourEstimate same[] = {{good.position, 0.2}};
+  in = good;
+  in.neighbours = same;
+  expect_hold(in, CellStatus::kNeighbourCoincident);
+  const Vec3 touching[] = {good.position + Vec3(0.1, 0, 0)};
+  in = good;
+  in.obstacle_points = touching;
+  expect_hold(in, CellStatus::kSeedInObstacle);
+  std::vector<Vec3> too_many(irbl::cap::kMaxObstaclePoints + 1, Vec3(50, 50, 50));
+  in = good;
+  in.obstacle_points = too_many;
+  expect_hold(in, CellStatus::kTooManyObstaclePoints);
+  const Vec3 nan_point[] = {Vec3(NAN, 0, 0)};
+  in = good;
+  in.obstacle_points = nan_point;
+  expect_hold(in, CellStatus::kInvalidInput);
+
+  CellParams bad = params;
+  bad.k_wp = -1.0;
+  CellOutput o;
+  EXPECT_EQ(cell->step(good, bad, o), CellStatus::kInvalidParams);
+  EXPECT_EQ(o.param_check.field, ParamField::kKWp);
+  EXPECT_LT((o.desired_position - good.position).norm(), 1e-15);
+  // A valid step afterwards works again.
+  EXPECT_EQ(cell->step(good, params, o), CellStatus::kOk);
+}
+
+TEST(Cell, TooManyNeighboursKeepsTheNearest) {
+  auto cell = std::make_unique<Cell>();
+  const CellParams params = test_params();
+  const Vec3 p = Vec3::Zero();
+  // kMaxNeighbours far neighbours all around, plus one near neighbour straight ahead: it must be kept.
+  auto nbs = irbl::cell::test::neighbour_ring(p, static_cast<int>(irbl::cap::kMaxNeighbours), 4.0);
+  nbs.push_back({Vec3(1.0, 0, 0), 0.2});
+  CellInput in;
+  in.position = p;
+  in.heading = Vec3::UnitX();
+  in.neighbours = nbs;
+  in.waypoint = Vec3(10, 0, 0);
+  CellOutput out;
+  EXPECT_EQ(cell->step(in, params, out), CellStatus::kNeighboursTruncated);
+  EXPECT_EQ(out.diag.neighbours_used, irbl::cap::kMaxNeighbours);
+  for (const Vec3& q : cell->samples()) {
+    ASSERT_LE(q.x(), 0.5 + 1e-12);  // the near neighbour's bisector at x = 0.5
+  }
+}
+
+TEST(Cell, Rbl2dIsPlanarWithGoalAsPBar) {
+  auto rbl = std::make_unique<Rbl2dCell>();
+  const CellParams params = test_params();
+  const Vec3 p(0, 0, 2);
+  const std::vector<Vec3> cloud = irbl::cell::test::forest_cloud(p, 400, 6.0, 0.8, 9);
+  CellInput in;
+  in.position = p;
+  in.heading = Vec3::UnitY();  // the centroid is to the side: RBL-2D still advances (FoV 360)
+  in.obstacle_points = cloud;
+  in.waypoint = Vec3(12, 0, 5);
+  CellOutput out;
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_FALSE(is_failure(rbl->step(in, params, out)));
+    EXPECT_TRUE(out.diag.advancing);
+    EXPECT_LT((out.p_bar - Vec3(12, 0, 2)).norm(), 1e-12);  // p_bar = goal, in the plane
+    EXPECT_FALSE(out.diag.p_bar_rotated);
+    for (const Vec3& q : rbl->cell().samples()) {
+      ASSERT_EQ(q.z(), p.z());
+    }
+    EXPECT_DOUBLE_EQ(out.c_b.z(), p.z());
+    EXPECT_DOUBLE_EQ(out.c_s.z(), p.z());
+    EXPECT_LT((out.proj_w - out.c_b).norm(), 1e-15);  // W = B
+    expect_cell_safe(rbl->cell(), in, rbl2d_params(params), out);
+  }
+}
+
+}  // namespace
