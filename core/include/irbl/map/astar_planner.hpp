@@ -1,0 +1,366 @@
+#pragma once
+// AStarPlanner: 3D 26-connected A* on the global map (issue 4, item 3), fixed memory.
+//
+// Moves go to the 26 neighbours; a move costs its length (res, res*sqrt2, res*sqrt3) times
+// unknown_cost_factor when the target voxel is unknown (unknown space is traversable but costed),
+// and blocked voxels (occupied or inflated, map.classify() == kBlocked) and voxels outside the map
+// are never entered. The start voxel is exempt (a robot may start inside an inflated zone). The
+// heuristic is the 3D octile distance (the exact free-space cost on the lattice), consistent for
+// heuristic_weight = 1 and cost factors >= 1, so the returned cost is optimal; ties of f go to the
+// larger g (straight runs in open space expand few nodes).
+//
+// Memory: a node pool of MaxNodes entries, an indexed binary heap over them and an open-addressing
+// table key -> node with generation stamps (no clearing between plans). Everything is a member:
+// create the planner once at init (about 40 bytes per node: 8 MB at the default 200,000).
+//
+// When the expansion budget or the node pool runs out, the result is kBudgetExhausted with the best
+// partial path: to the expanded node nearest to the goal by the heuristic.
+//
+// The output path is the exact start, the chain of voxel centres, and the exact goal when reached;
+// with `shorten`, greedy line-of-sight shortening keeps only the vertices needed so that every
+// segment crosses no blocked or outside voxel (checked by DDA on the map).
+//
+// Map requirements: resolution(), key_of_point(const Vec3&, VoxelKey*), classify(const VoxelKey&).
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <numbers>
+
+#include "irbl/config/capacities.hpp"
+#include "irbl/map/dda.hpp"
+#include "irbl/map/map_types.hpp"
+#include "irbl/map/voxel_key.hpp"
+#include "irbl/support/static_vector.hpp"
+
+namespace irbl::map {
+
+struct PlannerConfig {
+  double unknown_cost_factor = 1.5;  ///< >= 1: cost multiplier for moves into unknown voxels
+  std::size_t max_expansions = cap::kMaxPlannerNodes;  ///< nodes popped before kBudgetExhausted
+  double heuristic_weight = 1.0;     ///< > 1 trades optimality for speed (weighted A*)
+  bool shorten = true;               ///< line-of-sight shortening of the output path
+};
+
+enum class PlanStatus : std::uint8_t {
+  kOk = 0,
+  kBadInput,         ///< NaN/inf start or goal, bad config: empty path
+  kStartOutsideMap,  ///< empty path
+  kGoalOutsideMap,   ///< empty path
+  kGoalBlocked,      ///< goal voxel blocked: best partial path toward it
+  kNoPath,           ///< goal unreachable (search complete): best partial path toward it
+  kBudgetExhausted,  ///< expansion budget or node pool used up: best partial path
+  kPathTruncated,    ///< goal reached but the path had more vertices than the output holds
+};
+
+constexpr const char* to_string(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::kOk: return "ok";
+    case PlanStatus::kBadInput: return "bad_input";
+    case PlanStatus::kStartOutsideMap: return "start_outside_map";
+    case PlanStatus::kGoalOutsideMap: return "goal_outside_map";
+    case PlanStatus::kGoalBlocked: return "goal_blocked";
+    case PlanStatus::kNoPath: return "no_path";
+    case PlanStatus::kBudgetExhausted: return "budget_exhausted";
+    case PlanStatus::kPathTruncated: return "path_truncated";
+  }
+  return "unknown";
+}
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::kBadInput;
+  bool reached_goal = false;
+  double cost = 0.0;             ///< A* cost g of the voxel chain (before shortening)
+  std::size_t expansions = 0;    ///< nodes popped
+  std::size_t chain_voxels = 0;  ///< voxels of the unshortened chain (start and end included)
+};
+
+/// 3D octile distance in voxel units: the free-lattice cost with 26-connectivity.
+[[nodiscard]] inline double octile_distance(std::int32_t dx, std::int32_t dy, std::int32_t dz) {
+  std::array<double, 3> d{std::fabs(static_cast<double>(dx)), std::fabs(static_cast<double>(dy)),
+                          std::fabs(static_cast<double>(dz))};
+  std::sort(d.begin(), d.end());  // d[0] <= d[1] <= d[2]
+  return std::numbers::sqrt3 * d[0] + std::numbers::sqrt2 * (d[1] - d[0]) + (d[2] - d[1]);
+}
+
+/// True when every voxel the segment a-b crosses is inside the map and not blocked. With
+/// `exempt_first`, the voxel of `a` may be blocked (a start inside an inflated zone).
+template <typename Map>
+[[nodiscard]] bool segment_free(const Map& map, const Vec3& a, const Vec3& b, bool exempt_first) {
+  bool free = true;
+  bool first = true;
+  const bool ok = cast_ray(a, b, map.resolution(), [&](const VoxelKey& k) {
+    const CellClass c = map.classify(k);
+    const bool bad = c == CellClass::kOutside || c == CellClass::kBlocked;
+    if (bad && !(first && exempt_first)) {
+      free = false;
+      return false;
+    }
+    first = false;
+    return true;
+  });
+  return ok && free;
+}
+
+template <std::size_t MaxNodes = cap::kMaxPlannerNodes>
+class AStarPlanner {
+  static_assert(MaxNodes >= 2 && MaxNodes < (1u << 30), "bad node pool size");
+
+ public:
+  static constexpr std::size_t kMaxNodes = MaxNodes;
+
+  AStarPlanner() {
+    for (auto& e : table_) e = Entry{};
+    std::size_t i = 0;
+    for (std::int32_t dz = -1; dz <= 1; ++dz)
+      for (std::int32_t dy = -1; dy <= 1; ++dy)
+        for (std::int32_t dx = -1; dx <= 1; ++dx) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;
+          moves_[i] = Move{dx, dy, dz, std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz))};
+          ++i;
+        }
+  }
+  AStarPlanner(const AStarPlanner&) = delete;
+  AStarPlanner& operator=(const AStarPlanner&) = delete;
+
+  /// Plans from `start` to `goal` on `map`; writes the path (see header comment) into `path`.
+  template <typename Map, std::size_t P>
+  [[nodiscard]] PlanResult plan(const Vec3& start, const Vec3& goal, const Map& map, const PlannerConfig& cfg,
+                                StaticVector<Vec3, P>& path) {
+    path.clear();
+    PlanResult res;
+    if (!all_finite(start) || !all_finite(goal) || !(cfg.unknown_cost_factor >= 1.0) ||
+        !(cfg.heuristic_weight >= 1.0) || !std::isfinite(cfg.unknown_cost_factor) ||
+        !std::isfinite(cfg.heuristic_weight)) {
+      return res;
+    }
+    VoxelKey ks{};
+    VoxelKey kg{};
+    if (!map.key_of_point(start, &ks) || !map.key_of_point(goal, &kg)) return res;
+    if (map.classify(ks) == CellClass::kOutside) {
+      res.status = PlanStatus::kStartOutsideMap;
+      return res;
+    }
+    if (map.classify(kg) == CellClass::kOutside) {
+      res.status = PlanStatus::kGoalOutsideMap;
+      return res;
+    }
+    const bool goal_blocked = map.classify(kg) == CellClass::kBlocked && !(kg == ks);
+    const double step = map.resolution();
+    const double hw = cfg.heuristic_weight * step;
+    const double unknown_factor = cfg.unknown_cost_factor;
+    const auto h_of = [&](const VoxelKey& k) { return hw * octile_distance(kg.x - k.x, kg.y - k.y, kg.z - k.z); };
+
+    begin_search();
+    bool pool_full = false;
+    const std::int32_t s0 = add_node(ks, 0.0, -1, h_of(ks));
+    heap_push(s0);
+    std::int32_t best = s0;
+    std::int32_t found = -1;
+    const std::size_t budget = std::min(cfg.max_expansions, MaxNodes);
+    while (heap_size_ > 0) {
+      if (res.expansions >= budget) break;
+      const std::int32_t u = heap_pop();
+      Node& nu = nodes_[static_cast<std::size_t>(u)];
+      nu.closed = true;
+      ++res.expansions;
+      if (nu.h < nodes_[static_cast<std::size_t>(best)].h ||
+          (nu.h == nodes_[static_cast<std::size_t>(best)].h && nu.g < nodes_[static_cast<std::size_t>(best)].g)) {
+        best = u;
+      }
+      if (nu.key == kg) {
+        found = u;
+        break;
+      }
+      const VoxelKey ku = nu.key;
+      const double gu = nu.g;
+      for (const Move& m : moves_) {
+        const VoxelKey kv{ku.x + m.dx, ku.y + m.dy, ku.z + m.dz};
+        const CellClass c = map.classify(kv);
+        if (c == CellClass::kOutside || c == CellClass::kBlocked) continue;
+        const double g = gu + m.len * step * (c == CellClass::kUnknown ? unknown_factor : 1.0);
+        std::int32_t v = lookup(kv);
+        if (v < 0) {
+          if (node_count_ == MaxNodes) {
+            pool_full = true;
+            continue;
+          }
+          v = add_node(kv, g, u, h_of(kv));
+          heap_push(v);
+          continue;
+        }
+        Node& nv = nodes_[static_cast<std::size_t>(v)];
+        if (nv.closed || g >= nv.g) continue;
+        nv.g = g;
+        nv.parent = u;
+        heap_decrease(v);
+      }
+    }
+
+    const std::int32_t end = found >= 0 ? found : best;
+    res.reached_goal = found >= 0;
+    res.cost = nodes_[static_cast<std::size_t>(end)].g;
+    if (res.reached_goal) {
+      res.status = PlanStatus::kOk;
+    } else if (goal_blocked) {
+      res.status = PlanStatus::kGoalBlocked;
+    } else if (heap_size_ == 0 && !pool_full) {
+      res.status = PlanStatus::kNoPath;
+    } else {
+      res.status = PlanStatus::kBudgetExhausted;
+    }
+    // Chain start..end into the (now unused) heap array.
+    std::size_t n = 0;
+    for (std::int32_t v = end; v >= 0; v = nodes_[static_cast<std::size_t>(v)].parent) heap_[n++] = v;
+    std::reverse(heap_.begin(), heap_.begin() + static_cast<std::ptrdiff_t>(n));
+    res.chain_voxels = n;
+    const bool complete = emit_path(map, start, res.reached_goal ? &goal : nullptr, n, cfg.shorten, path);
+    if (!complete && res.status == PlanStatus::kOk) res.status = PlanStatus::kPathTruncated;
+    return res;
+  }
+
+ private:
+  struct Node {
+    VoxelKey key;
+    double g;
+    double h;
+    std::int32_t parent;
+    std::uint32_t heap_pos;
+    bool closed;
+  };
+  struct Entry {
+    std::uint32_t generation = 0;
+    std::int32_t node = -1;
+  };
+  struct Move {
+    std::int32_t dx, dy, dz;
+    double len;
+  };
+  static constexpr std::size_t table_size() {
+    std::size_t n = 1;
+    while (n < 2 * MaxNodes) n <<= 1;
+    return n;
+  }
+  static constexpr std::size_t kTable = table_size();
+
+  void begin_search() {
+    node_count_ = 0;
+    heap_size_ = 0;
+    if (++generation_ == 0) {  // wrapped: stale stamps could alias, wipe once every 2^32 plans
+      for (auto& e : table_) e = Entry{};
+      generation_ = 1;
+    }
+  }
+  static std::size_t hash(const VoxelKey& k) {
+    std::uint64_t h = static_cast<std::uint32_t>(k.x) * 0x9E3779B97F4A7C15ull;
+    h ^= static_cast<std::uint32_t>(k.y) * 0xC2B2AE3D27D4EB4Full;
+    h ^= static_cast<std::uint32_t>(k.z) * 0x165667B19E3779F9ull;
+    h ^= h >> 29;
+    return static_cast<std::size_t>(h) & (kTable - 1);
+  }
+  std::int32_t lookup(const VoxelKey& k) const {
+    for (std::size_t i = hash(k);; i = (i + 1) & (kTable - 1)) {
+      const Entry& e = table_[i];
+      if (e.generation != generation_) return -1;
+      if (nodes_[static_cast<std::size_t>(e.node)].key == k) return e.node;
+    }
+  }
+  std::int32_t add_node(const VoxelKey& k, double g, std::int32_t parent, double h) {
+    const auto id = static_cast<std::int32_t>(node_count_);
+    nodes_[node_count_++] = Node{k, g, h, parent, 0, false};
+    std::size_t i = hash(k);
+    while (table_[i].generation == generation_) i = (i + 1) & (kTable - 1);
+    table_[i] = Entry{generation_, id};
+    return id;
+  }
+
+  // ---- indexed binary min-heap on f = g + h, ties to larger g ----
+  bool before(std::int32_t a, std::int32_t b) const {
+    const Node& na = nodes_[static_cast<std::size_t>(a)];
+    const Node& nb = nodes_[static_cast<std::size_t>(b)];
+    const double fa = na.g + na.h;
+    const double fb = nb.g + nb.h;
+    return fa < fb || (fa == fb && na.g > nb.g);
+  }
+  void place(std::size_t pos, std::int32_t v) {
+    heap_[pos] = v;
+    nodes_[static_cast<std::size_t>(v)].heap_pos = static_cast<std::uint32_t>(pos);
+  }
+  void sift_up(std::size_t pos) {
+    const std::int32_t v = heap_[pos];
+    while (pos > 0) {
+      const std::size_t parent = (pos - 1) / 2;
+      if (!before(v, heap_[parent])) break;
+      place(pos, heap_[parent]);
+      pos = parent;
+    }
+    place(pos, v);
+  }
+  void sift_down(std::size_t pos) {
+    const std::int32_t v = heap_[pos];
+    for (;;) {
+      std::size_t c = 2 * pos + 1;
+      if (c >= heap_size_) break;
+      if (c + 1 < heap_size_ && before(heap_[c + 1], heap_[c])) ++c;
+      if (!before(heap_[c], v)) break;
+      place(pos, heap_[c]);
+      pos = c;
+    }
+    place(pos, v);
+  }
+  void heap_push(std::int32_t v) {
+    heap_[heap_size_] = v;
+    sift_up(heap_size_++);
+  }
+  std::int32_t heap_pop() {
+    const std::int32_t top = heap_[0];
+    --heap_size_;
+    if (heap_size_ > 0) {
+      heap_[0] = heap_[heap_size_];
+      sift_down(0);
+    }
+    return top;
+  }
+  void heap_decrease(std::int32_t v) { sift_up(nodes_[static_cast<std::size_t>(v)].heap_pos); }
+
+  /// Writes start, chain centres (shortened or not) and the goal. False if `path` overflowed.
+  template <typename Map, std::size_t P>
+  bool emit_path(const Map& map, const Vec3& start, const Vec3* goal, std::size_t n, bool shorten,
+                 StaticVector<Vec3, P>& path) const {
+    const double res = map.resolution();
+    const auto centre = [&](std::size_t i) { return center_of(nodes_[static_cast<std::size_t>(heap_[i])].key, res); };
+    if (path.push_back(start) != ContainerStatus::kOk) return false;
+    if (!shorten) {
+      for (std::size_t i = 1; i < n; ++i)
+        if (path.push_back(centre(i)) != ContainerStatus::kOk) return false;
+      if (goal != nullptr && path.push_back(*goal) != ContainerStatus::kOk) return false;
+      return true;
+    }
+    // Greedy string pulling: from the anchor, keep extending to the farthest chain vertex in sight.
+    Vec3 anchor = start;
+    bool anchor_is_start = true;
+    std::size_t i = 0;
+    while (i + 1 < n) {
+      std::size_t j = i + 1;
+      while (j + 1 < n && segment_free(map, anchor, centre(j + 1), anchor_is_start)) ++j;
+      anchor = centre(j);
+      anchor_is_start = false;
+      if (path.push_back(anchor) != ContainerStatus::kOk) return false;
+      i = j;
+    }
+    if (goal != nullptr && path.push_back(*goal) != ContainerStatus::kOk) return false;
+    return true;
+  }
+
+  std::array<Move, 26> moves_{};
+  std::uint32_t generation_ = 0;
+  std::size_t node_count_ = 0;
+  std::size_t heap_size_ = 0;
+  std::array<Node, MaxNodes> nodes_;
+  std::array<std::int32_t, MaxNodes> heap_;
+  std::array<Entry, kTable> table_;
+};
+
+}  // namespace irbl::map

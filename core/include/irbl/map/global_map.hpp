@@ -1,0 +1,297 @@
+#pragma once
+// GlobalMap: the bounded map of the mission area used by the planner (issue 4, item 2).
+//
+// Extent NX x NY x NZ voxels (default 0.2 m, 100 x 100 x 12 m) from a configured min corner, on the
+// world-anchored lattice. Storage is a dense directory of 8^3-voxel blocks pointing into a fixed
+// pool allocated (and zeroed, so the pages are committed) at construction; a block is taken from
+// the pool on its first write. Reads of a block never written are "unknown, not inflated".
+//
+// Each voxel stores its state (unknown / free / occupied) and an inflation count: the number of
+// occupied voxels whose centre lies within inflation_radius of its centre. The planner treats a
+// voxel as blocked when that count is > 0, so inflation by delta costs nothing at query time and
+// is kept exact incrementally when voxels turn occupied or free again.
+//
+// To be conservative for a sphere robot of radius delta whose centre moves anywhere inside a free
+// voxel, set inflation_radius = delta + resolution * sqrt(3) (centre-to-centre: half a diagonal
+// each side); delta + resolution is the usual compromise.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include "irbl/config/capacities.hpp"
+#include "irbl/map/local_map.hpp"
+#include "irbl/map/map_types.hpp"
+#include "irbl/map/voxel_key.hpp"
+#include "irbl/support/static_vector.hpp"
+
+namespace irbl::map {
+
+struct GlobalMapConfig {
+  Vec3 origin = Vec3(-50.0, -50.0, -1.0);  ///< min corner of the mapped area [m]
+  double resolution = cap::kGlobalMapResolution;
+  double inflation_radius = 0.5;  ///< occupied voxels block every voxel within this centre distance
+};
+
+/// Counters of one accumulate() call.
+struct AccumulateStats {
+  MapStatus status = MapStatus::kOk;
+  std::size_t visited = 0;  ///< global voxels covered by the local window (inside the map)
+  std::size_t changed = 0;  ///< of those, voxels whose state changed
+};
+
+template <std::size_t NX = cap::kGlobalMapCellsX, std::size_t NY = cap::kGlobalMapCellsY,
+          std::size_t NZ = cap::kGlobalMapCellsZ, std::size_t MaxBlocks = cap::kGlobalMapMaxBlocks>
+class GlobalMap {
+  static constexpr std::size_t kEdge = cap::kGlobalMapBlockEdge;
+  static constexpr std::size_t kBlockVoxels = kEdge * kEdge * kEdge;
+  static constexpr std::size_t kBX = (NX + kEdge - 1) / kEdge;
+  static constexpr std::size_t kBY = (NY + kEdge - 1) / kEdge;
+  static constexpr std::size_t kBZ = (NZ + kEdge - 1) / kEdge;
+  static_assert(kBX * kBY * kBZ < (1u << 31), "global map directory too large");
+  static_assert(MaxBlocks > 0 && MaxBlocks < (1u << 31), "bad block pool size");
+
+ public:
+  static constexpr std::size_t kCellsX = NX;
+  static constexpr std::size_t kCellsY = NY;
+  static constexpr std::size_t kCellsZ = NZ;
+  static constexpr std::size_t kPoolBlocks = MaxBlocks;
+
+  explicit GlobalMap(const GlobalMapConfig& config = {}) : config_(config) {
+    ok_ = std::isfinite(config.resolution) && config.resolution > 0.0 && all_finite(config.origin) &&
+          std::isfinite(config.inflation_radius) && config.inflation_radius >= 0.0;
+    inv_res_ = ok_ ? 1.0 / config.resolution : 1.0;
+    ok_ = ok_ && key_of(config.origin + Vec3::Constant(0.5 * config.resolution), inv_res_, &min_key_);
+    if (ok_) ok_ = build_offsets();
+    for (Block& b : pool_) b = Block{};
+    clear();
+  }
+  GlobalMap(const GlobalMap&) = delete;
+  GlobalMap& operator=(const GlobalMap&) = delete;
+
+  [[nodiscard]] MapStatus status() const { return ok_ ? MapStatus::kOk : MapStatus::kBadConfig; }
+  [[nodiscard]] double resolution() const { return config_.resolution; }
+  [[nodiscard]] const GlobalMapConfig& config() const { return config_; }
+  [[nodiscard]] VoxelKey min_key() const { return min_key_; }
+  [[nodiscard]] std::size_t blocks_used() const { return used_; }
+  /// Block requests refused because the pool was empty, since construction/clear().
+  [[nodiscard]] std::size_t pool_refusals() const { return refusals_; }
+  [[nodiscard]] std::size_t inflation_offsets() const { return offsets_.size(); }
+
+  /// Everything unknown again; every block returns to the pool.
+  void clear() {
+    std::fill(directory_.begin(), directory_.end(), kNoBlock);
+    for (std::size_t i = 0; i < used_; ++i) pool_[i] = Block{};
+    used_ = 0;
+    refusals_ = 0;
+  }
+
+  [[nodiscard]] bool key_of_point(const Vec3& p, VoxelKey* k) const { return key_of(p, inv_res_, k); }
+  [[nodiscard]] bool contains(const VoxelKey& k) const {
+    return static_cast<std::uint32_t>(k.x - min_key_.x) < NX && static_cast<std::uint32_t>(k.y - min_key_.y) < NY &&
+           static_cast<std::uint32_t>(k.z - min_key_.z) < NZ;
+  }
+
+  [[nodiscard]] VoxelState state(const VoxelKey& k) const {
+    const Block* b = find(k);
+    return b == nullptr ? VoxelState::kUnknown : static_cast<VoxelState>(b->state[voxel_in_block(k)]);
+  }
+  [[nodiscard]] bool is_occupied(const VoxelKey& k) const { return state(k) == VoxelState::kOccupied; }
+  [[nodiscard]] std::uint8_t inflation_count(const VoxelKey& k) const {
+    const Block* b = find(k);
+    return b == nullptr ? std::uint8_t{0} : b->inflation[voxel_in_block(k)];
+  }
+
+  /// The planner's view of a voxel (hot path of A*).
+  [[nodiscard]] CellClass classify(const VoxelKey& k) const {
+    if (!contains(k)) return CellClass::kOutside;
+    const std::int32_t bi = directory_[block_index(k)];
+    if (bi == kNoBlock) return CellClass::kUnknown;
+    const Block& b = pool_[static_cast<std::size_t>(bi)];
+    const std::size_t v = voxel_in_block(k);
+    if (b.inflation[v] != 0) return CellClass::kBlocked;
+    return b.state[v] == static_cast<std::uint8_t>(VoxelState::kFree) ? CellClass::kFree : CellClass::kUnknown;
+  }
+  /// Blocked or outside the map, for a point (the waypoint's free-space clamp). NaN is blocked.
+  [[nodiscard]] bool blocked_at(const Vec3& p) const {
+    VoxelKey k{};
+    if (!key_of(p, inv_res_, &k)) return true;
+    const CellClass c = classify(k);
+    return c == CellClass::kOutside || c == CellClass::kBlocked;
+  }
+
+  /// Sets one voxel's state, keeping the inflation counts exact. kPoolExhausted when a block could
+  /// not be taken (the voxel itself unchanged, or its inflation incomplete near the pool limit).
+  [[nodiscard]] MapStatus set_state(const VoxelKey& k, VoxelState s) {
+    if (!ok_) return MapStatus::kBadConfig;
+    if (!contains(k)) return MapStatus::kOutsideMap;
+    Block* b = find_or_take(k);
+    if (b == nullptr) return MapStatus::kPoolExhausted;
+    const std::size_t v = voxel_in_block(k);
+    const auto old = static_cast<VoxelState>(b->state[v]);
+    if (old == s) return MapStatus::kOk;
+    b->state[v] = static_cast<std::uint8_t>(s);
+    MapStatus st = MapStatus::kOk;
+    if (old == VoxelState::kOccupied) st = inflate(k, -1);
+    if (s == VoxelState::kOccupied) st = inflate(k, +1);
+    return st;
+  }
+  [[nodiscard]] MapStatus set_state_at(const Vec3& p, VoxelState s) {
+    VoxelKey k{};
+    if (!key_of(p, inv_res_, &k)) return MapStatus::kBadInput;
+    return set_state(k, s);
+  }
+
+  /// Folds the local map into this one. The global resolution must be an integer multiple r of the
+  /// local one; each global voxel covered by the local window takes: occupied if any of its r^3
+  /// children is occupied, else free if any child is free, else (all unknown) its previous state:
+  /// what the local window has forgotten stays remembered here. Cost: one pass over the window.
+  template <std::size_t LX, std::size_t LY, std::size_t LZ>
+  [[nodiscard]] AccumulateStats accumulate(const LocalMap<LX, LY, LZ>& local) {
+    AccumulateStats st;
+    if (!ok_ || local.status() != MapStatus::kOk) {
+      st.status = MapStatus::kBadConfig;
+      return st;
+    }
+    const double ratio_d = config_.resolution / local.resolution();
+    const double ratio_r = std::round(ratio_d);
+    if (!(ratio_r >= 1.0 && std::fabs(ratio_d - ratio_r) < 1e-9 * ratio_r && ratio_r <= 16.0)) {
+      st.status = MapStatus::kResolutionMismatch;
+      return st;
+    }
+    const auto r = static_cast<std::int32_t>(ratio_r);
+    const VoxelKey w = local.window_min();
+    const std::array<std::int32_t, 3> wmin{w.x, w.y, w.z};
+    const std::array<std::int32_t, 3> wn{static_cast<std::int32_t>(LX), static_cast<std::int32_t>(LY),
+                                         static_cast<std::int32_t>(LZ)};
+    std::array<std::int32_t, 3> g0{};
+    std::array<std::int32_t, 3> g1{};
+    for (std::size_t a = 0; a < 3; ++a) {
+      g0[a] = detail::floor_div(wmin[a], r);
+      g1[a] = detail::floor_div(wmin[a] + wn[a] - 1, r);
+    }
+    const QuantizedLogOdds& lo = local.log_odds_model();
+    for (std::int32_t gz = g0[2]; gz <= g1[2]; ++gz) {
+      for (std::int32_t gy = g0[1]; gy <= g1[1]; ++gy) {
+        for (std::int32_t gx = g0[0]; gx <= g1[0]; ++gx) {
+          const VoxelKey g{gx, gy, gz};
+          if (!contains(g)) continue;
+          ++st.visited;
+          bool any_occ = false;
+          bool any_free = false;
+          const std::int32_t cz0 = std::max(gz * r, wmin[2]), cz1 = std::min(gz * r + r, wmin[2] + wn[2]);
+          const std::int32_t cy0 = std::max(gy * r, wmin[1]), cy1 = std::min(gy * r + r, wmin[1] + wn[1]);
+          const std::int32_t cx0 = std::max(gx * r, wmin[0]), cx1 = std::min(gx * r + r, wmin[0] + wn[0]);
+          for (std::int32_t z = cz0; z < cz1 && !any_occ; ++z) {
+            for (std::int32_t y = cy0; y < cy1 && !any_occ; ++y) {
+              for (std::int32_t x = cx0; x < cx1; ++x) {
+                const std::int8_t v = local.value_at_index(local.index_of(VoxelKey{x, y, z}));
+                if (v == kUnknownLogOdds) continue;
+                if (v > lo.occupied_threshold) {
+                  any_occ = true;
+                  break;
+                }
+                any_free = true;
+              }
+            }
+          }
+          if (!any_occ && !any_free) continue;
+          const VoxelState ns = any_occ ? VoxelState::kOccupied : VoxelState::kFree;
+          if (state(g) == ns) continue;
+          ++st.changed;
+          const MapStatus s = set_state(g, ns);
+          if (s != MapStatus::kOk) st.status = s;
+        }
+      }
+    }
+    return st;
+  }
+
+ private:
+  static constexpr std::int32_t kNoBlock = -1;
+  struct Block {
+    std::array<std::uint8_t, kBlockVoxels> state{};
+    std::array<std::uint8_t, kBlockVoxels> inflation{};
+  };
+  struct Offset {
+    std::int32_t dx, dy, dz;
+  };
+
+  bool build_offsets() {
+    const double rv = config_.inflation_radius * inv_res_;
+    const auto n = static_cast<std::int32_t>(std::floor(rv));
+    if (n > 8) return false;
+    for (std::int32_t dz = -n; dz <= n; ++dz)
+      for (std::int32_t dy = -n; dy <= n; ++dy)
+        for (std::int32_t dx = -n; dx <= n; ++dx) {
+          const auto d2 = static_cast<double>(dx * dx + dy * dy + dz * dz);
+          if (d2 > rv * rv + 1e-9) continue;
+          if (offsets_.push_back(Offset{dx, dy, dz}) != ContainerStatus::kOk) return false;
+        }
+    return true;
+  }
+
+  [[nodiscard]] std::size_t block_index(const VoxelKey& k) const {
+    const auto lx = static_cast<std::size_t>(k.x - min_key_.x) / kEdge;
+    const auto ly = static_cast<std::size_t>(k.y - min_key_.y) / kEdge;
+    const auto lz = static_cast<std::size_t>(k.z - min_key_.z) / kEdge;
+    return lx + kBX * (ly + kBY * lz);
+  }
+  [[nodiscard]] std::size_t voxel_in_block(const VoxelKey& k) const {
+    const auto lx = static_cast<std::size_t>(k.x - min_key_.x) % kEdge;
+    const auto ly = static_cast<std::size_t>(k.y - min_key_.y) % kEdge;
+    const auto lz = static_cast<std::size_t>(k.z - min_key_.z) % kEdge;
+    return lx + kEdge * (ly + kEdge * lz);
+  }
+  [[nodiscard]] const Block* find(const VoxelKey& k) const {
+    if (!contains(k)) return nullptr;
+    const std::int32_t bi = directory_[block_index(k)];
+    return bi == kNoBlock ? nullptr : &pool_[static_cast<std::size_t>(bi)];
+  }
+  Block* find_or_take(const VoxelKey& k) {
+    std::int32_t& bi = directory_[block_index(k)];
+    if (bi == kNoBlock) {
+      if (used_ == MaxBlocks) {
+        ++refusals_;
+        return nullptr;
+      }
+      bi = static_cast<std::int32_t>(used_++);
+    }
+    return &pool_[static_cast<std::size_t>(bi)];
+  }
+
+  MapStatus inflate(const VoxelKey& k, int sign) {
+    MapStatus st = MapStatus::kOk;
+    for (const Offset& o : offsets_) {
+      const VoxelKey n{k.x + o.dx, k.y + o.dy, k.z + o.dz};
+      if (!contains(n)) continue;
+      if (sign > 0) {
+        Block* b = find_or_take(n);
+        if (b == nullptr) {
+          st = MapStatus::kPoolExhausted;
+          continue;
+        }
+        ++b->inflation[voxel_in_block(n)];
+      } else {
+        Block* b = const_cast<Block*>(find(n));
+        if (b == nullptr) continue;
+        std::uint8_t& c = b->inflation[voxel_in_block(n)];
+        if (c > 0) --c;
+      }
+    }
+    return st;
+  }
+
+  GlobalMapConfig config_;
+  double inv_res_ = 1.0;
+  bool ok_ = false;
+  VoxelKey min_key_{};
+  StaticVector<Offset, cap::kMaxInflationOffsets> offsets_;
+  std::size_t used_ = 0;
+  std::size_t refusals_ = 0;
+  std::array<std::int32_t, kBX * kBY * kBZ> directory_;
+  std::array<Block, MaxBlocks> pool_;
+};
+
+}  // namespace irbl::map

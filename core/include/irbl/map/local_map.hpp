@@ -1,0 +1,476 @@
+#pragma once
+// LocalMap: the robot-centric rolling voxel grid (issue 4, item 1).
+//
+// A fixed window of NX x NY x NZ voxels of the world-anchored lattice (voxel_key.hpp) around the
+// robot. Storage is ring-indexed: world key k lives in slot k mod N on each axis, so recentering
+// moves no data; only the slabs that leave the window are cleared (they become the slabs that
+// enter it). Each voxel holds an int8 log-odds value (log_odds.hpp).
+//
+// Scan insertion follows OctoMap's insertPointCloud: for each return, the voxels of the beam from
+// the sensor (3D DDA) are misses and the end voxel is a hit; beams longer than max_range are cut
+// there and give no hit. Within one scan each voxel is updated at most once and a hit wins over
+// a miss (a per-voxel scan stamp does the dedup without any set). Returns inside a known
+// neighbour robot are not hits, but their beam still clears free space up to the return.
+//
+// Occupied voxels are counted per 4^3 block of storage, so queries skip empty space.
+// The object is large (2 bytes per voxel: 4.8 MB at the default 200 x 200 x 60): create it once at
+// init (std::make_unique, static storage or an InitArena) and never copy it.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "irbl/config/capacities.hpp"
+#include "irbl/map/dda.hpp"
+#include "irbl/map/log_odds.hpp"
+#include "irbl/map/map_types.hpp"
+#include "irbl/map/voxel_key.hpp"
+#include "irbl/support/static_vector.hpp"
+
+namespace irbl::map {
+
+struct LocalMapConfig {
+  double resolution = cap::kLocalMapResolution;  ///< voxel edge [m]
+  double max_range = 20.0;  ///< beams are cut here; a return beyond it gives no hit [m]
+  double min_range = 0.0;   ///< returns closer than this are ignored (self hits) [m]
+  LogOddsParams log_odds{};
+};
+
+/// Counters of one insert_scan call.
+struct ScanInsertStats {
+  MapStatus status = MapStatus::kOk;
+  std::uint32_t hits = 0;        ///< returns that updated a voxel as occupied
+  std::uint32_t beyond_range = 0;///< returns farther than max_range (free beam only)
+  std::uint32_t excluded = 0;    ///< returns inside a neighbour sphere (free beam only)
+  std::uint32_t rejected = 0;    ///< non-finite returns or closer than min_range (ignored)
+  std::uint32_t voxel_updates = 0;  ///< log-odds updates applied (hits + misses)
+};
+
+/// Result of an occupied-voxel query.
+struct QueryResult {
+  MapStatus status = MapStatus::kOk;  ///< kTruncated: more than capacity (may be), nearest kept
+  /// Occupied voxels of the region seen; exact unless truncated (then a lower bound: blocks that
+  /// could only hold farther voxels are skipped).
+  std::size_t found = 0;
+};
+
+namespace detail {
+[[nodiscard]] inline std::int32_t floor_div(std::int32_t a, std::int32_t b) {
+  const std::int32_t q = a / b;
+  return (a % b != 0 && ((a < 0) != (b < 0))) ? q - 1 : q;
+}
+[[nodiscard]] inline std::int32_t pos_mod(std::int32_t a, std::int32_t n) {
+  const std::int32_t r = a % n;
+  return r < 0 ? r + n : r;
+}
+}  // namespace detail
+
+template <std::size_t NX = cap::kLocalMapCellsX, std::size_t NY = cap::kLocalMapCellsY,
+          std::size_t NZ = cap::kLocalMapCellsZ>
+class LocalMap {
+  static constexpr std::size_t kEdge = cap::kLocalMapSummaryEdge;
+  static_assert(NX % kEdge == 0 && NY % kEdge == 0 && NZ % kEdge == 0,
+                "local map dimensions must be multiples of kLocalMapSummaryEdge");
+  static_assert(NX < (1u << 20) && NY < (1u << 20) && NZ < (1u << 20), "local map too large");
+
+ public:
+  static constexpr std::size_t kCellsX = NX;
+  static constexpr std::size_t kCellsY = NY;
+  static constexpr std::size_t kCellsZ = NZ;
+  static constexpr std::size_t kVoxels = NX * NY * NZ;
+
+  /// Window initially centred on the world origin. Check status(): a bad config (resolution not
+  /// positive, log-odds params invalid) makes every operation return kBadConfig.
+  explicit LocalMap(const LocalMapConfig& config = {}) : config_(config) {
+    ok_ = std::isfinite(config.resolution) && config.resolution > 0.0 && config.max_range > 0.0 &&
+          config.min_range >= 0.0 && quantize(config.log_odds, &lo_);
+    inv_res_ = ok_ ? 1.0 / config.resolution : 1.0;
+    clear();
+    ok_ = ok_ && recenter(Vec3::Zero()) == MapStatus::kOk;
+  }
+  LocalMap(const LocalMap&) = delete;
+  LocalMap& operator=(const LocalMap&) = delete;
+
+  [[nodiscard]] MapStatus status() const { return ok_ ? MapStatus::kOk : MapStatus::kBadConfig; }
+  [[nodiscard]] double resolution() const { return config_.resolution; }
+  [[nodiscard]] const LocalMapConfig& config() const { return config_; }
+  [[nodiscard]] const QuantizedLogOdds& log_odds_model() const { return lo_; }
+
+  /// Forgets everything (all voxels unknown). The window does not move.
+  void clear() {
+    std::fill(values_.begin(), values_.end(), kUnknownLogOdds);
+    std::fill(stamps_.begin(), stamps_.end(), std::uint8_t{0});
+    std::fill(block_occupied_.begin(), block_occupied_.end(), std::uint16_t{0});
+    occupied_total_ = 0;
+    scan_id_ = 0;
+  }
+
+  /// Forgets one voxel (unknown again); no-op outside the window.
+  void clear_voxel(const VoxelKey& k) {
+    if (in_window(k)) forget(index_of(k));
+  }
+
+  /// Moves the window so that `robot_position` is in its centre voxel (key - N/2). Voxels that
+  /// leave the window are forgotten; those that stay keep their values (no copy).
+  [[nodiscard]] MapStatus recenter(const Vec3& robot_position) {
+    if (!ok_ && min_key_set_) return MapStatus::kBadConfig;
+    VoxelKey k{};
+    if (!key_of(robot_position, inv_res_, &k)) return MapStatus::kBadInput;
+    const std::array<std::int32_t, 3> target{k.x - static_cast<std::int32_t>(NX / 2),
+                                             k.y - static_cast<std::int32_t>(NY / 2),
+                                             k.z - static_cast<std::int32_t>(NZ / 2)};
+    if (!min_key_set_) {
+      min_ = target;
+      min_key_set_ = true;
+      return MapStatus::kOk;
+    }
+    for (int a = 0; a < 3; ++a) {
+      const auto ua = static_cast<std::size_t>(a);
+      const std::int32_t shift = target[ua] - min_[ua];
+      if (shift == 0) continue;
+      const auto n = static_cast<std::int32_t>(dim(a));
+      if (shift >= n || shift <= -n) {
+        clear_all_values();
+      } else if (shift > 0) {
+        clear_slab(a, min_[ua], shift);            // keys [min, min + shift) leave
+      } else {
+        clear_slab(a, min_[ua] + n + shift, -shift);  // keys [max + 1 + shift, max] leave
+      }
+      min_[ua] = target[ua];
+    }
+    return MapStatus::kOk;
+  }
+
+  /// Inserts one LiDAR frame. `points_world` are returns in the world frame, `sensor_origin` the
+  /// sensor position (must lie inside the window: recenter first). Returns within any neighbour
+  /// sphere (distance <= radius) are not hits. Non-finite points are counted and skipped.
+  [[nodiscard]] ScanInsertStats insert_scan(const Vec3& sensor_origin, std::span<const Vec3> points_world,
+                                            std::span<const NeighbourSphere> exclude = {}) {
+    ScanInsertStats st;
+    if (!ok_) {
+      st.status = MapStatus::kBadConfig;
+      return st;
+    }
+    VoxelKey ok{};
+    if (!key_of(sensor_origin, inv_res_, &ok)) {
+      st.status = MapStatus::kBadInput;
+      return st;
+    }
+    if (!in_window(ok)) {
+      st.status = MapStatus::kSensorOutsideMap;
+      return st;
+    }
+    for (const NeighbourSphere& s : exclude) {
+      if (!all_finite(s.center) || !std::isfinite(s.radius)) {
+        st.status = MapStatus::kBadInput;
+        return st;
+      }
+    }
+    next_scan_id();
+    // Pass 1: hits (so that a later beam through a hit voxel of the same scan cannot clear it).
+    for (const Vec3& p : points_world) {
+      const Return r = classify(sensor_origin, p, exclude);
+      if (r.kind != ReturnKind::kHit) continue;
+      VoxelKey k{};
+      if (!key_of(p, inv_res_, &k) || !in_window(k)) continue;
+      const std::size_t idx = index_of(k);
+      if (stamps_[idx] == scan_id_) continue;
+      stamps_[idx] = scan_id_;
+      apply(idx, lo_.hit);
+      ++st.hits;
+      ++st.voxel_updates;
+    }
+    // Pass 2: free beams.
+    for (const Vec3& p : points_world) {
+      const Return r = classify(sensor_origin, p, exclude);
+      switch (r.kind) {
+        case ReturnKind::kRejected: ++st.rejected; continue;
+        case ReturnKind::kBeyondRange: ++st.beyond_range; break;
+        case ReturnKind::kExcluded: ++st.excluded; break;
+        case ReturnKind::kHit: break;
+      }
+      st.voxel_updates += cast_free(sensor_origin, r.end);
+    }
+    return st;
+  }
+
+  /// Occupied voxel centres with centre distance <= radius from `center`. When more than M are
+  /// inside, the M nearest to `center` are kept (status kTruncated); output order is unspecified.
+  template <std::size_t M>
+  [[nodiscard]] QueryResult query_occupied(const Vec3& center, double radius, StaticVector<Vec3, M>& out) const {
+    out.clear();
+    if (!ok_) return {MapStatus::kBadConfig, 0};
+    if (!all_finite(center) || !std::isfinite(radius) || radius < 0.0) return {MapStatus::kBadInput, 0};
+    const Vec3 r3(radius, radius, radius);
+    return query_region(center - r3, center + r3, center, radius * radius, out);
+  }
+
+  /// Occupied voxel centres inside the box [box_min, box_max]; nearest to the box centre kept when
+  /// more than M.
+  template <std::size_t M>
+  [[nodiscard]] QueryResult query_occupied_box(const Vec3& box_min, const Vec3& box_max,
+                                               StaticVector<Vec3, M>& out) const {
+    out.clear();
+    if (!ok_) return {MapStatus::kBadConfig, 0};
+    if (!all_finite(box_min) || !all_finite(box_max) || (box_max.array() < box_min.array()).any()) {
+      return {MapStatus::kBadInput, 0};
+    }
+    return query_region(box_min, box_max, 0.5 * (box_min + box_max), -1.0, out);
+  }
+
+  [[nodiscard]] bool key_of_point(const Vec3& p, VoxelKey* k) const { return key_of(p, inv_res_, k); }
+  [[nodiscard]] bool in_window(const VoxelKey& k) const {
+    return static_cast<std::uint32_t>(k.x - min_[0]) < NX && static_cast<std::uint32_t>(k.y - min_[1]) < NY &&
+           static_cast<std::uint32_t>(k.z - min_[2]) < NZ;
+  }
+  /// Smallest key of the window (the window is [min, min + N) per axis).
+  [[nodiscard]] VoxelKey window_min() const { return VoxelKey{min_[0], min_[1], min_[2]}; }
+
+  /// Raw log-odds of voxel k (kUnknownLogOdds outside the window or never observed).
+  [[nodiscard]] std::int8_t log_odds(const VoxelKey& k) const {
+    return in_window(k) ? values_[index_of(k)] : kUnknownLogOdds;
+  }
+  [[nodiscard]] VoxelState state(const VoxelKey& k) const { return state_of(log_odds(k)); }
+  [[nodiscard]] bool is_occupied(const VoxelKey& k) const { return state(k) == VoxelState::kOccupied; }
+  [[nodiscard]] VoxelState state_of(std::int8_t v) const {
+    if (v == kUnknownLogOdds) return VoxelState::kUnknown;
+    return v > lo_.occupied_threshold ? VoxelState::kOccupied : VoxelState::kFree;
+  }
+  [[nodiscard]] std::size_t occupied_count() const { return occupied_total_; }
+
+  /// Storage slot of a key of the window (ring index); exposed for the global map's sweep.
+  [[nodiscard]] std::size_t index_of(const VoxelKey& k) const {
+    return slot(k.x, NX) + NX * (slot(k.y, NY) + NY * slot(k.z, NZ));
+  }
+  [[nodiscard]] std::int8_t value_at_index(std::size_t idx) const { return values_[idx]; }
+  [[nodiscard]] static constexpr std::size_t dim(int axis) { return axis == 0 ? NX : (axis == 1 ? NY : NZ); }
+
+ private:
+  enum class ReturnKind : std::uint8_t { kHit, kBeyondRange, kExcluded, kRejected };
+  struct Return {
+    ReturnKind kind;
+    Vec3 end;
+  };
+  static constexpr std::size_t kBX = NX / kEdge;
+  static constexpr std::size_t kBY = NY / kEdge;
+  static constexpr std::size_t kBZ = NZ / kEdge;
+
+  static std::size_t slot(std::int32_t k, std::size_t n) {
+    return static_cast<std::size_t>(detail::pos_mod(k, static_cast<std::int32_t>(n)));
+  }
+  static std::size_t block_of_index(std::size_t idx) {
+    const std::size_t sx = idx % NX;
+    const std::size_t sy = (idx / NX) % NY;
+    const std::size_t sz = idx / (NX * NY);
+    return sx / kEdge + kBX * (sy / kEdge + kBY * (sz / kEdge));
+  }
+
+  Return classify(const Vec3& o, const Vec3& p, std::span<const NeighbourSphere> exclude) const {
+    if (!all_finite(p)) return {ReturnKind::kRejected, p};
+    const Vec3 d = p - o;
+    const double len2 = d.squaredNorm();
+    if (len2 < config_.min_range * config_.min_range) return {ReturnKind::kRejected, p};
+    if (len2 > config_.max_range * config_.max_range) {
+      return {ReturnKind::kBeyondRange, o + d * (config_.max_range / std::sqrt(len2))};
+    }
+    for (const NeighbourSphere& s : exclude) {
+      if ((p - s.center).squaredNorm() <= s.radius * s.radius) return {ReturnKind::kExcluded, p};
+    }
+    return {ReturnKind::kHit, p};
+  }
+
+  void next_scan_id() {
+    if (scan_id_ == 255) {
+      std::fill(stamps_.begin(), stamps_.end(), std::uint8_t{0});
+      scan_id_ = 0;
+    }
+    ++scan_id_;
+  }
+
+  void apply(std::size_t idx, std::int8_t delta) {
+    const std::int8_t old = values_[idx];
+    const int base = old == kUnknownLogOdds ? 0 : static_cast<int>(old);
+    const int nv = std::clamp(base + static_cast<int>(delta), static_cast<int>(lo_.min), static_cast<int>(lo_.max));
+    values_[idx] = static_cast<std::int8_t>(nv);
+    const bool was = old != kUnknownLogOdds && old > lo_.occupied_threshold;
+    const bool now = nv > static_cast<int>(lo_.occupied_threshold);
+    if (was != now) {
+      std::uint16_t& c = block_occupied_[block_of_index(idx)];
+      if (now) {
+        ++c;
+        ++occupied_total_;
+      } else {
+        --c;
+        --occupied_total_;
+      }
+    }
+  }
+
+  void forget(std::size_t idx) {
+    const std::int8_t old = values_[idx];
+    if (old != kUnknownLogOdds && old > lo_.occupied_threshold) {
+      --block_occupied_[block_of_index(idx)];
+      --occupied_total_;
+    }
+    values_[idx] = kUnknownLogOdds;
+  }
+
+  /// Misses along the beam from `o` (inside the window) to `end`, end voxel excluded; stops where
+  /// the beam leaves the window. Returns the number of voxels updated.
+  std::uint32_t cast_free(const Vec3& o, const Vec3& end) {
+    DdaWalker w;
+    if (!w.init(o, end, config_.resolution)) return 0;
+    const VoxelKey k0 = w.key();
+    std::array<std::int32_t, 3> s{static_cast<std::int32_t>(slot(k0.x, NX)),
+                                  static_cast<std::int32_t>(slot(k0.y, NY)),
+                                  static_cast<std::int32_t>(slot(k0.z, NZ))};
+    // Steps left on each axis before the beam leaves the window.
+    std::array<std::int32_t, 3> win{};
+    const std::array<std::int32_t, 3> kk{k0.x, k0.y, k0.z};
+    for (int a = 0; a < 3; ++a) {
+      const auto ua = static_cast<std::size_t>(a);
+      win[ua] = w.step(a) >= 0 ? min_[ua] + static_cast<std::int32_t>(dim(a)) - 1 - kk[ua] : kk[ua] - min_[ua];
+    }
+    constexpr std::array<std::ptrdiff_t, 3> kStride{1, static_cast<std::ptrdiff_t>(NX),
+                                                    static_cast<std::ptrdiff_t>(NX * NY)};
+    auto idx = static_cast<std::ptrdiff_t>(static_cast<std::size_t>(s[0]) +
+                                           NX * (static_cast<std::size_t>(s[1]) + NY * static_cast<std::size_t>(s[2])));
+    std::uint32_t updates = 0;
+    for (;;) {
+      const int a = w.next_axis();
+      if (a < 0) break;  // current voxel is the end voxel: not a miss
+      const auto uidx = static_cast<std::size_t>(idx);
+      if (stamps_[uidx] != scan_id_) {
+        stamps_[uidx] = scan_id_;
+        apply(uidx, lo_.miss);
+        ++updates;
+      }
+      const auto ua = static_cast<std::size_t>(a);
+      if (win[ua] == 0) break;  // the next voxel is outside the window
+      --win[ua];
+      const std::int32_t st = w.advance(a);
+      const auto n = static_cast<std::int32_t>(dim(a));
+      s[ua] += st;
+      idx += st * kStride[ua];
+      if (s[ua] == n) {
+        s[ua] = 0;
+        idx -= n * kStride[ua];
+      } else if (s[ua] < 0) {
+        s[ua] = n - 1;
+        idx += n * kStride[ua];
+      }
+    }
+    return updates;
+  }
+
+  void clear_all_values() {
+    std::fill(values_.begin(), values_.end(), kUnknownLogOdds);
+    std::fill(block_occupied_.begin(), block_occupied_.end(), std::uint16_t{0});
+    occupied_total_ = 0;
+  }
+
+  /// Forgets the `count` consecutive keys starting at `first` on `axis` (all of the other axes).
+  void clear_slab(int axis, std::int32_t first, std::int32_t count) {
+    for (std::int32_t i = 0; i < count; ++i) {
+      const std::size_t sa = slot(first + i, dim(axis));
+      if (axis == 0) {
+        for (std::size_t z = 0; z < NZ; ++z)
+          for (std::size_t y = 0; y < NY; ++y) forget(sa + NX * (y + NY * z));
+      } else if (axis == 1) {
+        for (std::size_t z = 0; z < NZ; ++z)
+          for (std::size_t x = 0; x < NX; ++x) forget(x + NX * (sa + NY * z));
+      } else {
+        for (std::size_t y = 0; y < NY; ++y)
+          for (std::size_t x = 0; x < NX; ++x) forget(x + NX * (y + NY * sa));
+      }
+    }
+  }
+
+  /// Shared by the ball (r2 >= 0: centre distance^2 <= r2) and box (r2 < 0) queries. Keeps a
+  /// max-heap on distance to `ref` once `out` is full; blocks that cannot beat the heap top are
+  /// skipped, as are blocks with no occupied voxel.
+  template <std::size_t M>
+  QueryResult query_region(const Vec3& lo, const Vec3& hi, const Vec3& ref, double r2,
+                           StaticVector<Vec3, M>& out) const {
+    VoxelKey klo{};
+    VoxelKey khi{};
+    if (!key_of(lo, inv_res_, &klo) || !key_of(hi, inv_res_, &khi)) return {MapStatus::kBadInput, 0};
+    // Voxel whose centre is in [lo, hi]: floor(x/res - 0.5) + 1 .. floor(x/res - 0.5).
+    const double res = config_.resolution;
+    const std::array<std::int32_t, 3> a0{
+        std::max(static_cast<std::int32_t>(std::floor(lo.x() * inv_res_ - 0.5)) + 1, min_[0]),
+        std::max(static_cast<std::int32_t>(std::floor(lo.y() * inv_res_ - 0.5)) + 1, min_[1]),
+        std::max(static_cast<std::int32_t>(std::floor(lo.z() * inv_res_ - 0.5)) + 1, min_[2])};
+    const std::array<std::int32_t, 3> a1{
+        std::min(static_cast<std::int32_t>(std::floor(hi.x() * inv_res_ - 0.5)), min_[0] + static_cast<std::int32_t>(NX) - 1),
+        std::min(static_cast<std::int32_t>(std::floor(hi.y() * inv_res_ - 0.5)), min_[1] + static_cast<std::int32_t>(NY) - 1),
+        std::min(static_cast<std::int32_t>(std::floor(hi.z() * inv_res_ - 0.5)), min_[2] + static_cast<std::int32_t>(NZ) - 1)};
+    QueryResult qr;
+    bool truncated = false;
+    if (a0[0] > a1[0] || a0[1] > a1[1] || a0[2] > a1[2]) return qr;
+    const auto farther = [&ref](const Vec3& p, const Vec3& q) {
+      return (p - ref).squaredNorm() < (q - ref).squaredNorm();
+    };
+    constexpr auto E = static_cast<std::int32_t>(kEdge);
+    const double block_len = res * static_cast<double>(kEdge);
+    for (std::int32_t bz = detail::floor_div(a0[2], E); bz <= detail::floor_div(a1[2], E); ++bz) {
+      for (std::int32_t by = detail::floor_div(a0[1], E); by <= detail::floor_div(a1[1], E); ++by) {
+        for (std::int32_t bx = detail::floor_div(a0[0], E); bx <= detail::floor_div(a1[0], E); ++bx) {
+          const std::size_t sb = slot(bx * E, NX) / kEdge + kBX * (slot(by * E, NY) / kEdge + kBY * (slot(bz * E, NZ) / kEdge));
+          if (block_occupied_[sb] == 0) continue;
+          // Lower bound of the distance from ref to any centre of this world block.
+          const Vec3 bmin(static_cast<double>(bx) * block_len, static_cast<double>(by) * block_len,
+                          static_cast<double>(bz) * block_len);
+          const Vec3 bmax = bmin + Vec3::Constant(block_len);
+          const double gap2 = (bmin - ref).cwiseMax(ref - bmax).cwiseMax(0.0).squaredNorm();
+          if (r2 >= 0.0 && gap2 > r2) continue;
+          if (out.full() && gap2 >= (out.front() - ref).squaredNorm()) {
+            truncated = true;  // the block may hold farther voxels of the region
+            continue;
+          }
+          const std::int32_t x0 = std::max(bx * E, a0[0]), x1 = std::min(bx * E + E - 1, a1[0]);
+          const std::int32_t y0 = std::max(by * E, a0[1]), y1 = std::min(by * E + E - 1, a1[1]);
+          const std::int32_t z0 = std::max(bz * E, a0[2]), z1 = std::min(bz * E + E - 1, a1[2]);
+          for (std::int32_t z = z0; z <= z1; ++z) {
+            for (std::int32_t y = y0; y <= y1; ++y) {
+              const std::size_t row = NX * (slot(y, NY) + NY * slot(z, NZ));
+              for (std::int32_t x = x0; x <= x1; ++x) {
+                const std::int8_t v = values_[row + slot(x, NX)];
+                if (v == kUnknownLogOdds || v <= lo_.occupied_threshold) continue;
+                const Vec3 c = center_of(VoxelKey{x, y, z}, res);
+                if (r2 >= 0.0 && (c - ref).squaredNorm() > r2) continue;
+                ++qr.found;
+                if (!out.full()) {
+                  (void)out.push_back(c);
+                  if (out.full()) std::make_heap(out.begin(), out.end(), farther);
+                } else if ((c - ref).squaredNorm() < (out.front() - ref).squaredNorm()) {
+                  std::pop_heap(out.begin(), out.end(), farther);
+                  out.back() = c;
+                  std::push_heap(out.begin(), out.end(), farther);
+                }
+              }
+            }
+          }
+        }
+      }
+    }
+    if (truncated || qr.found > M) qr.status = MapStatus::kTruncated;
+    return qr;
+  }
+
+  LocalMapConfig config_;
+  QuantizedLogOdds lo_{};
+  double inv_res_ = 1.0;
+  bool ok_ = false;
+  bool min_key_set_ = false;
+  std::array<std::int32_t, 3> min_{};
+  std::uint8_t scan_id_ = 0;
+  std::size_t occupied_total_ = 0;
+  std::array<std::int8_t, kVoxels> values_;
+  std::array<std::uint8_t, kVoxels> stamps_;
+  std::array<std::uint16_t, kBX * kBY * kBZ> block_occupied_;
+};
+
+}  // namespace irbl::map

@@ -1,0 +1,140 @@
+// GlobalMap: inflation counts vs a brute-force distance check, accumulation from the local map vs
+// a brute-force downsampling, block pool exhaustion.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "irbl/map/global_map.hpp"
+#include "irbl/map/local_map.hpp"
+
+namespace {
+
+using irbl::Vec3;
+using irbl::map::CellClass;
+using irbl::map::GlobalMap;
+using irbl::map::GlobalMapConfig;
+using irbl::map::LocalMap;
+using irbl::map::LocalMapConfig;
+using irbl::map::MapStatus;
+using irbl::map::VoxelKey;
+using irbl::map::VoxelState;
+
+using SmallGlobal = GlobalMap<40, 36, 12, 64>;
+
+GlobalMapConfig gcfg(double inflation) {
+  GlobalMapConfig c;
+  c.origin = Vec3(-4.0, -3.6, -1.2);
+  c.resolution = 0.2;
+  c.inflation_radius = inflation;
+  return c;
+}
+
+TEST(GlobalMap, InflationMatchesBruteForceUnderRandomEdits) {
+  auto g = std::make_unique<SmallGlobal>(gcfg(0.45));
+  ASSERT_EQ(g->status(), MapStatus::kOk);
+  const VoxelKey k0 = g->min_key();
+  EXPECT_EQ(k0.x, -20);
+  EXPECT_EQ(k0.z, -6);
+  std::mt19937 rng(1);
+  std::vector<VoxelKey> keys;
+  for (int x = 0; x < 40; ++x)
+    for (int y = 0; y < 36; ++y)
+      for (int z = 0; z < 12; ++z) keys.push_back(VoxelKey{k0.x + x, k0.y + y, k0.z + z});
+  std::vector<VoxelState> truth(keys.size(), VoxelState::kUnknown);
+  for (int it = 0; it < 4000; ++it) {
+    const std::size_t i = rng() % keys.size();
+    const auto s = static_cast<VoxelState>(rng() % 3);
+    ASSERT_EQ(g->set_state(keys[i], s), MapStatus::kOk);
+    truth[i] = s;
+  }
+  std::vector<VoxelKey> occ;
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    if (truth[i] == VoxelState::kOccupied) occ.push_back(keys[i]);
+  ASSERT_GT(occ.size(), 100u);
+  const double r = 0.45 / 0.2;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    int count = 0;
+    for (const VoxelKey& o : occ) {
+      const double dx = o.x - keys[i].x, dy = o.y - keys[i].y, dz = o.z - keys[i].z;
+      if (dx * dx + dy * dy + dz * dz <= r * r + 1e-9) ++count;
+    }
+    ASSERT_EQ(g->state(keys[i]), truth[i]);
+    ASSERT_EQ(static_cast<int>(g->inflation_count(keys[i])), count) << i;
+    const CellClass want = count > 0 ? CellClass::kBlocked
+                                     : (truth[i] == VoxelState::kFree ? CellClass::kFree : CellClass::kUnknown);
+    ASSERT_EQ(g->classify(keys[i]), want);
+  }
+  EXPECT_EQ(g->classify(VoxelKey{k0.x - 1, k0.y, k0.z}), CellClass::kOutside);
+  EXPECT_TRUE(g->blocked_at(Vec3(100.0, 0.0, 0.0)));
+  EXPECT_TRUE(g->blocked_at(Vec3(std::nan(""), 0.0, 0.0)));
+}
+
+TEST(GlobalMap, AccumulatesTheLocalMapByDownsampling) {
+  LocalMapConfig lc;
+  lc.resolution = 0.1;
+  lc.max_range = 3.0;
+  auto local = std::make_unique<LocalMap<32, 32, 16>>(lc);
+  auto g = std::make_unique<SmallGlobal>(gcfg(0.0));
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int s = 0; s < 6; ++s) {
+    const Vec3 robot(0.25 * s - 0.6, 0.1 * s, 0.05 * s);
+    ASSERT_EQ(local->recenter(robot), MapStatus::kOk);
+    std::vector<Vec3> pts;
+    for (int i = 0; i < 400; ++i) pts.push_back(robot + 2.0 * Vec3(u(rng), u(rng), 0.4 * u(rng)));
+    ASSERT_EQ(local->insert_scan(robot, pts).status, MapStatus::kOk);
+    // Expected, from the previous global state and the local window, voxel by voxel.
+    std::vector<std::pair<VoxelKey, VoxelState>> expect;
+    const VoxelKey w = local->window_min();
+    const VoxelKey k0 = g->min_key();
+    for (int x = 0; x < 40; ++x)
+      for (int y = 0; y < 36; ++y)
+        for (int z = 0; z < 12; ++z) {
+          const VoxelKey gk{k0.x + x, k0.y + y, k0.z + z};
+          bool occ = false, fr = false;
+          for (int c = 0; c < 8; ++c) {
+            const VoxelKey lk{2 * gk.x + (c & 1), 2 * gk.y + ((c >> 1) & 1), 2 * gk.z + ((c >> 2) & 1)};
+            if (lk.x < w.x || lk.x >= w.x + 32 || lk.y < w.y || lk.y >= w.y + 32 || lk.z < w.z || lk.z >= w.z + 16) continue;
+            const VoxelState ls = local->state(lk);
+            occ = occ || ls == VoxelState::kOccupied;
+            fr = fr || ls == VoxelState::kFree;
+          }
+          expect.emplace_back(gk, occ ? VoxelState::kOccupied : (fr ? VoxelState::kFree : g->state(gk)));
+        }
+    const auto st = g->accumulate(*local);
+    ASSERT_EQ(st.status, MapStatus::kOk);
+    EXPECT_GT(st.visited, 0u);
+    for (const auto& [k, want] : expect) ASSERT_EQ(g->state(k), want) << "scan " << s;
+  }
+}
+
+TEST(GlobalMap, ResolutionMismatchAndPoolExhaustionAreTyped) {
+  LocalMapConfig lc;
+  lc.resolution = 0.15;
+  auto local = std::make_unique<LocalMap<32, 32, 16>>(lc);
+  auto g = std::make_unique<SmallGlobal>(gcfg(0.0));
+  EXPECT_EQ(g->accumulate(*local).status, MapStatus::kResolutionMismatch);
+
+  auto tiny = std::make_unique<GlobalMap<40, 36, 12, 2>>(gcfg(0.0));
+  const VoxelKey k0 = tiny->min_key();
+  EXPECT_EQ(tiny->set_state(k0, VoxelState::kOccupied), MapStatus::kOk);
+  EXPECT_EQ(tiny->set_state(VoxelKey{k0.x + 8, k0.y, k0.z}, VoxelState::kFree), MapStatus::kOk);
+  EXPECT_EQ(tiny->set_state(VoxelKey{k0.x + 16, k0.y, k0.z}, VoxelState::kFree), MapStatus::kPoolExhausted);
+  EXPECT_EQ(tiny->state(VoxelKey{k0.x + 16, k0.y, k0.z}), VoxelState::kUnknown);
+  EXPECT_EQ(tiny->blocks_used(), 2u);
+  EXPECT_EQ(tiny->pool_refusals(), 1u);
+  EXPECT_EQ(tiny->set_state(VoxelKey{k0.x - 1, k0.y, k0.z}, VoxelState::kFree), MapStatus::kOutsideMap);
+  tiny->clear();
+  EXPECT_EQ(tiny->blocks_used(), 0u);
+  EXPECT_EQ(tiny->state(k0), VoxelState::kUnknown);
+
+  GlobalMapConfig bad = gcfg(5.0);  // 25 voxels: far over the 8-bit inflation count
+  auto gb = std::make_unique<SmallGlobal>(bad);
+  EXPECT_EQ(gb->status(), MapStatus::kBadConfig);
+  EXPECT_EQ(gb->set_state(k0, VoxelState::kFree), MapStatus::kBadConfig);
+}
+
+}  // namespace

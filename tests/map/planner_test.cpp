@@ -1,0 +1,265 @@
+// A* against a std::vector Dijkstra on random grids; paths never enter inflated voxels (checked
+// against a brute-force inflation from the occupied list); typed budget/no-path/goal statuses;
+// replanning triggers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <queue>
+#include <random>
+#include <vector>
+
+#include "irbl/map/astar_planner.hpp"
+#include "irbl/map/global_map.hpp"
+#include "irbl/map/replanner.hpp"
+
+namespace {
+
+using irbl::StaticVector;
+using irbl::Vec3;
+using irbl::map::AStarPlanner;
+using irbl::map::CellClass;
+using irbl::map::GlobalMap;
+using irbl::map::GlobalMapConfig;
+using irbl::map::MapStatus;
+using irbl::map::PlannerConfig;
+using irbl::map::PlanStatus;
+using irbl::map::VoxelKey;
+using irbl::map::VoxelState;
+
+constexpr int kX = 24, kY = 20, kZ = 6;
+using Grid = GlobalMap<kX, kY, kZ, 64>;
+using Planner = AStarPlanner<20000>;
+
+GlobalMapConfig gcfg(double inflation) {
+  GlobalMapConfig c;
+  c.origin = Vec3(0.0, 0.0, 0.0);
+  c.resolution = 0.2;
+  c.inflation_radius = inflation;
+  return c;
+}
+
+struct RandomWorld {
+  std::vector<VoxelKey> occupied;
+};
+
+RandomWorld fill_random(Grid& g, std::mt19937& rng, double p_occ, double p_free) {
+  RandomWorld w;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int x = 0; x < kX; ++x)
+    for (int y = 0; y < kY; ++y)
+      for (int z = 0; z < kZ; ++z) {
+        const double r = u(rng);
+        const VoxelKey k{x, y, z};
+        if (r < p_occ) {
+          EXPECT_EQ(g.set_state(k, VoxelState::kOccupied), MapStatus::kOk);
+          w.occupied.push_back(k);
+        } else if (r < p_occ + p_free) {
+          EXPECT_EQ(g.set_state(k, VoxelState::kFree), MapStatus::kOk);
+        }
+      }
+  return w;
+}
+
+/// Dijkstra over the same move model (26-neighbour, length * factor for unknown targets, blocked
+/// and outside never entered, start exempt). Returns the cost to `goal` (inf if unreachable).
+double dijkstra(const Grid& g, const VoxelKey& s, const VoxelKey& t, double unknown_factor) {
+  const auto idx = [](const VoxelKey& k) { return static_cast<std::size_t>(k.x + kX * (k.y + kY * k.z)); };
+  std::vector<double> dist(static_cast<std::size_t>(kX * kY * kZ), INFINITY);
+  using Item = std::pair<double, std::size_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> pq;
+  dist[idx(s)] = 0.0;
+  pq.push({0.0, idx(s)});
+  while (!pq.empty()) {
+    const auto [d, i] = pq.top();
+    pq.pop();
+    if (d > dist[i]) continue;
+    const VoxelKey k{static_cast<int>(i % kX), static_cast<int>((i / kX) % kY), static_cast<int>(i / (kX * kY))};
+    if (k == t) return d;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;
+          const VoxelKey n{k.x + dx, k.y + dy, k.z + dz};
+          const CellClass c = g.classify(n);
+          if (c == CellClass::kOutside || c == CellClass::kBlocked) continue;
+          const double step = 0.2 * std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz)) *
+                              (c == CellClass::kUnknown ? unknown_factor : 1.0);
+          if (d + step < dist[idx(n)]) {
+            dist[idx(n)] = d + step;
+            pq.push({d + step, idx(n)});
+          }
+        }
+  }
+  return INFINITY;
+}
+
+Vec3 centre(const VoxelKey& k) { return Vec3((k.x + 0.5) * 0.2, (k.y + 0.5) * 0.2, (k.z + 0.5) * 0.2); }
+
+/// Brute-force inflation: voxel v is blocked when some occupied voxel's centre is within r_inf.
+std::vector<bool> brute_inflation(const RandomWorld& w, double r_inf) {
+  std::vector<bool> blocked(static_cast<std::size_t>(kX * kY * kZ), false);
+  for (int x = 0; x < kX; ++x)
+    for (int y = 0; y < kY; ++y)
+      for (int z = 0; z < kZ; ++z)
+        for (const VoxelKey& o : w.occupied) {
+          const double dx = 0.2 * (o.x - x), dy = 0.2 * (o.y - y), dz = 0.2 * (o.z - z);
+          if (std::sqrt(dx * dx + dy * dy + dz * dz) <= r_inf + 1e-9)
+            blocked[static_cast<std::size_t>(x + kX * (y + kY * z))] = true;
+        }
+  return blocked;
+}
+
+bool brute_blocked(const std::vector<bool>& inflated, const Vec3& p) {
+  const int x = static_cast<int>(std::floor(p.x() / 0.2)), y = static_cast<int>(std::floor(p.y() / 0.2)),
+            z = static_cast<int>(std::floor(p.z() / 0.2));
+  if (x < 0 || y < 0 || z < 0 || x >= kX || y >= kY || z >= kZ) return true;
+  return inflated[static_cast<std::size_t>(x + kX * (y + kY * z))];
+}
+
+TEST(AStar, CostEqualsDijkstraOnRandomGrids) {
+  std::mt19937 rng(21);
+  auto planner = std::make_unique<Planner>();
+  int reached = 0, unreachable = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    auto g = std::make_unique<Grid>(gcfg(trial % 2 == 0 ? 0.0 : 0.2));
+    const double p_occ = trial % 4 == 2 ? 0.9 : (trial % 2 == 0 ? 0.3 : 0.08);
+    const RandomWorld w = fill_random(*g, rng, p_occ, 0.2);
+    std::uniform_int_distribution<int> ux(0, kX - 1), uy(0, kY - 1), uz(0, kZ - 1);
+    const VoxelKey s{ux(rng), uy(rng), uz(rng)};
+    VoxelKey t{ux(rng), uy(rng), uz(rng)};
+    while (g->classify(t) == CellClass::kBlocked) t = VoxelKey{ux(rng), uy(rng), uz(rng)};
+    PlannerConfig pc;
+    pc.unknown_cost_factor = 1.0 + 0.25 * (trial % 5);
+    pc.shorten = false;
+    StaticVector<Vec3, 1024> path;
+    const auto r = planner->plan(centre(s), centre(t), *g, pc, path);
+    const double want = dijkstra(*g, s, t, pc.unknown_cost_factor);
+    if (std::isinf(want)) {
+      ++unreachable;
+      EXPECT_EQ(r.status, PlanStatus::kNoPath) << trial;
+      EXPECT_FALSE(r.reached_goal);
+      EXPECT_GE(path.size(), 1u);  // best partial path (at least the start)
+    } else {
+      ++reached;
+      ASSERT_EQ(r.status, PlanStatus::kOk) << trial;
+      EXPECT_NEAR(r.cost, want, 1e-9) << trial;
+      // The unshortened chain re-costed independently gives the same cost.
+      double c = 0.0;
+      for (std::size_t i = 1; i + 1 < path.size(); ++i) {
+        const VoxelKey k{static_cast<int>(std::floor(path[i].x() / 0.2)), static_cast<int>(std::floor(path[i].y() / 0.2)),
+                         static_cast<int>(std::floor(path[i].z() / 0.2))};
+        const double len = (path[i] - (i == 1 ? centre(s) : path[i - 1])).norm();
+        c += len * (g->classify(k) == CellClass::kUnknown ? pc.unknown_cost_factor : 1.0);
+      }
+      EXPECT_NEAR(c, want, 1e-9) << trial;
+    }
+  }
+  EXPECT_GT(reached, 15);
+  EXPECT_GT(unreachable, 0);
+}
+
+TEST(AStar, PathsNeverEnterInflatedVoxels) {
+  std::mt19937 rng(8);
+  auto planner = std::make_unique<Planner>();
+  const double r_inf = 0.3;
+  int checked = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    auto g = std::make_unique<Grid>(gcfg(r_inf));
+    const RandomWorld w = fill_random(*g, rng, 0.025, 0.5);
+    const std::vector<bool> inflated = brute_inflation(w, r_inf);
+    const Vec3 s(0.3, 0.3 + 0.1 * (trial % 10), 0.5);
+    const Vec3 t(4.5, 3.5 - 0.1 * (trial % 7), 0.7);
+    if (brute_blocked(inflated, t)) continue;
+    for (const bool shorten : {false, true}) {
+      PlannerConfig pc;
+      pc.shorten = shorten;
+      StaticVector<Vec3, 1024> path;
+      const auto r = planner->plan(s, t, *g, pc, path);
+      if (r.status != PlanStatus::kOk) continue;
+      ++checked;
+      // Every sample of every segment (the start's own voxel exempt) is outside the inflation.
+      for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+        for (int k = 0; k <= 99; ++k) {
+          const Vec3 p = path[i] + (path[i + 1] - path[i]) * (static_cast<double>(k) / 99.0);
+          if (i == 0 && (p - s).cwiseAbs().maxCoeff() < 1e-12) continue;
+          const bool in_start_voxel = std::floor(p.x() / 0.2) == std::floor(s.x() / 0.2) &&
+                                      std::floor(p.y() / 0.2) == std::floor(s.y() / 0.2) &&
+                                      std::floor(p.z() / 0.2) == std::floor(s.z() / 0.2);
+          if (in_start_voxel) continue;
+          ASSERT_FALSE(brute_blocked(inflated, p)) << "trial " << trial << " seg " << i << " shorten " << shorten;
+        }
+      }
+      if (shorten) {
+        EXPECT_LE(path.size(), r.chain_voxels + 1);
+      }
+    }
+  }
+  EXPECT_GT(checked, 10);
+}
+
+TEST(AStar, BudgetExhaustionAndOtherFailuresAreTyped) {
+  auto planner = std::make_unique<Planner>();
+  auto g = std::make_unique<Grid>(gcfg(0.0));
+  StaticVector<Vec3, 1024> path;
+  PlannerConfig pc;
+  pc.max_expansions = 10;
+  pc.unknown_cost_factor = 2.0;
+  auto r = planner->plan(Vec3(0.1, 0.1, 0.1), Vec3(4.7, 3.9, 1.1), *g, pc, path);
+  EXPECT_EQ(r.status, PlanStatus::kBudgetExhausted);
+  EXPECT_EQ(r.expansions, 10u);
+  ASSERT_GE(path.size(), 2u);  // partial path toward the goal
+  EXPECT_LT((path.back() - Vec3(4.7, 3.9, 1.1)).norm(), (Vec3(0.1, 0.1, 0.1) - Vec3(4.7, 3.9, 1.1)).norm());
+
+  // A node pool smaller than the search is also a budget exhaustion, not a crash.
+  auto tiny = std::make_unique<AStarPlanner<50>>();
+  pc.max_expansions = 1000000;
+  r = tiny->plan(Vec3(0.1, 0.1, 0.1), Vec3(4.7, 3.9, 1.1), *g, pc, path);
+  EXPECT_EQ(r.status, PlanStatus::kBudgetExhausted);
+
+  pc = PlannerConfig{};
+  EXPECT_EQ(planner->plan(Vec3(-1, 0, 0), Vec3(1, 1, 1), *g, pc, path).status, PlanStatus::kStartOutsideMap);
+  EXPECT_EQ(path.size(), 0u);
+  EXPECT_EQ(planner->plan(Vec3(1, 1, 1), Vec3(10, 1, 1), *g, pc, path).status, PlanStatus::kGoalOutsideMap);
+  EXPECT_EQ(planner->plan(Vec3(std::nan(""), 1, 1), Vec3(1, 1, 1), *g, pc, path).status, PlanStatus::kBadInput);
+  // A wall (all z, all y) at x = 2.0 m: no path, search complete.
+  for (int y = 0; y < kY; ++y)
+    for (int z = 0; z < kZ; ++z) ASSERT_EQ(g->set_state(VoxelKey{10, y, z}, VoxelState::kOccupied), MapStatus::kOk);
+  r = planner->plan(Vec3(0.5, 0.5, 0.5), Vec3(4.0, 2.0, 0.5), *g, pc, path);
+  EXPECT_EQ(r.status, PlanStatus::kNoPath);
+  EXPECT_NEAR(path.back().x(), 1.9, 1e-9);  // the partial path ends against the wall
+  r = planner->plan(Vec3(0.5, 0.5, 0.5), Vec3(2.01, 2.0, 0.5), *g, pc, path);
+  EXPECT_EQ(r.status, PlanStatus::kGoalBlocked);
+}
+
+TEST(Replanner, ReplansOnPeriodGoalMoveAndBlockage) {
+  auto g = std::make_unique<Grid>(gcfg(0.2));
+  for (int x = 0; x < kX; ++x)
+    for (int y = 0; y < kY; ++y)
+      for (int z = 0; z < kZ; ++z) ASSERT_EQ(g->set_state(VoxelKey{x, y, z}, VoxelState::kFree), MapStatus::kOk);
+  irbl::map::ReplanConfig rc;
+  rc.period_s = 1.0;
+  auto rp = std::make_unique<irbl::map::Replanner<20000, 256>>(rc);
+  const Vec3 goal(4.5, 2.1, 0.5);
+  auto o = rp->update(0.0, Vec3(0.3, 2.1, 0.5), goal, *g);
+  EXPECT_TRUE(o.replanned);
+  EXPECT_EQ(o.reason, irbl::map::ReplanReason::kFirst);
+  EXPECT_EQ(o.result.status, PlanStatus::kOk);
+  EXPECT_EQ(rp->path().size(), 3u);  // start, goal-voxel centre, goal: straight line of sight
+  o = rp->update(0.5, Vec3(0.5, 2.1, 0.5), goal, *g);
+  EXPECT_FALSE(o.replanned);
+  // An obstacle appears on the path: replanned at once, around it.
+  ASSERT_EQ(g->set_state(VoxelKey{12, 10, 2}, VoxelState::kOccupied), MapStatus::kOk);
+  EXPECT_TRUE(rp->path_blocked(Vec3(0.5, 2.1, 0.5), *g));
+  o = rp->update(0.6, Vec3(0.5, 2.1, 0.5), goal, *g);
+  EXPECT_TRUE(o.replanned);
+  EXPECT_EQ(o.reason, irbl::map::ReplanReason::kBlocked);
+  EXPECT_FALSE(rp->path_blocked(Vec3(0.5, 2.1, 0.5), *g));
+  EXPECT_GT(rp->path().size(), 3u);
+  o = rp->update(1.7, Vec3(0.6, 2.1, 0.5), goal, *g);
+  EXPECT_EQ(o.reason, irbl::map::ReplanReason::kPeriod);
+  o = rp->update(1.8, Vec3(0.6, 2.1, 0.5), goal + Vec3(0.0, 1.0, 0.0), *g);
+  EXPECT_EQ(o.reason, irbl::map::ReplanReason::kGoalMoved);
+}
+
+}  // namespace
