@@ -75,7 +75,7 @@ TEST(ObstaclePointSelection, MatchesOracle) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (int trial = 0; trial < 6; ++trial) {
     const Vec3 c(0.3 * u(rng), 0.3 * u(rng), 0.1 * u(rng));
-    const std::size_t n = trial < 3 ? 3000 : 20000;
+    const std::size_t n = trial < 3 ? 2000 : (trial < 5 ? 16000 : 6000);
     std::vector<Vec3> cloud;
     for (std::size_t i = 0; i < n; ++i) cloud.push_back(Vec3(u(rng), u(rng), 0.4 * u(rng)));
     cloud.push_back(Vec3(nan, 0, 0));

@@ -194,16 +194,28 @@ CiriStatus Ciri::inflate(const Vec3& seed_a, const Vec3& seed_b, std::span<const
 
   // Relevant points: finite (else invalid), and whose sphere reaches inside the bounds.
   n_points_ = 0;
-  double dmin_a = std::numeric_limits<double>::infinity();
+  double dmin2_a = std::numeric_limits<double>::infinity();
+  const double ax = seed_a[0], ay = seed_a[1], az = seed_a[2];
+  const std::size_t nb = bounds.size();
   for (const Vec3& o : points) {
-    if (!finite(o)) return fail(CiriStatus::kInvalidInput, seed_a, out);
-    dmin_a = std::min(dmin_a, (o - seed_a).norm());
-    if (bounds.max_violation(o) >= delta) continue;  // a bounds face already excludes its sphere
-    px_[n_points_] = o[0];
-    py_[n_points_] = o[1];
-    pz_[n_points_] = o[2];
+    const double x = o[0], y = o[1], z = o[2];
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
+      return fail(CiriStatus::kInvalidInput, seed_a, out);
+    }
+    const double dx = x - ax, dy = y - ay, dz = z - az;
+    dmin2_a = std::min(dmin2_a, dx * dx + dy * dy + dz * dz);
+    bool cut = false;  // a bounds face already excludes its sphere
+    for (std::size_t b = 0; b < nb && !cut; ++b) {
+      const HalfSpace& h = bounds[b];
+      cut = h.n[0] * x + h.n[1] * y + h.n[2] * z - h.d >= delta;
+    }
+    if (cut) continue;
+    px_[n_points_] = x;
+    py_[n_points_] = y;
+    pz_[n_points_] = z;
     ++n_points_;
   }
+  const double dmin_a = std::sqrt(dmin2_a);
   if (dmin_a < delta) return fail(CiriStatus::kSeedInObstacle, seed_a, out);
   out.points_used = static_cast<std::uint32_t>(n_points_);
   // Effective margin: half the clearance of s_a when that is smaller than seed_margin.
@@ -215,10 +227,11 @@ CiriStatus Ciri::inflate(const Vec3& seed_a, const Vec3& seed_b, std::span<const
   double t_max = 1.0;
   if (uu > 0.0) {
     const double r = delta + margin;
+    const double ux = u[0], uy = u[1], uz = u[2];
     for (std::size_t i = 0; i < n_points_; ++i) {
-      const Vec3 w = seed_a - Vec3(px_[i], py_[i], pz_[i]);
-      const double b = w.dot(u);
-      const double cc = w.squaredNorm() - r * r;  // >= 0: s_a has clearance >= delta + 2 margin
+      const double wx = ax - px_[i], wy = ay - py_[i], wz = az - pz_[i];
+      const double b = wx * ux + wy * uy + wz * uz;
+      const double cc = wx * wx + wy * wy + wz * wz - r * r;  // >= 0: s_a has clearance >= delta + 2 margin
       const double disc = b * b - uu * cc;
       if (disc <= 0.0 || b >= 0.0) continue;  // no entry, or moving away from o
       const double t1 = (-b - std::sqrt(disc)) / uu;

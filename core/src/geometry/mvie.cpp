@@ -18,24 +18,25 @@
 namespace irbl::geom {
 namespace {
 
-using Vec9 = Eigen::Matrix<double, 9, 1>;
-using Mat9 = Eigen::Matrix<double, 9, 9>;
+// Plain arrays, not Eigen, in the Newton loop: fast in Debug + sanitizer builds as well.
+using Vec9 = std::array<double, 9>;
+using Mat9 = std::array<std::array<double, 9>, 9>;  // lower triangle used
 
 // (row, col) of L for the entries x[3 + a], a = 0..5.
 constexpr std::array<std::size_t, 6> kRow = {0, 1, 2, 1, 2, 2};
 constexpr std::array<std::size_t, 6> kCol = {0, 0, 0, 1, 1, 2};
-constexpr std::array<int, 3> kDiag = {3, 6, 8};  // x index of L_00, L_11, L_22
+constexpr std::array<std::size_t, 3> kDiag = {3, 6, 8};  // x index of L_00, L_11, L_22
 
 Mat3 unpack_l(const Vec9& x) {
   Mat3 l = Mat3::Zero();
-  for (std::size_t a = 0; a < 6; ++a) l(static_cast<int>(kRow[a]), static_cast<int>(kCol[a])) = x[static_cast<int>(3 + a)];
+  for (std::size_t a = 0; a < 6; ++a) l(static_cast<int>(kRow[a]), static_cast<int>(kCol[a])) = x[3 + a];
   return l;
 }
 
 Vec9 pack(const Vec3& c, const Mat3& l) {
-  Vec9 x;
-  x.head<3>() = c;
-  for (std::size_t a = 0; a < 6; ++a) x[static_cast<int>(3 + a)] = l(static_cast<int>(kRow[a]), static_cast<int>(kCol[a]));
+  Vec9 x{};
+  for (int k = 0; k < 3; ++k) x[static_cast<std::size_t>(k)] = c[k];
+  for (std::size_t a = 0; a < 6; ++a) x[3 + a] = l(static_cast<int>(kRow[a]), static_cast<int>(kCol[a]));
   return x;
 }
 
@@ -78,13 +79,12 @@ double barrier(const Vec9& x, std::span<const HalfSpace> faces, double t) {
 }
 
 // Gradient and Hessian of the barrier, plain arrays (lower triangle accumulated, then mirrored).
-void gradient_hessian(const Vec9& x, std::span<const HalfSpace> faces, double t, Vec9& g, Mat9& hess) {
-  double gg[9] = {};
-  double hh[9][9] = {};
-  for (const int k : kDiag) {
-    const auto kk = static_cast<std::size_t>(k);
-    gg[kk] -= t / x[k];
-    hh[kk][kk] += t / (x[k] * x[k]);
+void gradient_hessian(const Vec9& x, std::span<const HalfSpace> faces, double t, Vec9& gg, Mat9& hh) {
+  gg.fill(0.0);
+  for (auto& row : hh) row.fill(0.0);
+  for (const std::size_t k : kDiag) {
+    gg[k] -= t / x[k];
+    hh[k][k] += t / (x[k] * x[k]);
   }
   for (const HalfSpace& h : faces) {
     const double n[3] = {h.n[0], h.n[1], h.n[2]};
@@ -116,15 +116,34 @@ void gradient_hessian(const Vec9& x, std::span<const HalfSpace> faces, double t,
       }
     }
   }
-  for (int i = 0; i < 9; ++i) {
-    const auto ii = static_cast<std::size_t>(i);
-    g[i] = gg[ii];
-    for (int j = 0; j <= i; ++j) {
-      const double v = hh[ii][static_cast<std::size_t>(j)];
-      hess(i, j) = v;
-      hess(j, i) = v;
+}
+
+// In-place Cholesky of the lower triangle of h (9x9) and solve h dx = rhs. False when not PD.
+bool cholesky_solve(Mat9& h, const Vec9& rhs, Vec9& dx) {
+  for (std::size_t j = 0; j < 9; ++j) {
+    double d = h[j][j];
+    for (std::size_t k = 0; k < j; ++k) d -= h[j][k] * h[j][k];
+    if (!(d > 0.0)) return false;
+    const double ljj = std::sqrt(d);
+    h[j][j] = ljj;
+    for (std::size_t i = j + 1; i < 9; ++i) {
+      double v = h[i][j];
+      for (std::size_t k = 0; k < j; ++k) v -= h[i][k] * h[j][k];
+      h[i][j] = v / ljj;
     }
   }
+  Vec9 y{};
+  for (std::size_t i = 0; i < 9; ++i) {
+    double v = rhs[i];
+    for (std::size_t k = 0; k < i; ++k) v -= h[i][k] * y[k];
+    y[i] = v / h[i][i];
+  }
+  for (std::size_t ii = 9; ii-- > 0;) {
+    double v = y[ii];
+    for (std::size_t k = ii + 1; k < 9; ++k) v -= h[k][ii] * dx[k];
+    dx[ii] = v / h[ii][ii];
+  }
+  return true;
 }
 
 bool valid_faces(std::span<const HalfSpace> faces) {
@@ -160,6 +179,7 @@ MvieStatus mvie(std::span<const HalfSpace> faces, Ellipsoid& out, const MviePara
 
   // Start: the Chebyshev ball shrunk by 10 % (slack >= 0.1 r on every face).
   Vec9 x = pack(center, Mat3::Identity() * (0.9 * radius));
+  bool warm = false;
   if (warm_start != nullptr && warm_start->c.allFinite() && warm_start->L.allFinite()) {
     Ellipsoid w = *warm_start;
     w.L = w.L.triangularView<Eigen::Lower>();
@@ -168,27 +188,33 @@ MvieStatus mvie(std::span<const HalfSpace> faces, Ellipsoid& out, const MviePara
     if (positive && ellipsoid_max_violation(faces, w) < 0.0 &&
         w.L.diagonal().prod() > std::pow(0.9 * radius, 3)) {
       x = pack(w.c, w.L);
+      warm = true;
     }
   }
 
   const double m = static_cast<double>(faces.size());
-  double t = m;  // initial gap 1 (in log det L)
+  // Initial barrier weight: duality gap 1 in log det L from the ball; from an accepted warm start
+  // (already near the optimum) the path is joined further along, at gap warm_gap.
+  double t = warm ? m / std::max(params.warm_gap, params.gap) : m;
   const double t_final = m / params.gap;
   std::size_t steps = 0;
   std::uint32_t outer = 0;
   bool converged = false;
-  Vec9 g;
-  Mat9 hess;
+  Vec9 g{};
+  Mat9 hess{};
   while (steps < params.max_newton_steps) {
     // Centre for this t.
     bool centred = false;
     double fx = barrier(x, faces, t);
     while (steps < params.max_newton_steps) {
       gradient_hessian(x, faces, t, g, hess);
-      const Eigen::LLT<Mat9> llt(hess);
-      if (llt.info() != Eigen::Success) break;
-      const Vec9 dx = -llt.solve(g);
-      const double decrement2 = -g.dot(dx);
+      Vec9 dx{};
+      if (!cholesky_solve(hess, g, dx)) break;
+      double decrement2 = 0.0;
+      for (std::size_t k = 0; k < 9; ++k) {
+        dx[k] = -dx[k];
+        decrement2 -= g[k] * dx[k];
+      }
       ++steps;
       if (!(decrement2 >= 0.0) || !std::isfinite(decrement2)) break;
       if (decrement2 * 0.5 < 1e-7) {
@@ -198,7 +224,8 @@ MvieStatus mvie(std::span<const HalfSpace> faces, Ellipsoid& out, const MviePara
       double alpha = 1.0;
       bool moved = false;
       for (int ls = 0; ls < 40; ++ls) {
-        const Vec9 xn = x + alpha * dx;
+        Vec9 xn;
+        for (std::size_t k = 0; k < 9; ++k) xn[k] = x[k] + alpha * dx[k];
         const double fn = barrier(xn, faces, t);
         if (fn <= fx - 0.25 * alpha * decrement2) {
           x = xn;
@@ -222,7 +249,7 @@ MvieStatus mvie(std::span<const HalfSpace> faces, Ellipsoid& out, const MviePara
     t = std::min(t * params.mu, t_final);
   }
 
-  out.c = x.head<3>();
+  out.c = Vec3(x[0], x[1], x[2]);
   out.L = unpack_l(x);
   if (info != nullptr) {
     info->newton_steps = static_cast<std::uint32_t>(steps);

@@ -258,8 +258,28 @@ RedundancyStatus compact_nonredundant_faces(std::span<HalfSpace> faces, std::siz
   }
   std::array<bool, cap::kMaxLpConstraints> alive{};
   for (std::size_t i = 0; i < n; ++i) alive[i] = true;
+  // Cheap certificate first: from a deep interior point c, the foot of the perpendicular on face
+  // i, c + slack_i n_i, lies strictly inside every other face -> face i bounds the set. Only the
+  // faces this cannot certify need an LP. (c from one 4D LP; skipped when it fails.)
+  std::array<bool, cap::kMaxLpConstraints> certified{};
+  Vec3 c = Vec3::Zero();
+  double radius = 0.0;
+  const LpStatus cs = chebyshev_center(std::span<const HalfSpace>(faces.data(), n), c, radius, kLpDefaultSeed);
+  if (cs == LpStatus::kOptimal) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double nn2 = faces[i].n.squaredNorm();
+      const Vec3 foot = c + faces[i].n * ((faces[i].d - faces[i].n.dot(c)) / nn2);
+      bool inside = true;
+      for (std::size_t j = 0; j < n && inside; ++j) {
+        if (j == i) continue;
+        inside = faces[j].n.dot(foot) < faces[j].d - 1e-9 * faces[j].n.norm();
+      }
+      certified[i] = inside;
+    }
+  }
   std::array<HalfSpace, cap::kMaxLpConstraints> others;
   for (std::size_t i = 0; i < n; ++i) {
+    if (certified[i]) continue;
     std::size_t m = 0;
     for (std::size_t j = 0; j < n; ++j) {
       if (j != i && alive[j]) others[m++] = faces[j];

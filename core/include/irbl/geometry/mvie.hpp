@@ -49,6 +49,8 @@ struct MvieParams {
   double mu = 12.0;
   /// Total Newton steps over all outer steps.
   std::size_t max_newton_steps = 120;
+  /// Duality gap the path starts at when a warm start is accepted (1 = as from the ball).
+  double warm_gap = 1.0;
 };
 
 struct MvieInfo {
