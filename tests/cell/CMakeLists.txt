@@ -11,3 +11,12 @@ irbl_add_test(test_cell_centroids_rules
   LIBS ${IRBL_CELL_TEST_LIBS} LABEL core)
 # Cell::step end to end (CIRI and the fallback C), failures, RBL-2D.
 irbl_add_test(test_cell_step SOURCES cell_test.cpp LIBS ${IRBL_CELL_TEST_LIBS} LABEL core)
+# 10,000 steps under the allocation guard and Eigen's no-malloc switch.
+irbl_add_test(test_cell_alloc SOURCES cell_alloc_test.cpp LIBS ${IRBL_CELL_TEST_LIBS} LABEL core)
+if(TARGET test_cell_alloc AND (IRBL_SANITIZE OR CMAKE_BUILD_TYPE STREQUAL "Debug" OR CMAKE_CROSSCOMPILING))
+  # Debug/ASan/qemu: unoptimised Eigen makes a step ~1.5 ms even at h = 1 m, so these builds run
+  # 300 CIRI + 2,500 separating-plane + 250 RBL-2D steps under the guard (the full 10,000 + 10,000
+  # + 1,000 run in Release host builds).
+  target_compile_definitions(test_cell_alloc PRIVATE IRBL_CELL_ALLOC_CIRI_STEPS=300 IRBL_CELL_ALLOC_STEPS=2500
+                                                     IRBL_CELL_ALLOC_SPACING=1.0)
+endif()

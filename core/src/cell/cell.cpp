@@ -25,7 +25,8 @@ bool finite_input(const CellInput& in) {
     if (!nb.position.allFinite() || !std::isfinite(nb.radius) || nb.radius < 0.0) return false;
   }
   for (const Vec3& q : in.obstacle_points) {
-    if (!q.allFinite()) return false;
+    const double* v = q.data();
+    if (!std::isfinite(v[0] + v[1] + v[2])) return false;  // NaN or inf in any component
   }
   return true;
 }
@@ -142,7 +143,7 @@ CellStatus Cell::build_obstacle_set(const CellInput& in, const CellParams& param
     if (seed_b_valid_ && (seed_b_ - p).norm() < params.r_s) seed_b = seed_b_;
     if (params.planar()) seed_b.z() = p.z();
     geom::CiriParams cp;
-    cp.robot_radius = params.delta;
+    cp.robot_radius = params.delta + params.obstacle_margin;
     cp.max_iterations = params.ciri_max_iterations;
     cp.min_volume_gain = params.ciri_min_volume_gain;
     const geom::CiriStatus s = ciri_.inflate(p, seed_b, in.obstacle_points, bounds_, cp, ciri_result_);
@@ -167,7 +168,7 @@ CellStatus Cell::build_obstacle_set(const CellInput& in, const CellParams& param
     obstacle_faces_.clear();
     std::uint32_t added = 0;
     const SeparationStatus s =
-        separator_.build(p, in.obstacle_points, params.delta, params.r_s, obstacle_faces_, added);
+        separator_.build(p, in.obstacle_points, params.delta + params.obstacle_margin, params.r_s, obstacle_faces_, added);
     switch (s) {
       case SeparationStatus::kOk:
         break;

@@ -54,6 +54,7 @@ ParamCheck CellParams::validate() const {
       positive(d4, ParamField::kD4, c) && positive(r_s, ParamField::kRs, c) &&
       positive(k_beta, ParamField::kKBeta, c) && positive(k_wp, ParamField::kKWp, c) &&
       positive(delta, ParamField::kDelta, c) && in_range(delta < r_s, ParamField::kDelta, c) &&
+      non_negative(obstacle_margin, ParamField::kObstacleMargin, c) &&
       positive(sample_spacing, ParamField::kSampleSpacing, c) &&
       in_range(sample_spacing < r_s, ParamField::kSampleSpacing, c) &&
       in_range(min_samples <= cap::kMaxCellSamples, ParamField::kMinSamples, c) &&
@@ -100,6 +101,8 @@ const char* to_string(ParamField f) {
       return "k_beta";
     case ParamField::kKWp:
       return "k_wp";
+    case ParamField::kObstacleMargin:
+      return "obstacle_margin";
     case ParamField::kDelta:
       return "delta";
     case ParamField::kSampleSpacing:

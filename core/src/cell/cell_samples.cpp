@@ -29,6 +29,9 @@ std::size_t CellSamples::scan(const CellRegion& region, double h, bool emit) {
   const long kmax = static_cast<long>(std::floor(r / h));
   const long kz = region.planar ? 0 : kmax;
   const double r2 = r * r;
+  const double cx = region.center.x();
+  const double cy = region.center.y();
+  const double cz = region.center.z();
   std::size_t count = 0;
   for (long k = -kz; k <= kz; ++k) {
     const double z = static_cast<double>(k) * h;
@@ -56,8 +59,10 @@ std::size_t CellSamples::scan(const CellRegion& region, double h, bool emit) {
       if (ilo > ihi) continue;
       const std::size_t n = static_cast<std::size_t>(ihi - ilo) + 1U;
       if (emit) {
+        const double py = cy + y;
+        const double pz = cz + z;
         for (double i = ilo; i <= ihi; i += 1.0) {
-          if (points_.push_back(region.center + Vec3(i * h, y, z)) != ContainerStatus::kOk) return count;
+          if (points_.emplace_back(cx + i * h, py, pz) != ContainerStatus::kOk) return count;
           ++count;
         }
       } else {

@@ -15,8 +15,12 @@ ProjectionResult project_to_visible(std::span<const Vec3> samples, const Vec3& c
     return out;
   }
   double best = std::numeric_limits<double>::infinity();
+  const double cx = c_b.x();
+  const double cy = c_b.y();
+  const double cz = c_b.z();
   for (std::size_t i = 0; i < samples.size(); ++i) {
-    const double d2 = (samples[i] - c_b).squaredNorm();
+    const double* q = samples[i].data();
+    const double d2 = (q[0] - cx) * (q[0] - cx) + (q[1] - cy) * (q[1] - cy) + (q[2] - cz) * (q[2] - cz);
     if (d2 < best && fov.contains(samples[i])) {  // FoV test only for improving candidates
       best = d2;
       out.nearest_sample = i;
