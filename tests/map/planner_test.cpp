@@ -131,6 +131,7 @@ TEST(AStar, CostEqualsDijkstraOnRandomGrids) {
     while (g->classify(t) == CellClass::kBlocked) t = VoxelKey{ux(rng), uy(rng), uz(rng)};
     PlannerConfig pc;
     pc.unknown_cost_factor = 1.0 + 0.25 * (trial % 5);
+    pc.heuristic_weight = 1.0;  // exact A*
     pc.shorten = false;
     StaticVector<Vec3, 1024> path;
     const auto r = planner->plan(centre(s), centre(t), *g, pc, path);
@@ -153,6 +154,13 @@ TEST(AStar, CostEqualsDijkstraOnRandomGrids) {
         c += len * (g->classify(k) == CellClass::kUnknown ? pc.unknown_cost_factor : 1.0);
       }
       EXPECT_NEAR(c, want, 1e-9) << trial;
+      // Weighted A* (the default weight): reaches the goal within weight x optimal.
+      PlannerConfig pw = pc;
+      pw.heuristic_weight = 1.2;
+      const auto rw = planner->plan(centre(s), centre(t), *g, pw, path);
+      ASSERT_EQ(rw.status, PlanStatus::kOk);
+      EXPECT_GE(rw.cost, want - 1e-9);
+      EXPECT_LE(rw.cost, 1.2 * want + 1e-9);
     }
   }
   EXPECT_GT(reached, 15);

@@ -6,12 +6,13 @@
 // and blocked voxels (occupied or inflated, map.classify() == kBlocked) and voxels outside the map
 // are never entered. The start voxel is exempt (a robot may start inside an inflated zone). The
 // heuristic is the 3D octile distance (the exact free-space cost on the lattice), consistent for
-// heuristic_weight = 1 and cost factors >= 1, so the returned cost is optimal; ties of f go to the
-// larger g (straight runs in open space expand few nodes).
+// heuristic_weight = 1 and cost factors >= 1, so with weight 1 the returned cost is optimal (with
+// weight w > 1, at most w times optimal); ties of f go to the larger g (straight runs in open space
+// expand few nodes).
 //
 // Memory: a node pool of MaxNodes entries, an indexed binary heap over them and an open-addressing
 // table key -> node with generation stamps (no clearing between plans). Everything is a member:
-// create the planner once at init (about 40 bytes per node: 8 MB at the default 200,000).
+// create the planner once at init (about 120 bytes per node: 24 MB at the default 200,000).
 //
 // When the expansion budget or the node pool runs out, the result is kBudgetExhausted with the best
 // partial path: to the expanded node nearest to the goal by the heuristic.
@@ -40,7 +41,9 @@ namespace irbl::map {
 struct PlannerConfig {
   double unknown_cost_factor = 1.5;  ///< >= 1: cost multiplier for moves into unknown voxels
   std::size_t max_expansions = cap::kMaxPlannerNodes;  ///< nodes popped before kBudgetExhausted
-  double heuristic_weight = 1.0;     ///< > 1 trades optimality for speed (weighted A*)
+  /// Weighted A*: cost <= weight x optimal. 1.0 is exact A* (optimal); the default 1.2 meets the
+  /// 10 ms replan budget on a 40 x 40 x 8 m forest at 0.2 m (~40x fewer expansions, see bench_map).
+  double heuristic_weight = 1.2;
   bool shorten = true;               ///< line-of-sight shortening of the output path
 };
 
@@ -155,53 +158,59 @@ class AStarPlanner {
 
     begin_search();
     bool pool_full = false;
-    const std::int32_t s0 = add_node(ks, 0.0, -1, h_of(ks));
-    heap_push(s0);
+    bool hit = false;
+    const std::int32_t s0 = add_node(probe(ks, &hit), ks, 0.0, -1);
+    heap_push(s0, h_of(ks), 0.0);
     std::int32_t best = s0;
+    double best_h = h_of(ks);
+    double best_g = 0.0;
     std::int32_t found = -1;
     const std::size_t budget = std::min(cfg.max_expansions, MaxNodes);
     while (heap_size_ > 0) {
       if (res.expansions >= budget) break;
       const std::int32_t u = heap_pop();
-      Node& nu = nodes_[static_cast<std::size_t>(u)];
-      nu.closed = true;
+      const Node& nu = nodes_[static_cast<std::size_t>(u)];
+      Entry& eu = table_[nu.slot];
+      eu.closed = true;
       ++res.expansions;
-      if (nu.h < nodes_[static_cast<std::size_t>(best)].h ||
-          (nu.h == nodes_[static_cast<std::size_t>(best)].h && nu.g < nodes_[static_cast<std::size_t>(best)].g)) {
+      const VoxelKey ku = nu.key;
+      const double gu = eu.g;
+      const double hu = h_of(ku);
+      if (hu < best_h || (hu == best_h && gu < best_g)) {
         best = u;
+        best_h = hu;
+        best_g = gu;
       }
-      if (nu.key == kg) {
+      if (ku == kg) {
         found = u;
         break;
       }
-      const VoxelKey ku = nu.key;
-      const double gu = nu.g;
       for (const Move& m : moves_) {
         const VoxelKey kv{ku.x + m.dx, ku.y + m.dy, ku.z + m.dz};
         const CellClass c = map.classify(kv);
         if (c == CellClass::kOutside || c == CellClass::kBlocked) continue;
         const double g = gu + m.len * step * (c == CellClass::kUnknown ? unknown_factor : 1.0);
-        std::int32_t v = lookup(kv);
-        if (v < 0) {
+        const std::size_t slot = probe(kv, &hit);
+        if (!hit) {
           if (node_count_ == MaxNodes) {
             pool_full = true;
             continue;
           }
-          v = add_node(kv, g, u, h_of(kv));
-          heap_push(v);
+          const std::int32_t v = add_node(slot, kv, g, u);
+          heap_push(v, g + h_of(kv), g);
           continue;
         }
-        Node& nv = nodes_[static_cast<std::size_t>(v)];
-        if (nv.closed || g >= nv.g) continue;
-        nv.g = g;
-        nv.parent = u;
-        heap_decrease(v);
+        Entry& ev = table_[slot];
+        if (ev.closed || g >= ev.g) continue;
+        ev.g = g;
+        nodes_[static_cast<std::size_t>(ev.node)].parent = u;
+        heap_decrease(ev.node, g + h_of(kv), g);
       }
     }
 
     const std::int32_t end = found >= 0 ? found : best;
     res.reached_goal = found >= 0;
-    res.cost = nodes_[static_cast<std::size_t>(end)].g;
+    res.cost = table_[nodes_[static_cast<std::size_t>(end)].slot].g;
     if (res.reached_goal) {
       res.status = PlanStatus::kOk;
     } else if (goal_blocked) {
@@ -213,7 +222,7 @@ class AStarPlanner {
     }
     // Chain start..end into the (now unused) heap array.
     std::size_t n = 0;
-    for (std::int32_t v = end; v >= 0; v = nodes_[static_cast<std::size_t>(v)].parent) heap_[n++] = v;
+    for (std::int32_t v = end; v >= 0; v = nodes_[static_cast<std::size_t>(v)].parent) heap_[n++].node = v;
     std::reverse(heap_.begin(), heap_.begin() + static_cast<std::ptrdiff_t>(n));
     res.chain_voxels = n;
     const bool complete = emit_path(map, start, res.reached_goal ? &goal : nullptr, n, cfg.shorten, path);
@@ -224,15 +233,18 @@ class AStarPlanner {
  private:
   struct Node {
     VoxelKey key;
-    double g;
-    double h;
     std::int32_t parent;
     std::uint32_t heap_pos;
-    bool closed;
+    std::uint32_t slot;  ///< its table entry (g and closed live there)
   };
+  // Search state per visited voxel, keyed by voxel: a probe touches one cache line, and the hot
+  // "closed or no better" test never reads the node pool.
   struct Entry {
+    double g = 0.0;
+    VoxelKey key{};
     std::uint32_t generation = 0;
     std::int32_t node = -1;
+    bool closed = false;
   };
   struct Move {
     std::int32_t dx, dy, dz;
@@ -253,69 +265,80 @@ class AStarPlanner {
       generation_ = 1;
     }
   }
+  // Locality-preserving: the 4x4x4 voxel brick picks a 64-slot group at random, the voxel its slot
+  // in the group, so the 26 neighbours of a node are mostly probed within a few KB of each other.
   static std::size_t hash(const VoxelKey& k) {
-    std::uint64_t h = static_cast<std::uint32_t>(k.x) * 0x9E3779B97F4A7C15ull;
-    h ^= static_cast<std::uint32_t>(k.y) * 0xC2B2AE3D27D4EB4Full;
-    h ^= static_cast<std::uint32_t>(k.z) * 0x165667B19E3779F9ull;
+    const auto bx = static_cast<std::uint32_t>(k.x) >> 2, by = static_cast<std::uint32_t>(k.y) >> 2,
+               bz = static_cast<std::uint32_t>(k.z) >> 2;
+    std::uint64_t h = bx * 0x9E3779B97F4A7C15ull;
+    h ^= by * 0xC2B2AE3D27D4EB4Full;
+    h ^= bz * 0x165667B19E3779F9ull;
     h ^= h >> 29;
-    return static_cast<std::size_t>(h) & (kTable - 1);
+    const auto in_brick = (static_cast<std::uint32_t>(k.x) & 3u) | ((static_cast<std::uint32_t>(k.y) & 3u) << 2) |
+                          ((static_cast<std::uint32_t>(k.z) & 3u) << 4);
+    return (static_cast<std::size_t>(h << 6) | in_brick) & (kTable - 1);
   }
-  std::int32_t lookup(const VoxelKey& k) const {
+  /// Slot of key k: where it is (*hit = true) or the free slot where it goes.
+  std::size_t probe(const VoxelKey& k, bool* hit) const {
     for (std::size_t i = hash(k);; i = (i + 1) & (kTable - 1)) {
       const Entry& e = table_[i];
-      if (e.generation != generation_) return -1;
-      if (nodes_[static_cast<std::size_t>(e.node)].key == k) return e.node;
+      if (e.generation != generation_) {
+        *hit = false;
+        return i;
+      }
+      if (e.key == k) {
+        *hit = true;
+        return i;
+      }
     }
   }
-  std::int32_t add_node(const VoxelKey& k, double g, std::int32_t parent, double h) {
+  std::int32_t add_node(std::size_t slot, const VoxelKey& k, double g, std::int32_t parent) {
     const auto id = static_cast<std::int32_t>(node_count_);
-    nodes_[node_count_++] = Node{k, g, h, parent, 0, false};
-    std::size_t i = hash(k);
-    while (table_[i].generation == generation_) i = (i + 1) & (kTable - 1);
-    table_[i] = Entry{generation_, id};
+    nodes_[node_count_++] = Node{k, parent, 0, static_cast<std::uint32_t>(slot)};
+    table_[slot] = Entry{g, k, generation_, id, false};
     return id;
   }
 
   // ---- indexed binary min-heap on f = g + h, ties to larger g ----
-  bool before(std::int32_t a, std::int32_t b) const {
-    const Node& na = nodes_[static_cast<std::size_t>(a)];
-    const Node& nb = nodes_[static_cast<std::size_t>(b)];
-    const double fa = na.g + na.h;
-    const double fb = nb.g + nb.h;
-    return fa < fb || (fa == fb && na.g > nb.g);
-  }
-  void place(std::size_t pos, std::int32_t v) {
-    heap_[pos] = v;
-    nodes_[static_cast<std::size_t>(v)].heap_pos = static_cast<std::uint32_t>(pos);
+  // f and g live in the heap entries so comparisons never touch the node pool.
+  struct HeapEntry {
+    double f;
+    double g;
+    std::int32_t node;
+  };
+  static bool before(const HeapEntry& a, const HeapEntry& b) { return a.f < b.f || (a.f == b.f && a.g > b.g); }
+  void place(std::size_t pos, const HeapEntry& e) {
+    heap_[pos] = e;
+    nodes_[static_cast<std::size_t>(e.node)].heap_pos = static_cast<std::uint32_t>(pos);
   }
   void sift_up(std::size_t pos) {
-    const std::int32_t v = heap_[pos];
+    const HeapEntry e = heap_[pos];
     while (pos > 0) {
       const std::size_t parent = (pos - 1) / 2;
-      if (!before(v, heap_[parent])) break;
+      if (!before(e, heap_[parent])) break;
       place(pos, heap_[parent]);
       pos = parent;
     }
-    place(pos, v);
+    place(pos, e);
   }
   void sift_down(std::size_t pos) {
-    const std::int32_t v = heap_[pos];
+    const HeapEntry e = heap_[pos];
     for (;;) {
       std::size_t c = 2 * pos + 1;
       if (c >= heap_size_) break;
       if (c + 1 < heap_size_ && before(heap_[c + 1], heap_[c])) ++c;
-      if (!before(heap_[c], v)) break;
+      if (!before(heap_[c], e)) break;
       place(pos, heap_[c]);
       pos = c;
     }
-    place(pos, v);
+    place(pos, e);
   }
-  void heap_push(std::int32_t v) {
-    heap_[heap_size_] = v;
+  void heap_push(std::int32_t v, double f, double g) {
+    heap_[heap_size_] = HeapEntry{f, g, v};
     sift_up(heap_size_++);
   }
   std::int32_t heap_pop() {
-    const std::int32_t top = heap_[0];
+    const std::int32_t top = heap_[0].node;
     --heap_size_;
     if (heap_size_ > 0) {
       heap_[0] = heap_[heap_size_];
@@ -323,14 +346,19 @@ class AStarPlanner {
     }
     return top;
   }
-  void heap_decrease(std::int32_t v) { sift_up(nodes_[static_cast<std::size_t>(v)].heap_pos); }
+  void heap_decrease(std::int32_t v, double f, double g) {
+    const std::size_t pos = nodes_[static_cast<std::size_t>(v)].heap_pos;
+    heap_[pos].f = f;
+    heap_[pos].g = g;
+    sift_up(pos);
+  }
 
   /// Writes start, chain centres (shortened or not) and the goal. False if `path` overflowed.
   template <typename Map, std::size_t P>
   bool emit_path(const Map& map, const Vec3& start, const Vec3* goal, std::size_t n, bool shorten,
                  StaticVector<Vec3, P>& path) const {
     const double res = map.resolution();
-    const auto centre = [&](std::size_t i) { return center_of(nodes_[static_cast<std::size_t>(heap_[i])].key, res); };
+    const auto centre = [&](std::size_t i) { return center_of(nodes_[static_cast<std::size_t>(heap_[i].node)].key, res); };
     if (path.push_back(start) != ContainerStatus::kOk) return false;
     if (!shorten) {
       for (std::size_t i = 1; i < n; ++i)
@@ -359,7 +387,7 @@ class AStarPlanner {
   std::size_t node_count_ = 0;
   std::size_t heap_size_ = 0;
   std::array<Node, MaxNodes> nodes_;
-  std::array<std::int32_t, MaxNodes> heap_;
+  std::array<HeapEntry, MaxNodes> heap_;
   std::array<Entry, kTable> table_;
 };
 

@@ -12,11 +12,13 @@
 // a miss (a per-voxel scan stamp does the dedup without any set). Returns inside a known
 // neighbour robot are not hits, but their beam still clears free space up to the return.
 //
-// Occupied voxels are counted per 4^3 block of storage, so queries skip empty space.
+// Each 4^3 block of storage keeps a 64-bit mask of its occupied voxels, so queries visit only
+// occupied voxels (and skip empty space a block at a time).
 // The object is large (2 bytes per voxel: 4.8 MB at the default 200 x 200 x 60): create it once at
 // init (std::make_unique, static storage or an InitArena) and never copy it.
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -74,6 +76,7 @@ class LocalMap {
   static_assert(NX % kEdge == 0 && NY % kEdge == 0 && NZ % kEdge == 0,
                 "local map dimensions must be multiples of kLocalMapSummaryEdge");
   static_assert(NX < (1u << 20) && NY < (1u << 20) && NZ < (1u << 20), "local map too large");
+  static_assert(cap::kLocalMapSummaryEdge == 4, "the occupancy mask is one 64-bit word per 4^3 block");
 
  public:
   static constexpr std::size_t kCellsX = NX;
@@ -102,7 +105,7 @@ class LocalMap {
   void clear() {
     std::fill(values_.begin(), values_.end(), kUnknownLogOdds);
     std::fill(stamps_.begin(), stamps_.end(), std::uint8_t{0});
-    std::fill(block_occupied_.begin(), block_occupied_.end(), std::uint16_t{0});
+    std::fill(block_mask_.begin(), block_mask_.end(), std::uint64_t{0});
     occupied_total_ = 0;
     scan_id_ = 0;
   }
@@ -260,11 +263,14 @@ class LocalMap {
   static std::size_t slot(std::int32_t k, std::size_t n) {
     return static_cast<std::size_t>(detail::pos_mod(k, static_cast<std::int32_t>(n)));
   }
-  static std::size_t block_of_index(std::size_t idx) {
+  /// Flips the occupancy bit of slot idx in its block mask.
+  void toggle_occupied(std::size_t idx) {
     const std::size_t sx = idx % NX;
     const std::size_t sy = (idx / NX) % NY;
     const std::size_t sz = idx / (NX * NY);
-    return sx / kEdge + kBX * (sy / kEdge + kBY * (sz / kEdge));
+    const std::size_t block = sx / kEdge + kBX * (sy / kEdge + kBY * (sz / kEdge));
+    const std::size_t bit = sx % kEdge + kEdge * (sy % kEdge + kEdge * (sz % kEdge));
+    block_mask_[block] ^= std::uint64_t{1} << bit;
   }
 
   Return classify(const Vec3& o, const Vec3& p, std::span<const NeighbourSphere> exclude) const {
@@ -297,12 +303,10 @@ class LocalMap {
     const bool was = old != kUnknownLogOdds && old > lo_.occupied_threshold;
     const bool now = nv > static_cast<int>(lo_.occupied_threshold);
     if (was != now) {
-      std::uint16_t& c = block_occupied_[block_of_index(idx)];
+      toggle_occupied(idx);
       if (now) {
-        ++c;
         ++occupied_total_;
       } else {
-        --c;
         --occupied_total_;
       }
     }
@@ -311,7 +315,7 @@ class LocalMap {
   void forget(std::size_t idx) {
     const std::int8_t old = values_[idx];
     if (old != kUnknownLogOdds && old > lo_.occupied_threshold) {
-      --block_occupied_[block_of_index(idx)];
+      toggle_occupied(idx);
       --occupied_total_;
     }
     values_[idx] = kUnknownLogOdds;
@@ -367,7 +371,7 @@ class LocalMap {
 
   void clear_all_values() {
     std::fill(values_.begin(), values_.end(), kUnknownLogOdds);
-    std::fill(block_occupied_.begin(), block_occupied_.end(), std::uint16_t{0});
+    std::fill(block_mask_.begin(), block_mask_.end(), std::uint64_t{0});
     occupied_total_ = 0;
   }
 
@@ -415,49 +419,100 @@ class LocalMap {
     };
     constexpr auto E = static_cast<std::int32_t>(kEdge);
     const double block_len = res * static_cast<double>(kEdge);
-    for (std::int32_t bz = detail::floor_div(a0[2], E); bz <= detail::floor_div(a1[2], E); ++bz) {
-      for (std::int32_t by = detail::floor_div(a0[1], E); by <= detail::floor_div(a1[1], E); ++by) {
-        for (std::int32_t bx = detail::floor_div(a0[0], E); bx <= detail::floor_div(a1[0], E); ++bx) {
-          const std::size_t sb = slot(bx * E, NX) / kEdge + kBX * (slot(by * E, NY) / kEdge + kBY * (slot(bz * E, NZ) / kEdge));
-          if (block_occupied_[sb] == 0) continue;
-          // Lower bound of the distance from ref to any centre of this world block.
-          const Vec3 bmin(static_cast<double>(bx) * block_len, static_cast<double>(by) * block_len,
-                          static_cast<double>(bz) * block_len);
-          const Vec3 bmax = bmin + Vec3::Constant(block_len);
-          const double gap2 = (bmin - ref).cwiseMax(ref - bmax).cwiseMax(0.0).squaredNorm();
-          if (r2 >= 0.0 && gap2 > r2) continue;
-          if (out.full() && gap2 >= (out.front() - ref).squaredNorm()) {
-            truncated = true;  // the block may hold farther voxels of the region
-            continue;
-          }
-          const std::int32_t x0 = std::max(bx * E, a0[0]), x1 = std::min(bx * E + E - 1, a1[0]);
-          const std::int32_t y0 = std::max(by * E, a0[1]), y1 = std::min(by * E + E - 1, a1[1]);
-          const std::int32_t z0 = std::max(bz * E, a0[2]), z1 = std::min(bz * E + E - 1, a1[2]);
-          for (std::int32_t z = z0; z <= z1; ++z) {
-            for (std::int32_t y = y0; y <= y1; ++y) {
-              const std::size_t row = NX * (slot(y, NY) + NY * slot(z, NZ));
-              for (std::int32_t x = x0; x <= x1; ++x) {
-                const std::int8_t v = values_[row + slot(x, NX)];
-                if (v == kUnknownLogOdds || v <= lo_.occupied_threshold) continue;
-                const Vec3 c = center_of(VoxelKey{x, y, z}, res);
-                if (r2 >= 0.0 && (c - ref).squaredNorm() > r2) continue;
-                ++qr.found;
-                if (!out.full()) {
-                  (void)out.push_back(c);
-                  if (out.full()) std::make_heap(out.begin(), out.end(), farther);
-                } else if ((c - ref).squaredNorm() < (out.front() - ref).squaredNorm()) {
-                  std::pop_heap(out.begin(), out.end(), farther);
-                  out.back() = c;
-                  std::push_heap(out.begin(), out.end(), farther);
-                }
-              }
-            }
+    const auto visit_block = [&](std::int32_t bx, std::int32_t by, std::int32_t bz) {
+      // An aligned world block maps to kEdge consecutive slots per axis (N is a multiple of kEdge).
+      const std::size_t sb = slot(bx * E, NX) / kEdge + kBX * (slot(by * E, NY) / kEdge + kBY * (slot(bz * E, NZ) / kEdge));
+      std::uint64_t mask = block_mask_[sb];
+      if (mask == 0) return;
+      // Lower bound of the distance from ref to any centre of this world block.
+      const Vec3 bmin(static_cast<double>(bx) * block_len, static_cast<double>(by) * block_len,
+                      static_cast<double>(bz) * block_len);
+      const Vec3 bmax = bmin + Vec3::Constant(block_len);
+      const double gap2 = (bmin - ref).cwiseMax(ref - bmax).cwiseMax(0.0).squaredNorm();
+      if (r2 >= 0.0 && gap2 > r2) return;
+      if (out.full() && gap2 >= (out.front() - ref).squaredNorm()) {
+        truncated = true;  // the block may hold farther voxels of the region
+        return;
+      }
+      // Occupied voxels only: bit i + 4 j + 16 k is the voxel (bx*4 + i, by*4 + j, bz*4 + k) (the
+      // slot of a key within an aligned block is its offset in the block). Keys outside [a0, a1]
+      // (outside the region or the window) are skipped.
+      while (mask != 0) {
+        const int bit = std::countr_zero(mask);
+        mask &= mask - 1;
+        const std::int32_t x = bx * E + (bit & 3), y = by * E + ((bit >> 2) & 3), z = bz * E + (bit >> 4);
+        if (x < a0[0] || x > a1[0] || y < a0[1] || y > a1[1] || z < a0[2] || z > a1[2]) continue;
+        const Vec3 c = center_of(VoxelKey{x, y, z}, res);
+        const double d2 = (c - ref).squaredNorm();
+        if (r2 >= 0.0 && d2 > r2) continue;
+        ++qr.found;
+        if (!out.full()) {
+          (void)out.push_back(c);
+          if (out.full()) std::make_heap(out.begin(), out.end(), farther);
+        } else if (d2 < (out.front() - ref).squaredNorm()) {
+          replace_top(out.data(), M, ref, c, d2);
+        }
+      }
+    };
+    // Blocks in shells of growing Chebyshev distance from ref's block: near voxels fill the heap
+    // first, and once it is full the remaining shells (all farther than the heap top) are skipped.
+    std::array<std::int32_t, 3> b0{};
+    std::array<std::int32_t, 3> b1{};
+    std::array<std::int32_t, 3> cb{};
+    std::int32_t shells = 0;
+    for (std::size_t ax = 0; ax < 3; ++ax) {
+      b0[ax] = detail::floor_div(a0[ax], E);
+      b1[ax] = detail::floor_div(a1[ax], E);
+      cb[ax] = std::clamp(static_cast<std::int32_t>(std::floor(ref[static_cast<Eigen::Index>(ax)] / block_len)), b0[ax], b1[ax]);
+      shells = std::max({shells, cb[ax] - b0[ax], b1[ax] - cb[ax]});
+    }
+    for (std::int32_t sh = 0; sh <= shells; ++sh) {
+      if (sh >= 2 && out.full()) {
+        const double inner = static_cast<double>(sh - 1) * block_len;
+        if (inner * inner >= (out.front() - ref).squaredNorm()) {
+          truncated = true;
+          break;
+        }
+      }
+      for (std::int32_t dz = -sh; dz <= sh; ++dz) {
+        const std::int32_t bz = cb[2] + dz;
+        if (bz < b0[2] || bz > b1[2]) continue;
+        for (std::int32_t dy = -sh; dy <= sh; ++dy) {
+          const std::int32_t by = cb[1] + dy;
+          if (by < b0[1] || by > b1[1]) continue;
+          const bool face = dz == -sh || dz == sh || dy == -sh || dy == sh;
+          for (std::int32_t dx = -sh; dx <= sh; dx += (face || sh == 0) ? 1 : 2 * sh) {
+            const std::int32_t bx = cb[0] + dx;
+            if (bx < b0[0] || bx > b1[0]) continue;
+            visit_block(bx, by, bz);
           }
         }
       }
     }
     if (truncated || qr.found > M) qr.status = MapStatus::kTruncated;
     return qr;
+  }
+
+  /// Max-heap (on distance to ref) of n points: replaces the top by c (distance^2 d2) and sifts it
+  /// down; one pass instead of std::pop_heap + std::push_heap.
+  static void replace_top(Vec3* h, std::size_t n, const Vec3& ref, const Vec3& c, double d2) {
+    std::size_t pos = 0;
+    for (;;) {
+      std::size_t child = 2 * pos + 1;
+      if (child >= n) break;
+      double dc = (h[child] - ref).squaredNorm();
+      if (child + 1 < n) {
+        const double dr = (h[child + 1] - ref).squaredNorm();
+        if (dr > dc) {
+          ++child;
+          dc = dr;
+        }
+      }
+      if (dc <= d2) break;
+      h[pos] = h[child];
+      pos = child;
+    }
+    h[pos] = c;
   }
 
   LocalMapConfig config_;
@@ -470,7 +525,7 @@ class LocalMap {
   std::size_t occupied_total_ = 0;
   std::array<std::int8_t, kVoxels> values_;
   std::array<std::uint8_t, kVoxels> stamps_;
-  std::array<std::uint16_t, kBX * kBY * kBZ> block_occupied_;
+  std::array<std::uint64_t, kBX * kBY * kBZ> block_mask_;
 };
 
 }  // namespace irbl::map
