@@ -20,3 +20,5 @@ if(TARGET test_cell_alloc AND (IRBL_SANITIZE OR CMAKE_BUILD_TYPE STREQUAL "Debug
   target_compile_definitions(test_cell_alloc PRIVATE IRBL_CELL_ALLOC_CIRI_STEPS=300 IRBL_CELL_ALLOC_STEPS=2500
                                                      IRBL_CELL_ALLOC_SPACING=1.0)
 endif()
+# Multi-robot toy loop (seeded property loops, host-only: ~3k cell steps).
+irbl_add_test(test_cell_swarm SOURCES cell_swarm_test.cpp LIBS ${IRBL_CELL_TEST_LIBS} LABEL unit)
