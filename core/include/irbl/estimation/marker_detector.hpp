@@ -1,0 +1,97 @@
+#pragma once
+// Neighbour detection from retro-reflective marker returns (the paper's relative localisation,
+// sec. VI: robots carry reflective markers, the LiDAR sees them as high-reflectivity returns).
+//
+// 1. keep returns with reflectivity >= threshold (at most cap::kMaxMarkerPoints; extra ones are
+//    counted and dropped);
+// 2. Euclidean clustering (single linkage, distance <= cluster_tolerance) with union-find over a
+//    sweep in x: O(n log n + n w) time, fixed memory;
+// 3. one detection per cluster with min_points <= size and extent <= max_cluster_extent (larger
+//    reflective things are not robots);
+// 4. bias correction: a LiDAR only sees the half of the marker sphere facing it, so the mean of
+//    the returns lies in front of the centre. For a sphere of radius r sampled uniformly in angle
+//    from afar (the returns are then uniform over the projected disc), a return at disc radius rho
+//    lies sqrt(r^2 - rho^2) in front of the centre, whose mean over the disc is 2r/3. The centroid
+//    is therefore moved 2r/3 (bias_gain * marker_radius) away from the sensor along the line of
+//    sight. Exact in expectation for any number of returns, so it also holds for 1-point clusters.
+// 5. at range the returns on one marker are sparse and may form several clusters: clusters whose
+//    corrected centres are within merge_gain * marker_radius are merged (point-weighted).
+#include <cstdint>
+#include <span>
+
+#include "irbl/config/capacities.hpp"
+#include "irbl/estimation/scan_point.hpp"
+#include "irbl/geometry/types.hpp"
+#include "irbl/support/static_vector.hpp"
+
+namespace irbl::estimation {
+
+struct MarkerDetectorConfig {
+  double reflectivity_threshold = 150.0;  ///< Livox: > 150 is retro-reflective
+  double cluster_tolerance = 0.35;        ///< m, single-linkage distance
+  std::uint32_t min_points = 1;           ///< smallest cluster reported
+  double max_cluster_extent = 1.5;        ///< m, bounding-box diagonal of a robot's returns
+  double min_range = 0.3;                 ///< m, returns closer than this are the robot itself
+  double marker_radius = 0.2;             ///< m, radius of the marker sphere (bias correction)
+  double bias_gain = 2.0 / 3.0;           ///< correction = bias_gain * marker_radius (see above)
+  /// Clusters whose corrected centres are closer than merge_gain * marker_radius (2r: the patches can sit on
+  /// opposite rims of the visible disc) are one marker
+  /// seen as separate patches (sparse returns at range); two robot markers that close would touch.
+  double merge_gain = 2.0;
+};
+
+struct MarkerDetection {
+  Vec3 position = Vec3::Zero();   ///< corrected centre estimate
+  Vec3 centroid = Vec3::Zero();   ///< raw mean of the returns
+  std::uint32_t points = 0;
+  double range = 0.0;             ///< sensor to centroid
+  std::int64_t t_ns = 0;          ///< mean capture time of the returns
+};
+
+using MarkerDetections = StaticVector<MarkerDetection, cap::kMaxMarkerDetections>;
+
+enum class DetectorStatus : std::uint8_t {
+  kOk = 0,
+  kBadInput,             ///< non-finite sensor origin or config
+  kTooManyPoints,        ///< more bright returns than kMaxMarkerPoints (rest ignored)
+  kTooManyDetections,    ///< more clusters than kMaxMarkerDetections (nearest kept)
+};
+
+constexpr const char* to_string(DetectorStatus s) {
+  switch (s) {
+    case DetectorStatus::kOk: return "ok";
+    case DetectorStatus::kBadInput: return "bad_input";
+    case DetectorStatus::kTooManyPoints: return "too_many_points";
+    case DetectorStatus::kTooManyDetections: return "too_many_detections";
+  }
+  return "unknown";
+}
+
+class MarkerDetector {
+ public:
+  explicit MarkerDetector(const MarkerDetectorConfig& cfg = {}) : cfg_(cfg) {}
+  [[nodiscard]] const MarkerDetectorConfig& config() const { return cfg_; }
+
+  /// Detections in the frame of `points` (sensor_origin in the same frame). Non-finite points are
+  /// skipped. Never allocates.
+  [[nodiscard]] DetectorStatus detect(std::span<const ScanPoint> points, const Vec3& sensor_origin, MarkerDetections* out);
+
+ private:
+  std::uint32_t find(std::uint32_t i);
+
+  MarkerDetectorConfig cfg_;
+  // Work arrays sized at compile time (members: make the detector once at init).
+  StaticVector<std::uint32_t, cap::kMaxMarkerPoints> bright_;  // indices into points
+  std::uint32_t parent_[cap::kMaxMarkerPoints] = {};
+  std::int32_t slot_[cap::kMaxMarkerPoints] = {};
+  struct Acc {
+    Vec3 sum = Vec3::Zero();
+    Vec3 lo = Vec3::Zero();
+    Vec3 hi = Vec3::Zero();
+    double t_sum = 0.0;
+    std::uint32_t n = 0;
+  };
+  Acc acc_[cap::kMaxMarkerPoints];
+};
+
+}  // namespace irbl::estimation

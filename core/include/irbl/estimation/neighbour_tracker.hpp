@@ -1,0 +1,105 @@
+#pragma once
+// Constant-velocity Kalman filter per neighbour track (the paper's relative localisation "fusing
+// observations using a Kalman filter", sec. VI), with gating, greedy nearest-neighbour
+// association, track birth / confirmation / deletion, at most cap::kMaxNeighbours tracks.
+//
+// Model per axis: x = [p, v], p' = p + v dt, v' = v, white-noise acceleration of spectral density
+// q = accel_noise^2: Q = q [dt^3/3, dt^2/2; dt^2/2, dt]; measurement z = p + n, n ~ N(0, meas_sigma^2).
+// With isotropic Q and R the three axes share one 2x2 covariance, so a track stores one P.
+// Gating: chi-square on the 3-D innovation, d^2 = |z - p|^2 / (P_pp + R) <= gate_chi2 and
+// |z - p| <= gate_max_dist. Association: pairs sorted by d^2, taken greedily (each track and each
+// detection at most once). Unassociated detections start tentative tracks; a track is confirmed
+// after confirm_hits updates (none is born within birth_exclusion of a live track); tentative tracks die after max_tentative_misses consecutive misses,
+// any track when not updated for max_coast_s. A false positive thus needs confirm_hits
+// consistent returns to reach the cell; a missed frame only makes a track coast.
+#include <cstdint>
+#include <span>
+
+#include "irbl/config/capacities.hpp"
+#include "irbl/estimation/marker_detector.hpp"
+#include "irbl/geometry/types.hpp"
+#include "irbl/support/static_vector.hpp"
+
+namespace irbl::estimation {
+
+struct TrackerConfig {
+  double accel_noise = 1.5;       ///< m/s^2 (sqrt of the white-noise acceleration density)
+  double meas_sigma = 0.10;       ///< m, per-axis detection noise
+  double init_vel_sigma = 2.0;    ///< m/s, velocity prior of a new track
+  double gate_chi2 = 16.27;       ///< chi-square 3 dof, 99.9 %
+  double gate_max_dist = 2.0;     ///< m
+  std::uint32_t confirm_hits = 3;
+  std::uint32_t max_tentative_misses = 2;
+  double max_coast_s = 1.0;       ///< s without an update before a track is dropped
+  /// No track is born closer than this to an existing track (a second patch of a marker that is
+  /// already tracked); robots closer than this would be in collision.
+  double birth_exclusion = 0.5;   ///< m
+};
+
+struct NeighbourTrack {
+  std::uint32_t id = 0;
+  Vec3 p = Vec3::Zero();
+  Vec3 v = Vec3::Zero();
+  double P_pp = 0.0, P_pv = 0.0, P_vv = 0.0;  ///< per-axis covariance (shared by x, y, z)
+  double t = 0.0;              ///< time of the state (s)
+  double last_update = 0.0;    ///< time of the last associated detection (s)
+  std::uint32_t hits = 0;
+  std::uint32_t misses = 0;    ///< consecutive updates without a detection
+  bool confirmed = false;
+};
+
+struct NeighbourEstimate {
+  std::uint32_t id = 0;
+  Vec3 position = Vec3::Zero();
+  Vec3 velocity = Vec3::Zero();
+  double position_sigma = 0.0;  ///< per-axis 1-sigma
+};
+
+using NeighbourEstimates = StaticVector<NeighbourEstimate, cap::kMaxNeighbours>;
+
+enum class TrackerStatus : std::uint8_t {
+  kOk = 0,
+  kBadInput,       ///< non-finite time, time going back, or non-finite detection (skipped)
+  kOverCapacity,   ///< a new track could not be started: kMaxNeighbours tracks alive
+};
+
+constexpr const char* to_string(TrackerStatus s) {
+  switch (s) {
+    case TrackerStatus::kOk: return "ok";
+    case TrackerStatus::kBadInput: return "bad_input";
+    case TrackerStatus::kOverCapacity: return "over_capacity";
+  }
+  return "unknown";
+}
+
+class NeighbourTracker {
+ public:
+  explicit NeighbourTracker(const TrackerConfig& cfg = {}) : cfg_(cfg) {}
+  [[nodiscard]] const TrackerConfig& config() const { return cfg_; }
+
+  /// One frame of detections taken at time t_s (seconds, non-decreasing). Never allocates.
+  [[nodiscard]] TrackerStatus update(double t_s, std::span<const MarkerDetection> detections);
+  /// Confirmed tracks extrapolated (constant velocity) to t_s; the tracks are not changed.
+  void estimates(double t_s, NeighbourEstimates* out) const;
+  [[nodiscard]] std::span<const NeighbourTrack> tracks() const { return tracks_.span(); }
+  void reset() {
+    tracks_.clear();
+    last_t_ = -1e300;
+  }
+
+ private:
+  void predict(NeighbourTrack& tr, double t) const;
+
+  TrackerConfig cfg_;
+  StaticVector<NeighbourTrack, cap::kMaxNeighbours> tracks_;
+  std::uint32_t next_id_ = 1;
+  double last_t_ = -1e300;
+  struct Pair {
+    double d2;
+    std::uint16_t track;
+    std::uint16_t det;
+  };
+  StaticVector<Pair, cap::kMaxNeighbours * cap::kMaxMarkerDetections> pairs_;
+};
+
+}  // namespace irbl::estimation

@@ -1,0 +1,124 @@
+#include "irbl/estimation/neighbour_tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace irbl::estimation {
+
+void NeighbourTracker::predict(NeighbourTrack& tr, double t) const {
+  const double dt = t - tr.t;
+  if (!(dt > 0.0)) return;
+  const double q = cfg_.accel_noise * cfg_.accel_noise;
+  // P' = F P F^T + Q with F = [1 dt; 0 1].
+  const double pp = tr.P_pp + 2.0 * dt * tr.P_pv + dt * dt * tr.P_vv + q * dt * dt * dt / 3.0;
+  const double pv = tr.P_pv + dt * tr.P_vv + q * dt * dt / 2.0;
+  const double vv = tr.P_vv + q * dt;
+  tr.p += dt * tr.v;
+  tr.P_pp = pp;
+  tr.P_pv = pv;
+  tr.P_vv = vv;
+  tr.t = t;
+}
+
+TrackerStatus NeighbourTracker::update(double t_s, std::span<const MarkerDetection> detections) {
+  if (!std::isfinite(t_s) || t_s < last_t_) return TrackerStatus::kBadInput;
+  last_t_ = t_s;
+  TrackerStatus status = TrackerStatus::kOk;
+  const double R = cfg_.meas_sigma * cfg_.meas_sigma;
+
+  for (NeighbourTrack& tr : tracks_) predict(tr, t_s);
+
+  // Gate every (track, detection) pair.
+  pairs_.clear();
+  const std::size_t nd = std::min(detections.size(), cap::kMaxMarkerDetections);
+  bool det_used[cap::kMaxMarkerDetections] = {};
+  bool det_valid[cap::kMaxMarkerDetections] = {};
+  for (std::size_t j = 0; j < nd; ++j) {
+    det_valid[j] = detections[j].position.allFinite();
+    if (!det_valid[j]) status = TrackerStatus::kBadInput;
+  }
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    const double S = tracks_[i].P_pp + R;
+    for (std::size_t j = 0; j < nd; ++j) {
+      if (!det_valid[j]) continue;
+      const double e2 = (detections[j].position - tracks_[i].p).squaredNorm();
+      const double d2 = e2 / S;
+      if (d2 <= cfg_.gate_chi2 && e2 <= cfg_.gate_max_dist * cfg_.gate_max_dist)
+        (void)pairs_.push_back({d2, static_cast<std::uint16_t>(i), static_cast<std::uint16_t>(j)});
+    }
+  }
+  std::sort(pairs_.begin(), pairs_.end(), [](const Pair& a, const Pair& b) { return a.d2 < b.d2; });
+
+  // Greedy association + Kalman update.
+  bool track_used[cap::kMaxNeighbours] = {};
+  for (const Pair& pr : pairs_) {
+    if (track_used[pr.track] || det_used[pr.det]) continue;
+    track_used[pr.track] = true;
+    det_used[pr.det] = true;
+    NeighbourTrack& tr = tracks_[pr.track];
+    const double S = tr.P_pp + R;
+    const double k0 = tr.P_pp / S;
+    const double k1 = tr.P_pv / S;
+    const Vec3 y = detections[pr.det].position - tr.p;
+    tr.p += k0 * y;
+    tr.v += k1 * y;
+    const double pp = (1.0 - k0) * tr.P_pp;
+    const double pv = (1.0 - k0) * tr.P_pv;
+    const double vv = tr.P_vv - k1 * tr.P_pv;
+    tr.P_pp = pp;
+    tr.P_pv = pv;
+    tr.P_vv = vv;
+    tr.last_update = t_s;
+    ++tr.hits;
+    tr.misses = 0;
+    if (tr.hits >= cfg_.confirm_hits) tr.confirmed = true;
+  }
+
+  // Misses and deletion (swap_erase: walk backwards so indices stay valid).
+  for (std::size_t k = tracks_.size(); k-- > 0;) {
+    NeighbourTrack& tr = tracks_[k];
+    if (track_used[k]) continue;
+    ++tr.misses;
+    const bool drop_tentative = !tr.confirmed && tr.misses > cfg_.max_tentative_misses;
+    const bool drop_stale = t_s - tr.last_update > cfg_.max_coast_s;
+    if (drop_tentative || drop_stale) (void)tracks_.swap_erase(k);
+  }
+
+  // Births.
+  for (std::size_t j = 0; j < nd; ++j) {
+    if (det_used[j] || !det_valid[j]) continue;
+    bool near_track = false;
+    for (const NeighbourTrack& other : tracks_)
+      near_track = near_track || (other.p - detections[j].position).squaredNorm() < cfg_.birth_exclusion * cfg_.birth_exclusion;
+    if (near_track) continue;
+    NeighbourTrack tr;
+    tr.id = next_id_;
+    tr.p = detections[j].position;
+    tr.v = Vec3::Zero();
+    tr.P_pp = R;
+    tr.P_pv = 0.0;
+    tr.P_vv = cfg_.init_vel_sigma * cfg_.init_vel_sigma;
+    tr.t = t_s;
+    tr.last_update = t_s;
+    tr.hits = 1;
+    tr.confirmed = cfg_.confirm_hits <= 1;
+    if (tracks_.push_back(tr) != ContainerStatus::kOk) {
+      status = TrackerStatus::kOverCapacity;
+      break;
+    }
+    ++next_id_;
+  }
+  return status;
+}
+
+void NeighbourTracker::estimates(double t_s, NeighbourEstimates* out) const {
+  out->clear();
+  for (const NeighbourTrack& tr : tracks_) {
+    if (!tr.confirmed) continue;
+    NeighbourTrack x = tr;
+    predict(x, t_s);
+    (void)out->push_back({x.id, x.p, x.v, std::sqrt(std::max(0.0, x.P_pp))});
+  }
+}
+
+}  // namespace irbl::estimation

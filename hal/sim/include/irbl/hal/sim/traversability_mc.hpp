@@ -1,0 +1,53 @@
+#pragma once
+// World-side Monte Carlo traversability, eq. (8) of the paper: tau = (1/n) sum_l d_l, where d_l is
+// the straight-line distance a robot sphere of radius delta travels from a random collision-free
+// start in a random direction until it touches an obstacle. Written to the definition so it can be
+// compared with the map module's tau when that lands.
+//
+// Choices (configurable, stored with every tau in the world file):
+//  - starts are uniform in a box (or disc) region (the obstacle field), redrawn until the sphere is free
+//    (distance to every obstacle >= delta and, with the ground on, height >= delta);
+//  - directions are horizontal (planar = true, the robots fly at roughly constant height) or
+//    uniform on the sphere (planar = false, then the ground also stops a trial);
+//  - a trial stops at `cap` metres (open space would otherwise count without bound);
+//  - travel is sphere-traced on the exact distance field, stopping within `contact_tol` of contact.
+#include <cstdint>
+
+#include "irbl/hal/sim/world.hpp"
+
+namespace irbl::hal::sim {
+
+struct TauConfig {
+  double delta = 0.2;           ///< robot radius (m)
+  std::uint64_t trials = 2000;  ///< n of eq. (8)
+  std::uint64_t seed = 1;
+  double cap = 20.0;            ///< longest distance one trial counts (m)
+  Vec3 region_lo = Vec3(-10.0, -10.0, 1.0);
+  Vec3 region_hi = Vec3(10.0, 10.0, 3.0);
+  /// > 0: starts are drawn in the x-y disc of this radius around the region's centre (the
+  /// crossing-obstacles field is a disc); 0: in the whole box.
+  double region_disc_radius = 0.0;
+  bool planar = true;
+  double contact_tol = 1e-3;
+};
+
+struct TauResult {
+  double tau = 0.0;            ///< mean distance (m)
+  double std_error = 0.0;      ///< standard error of the mean (m)
+  std::uint64_t trials = 0;    ///< trials counted
+  std::uint64_t rejected_starts = 0;
+  bool ok = false;             ///< false: no free start could be drawn
+};
+
+/// Measures eq. (8) on an indexed world. Deterministic for a given config.
+TauResult estimate_traversability(const World& world, const TauConfig& cfg);
+
+/// Distance the sphere of radius delta travels from p along unit direction u before touching an
+/// obstacle (or the ground when include_ground), capped at cap. Exported for tests.
+double free_travel_distance(const World& world, const Vec3& p, const Vec3& u, double delta, double cap,
+                            bool include_ground, double contact_tol = 1e-3);
+
+/// Copies cfg and the result into world->tau (method "hal-sim-montecarlo").
+void record_tau(World* world, const TauConfig& cfg, const TauResult& r);
+
+}  // namespace irbl::hal::sim

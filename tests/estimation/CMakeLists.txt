@@ -1,0 +1,2 @@
+irbl_add_test(test_estimation_markers SOURCES marker_tracker_test.cpp LIBS irbl_core_estimation irbl_core_support LABEL core)
+irbl_add_test(test_estimation_mahony SOURCES mahony_filter_test.cpp LIBS irbl_core_estimation LABEL core)

@@ -1,0 +1,286 @@
+// Marker detector and neighbour tracker (core estimation) against independent oracles:
+// brute-force connected components, the closed-form visible-surface bias, a textbook 6-state
+// Kalman filter with full matrices, and seeded scenario checks of the track life cycle.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "alloc_guard.hpp"
+#include "eigen_no_malloc.hpp"
+#include "irbl/estimation/marker_detector.hpp"
+#include "irbl/estimation/neighbour_tracker.hpp"
+
+namespace {
+
+using irbl::Vec3;
+using namespace irbl::estimation;
+
+// Returns of a LiDAR at `o` on a sphere (c, r): rays drawn uniformly in solid angle inside the
+// cone that subtends the sphere, intersected with it (what a dense scan pattern produces).
+std::vector<ScanPoint> sphere_returns(std::mt19937& rng, const Vec3& o, const Vec3& c, double r, int n, double refl) {
+  std::vector<ScanPoint> pts;
+  const Vec3 w = (c - o).normalized();
+  const double D = (c - o).norm();
+  const double cos_max = std::sqrt(1.0 - (r / D) * (r / D));
+  const Vec3 u = w.unitOrthogonal();
+  const Vec3 v = w.cross(u);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  while (static_cast<int>(pts.size()) < n) {
+    const double ct = 1.0 - U(rng) * (1.0 - cos_max);
+    const double st = std::sqrt(1.0 - ct * ct);
+    const double a = 2.0 * std::numbers::pi * U(rng);
+    const Vec3 d = ct * w + st * (std::cos(a) * u + std::sin(a) * v);
+    const Vec3 oc = o - c;
+    const double b = oc.dot(d);
+    const double disc = b * b - (oc.squaredNorm() - r * r);
+    if (disc < 0.0) continue;
+    pts.push_back({o + (-b - std::sqrt(disc)) * d, refl, 0});
+  }
+  return pts;
+}
+
+TEST(MarkerDetector, ClustersEqualBruteForceConnectedComponents) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> U(-10.0, 10.0);
+  std::normal_distribution<double> N(0.0, 0.15);
+  MarkerDetectorConfig cfg;
+  cfg.merge_gain = 0.0;            // plain single linkage
+  cfg.max_cluster_extent = 1e9;
+  cfg.min_range = 0.0;
+  auto det = std::make_unique<MarkerDetector>(cfg);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<ScanPoint> pts;
+    for (int b = 0; b < 8; ++b) {  // blobs of bright points plus dim clutter
+      const Vec3 c(U(rng), U(rng), U(rng));
+      for (int k = 0; k < 12; ++k) pts.push_back({c + Vec3(N(rng), N(rng), N(rng)), 200.0, 0});
+    }
+    for (int k = 0; k < 60; ++k) pts.push_back({Vec3(U(rng), U(rng), U(rng)), k % 4 == 0 ? 220.0 : 40.0, 0});
+    MarkerDetections out;
+    ASSERT_EQ(det->detect(pts, Vec3::Zero(), &out), DetectorStatus::kOk);
+    // Oracle: BFS over the bright points, O(n^2).
+    std::vector<int> bright;
+    for (int i = 0; i < static_cast<int>(pts.size()); ++i)
+      if (pts[static_cast<std::size_t>(i)].reflectivity >= 150.0) bright.push_back(i);
+    std::vector<int> label(bright.size(), -1);
+    std::vector<int> sizes;
+    for (std::size_t s = 0; s < bright.size(); ++s) {
+      if (label[s] >= 0) continue;
+      const int id = static_cast<int>(sizes.size());
+      sizes.push_back(0);
+      std::vector<std::size_t> stack{s};
+      label[s] = id;
+      while (!stack.empty()) {
+        const std::size_t a = stack.back();
+        stack.pop_back();
+        ++sizes.back();
+        for (std::size_t b = 0; b < bright.size(); ++b)
+          if (label[b] < 0 && (pts[static_cast<std::size_t>(bright[a])].p - pts[static_cast<std::size_t>(bright[b])].p).norm() <= cfg.cluster_tolerance) {
+            label[b] = id;
+            stack.push_back(b);
+          }
+      }
+    }
+    const std::size_t expect = std::min(sizes.size(), irbl::cap::kMaxMarkerDetections);
+    ASSERT_EQ(out.size(), expect) << "trial " << trial;
+    std::vector<int> got;
+    for (const MarkerDetection& d : out) got.push_back(static_cast<int>(d.points));
+    std::sort(got.begin(), got.end());
+    std::sort(sizes.begin(), sizes.end());
+    if (sizes.size() <= irbl::cap::kMaxMarkerDetections) {
+      EXPECT_EQ(got, sizes) << "trial " << trial;
+    }
+  }
+}
+
+TEST(MarkerDetector, BiasCorrectionRemovesTheVisibleSurfaceOffset) {
+  // The mean depth of the visible cap sampled uniformly in angle is 2r/3 in front of the centre
+  // (far field); the corrected centre must be unbiased and the raw centroid biased by ~2r/3.
+  std::mt19937 rng(2);
+  const double r = 0.25;
+  MarkerDetectorConfig cfg;
+  cfg.marker_radius = r;
+  auto det = std::make_unique<MarkerDetector>(cfg);
+  const Vec3 o(0.0, 0.0, 1.0);
+  for (const Vec3& c : {Vec3(6.0, 1.0, 1.5), Vec3(-3.0, 4.0, 0.5), Vec3(0.5, -10.0, 2.0)}) {
+    Vec3 err_sum = Vec3::Zero();
+    double raw_bias = 0.0;
+    const int frames = 200;
+    for (int f = 0; f < frames; ++f) {
+      const auto pts = sphere_returns(rng, o, c, r, 6, 230.0);
+      MarkerDetections out;
+      ASSERT_EQ(det->detect(pts, o, &out), DetectorStatus::kOk);
+      ASSERT_EQ(out.size(), 1u);
+      err_sum += out[0].position - c;
+      raw_bias += (c - out[0].centroid).dot((c - o).normalized());
+    }
+    EXPECT_LT((err_sum / frames).norm(), 0.015) << c.transpose();
+    EXPECT_NEAR(raw_bias / frames, 2.0 * r / 3.0, 0.02) << c.transpose();
+  }
+}
+
+TEST(MarkerDetector, RejectsSelfReturnsLargeReflectorsAndBadInput) {
+  MarkerDetector det;
+  MarkerDetections out;
+  std::vector<ScanPoint> pts = {{Vec3(0.1, 0, 0), 250.0, 0}};  // own frame, inside min_range
+  for (int k = 0; k < 40; ++k) pts.push_back({Vec3(5.0, -1.0 + 0.05 * k, 0.0), 250.0, 0});  // a 2 m reflective sign
+  EXPECT_EQ(det.detect(pts, Vec3::Zero(), &out), DetectorStatus::kOk);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(det.detect(pts, Vec3(NAN, 0, 0), &out), DetectorStatus::kBadInput);
+  EXPECT_TRUE(out.empty());
+}
+
+// Textbook constant-velocity KF with full 6x6 matrices: the oracle for the shared-P filter.
+struct FullKf {
+  Eigen::Matrix<double, 6, 1> x;
+  Eigen::Matrix<double, 6, 6> P;
+  double t;
+  void predict(double tn, double q) {
+    const double dt = tn - t;
+    Eigen::Matrix<double, 6, 6> F = Eigen::Matrix<double, 6, 6>::Identity();
+    F.block<3, 3>(0, 3) = dt * Eigen::Matrix3d::Identity();
+    Eigen::Matrix<double, 6, 6> Q = Eigen::Matrix<double, 6, 6>::Zero();
+    Q.block<3, 3>(0, 0) = q * dt * dt * dt / 3.0 * Eigen::Matrix3d::Identity();
+    Q.block<3, 3>(0, 3) = q * dt * dt / 2.0 * Eigen::Matrix3d::Identity();
+    Q.block<3, 3>(3, 0) = q * dt * dt / 2.0 * Eigen::Matrix3d::Identity();
+    Q.block<3, 3>(3, 3) = q * dt * Eigen::Matrix3d::Identity();
+    x = F * x;
+    P = F * P * F.transpose() + Q;
+    t = tn;
+  }
+  void update(const Vec3& z, double R) {
+    Eigen::Matrix<double, 3, 6> H = Eigen::Matrix<double, 3, 6>::Zero();
+    H.block<3, 3>(0, 0) = Eigen::Matrix3d::Identity();
+    const Eigen::Matrix3d S = H * P * H.transpose() + R * Eigen::Matrix3d::Identity();
+    const Eigen::Matrix<double, 6, 3> K = P * H.transpose() * S.inverse();
+    x += K * (z - H * x);
+    P = (Eigen::Matrix<double, 6, 6>::Identity() - K * H) * P;
+  }
+};
+
+TEST(NeighbourTracker, MatchesFullMatrixKalmanFilter) {
+  TrackerConfig cfg;
+  NeighbourTracker tr(cfg);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> N(0.0, 0.08);
+  FullKf kf;
+  double ev2 = 0.0;
+  int nv = 0;
+  const double R = cfg.meas_sigma * cfg.meas_sigma;
+  const double q = cfg.accel_noise * cfg.accel_noise;
+  for (int k = 0; k < 300; ++k) {
+    const double t = 0.1 * k + 0.013 * (k % 3);  // uneven steps
+    const Vec3 truth(2.0 + 1.0 * t, -1.0 + 0.5 * t, 1.5);
+    MarkerDetection d;
+    d.position = truth + Vec3(N(rng), N(rng), N(rng));
+    ASSERT_EQ(tr.update(t, std::span(&d, 1)), TrackerStatus::kOk);
+    if (k == 0) {
+      kf.x << d.position, Vec3::Zero();
+      kf.P.setZero();
+      kf.P.block<3, 3>(0, 0) = R * Eigen::Matrix3d::Identity();
+      kf.P.block<3, 3>(3, 3) = cfg.init_vel_sigma * cfg.init_vel_sigma * Eigen::Matrix3d::Identity();
+      kf.t = t;
+    } else {
+      kf.predict(t, q);
+      kf.update(d.position, R);
+    }
+    ASSERT_EQ(tr.tracks().size(), 1u);
+    const NeighbourTrack& track = tr.tracks()[0];
+    ASSERT_LT((track.p - kf.x.head<3>()).norm(), 1e-9) << k;
+    ASSERT_LT((track.v - kf.x.tail<3>()).norm(), 1e-9) << k;
+    ASSERT_NEAR(track.P_pp, kf.P(0, 0), 1e-12);
+    ASSERT_NEAR(track.P_vv, kf.P(3, 3), 1e-12);
+    if (k >= 50) {
+      ev2 += (track.v - Vec3(1.0, 0.5, 0.0)).squaredNorm();
+      ++nv;
+    }
+  }
+  // The filter's own steady-state velocity variance bounds the real error: the truth has no
+  // acceleration and the noise (0.08) is below the assumed 0.1, so the model is pessimistic.
+  const double bound = std::sqrt(3.0 * tr.tracks()[0].P_vv);
+  std::printf("velocity RMS %.3f m/s, filter bound %.3f m/s\n", std::sqrt(ev2 / nv), bound);
+  EXPECT_LT(std::sqrt(ev2 / nv), bound);
+  NeighbourEstimates est;
+  tr.estimates(30.0, &est);
+  ASSERT_EQ(est.size(), 1u);
+}
+
+TEST(NeighbourTracker, LifeCycleFalsePositivesMissesAndCapacity) {
+  TrackerConfig cfg;
+  NeighbourTracker tr(cfg);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> U(-15.0, 15.0);
+  NeighbourEstimates est;
+  int confirmed_false = 0;
+  // Two real neighbours, detected in 80 % of frames; one isolated false positive per frame.
+  for (int k = 0; k < 200; ++k) {
+    const double t = 0.1 * k;
+    MarkerDetections dets;
+    if (rng() % 5 != 0) (void)dets.push_back({Vec3(t, 0, 2), Vec3::Zero(), 5, 0, 0});
+    if (rng() % 5 != 0) (void)dets.push_back({Vec3(0, 5 - 0.5 * t, 2), Vec3::Zero(), 5, 0, 0});
+    (void)dets.push_back({Vec3(U(rng), U(rng), U(rng)), Vec3::Zero(), 1, 0, 0});
+    ASSERT_EQ(tr.update(t, dets.span()), TrackerStatus::kOk);
+    tr.estimates(t, &est);
+    for (const NeighbourEstimate& e : est) {
+      const bool real = (e.position - Vec3(t, 0, 2)).norm() < 0.5 || (e.position - Vec3(0, 5 - 0.5 * t, 2)).norm() < 0.5;
+      confirmed_false += real ? 0 : 1;
+    }
+    if (k > 10) {
+      EXPECT_GE(est.size(), 2u) << "t = " << t;  // both real tracks survive 20 % misses
+    }
+  }
+  EXPECT_EQ(confirmed_false, 0);
+  // The neighbours vanish: the tracks coast, then die after max_coast_s.
+  ASSERT_EQ(tr.update(20.5, {}), TrackerStatus::kOk);
+  tr.estimates(20.5, &est);
+  EXPECT_EQ(est.size(), 2u);
+  ASSERT_EQ(tr.update(21.2, {}), TrackerStatus::kOk);
+  EXPECT_TRUE(tr.tracks().empty());
+  // Time going back and NaN detections are refused without damage.
+  EXPECT_EQ(tr.update(10.0, {}), TrackerStatus::kBadInput);
+  MarkerDetection bad;
+  bad.position = Vec3(NAN, 0, 0);
+  EXPECT_EQ(tr.update(21.3, std::span(&bad, 1)), TrackerStatus::kBadInput);
+  EXPECT_TRUE(tr.tracks().empty());
+  // More neighbours than kMaxNeighbours: the rest are refused, counted in the status.
+  MarkerDetections many;
+  for (int k = 0; k < 20; ++k) (void)many.push_back({Vec3(2.0 * k, 0, 0), Vec3::Zero(), 3, 0, 0});
+  EXPECT_EQ(tr.update(22.0, many.span()), TrackerStatus::kOverCapacity);
+  EXPECT_EQ(tr.tracks().size(), irbl::cap::kMaxNeighbours);
+}
+
+TEST(Estimation, DetectAndTrackDoNotAllocate) {
+  std::mt19937 rng(5);
+  auto det = std::make_unique<MarkerDetector>();
+  auto tr = std::make_unique<NeighbourTracker>();
+  std::vector<std::vector<ScanPoint>> frames;
+  for (int f = 0; f < 50; ++f) {
+    auto a = sphere_returns(rng, Vec3::Zero(), Vec3(4.0 + 0.05 * f, 1.0, 0.5), 0.2, 8, 230.0);
+    auto b = sphere_returns(rng, Vec3::Zero(), Vec3(-3.0, 2.0 - 0.05 * f, 0.0), 0.2, 5, 230.0);
+    a.insert(a.end(), b.begin(), b.end());
+    for (int k = 0; k < 500; ++k) a.push_back({Vec3(k * 0.01, 3.0, 1.0), 30.0, 0});
+    frames.push_back(a);
+  }
+  MarkerDetections out;
+  NeighbourEstimates est;
+  irbl::test::AllocGuard guard;
+  {
+    irbl::test::EigenNoMallocScope no_malloc;
+    for (int rep = 0; rep < 20; ++rep)
+      for (int f = 0; f < 50; ++f) {
+        const double t = 0.1 * (rep * 50 + f);
+        (void)det->detect(frames[static_cast<std::size_t>(f)], Vec3::Zero(), &out);
+        (void)tr->update(t, out.span());
+        tr->estimates(t, &est);
+      }
+  }
+  EXPECT_EQ(guard.allocations(), 0u);
+  EXPECT_EQ(est.size(), 2u);
+}
+
+}  // namespace
