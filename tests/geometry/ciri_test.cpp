@@ -145,6 +145,19 @@ TEST(Ciri, SegmentIntoObstacleIsPulledBack) {
   check_safe(r, sa, r.seed_b_used, pts, params.robot_radius, sa, 4.0, rng, "clipped");
 }
 
+TEST(Ciri, EmptyCloudGivesTheBounds) {
+  auto ciri = std::make_unique<Ciri>();
+  const Vec3 sa(0.5, -0.2, 0.1);
+  const Polytope b = cube(Vec3::Zero(), 2.0);
+  CiriResult r;
+  ASSERT_EQ(ciri->inflate(sa, sa + Vec3(0.3, 0, 0), std::span<const Vec3>{}, b, CiriParams{}, r), CiriStatus::kOk);
+  EXPECT_EQ(r.polytope.size(), 6u);
+  EXPECT_EQ(r.ciri_faces, 0u);
+  EXPECT_EQ(r.points_used, 0u);
+  // The MVIE of the cube is its in-ball (radius 2), up to the solver's 0.5 % log-volume gap.
+  EXPECT_NEAR(r.ellipsoid.volume() / (4.0 / 3.0 * 3.14159265358979 * 8.0), 1.0, 0.01);
+}
+
 TEST(Ciri, SeedInObstacleHoldsPosition) {
   auto ciri = std::make_unique<Ciri>();
   const Vec3 sa(1.0, 2.0, 3.0);

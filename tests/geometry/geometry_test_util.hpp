@@ -99,6 +99,7 @@ inline std::vector<Vec3> forest_cloud(std::mt19937& rng, std::size_t n_points, d
       trunks.push_back(t);
     }
   std::vector<Vec3> pts;
+  if (trunks.empty()) return pts;
   std::uniform_real_distribution<double> ang(0.0, 2.0 * 3.14159265358979323846);
   std::uniform_real_distribution<double> z(-2.0, 2.0);
   std::size_t guard = 0;
