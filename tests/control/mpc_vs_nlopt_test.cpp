@@ -17,7 +17,6 @@ using namespace irbl::control;
 using irbl::reference::mpc_reference_cost;
 using irbl::reference::mpc_reference_violation;
 
-constexpr std::size_t kN = irbl::cap::kMpcHorizon;
 
 // Random initial state inside the set the tracker keeps its states in (mpc_types.hpp):
 // |a0| <= 0.9 a_max, |v0| <= 0.9 v_max, |v0 + (a_max / j_max) a0| <= 0.9 v_max.
@@ -31,14 +30,15 @@ MpcAxisState random_state(std::mt19937& rng, const MpcChannelLimits& lim) {
   }
 }
 
-TEST(MpcVsNlopt, SameCostAndConstraintsOnRandomProblems) {
+// kProblems random problems, one random channel each, horizon kN.
+template <std::size_t kN>
+void compare_on_random_problems(int kProblems, std::uint32_t seed) {
   const MpcConfig cfg;
   auto rt = std::make_unique<MpcTracker<kN>>();
   ASSERT_EQ(rt->configure(cfg), MpcStatus::kOk);
   auto cmd = std::make_unique<MpcCommand<kN>>();
-  std::mt19937 rng(12345);
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
-  constexpr int kProblems = 1000;  // one random channel each
   int compared = 0;
   double worst_rel = 0.0;
   for (int i = 0; i < kProblems; ++i) {
@@ -85,7 +85,17 @@ TEST(MpcVsNlopt, SameCostAndConstraintsOnRandomProblems) {
     ++compared;
   }
   EXPECT_EQ(compared, kProblems);
-  std::printf("worst relative cost difference: %.3g\n", worst_rel);
+  std::printf("N = %zu: %d problems, worst relative cost difference: %.3g\n", kN, kProblems, worst_rel);
+}
+
+// SLSQP needs ~0.1 s per 40-step channel problem (with restarts), so the default horizon gets
+// 250 problems and a 16-step instantiation of the same code gets 1000 (1250 in all).
+TEST(MpcVsNlopt, DefaultHorizon250RandomProblems) {
+  compare_on_random_problems<irbl::cap::kMpcHorizon>(250, 12345);
+}
+
+TEST(MpcVsNlopt, Horizon16With1000RandomProblems) {
+  compare_on_random_problems<16>(1000, 777);
 }
 
 }  // namespace
