@@ -419,9 +419,28 @@ class LocalMap {
     };
     constexpr auto E = static_cast<std::int32_t>(kEdge);
     const double block_len = res * static_cast<double>(kEdge);
+    std::array<std::int32_t, 3> b0{};
+    std::array<std::int32_t, 3> b1{};
+    std::array<std::int32_t, 3> cb{};
+    std::int32_t shells = 0;
+    for (std::size_t ax = 0; ax < 3; ++ax) {
+      b0[ax] = detail::floor_div(a0[ax], E);
+      b1[ax] = detail::floor_div(a1[ax], E);
+      cb[ax] = std::clamp(static_cast<std::int32_t>(std::floor(ref[static_cast<Eigen::Index>(ax)] / block_len)), b0[ax], b1[ax]);
+      shells = std::max({shells, cb[ax] - b0[ax], b1[ax] - cb[ax]});
+    }
+    // Storage block of each world block of the range (no modulo in the block loop). The range lies
+    // in the window, so it spans at most kB + 1 blocks per axis.
+    std::array<std::size_t, kBX + 1> tx{};
+    std::array<std::size_t, kBY + 1> ty{};
+    std::array<std::size_t, kBZ + 1> tz{};
+    for (std::int32_t b = b0[0]; b <= b1[0]; ++b) tx[static_cast<std::size_t>(b - b0[0])] = slot(b * E, NX) / kEdge;
+    for (std::int32_t b = b0[1]; b <= b1[1]; ++b) ty[static_cast<std::size_t>(b - b0[1])] = slot(b * E, NY) / kEdge;
+    for (std::int32_t b = b0[2]; b <= b1[2]; ++b) tz[static_cast<std::size_t>(b - b0[2])] = slot(b * E, NZ) / kEdge;
     const auto visit_block = [&](std::int32_t bx, std::int32_t by, std::int32_t bz) {
       // An aligned world block maps to kEdge consecutive slots per axis (N is a multiple of kEdge).
-      const std::size_t sb = slot(bx * E, NX) / kEdge + kBX * (slot(by * E, NY) / kEdge + kBY * (slot(bz * E, NZ) / kEdge));
+      const std::size_t sb = tx[static_cast<std::size_t>(bx - b0[0])] +
+                             kBX * (ty[static_cast<std::size_t>(by - b0[1])] + kBY * tz[static_cast<std::size_t>(bz - b0[2])]);
       std::uint64_t mask = block_mask_[sb];
       if (mask == 0) return;
       // Lower bound of the distance from ref to any centre of this world block.
@@ -456,16 +475,6 @@ class LocalMap {
     };
     // Blocks in shells of growing Chebyshev distance from ref's block: near voxels fill the heap
     // first, and once it is full the remaining shells (all farther than the heap top) are skipped.
-    std::array<std::int32_t, 3> b0{};
-    std::array<std::int32_t, 3> b1{};
-    std::array<std::int32_t, 3> cb{};
-    std::int32_t shells = 0;
-    for (std::size_t ax = 0; ax < 3; ++ax) {
-      b0[ax] = detail::floor_div(a0[ax], E);
-      b1[ax] = detail::floor_div(a1[ax], E);
-      cb[ax] = std::clamp(static_cast<std::int32_t>(std::floor(ref[static_cast<Eigen::Index>(ax)] / block_len)), b0[ax], b1[ax]);
-      shells = std::max({shells, cb[ax] - b0[ax], b1[ax] - cb[ax]});
-    }
     for (std::int32_t sh = 0; sh <= shells; ++sh) {
       if (sh >= 2 && out.full()) {
         const double inner = static_cast<double>(sh - 1) * block_len;
