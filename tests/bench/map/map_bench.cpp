@@ -1,9 +1,11 @@
 // Map module benchmarks (issue 4). Benchmarks run in registration order: BM_OctomapInsert first,
 // so BM_LocalMapInsert can report its throughput ratio against OctoMap on the same scan
-// (counter ratio_vs_octomap; goal >= 50).
+// (counters ratio_vs_octomap from wall time and ratio_vs_octomap_cpu from process CPU time, which
+// is the stable one on a shared machine; goal >= 50).
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <ctime>
 #include <memory>
 #include <vector>
 
@@ -25,7 +27,8 @@ using Clock = std::chrono::steady_clock;
 constexpr std::size_t kScanPoints = 20000;
 constexpr double kMaxRange = 20.0;
 const Vec3 kSensor(0.05, 0.05, 1.05);
-double g_octomap_points_per_s = 0.0;
+double g_octomap_points_per_s = 0.0;      // wall clock
+double g_octomap_points_per_cpu_s = 0.0;  // process CPU time (stable on a loaded machine)
 
 const std::vector<irbl::bench::Tree>& forest() {
   static const auto trees = irbl::bench::make_forest(-30.0, 30.0, -30.0, 30.0, 3.0, 1);
@@ -44,43 +47,60 @@ void BM_OctomapInsert(benchmark::State& state) {
   const octomap::point3d origin(static_cast<float>(kSensor.x()), static_cast<float>(kSensor.y()),
                                 static_cast<float>(kSensor.z()));
   double secs = 0.0;
+  double cpu = 0.0;
   for (auto _ : state) {
     const auto t0 = Clock::now();
+    const std::clock_t c0 = std::clock();
     tree.insertPointCloud(cloud, origin, kMaxRange, false, false);
+    cpu += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     secs += std::chrono::duration<double>(Clock::now() - t0).count();
     benchmark::DoNotOptimize(tree.size());
   }
   g_octomap_points_per_s = static_cast<double>(state.iterations() * kScanPoints) / secs;
+  g_octomap_points_per_cpu_s = static_cast<double>(state.iterations() * kScanPoints) / cpu;
   state.counters["points_per_s"] = g_octomap_points_per_s;
+  state.counters["points_per_cpu_s"] = g_octomap_points_per_cpu_s;
   state.counters["octree_nodes"] = static_cast<double>(tree.size());
 }
 BENCHMARK(BM_OctomapInsert)->Unit(benchmark::kMillisecond)->Iterations(2);
 #endif
 
-// 20,000-point forest scan into the default 200 x 200 x 60 grid at 0.1 m, 20 m max range.
-void BM_LocalMapInsert(benchmark::State& state) {
+// 20,000-point forest scan into the default 200 x 200 x 60 grid at 0.1 m, 20 m max range. Beams
+// are cut where they leave the 20 x 20 x 6 m window (OctoMap's tree is unbounded);
+// BM_LocalMapInsertWide uses a 40 x 40 x 8 m window so that nearly every beam runs its full length.
+template <typename Map>
+void run_local_insert(benchmark::State& state) {
   LocalMapConfig c;
   c.resolution = 0.1;
   c.max_range = kMaxRange;
-  auto map = std::make_unique<LocalMap<>>(c);
+  auto map = std::make_unique<Map>(c);
   (void)map->recenter(kSensor);
   const std::span<const Vec3> pts(scan().data(), scan().size());
   std::uint32_t updates = 0;
   double secs = 0.0;
+  double cpu = 0.0;
   for (auto _ : state) {
     const auto t0 = Clock::now();
+    const std::clock_t c0 = std::clock();
     const ScanInsertStats st = map->insert_scan(kSensor, pts);
+    cpu += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     secs += std::chrono::duration<double>(Clock::now() - t0).count();
     updates = st.voxel_updates;
     benchmark::DoNotOptimize(st);
   }
   const double rate = static_cast<double>(state.iterations() * kScanPoints) / secs;
+  const double rate_cpu = static_cast<double>(state.iterations() * kScanPoints) / cpu;
   state.counters["points_per_s"] = rate;
+  state.counters["points_per_cpu_s"] = rate_cpu;
+  if (g_octomap_points_per_cpu_s > 0.0) state.counters["ratio_vs_octomap_cpu"] = rate_cpu / g_octomap_points_per_cpu_s;
   state.counters["voxel_updates"] = updates;
   state.counters["occupied_voxels"] = static_cast<double>(map->occupied_count());
   if (g_octomap_points_per_s > 0.0) state.counters["ratio_vs_octomap"] = rate / g_octomap_points_per_s;
 }
+void BM_LocalMapInsert(benchmark::State& state) { run_local_insert<LocalMap<>>(state); }
+void BM_LocalMapInsertWide(benchmark::State& state) { run_local_insert<LocalMap<400, 400, 80>>(state); }
 BENCHMARK(BM_LocalMapInsert)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LocalMapInsertWide)->Unit(benchmark::kMillisecond);
 
 // Global map of a 40 x 40 x 8 m forest at 0.2 m (trunks occupied, everything else observed free,
 // or only the trunks known), inflation 0.5 m; full replan corner to corner.
