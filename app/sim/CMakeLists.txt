@@ -5,3 +5,8 @@ add_library(irbl_sim_metrics STATIC metrics.cpp)
 target_include_directories(irbl_sim_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(irbl_sim_metrics PUBLIC irbl_hal_sim PRIVATE nlohmann_json::nlohmann_json)
 irbl_warnings(irbl_sim_metrics)
+
+# irbl-sim-world: generate/inspect scenario worlds (JSON) and a straight-line plot preview.
+add_executable(irbl-sim-world world_tool_main.cpp)
+target_link_libraries(irbl-sim-world PRIVATE irbl_sim_metrics irbl_hal_sim)
+irbl_warnings(irbl-sim-world)
