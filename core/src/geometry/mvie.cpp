@@ -217,7 +217,8 @@ MvieStatus mvie(std::span<const HalfSpace> faces, Ellipsoid& out, const MviePara
       }
       ++steps;
       if (!(decrement2 >= 0.0) || !std::isfinite(decrement2)) break;
-      if (decrement2 * 0.5 < 1e-7) {
+      // Intermediate centring can be loose (it only has to stay near the path); the last is tight.
+      if (decrement2 * 0.5 < (t >= t_final ? 1e-7 : 1e-2)) {
         centred = true;
         break;
       }

@@ -57,7 +57,7 @@ struct CiriParams {
   double min_volume_gain = 0.01;      ///< stop when vol(E_k+1)/vol(E_k) - 1 is below this
   double seed_margin = 1e-3;          ///< seeds stay this far inside every CIRI face [m]
   double initial_radius = 0.05;       ///< minor half-axis of the first ellipsoid around the seed [m]
-  MvieParams mvie{5e-3, 12.0, 120};   ///< MVIE accuracy inside CIRI (log-volume gap 0.5 %)
+  MvieParams mvie{5e-3, 30.0, 120, 1.0};  ///< MVIE inside CIRI: log-volume gap 0.5 %, mu 30
 };
 
 enum class CiriStatus : std::uint8_t { kOk, kInvalidInput, kSeedInObstacle, kMvieNotConverged, kFaceCapacity };
