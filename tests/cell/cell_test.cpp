@@ -1,5 +1,7 @@
 // irbl::cell::Cell::step end to end: safety of B by brute force over the raw inputs, the hold
 // output of every failure, RBL-2D restrictions.
+#include "irbl/cell/cell.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,7 +9,6 @@
 #include <vector>
 
 #include "cell_fixtures.hpp"
-#include "irbl/cell/cell.hpp"
 #include "irbl/cell/cwvd.hpp"
 #include "irbl/cell/rbl2d.hpp"
 
@@ -112,7 +113,7 @@ TEST(Cell, HoldsAndTurnsWhenTheCentroidIsBehind) {
   EXPECT_FALSE(out.diag.advancing);
   EXPECT_LT(out.c_b.x(), 0.0);
   EXPECT_LT((out.desired_position - in.position).norm(), 1e-15);  // eq. (10): hold
-  EXPECT_LT(out.desired_heading.x(), 0.0);                          // turn toward c_B
+  EXPECT_LT(out.desired_heading.x(), 0.0);                        // turn toward c_B
   // proj_W is the nearest visible point: in the front half-space, i.e. x >= 0 in the yaw frame.
   EXPECT_GE(out.proj_w.x(), -1e-9);
   EXPECT_FALSE(out.diag.centroid_visible);

@@ -167,8 +167,8 @@ CellStatus Cell::build_obstacle_set(const CellInput& in, const CellParams& param
   } else {
     obstacle_faces_.clear();
     std::uint32_t added = 0;
-    const SeparationStatus s =
-        separator_.build(p, in.obstacle_points, params.delta + params.obstacle_margin, params.r_s, obstacle_faces_, added);
+    const SeparationStatus s = separator_.build(p, in.obstacle_points, params.delta + params.obstacle_margin,
+                                                params.r_s, obstacle_faces_, added);
     switch (s) {
       case SeparationStatus::kOk:
         break;

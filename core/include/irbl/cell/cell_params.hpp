@@ -48,6 +48,7 @@ enum class ParamField : std::uint8_t {
   kObstacleSet,
   kCiriMaxIterations,
   kCiriMinVolumeGain,
+  kObstacleMargin,
 };
 
 enum class ParamError : std::uint8_t {
@@ -79,12 +80,15 @@ struct CellParams {
   double k_beta = 1.0;                   ///< eq. (5) gain (1/s)
   double k_wp = 1.0;                     ///< eq. (7) gain (1/s)
   double delta = 0.2;                    ///< robot radius delta_i (m): CWVD Delta_ij and obstacle inflation
+  double obstacle_margin = 0.0;          ///< extra clearance to obstacle points beyond delta (m): the map
+                                         ///< gives voxel centres, up to half a voxel diagonal off the surface
   double sample_spacing = 0.2;           ///< requested grid spacing h of B's samples (m); coarsened if needed
   std::size_t min_samples = 512;         ///< refine h (halving, up to 3 times) while B has fewer samples
   double cell_rate_hz = 20.0;            ///< step rate: the rules are integrated exactly over 1/rate
   double beta_search_min = 0.02;         ///< eq. (6): bracket of the bounded beta_min search
   double beta_search_max = 25.0;
-  std::size_t beta_search_iterations = 18;  ///< golden-section iterations on log(beta)
+  std::size_t beta_search_iterations = 14;  ///< golden-section iterations on log(beta): bracket x 0.618^14
+                                            ///< (~2 % in beta over the default bracket); 18 centroid passes
   FieldOfView fov = FieldOfView::half();    ///< used in kIrbl3D; kRbl2D forces FieldOfView::planar_2d()
   CellMode mode = CellMode::kIrbl3D;
   ObstacleSetMethod obstacle_set = ObstacleSetMethod::kCiri;
