@@ -26,7 +26,7 @@ demo: release
 
 # ---- tests --------------------------------------------------------------------------------------
 test-dev: dev
-	ctest --preset dev -j $(CTEST_JOBS)
+	ctest --preset dev -j $(CTEST_JOBS) -LE "e2e|timing"
 
 test-release: release
 	ctest --preset release -j $(CTEST_JOBS) -L "install|e2e|timing"

@@ -44,7 +44,7 @@ function(irbl_add_test name)
 endfunction()
 
 add_subdirectory(support_tests)
-foreach(module geometry cell map control estimation pipeline hal app sim)
+foreach(module geometry cell map control estimation pipeline hal app sim sim_e2e)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -138,7 +138,7 @@ std::string parse_table(const toml::table& root, FlightConfig& c) {
     cell::CellParams& p = c.cell_params;
     Reader r(*t, "cell.", err);
     r.only({"d_u", "beta_d", "cwvd_epsilon", "rotation_offset", "rotate_counter_clockwise", "d1", "d2", "d3", "d4",
-            "r_s", "k_beta", "k_wp", "delta", "sample_spacing", "min_samples", "fov", "mode", "ciri_max_iterations",
+            "r_s", "k_beta", "k_wp", "delta", "obstacle_margin", "sample_spacing", "min_samples", "fov", "mode", "ciri_max_iterations",
             "ciri_min_volume_gain"});
     r.number("d_u", p.d_u);
     r.number("beta_d", p.beta_d);
@@ -153,6 +153,7 @@ std::string parse_table(const toml::table& root, FlightConfig& c) {
     r.number("k_beta", p.k_beta);
     r.number("k_wp", p.k_wp);
     r.number("delta", p.delta);
+    r.number("obstacle_margin", p.obstacle_margin);
     r.number("sample_spacing", p.sample_spacing);
     r.size("min_samples", p.min_samples);
     r.size("ciri_max_iterations", p.ciri_max_iterations);

@@ -40,7 +40,7 @@ void MetricsRecorder::record(double t_s, std::span<const RobotSample> robots) {
     else if (started_ && dt > 0.0) a = (s.velocity - last_v_[i]).norm() / dt;
     m.a_max = std::max(m.a_max, a);
     if (a > cfg_.acc_limit + cfg_.acc_tolerance) m.acc_ok = false;
-    if (!m.reached && (s.position - goals_[i]).norm() <= cfg_.goal_radius) {
+    if (!m.reached && (s.position - goals_[i]).head<2>().norm() <= cfg_.goal_radius) {  // vertical cylinder
       m.reached = true;
       m.t = t_s - t0_;
       m.v_mean = m.t > 0.0 ? m.l / m.t : kNaN;

@@ -6,8 +6,10 @@
 // Per robot i (all from the true states the simulator records):
 //  l         path length: sum of |p_k - p_{k-1}| from the first sample until the goal is reached
 //            (the whole run when it is not);
-//  t         time from the first sample to the first sample with |p - goal| <= goal_radius
-//            (default 0.5 m; the paper gives no radius); NaN when not reached (timed out);
+//  t         time from the first sample to the first sample with |p - goal|_xy <= goal_radius
+//            (default 0.5 m; the paper gives no radius). The goal region is a vertical cylinder:
+//            with FoVs that only look down (half: elevation <= 0) a robot cannot regain height,
+//            and the paper's tables are top views. NaN when not reached (timed out);
 //  v_mean    l / t (NaN when not reached);  v_max  largest |v| until reached (whole run if not);
 //  d_min     smallest centre distance to any other robot over the whole run;
 //  d_obs_min smallest distance from the centre to an obstacle surface over the whole run

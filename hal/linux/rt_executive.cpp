@@ -92,6 +92,7 @@ void RtExecutive::stop() {
 
 void RtExecutive::thread_main(std::size_t index, std::int64_t origin_ns) {
   Group& g = groups_[index];
+  if (thread_start_hook_) thread_start_hook_();
   if (g.cfg.priority > 0) {
     sched_param sp{};
     sp.sched_priority = g.cfg.priority;

@@ -24,6 +24,10 @@ bool finite_input(const CellInput& in) {
   for (const NeighbourEstimate& nb : in.neighbours) {
     if (!nb.position.allFinite() || !std::isfinite(nb.radius) || nb.radius < 0.0) return false;
   }
+  for (const geom::HalfSpace& g : in.geofence) {
+    if (!g.n.allFinite() || !std::isfinite(g.d) || std::abs(g.n.norm() - 1.0) > 1e-6) return false;
+  }
+  if (in.geofence.size() > kMaxGeofenceFaces) return false;
   for (const Vec3& q : in.obstacle_points) {
     const double* v = q.data();
     if (!std::isfinite(v[0] + v[1] + v[2])) return false;  // NaN or inf in any component
@@ -128,6 +132,15 @@ CellStatus Cell::build_region(const CellInput& in, const CellParams& params, Cel
   }
   out.diag.cwvd_faces = static_cast<std::uint32_t>(n_chosen);
   out.diag.neighbours_used = static_cast<std::uint32_t>(n_chosen);
+  // Geofence (flight-stack limits such as a floor and a ceiling): B stays inside. When the robot is
+  // already outside a face, the face is moved to pass through p, so the cell leads back inside.
+  geofence_.clear();
+  for (const geom::HalfSpace& g : in.geofence) {
+    geom::HalfSpace f = g;
+    if (f.signed_distance(in.position) > 0.0) f.d = f.n.dot(in.position);
+    if (geofence_.push_back(f) != ContainerStatus::kOk) return CellStatus::kObstacleFaceCapacity;
+    if (region_.faces.push_back(f) != ContainerStatus::kOk) return CellStatus::kObstacleFaceCapacity;
+  }
   return CellStatus::kOk;
 }
 
@@ -138,6 +151,7 @@ CellStatus Cell::build_obstacle_set(const CellInput& in, const CellParams& param
     bounds_.clear();
     const Vec3 half = Vec3::Constant(params.r_s);
     (void)bounds_.add_box(p - half, p + half);
+    for (const geom::HalfSpace& g : geofence_) (void)bounds_.add(g);  // C inside the geofence too
     // Seeds (sec. III-A): {p, p} at start, then {p, proj_W(c_B) of the previous step}.
     Vec3 seed_b = p;
     if (seed_b_valid_ && (seed_b_ - p).norm() < params.r_s) seed_b = seed_b_;

@@ -1,1 +1,1 @@
-irbl_core_module(pipeline SOURCES failsafe_monitor.cpp)
+irbl_core_module(pipeline SOURCES failsafe_monitor.cpp robot_pipeline.cpp)

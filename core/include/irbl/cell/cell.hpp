@@ -37,12 +37,17 @@ struct NeighbourEstimate {
   double radius = 0.2;
 };
 
+/// Faces of a geofence a cell can take (floor, ceiling, walls of the mission area).
+inline constexpr std::size_t kMaxGeofenceFaces = 6;
+
 struct CellInput {
   Vec3 position = Vec3::Zero();  ///< p_i
   Vec3 heading = Vec3::UnitX();  ///< h: heading (normalised here; must be non-zero)
   std::optional<Vec3> velocity;  ///< optional; only checked for finiteness (the rules do not use it)
   std::span<const NeighbourEstimate> neighbours;
   std::span<const Vec3> obstacle_points;  ///< robots removed, at most cap::kMaxObstaclePoints
+  std::span<const geom::HalfSpace> geofence;  ///< extra faces B must respect (floor, ceiling); a face the
+                                             ///< robot is already outside is moved to pass through p
   Vec3 waypoint = Vec3::Zero();           ///< wp_i (from the replanner; the goal for RBL-2D)
 };
 
@@ -135,6 +140,7 @@ class Cell {
   SampleDistances dist_;     // to p_bar
   SampleDistances dist_wp_;  // to wp (c_bar_B of eq. 7's reset)
   geom::Polytope bounds_;
+  StaticVector<geom::HalfSpace, kMaxGeofenceFaces> geofence_;
   geom::Polytope obstacle_faces_;
   geom::CiriResult ciri_result_;
   geom::Ciri ciri_;

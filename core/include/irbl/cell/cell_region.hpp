@@ -14,7 +14,7 @@
 namespace irbl::cell {
 
 /// Faces of B: the polytope C (CIRI + its bounds) plus one CWVD face per neighbour.
-inline constexpr std::size_t kMaxCellFaces = cap::kMaxPolytopeFaces + cap::kMaxNeighbours;
+inline constexpr std::size_t kMaxCellFaces = cap::kMaxPolytopeFaces + cap::kMaxNeighbours + 6;  // + geofence
 
 struct CellRegion {
   Vec3 center = Vec3::Zero();  ///< robot position p (centre of S)

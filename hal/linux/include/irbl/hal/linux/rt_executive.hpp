@@ -67,6 +67,8 @@ class RtExecutive {
   /// Init only. The task runs every `divider`-th cycle of the group, measured against `budget_ns`.
   bool add_task(int group, RtTask& task, const char* name, std::uint32_t divider, std::int64_t budget_ns);
 
+  /// Init only: called first thing in every group thread (e.g. to mark it for allocation counting).
+  void set_thread_start_hook(void (*hook)()) { thread_start_hook_ = hook; }
   /// Locks memory, spawns the group threads with a common time origin. Call once.
   RtSetupReport start();
   /// Asks every thread to finish its cycle and joins them.
@@ -87,6 +89,7 @@ class RtExecutive {
   std::atomic<int> fifo_ok_{0};
   std::atomic<int> pinned_ok_{0};
   bool started_ = false;
+  void (*thread_start_hook_)() = nullptr;
 };
 
 }  // namespace irbl::hal::linux_backend

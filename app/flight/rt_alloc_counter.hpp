@@ -1,0 +1,12 @@
+#pragma once
+// Counts heap allocations made by RT threads after init, for the flight binary's timing report.
+// The flight binary replaces the global operator new (rt_alloc_counter.cpp); a thread marked with
+// mark_rt_thread() adds every allocation it makes to one atomic counter.
+#include <cstdint>
+
+namespace irbl::app {
+
+void mark_rt_thread();
+std::uint64_t rt_allocations();
+
+}  // namespace irbl::app

@@ -1,0 +1,12 @@
+# irbl-sim: the multi-robot simulator and the paper's experiments (runner, tables, plots, demo).
+add_library(irbl_simulator STATIC multi_robot_sim.cpp quadrotor_vehicle.cpp paper_tables.cpp table_runner.cpp)
+target_include_directories(irbl_simulator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(irbl_simulator PUBLIC irbl_core irbl_hal_sim irbl_sim_metrics Threads::Threads
+                                     PRIVATE nlohmann_json::nlohmann_json)
+irbl_warnings(irbl_simulator)
+
+add_executable(irbl-sim sim_main.cpp)
+target_link_libraries(irbl-sim PRIVATE irbl_simulator irbl_app_common)
+target_compile_definitions(irbl-sim PRIVATE IRBL_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/app/sim/plot_top.py")
+irbl_warnings(irbl-sim)
+install(TARGETS irbl-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,166 @@
+#include "multi_robot_sim.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+namespace irbl::simulator {
+namespace {
+
+constexpr std::int64_t kTickNs = 2'500'000;     // attitude / vehicle rate: 400 Hz
+constexpr int kTicksPerWindow = 40;             // one LiDAR frame: 100 ms (map group, 10 Hz)
+constexpr int kPositionDivider = 4;             // 100 Hz
+constexpr int kCellDivider = 20;                // 20 Hz
+constexpr int kPlannerWindowDivider = 5;        // 2 Hz
+constexpr double kTickS = 1e-9 * static_cast<double>(kTickNs);
+constexpr double kHoldAfterGoalS = 1.0;
+
+}  // namespace
+
+std::string MultiRobotSim::init(const hal::sim::World& world, const SimOptions& opt) {
+  world_ = &world;
+  opt_ = opt;
+  robots_.clear();
+  const auto& tasks = world.tasks();
+  if (tasks.empty()) return "world has no robot tasks (starts/goals)";
+  Vec3 centre = Vec3::Zero();
+  for (const auto& t : tasks) centre += 0.5 * (t.start + t.goal);
+  centre /= static_cast<double>(tasks.size());
+
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    RobotRecord r;
+    pipeline::PipelineConfig pc;
+    pc.cell.delta = opt.delta;
+    pc.cell.fov = opt.fov;
+    pc.cell.sample_spacing = opt.cell_sample_spacing;
+    pc.cell.mode = opt.method == Method::kRbl ? cell::CellMode::kRbl2D : cell::CellMode::kIrbl3D;
+    pc.use_replanner = opt.method == Method::kIrbl;
+    pc.goal = tasks[i].goal;
+    pc.external_neighbours = opt.perfect_sensing;
+    pc.neighbour_radius = opt.delta;
+    pc.markers.marker_radius = opt.delta;
+    pc.global_map.origin = Vec3(centre.x() - 50.0, centre.y() - 50.0, -1.0);
+    pc.waypoint.r_s = pc.cell.r_s;
+    r.pipe = std::make_unique<pipeline::RobotPipeline>(pc, pipeline::SensorMount{});
+    if (const char* e = r.pipe->configure_error()) return std::string("robot ") + std::to_string(i) + ": " + e;
+
+    VehicleState s0;
+    s0.p = tasks[i].start;
+    const Vec3 d = tasks[i].goal - tasks[i].start;
+    s0.q = Eigen::Quaterniond(Eigen::AngleAxisd(std::atan2(d.y(), d.x()), Vec3::UnitZ()));
+    if (opt.vehicle == VehicleKind::kQuadrotor) {
+      r.quadrotor = std::make_unique<QuadrotorVehicle>(s0, opt.seed * 1000 + 700 + i, opt.perfect_sensing);
+    } else {
+      r.reference_vehicle = std::make_unique<ReferenceVehicle>(s0);
+    }
+
+    hal::sim::LidarConfig lc;
+    lc.points_per_second = opt.lidar_points_per_second;
+    lc.perfect = opt.perfect_sensing;
+    lc.seed = opt.seed * 1000 + i;
+    r.lidar = std::make_unique<hal::sim::LidarSim>(lc);
+    r.scan = std::make_unique<hal::sim::LidarScan>();
+    hal::sim::OdometryConfig oc;
+    oc.perfect = opt.perfect_sensing;
+    oc.seed = opt.seed * 1000 + 500 + i;
+    r.odom = std::make_unique<hal::sim::OdometrySim>(oc);
+    r.goal = tasks[i].goal;
+    robots_.push_back(std::move(r));
+  }
+  window_samples_.assign(robots_.size(), std::vector<sim::RobotSample>(kTicksPerWindow));
+  now_ns_ = 0;
+  return {};
+}
+
+void MultiRobotSim::step_robot_window(std::size_t i, std::int64_t t0_ns, const std::vector<VehicleState>& frozen) {
+  RobotRecord& r = robots_[i];
+  // What this robot can know of the others: LiDAR markers (perception) or ground truth.
+  StaticVector<hal::sim::RobotMarker, 64> markers;
+  StaticVector<cell::NeighbourEstimate, 64> truth;
+  for (std::size_t j = 0; j < frozen.size(); ++j) {
+    if (j == i) continue;
+    (void)markers.push_back(hal::sim::RobotMarker{frozen[j].p, opt_.delta, 230.0});
+    (void)truth.push_back(cell::NeighbourEstimate{frozen[j].p, opt_.delta});
+  }
+  const std::span<const cell::NeighbourEstimate> external =
+      opt_.perfect_sensing ? truth.span() : std::span<const cell::NeighbourEstimate>{};
+  const auto window = t0_ns / (kTickNs * kTicksPerWindow);
+
+  for (int k = 0; k < kTicksPerWindow; ++k) {
+    const std::int64_t now = t0_ns + k * kTickNs;
+    const VehicleState& s = r.state();
+    const bool odom_fresh = k % kPositionDivider == 0;  // odometry at 100 Hz
+    if (odom_fresh) {
+      const hal::sim::OdometryEstimate od = r.odom->measure(s.p, s.v, s.q, kTickS * kPositionDivider);
+      r.odometry.stamp_ns = now;
+      r.odometry.p = od.position;
+      r.odometry.v = od.velocity;
+      r.odometry.q = od.orientation;
+    }
+    const pipeline::PoseEstimate& pose = r.odometry;
+    if (k == 0) {
+      (void)r.lidar->scan(*world_, s.p, s.q, markers.span(), now, r.scan.get());
+      (void)r.pipe->step_map(now, r.scan->sensor_points(), pose, external);
+      if (window % kPlannerWindowDivider == 0) (void)r.pipe->step_plan(now, pose);
+    }
+    if (k % kCellDivider == 0) {
+      if (cell::is_failure(r.pipe->step_cell(now, pose, external))) ++r.cell_failures;
+    }
+    if (k % kPositionDivider == 0) (void)r.pipe->step_position(now, pose, pipeline::VehicleMode::kNominal);
+    if (r.quadrotor) {
+      r.quadrotor->step(kTickS, now, *r.pipe, pose, odom_fresh, kTickS * kPositionDivider);
+    } else {
+      r.reference_vehicle->step(kTickS, r.pipe->latest_reference());
+    }
+    const VehicleState& after = r.state();
+    window_samples_[i][static_cast<std::size_t>(k)] = sim::RobotSample{after.p, after.v, after.a, true};
+  }
+}
+
+void MultiRobotSim::run(sim::MetricsRecorder& metrics) {
+  const std::size_t n = robots_.size();
+  std::vector<VehicleState> frozen(n);
+  std::vector<sim::RobotSample> tick(n);
+  {
+    for (std::size_t i = 0; i < n; ++i) {
+      const VehicleState& s = robots_[i].state();
+      tick[i] = sim::RobotSample{s.p, s.v, s.a, true};
+    }
+    metrics.record(0.0, tick);
+  }
+  double all_reached_at = -1.0;
+  const int threads = std::max(1, std::min<int>(opt_.threads, static_cast<int>(n)));
+  double next_progress = 10.0;
+  while (sim_time_s() < opt_.max_time_s) {
+    for (std::size_t i = 0; i < n; ++i) frozen[i] = robots_[i].state();
+    const std::int64_t t0 = now_ns_;
+    if (threads == 1) {
+      for (std::size_t i = 0; i < n; ++i) step_robot_window(i, t0, frozen);
+    } else {
+      std::vector<std::thread> pool;
+      for (int t = 0; t < threads; ++t) {
+        pool.emplace_back([&, t] {
+          for (std::size_t i = static_cast<std::size_t>(t); i < n; i += static_cast<std::size_t>(threads)) {
+            step_robot_window(i, t0, frozen);
+          }
+        });
+      }
+      for (auto& th : pool) th.join();
+    }
+    for (int k = 0; k < kTicksPerWindow; ++k) {
+      for (std::size_t i = 0; i < n; ++i) tick[i] = window_samples_[i][static_cast<std::size_t>(k)];
+      metrics.record(1e-9 * static_cast<double>(t0 + (k + 1) * kTickNs), tick);
+    }
+    now_ns_ = t0 + kTicksPerWindow * kTickNs;
+    if (all_reached_at < 0 && metrics.all_reached()) all_reached_at = sim_time_s();
+    if (all_reached_at >= 0 && sim_time_s() >= all_reached_at + kHoldAfterGoalS) break;
+    if (opt_.progress && sim_time_s() >= next_progress) {
+      std::size_t reached = 0;
+      for (const auto& m : metrics.robots()) reached += m.reached;
+      std::fprintf(stderr, "  sim t=%.0f s, %zu/%zu robots at goal\n", sim_time_s(), reached, n);
+      next_progress += 10.0;
+    }
+  }
+}
+
+}  // namespace irbl::simulator

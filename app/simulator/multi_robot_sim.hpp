@@ -1,0 +1,80 @@
+#pragma once
+// MultiRobotSim: N robots, each running its own RobotPipeline (the flight code) at flight rates
+// on simulated time, sensing the world and each other only through its own simulated LiDAR (or
+// ground truth with perfect sensing). No state is shared between robots' pipelines.
+//
+// Time advances in sensing windows of one LiDAR frame (100 ms). Within a window every robot steps
+// independently (attitude/vehicle 400 Hz, position 100 Hz, cell 20 Hz; map + planner at the
+// window start) against the other robots' poses frozen at the window start, so robots run in
+// parallel threads and the result does not depend on the thread count or scheduling.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "irbl/cell/field_of_view.hpp"
+#include "irbl/hal/sim/lidar_sim.hpp"
+#include "irbl/hal/sim/odometry_sim.hpp"
+#include "irbl/hal/sim/world.hpp"
+#include "irbl/pipeline/robot_pipeline.hpp"
+#include "metrics.hpp"
+#include "quadrotor_vehicle.hpp"
+#include "sim_vehicle.hpp"
+
+namespace irbl::simulator {
+
+enum class Method : std::uint8_t { kIrbl, kRbl };
+/// kQuadrotor: rigid-body model + the pipeline's attitude group (SE(3), mixer); kReference: the
+/// vehicle flies the MPC reference exactly (kinematic; fast sweeps, ablations).
+enum class VehicleKind : std::uint8_t { kQuadrotor, kReference };
+
+struct SimOptions {
+  Method method = Method::kIrbl;
+  cell::FieldOfView fov = cell::FieldOfView::half();
+  double delta = 0.2;
+  std::uint64_t seed = 1;
+  bool perfect_sensing = false;
+  double lidar_points_per_second = 40000.0;
+  double max_time_s = 150.0;    ///< a robot not at its goal by then has timed out
+  int threads = 2;
+  VehicleKind vehicle = VehicleKind::kQuadrotor;
+  double cell_sample_spacing = 0.2;
+  bool progress = false;        ///< progress lines on stderr
+};
+
+struct RobotRecord {
+  std::unique_ptr<pipeline::RobotPipeline> pipe;
+  std::unique_ptr<ReferenceVehicle> reference_vehicle;  ///< one of the two is set
+  std::unique_ptr<QuadrotorVehicle> quadrotor;
+  pipeline::PoseEstimate odometry;                        ///< latest odometry sample (100 Hz)
+  [[nodiscard]] const VehicleState& state() const {
+    return quadrotor ? quadrotor->state() : reference_vehicle->state();
+  }
+  std::unique_ptr<hal::sim::LidarSim> lidar;
+  std::unique_ptr<hal::sim::LidarScan> scan;
+  std::unique_ptr<hal::sim::OdometrySim> odom;
+  Vec3 goal = Vec3::Zero();
+  std::uint64_t cell_failures = 0;
+};
+
+class MultiRobotSim {
+ public:
+  /// Builds every robot's pipeline for the world's tasks. Empty string when ready.
+  std::string init(const hal::sim::World& world, const SimOptions& opt);
+  /// Runs until every robot reached its goal (and held it 1 s) or max_time_s.
+  void run(sim::MetricsRecorder& metrics);
+  [[nodiscard]] double sim_time_s() const { return static_cast<double>(now_ns_) * 1e-9; }
+  [[nodiscard]] const std::vector<RobotRecord>& robots() const { return robots_; }
+
+ private:
+  void step_robot_window(std::size_t i, std::int64_t t0_ns, const std::vector<VehicleState>& frozen);
+
+  const hal::sim::World* world_ = nullptr;
+  SimOptions opt_;
+  std::vector<RobotRecord> robots_;
+  std::int64_t now_ns_ = 0;
+  // Per-window true samples of each robot at every 400 Hz tick (for the metrics).
+  std::vector<std::vector<sim::RobotSample>> window_samples_;
+};
+
+}  // namespace irbl::simulator

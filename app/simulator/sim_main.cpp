@@ -1,0 +1,261 @@
+// irbl-sim: the multi-UAV simulator and the paper's experiments.
+//   irbl-sim run   --scenario S --robots N --fov F --delta D --method M --seed S [--tau T]
+//                  [--world FILE] --out DIR
+//   irbl-sim table --paper K --repeats R --jobs J --out DIR [--list]
+//   irbl-sim plot  --out DIR
+//   irbl-sim demo  [--out DIR]
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "build_info.hpp"
+#include "irbl/hal/sim/world_generators.hpp"
+#include "metrics.hpp"
+#include "multi_robot_sim.hpp"
+#include "paper_tables.hpp"
+#include "table_runner.hpp"
+
+namespace fs = std::filesystem;
+using namespace irbl;
+
+namespace {
+
+bool parse_fov(const std::string& s, cell::FieldOfView& f) {
+  if (s == "lim") f = cell::FieldOfView::lim();
+  else if (s == "half") f = cell::FieldOfView::half();
+  else if (s == "full") f = cell::FieldOfView::full();
+  else if (s == "2d") f = cell::FieldOfView::planar_2d();
+  else {
+    double a = 0, b = 0, c = 0;
+    char tail = 0;
+    if (std::sscanf(s.c_str(), "%lf,%lf,%lf%c", &a, &b, &c, &tail) != 3) return false;
+    f = cell::FieldOfView{a, b, c};
+  }
+  return true;
+}
+
+struct RunArgs {
+  std::string scenario = "forest";
+  int robots = 5;
+  std::string fov = "half";
+  double delta = 0.2;
+  std::string method = "irbl";
+  std::uint64_t seed = 1;
+  double tau = std::nan("");
+  std::string world_file;
+  std::string out = "build/sim/run";
+  bool perfect_sensing = false;
+  double max_time = 150.0;
+  double lidar_pps = 40000.0;
+  int threads = 2;
+  double sample_spacing = 0.2;
+  bool plot = true;
+  bool quiet = false;
+  bool deterministic = false;
+  std::string vehicle = "quadrotor";
+};
+
+void add_run_options(CLI::App* c, RunArgs& a) {
+  c->add_option("--scenario", a.scenario, "single | crossing | crossing-obstacles | forest");
+  c->add_option("--robots", a.robots, "number of robots N")->check(CLI::Range(1, 64));
+  c->add_option("--fov", a.fov, "lim | half | full | 2d | fx,fz,fa (degrees)");
+  c->add_option("--delta", a.delta, "robot radius delta (m)")->check(CLI::Range(0.05, 2.0));
+  c->add_option("--method", a.method, "irbl | rbl")->check(CLI::IsMember({"irbl", "rbl"}));
+  c->add_option("--seed", a.seed, "seed of the world, sensors and noise");
+  c->add_option("--tau", a.tau, "target traversability tau (m); default: the scenario's paper value");
+  c->add_option("--world", a.world_file, "load the world from this JSON instead of generating it");
+  c->add_option("--out", a.out, "output directory");
+  c->add_flag("--perfect-sensing", a.perfect_sensing, "ground-truth neighbours, odometry and LiDAR (ablation)");
+  c->add_option("--max-time", a.max_time, "simulated time limit (s); robots not at the goal by then timed out");
+  c->add_option("--lidar-pps", a.lidar_pps, "simulated LiDAR points per second per robot (MID-360: 200000)");
+  c->add_option("--threads", a.threads, "robots stepped in parallel (results do not depend on it)");
+  c->add_option("--sample-spacing", a.sample_spacing, "cell sample spacing h (m)");
+  c->add_flag("!--no-plot", a.plot, "do not render top.png");
+  c->add_flag("--quiet", a.quiet, "no progress on stderr");
+  c->add_flag("--deterministic", a.deterministic, "write wall time as null so equal seeds give equal files");
+  c->add_option("--vehicle", a.vehicle, "quadrotor (rigid body + SE(3) + mixer) | reference (flies the MPC reference)")
+      ->check(CLI::IsMember({"quadrotor", "reference"}));
+}
+
+std::string plot_script() {
+  if (const char* env = std::getenv("IRBL_PLOT_SCRIPT")) return env;
+  return IRBL_PLOT_SCRIPT;
+}
+
+int render_plot(const std::string& dir) {
+  // Debian's interpreter: it has python3-matplotlib (another python3 may come first on PATH).
+  const char* py = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string cmd = std::string(py) + " '" + plot_script() + "' --csv '" + dir + "/trajectories.csv' --world '" + dir +
+                          "/world.json' --out '" + dir + "/top.png'";
+  return std::system(cmd.c_str());
+}
+
+int do_run(const RunArgs& a) {
+  hal::sim::Scenario sc{};
+  if (!hal::sim::parse_scenario(a.scenario, &sc)) {
+    std::fprintf(stderr, "irbl-sim: unknown scenario '%s'\n", a.scenario.c_str());
+    return 2;
+  }
+  simulator::SimOptions opt;
+  if (!parse_fov(a.fov, opt.fov)) {
+    std::fprintf(stderr, "irbl-sim: bad --fov '%s' (lim, half, full, 2d or fx,fz,fa)\n", a.fov.c_str());
+    return 2;
+  }
+  opt.method = a.method == "rbl" ? simulator::Method::kRbl : simulator::Method::kIrbl;
+  if (opt.method == simulator::Method::kRbl) opt.fov = cell::FieldOfView::planar_2d();
+  opt.delta = a.delta;
+  opt.seed = a.seed;
+  opt.perfect_sensing = a.perfect_sensing;
+  opt.max_time_s = a.max_time;
+  opt.lidar_points_per_second = a.lidar_pps;
+  opt.threads = a.threads;
+  opt.cell_sample_spacing = a.sample_spacing;
+  opt.progress = !a.quiet;
+  opt.vehicle = a.vehicle == "reference" ? simulator::VehicleKind::kReference : simulator::VehicleKind::kQuadrotor;
+
+  std::error_code ec;
+  fs::create_directories(a.out, ec);
+  hal::sim::World world;
+  std::string err;
+  if (!a.world_file.empty()) {
+    if (!world.load(a.world_file, &err)) {
+      std::fprintf(stderr, "irbl-sim: %s\n", err.c_str());
+      return 1;
+    }
+  } else {
+    hal::sim::GeneratorParams gp;
+    gp.scenario = sc;
+    gp.robots = static_cast<std::size_t>(a.robots);
+    gp.seed = a.seed;
+    gp.delta = a.delta;
+    gp.target_tau = a.tau;
+    hal::sim::GeneratorInfo info;
+    world = hal::sim::generate_world(gp, &info);
+    if (!info.ok) {
+      std::fprintf(stderr, "irbl-sim: world generation failed: %s\n", info.message.c_str());
+      return 1;
+    }
+  }
+  if (!world.save(a.out + "/world.json", &err)) {
+    std::fprintf(stderr, "irbl-sim: %s\n", err.c_str());
+    return 1;
+  }
+
+  simulator::MultiRobotSim sim;
+  err = sim.init(world, opt);
+  if (!err.empty()) {
+    std::fprintf(stderr, "irbl-sim: %s\n", err.c_str());
+    return 1;
+  }
+  std::vector<Vec3> goals;
+  std::vector<double> deltas;
+  for (const auto& t : world.tasks()) {
+    goals.push_back(t.goal);
+    deltas.push_back(a.delta);
+  }
+  sim::MetricsConfig mc;
+  sim::MetricsRecorder rec(mc, goals, deltas, &world);
+  if (!a.quiet) {
+    std::fprintf(stderr, "irbl-sim: %s, %zu robots, fov {%g,%g,%g}, delta %.2f, %s, seed %llu, tau %.3f\n",
+                 a.scenario.c_str(), goals.size(), opt.fov.fx_deg, opt.fov.fz_deg, opt.fov.fa_deg, a.delta,
+                 a.method.c_str(), static_cast<unsigned long long>(a.seed), world.tau.value);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  sim.run(rec);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  sim::RunInfo ri;
+  ri.scenario = a.scenario;
+  ri.method = a.method;
+  ri.robots = goals.size();
+  ri.fov_deg = {opt.fov.fx_deg, opt.fov.fz_deg, opt.fov.fa_deg};
+  ri.delta = a.delta;
+  ri.tau = world.tau.value;
+  ri.seed = a.seed;
+  ri.wall_s = wall;
+  ri.sim_s = sim.sim_time_s();
+  ri.include_wall_time = !a.deterministic;
+  const sim::RunSummary sum = rec.summary();
+  if (!sim::write_text_file(a.out + "/metrics.json", sim::metrics_json(ri, mc, rec.robots(), sum), &err) ||
+      !sim::write_text_file(a.out + "/trajectories.csv", sim::trajectories_csv(rec.rows()), &err)) {
+    std::fprintf(stderr, "irbl-sim: %s\n", err.c_str());
+    return 1;
+  }
+  if (!a.quiet) {
+    std::fprintf(stderr,
+                 "irbl-sim: done: sim %.1f s in %.1f s wall (%.1fx real time); reached %zu/%zu, l %.2f m, t %.2f s, "
+                 "v %.2f m/s, d_min %.3f m, d_obs_min %.3f m, collisions %llu\n",
+                 ri.sim_s, wall, ri.sim_s / wall, sum.reached, sum.robots, sum.l, sum.t, sum.v_mean, sum.d_min,
+                 sum.d_obs_min, static_cast<unsigned long long>(sum.collisions));
+  }
+  if (a.plot && render_plot(a.out) != 0) {
+    std::fprintf(stderr, "irbl-sim: plotting failed (python3 + matplotlib needed); metrics are written\n");
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"irbl-sim: communication-free multi-UAV simulator running the iRBL flight pipeline"};
+  cli.require_subcommand(0, 1);
+  bool version = false;
+  cli.add_flag("--version", version, "print build identity and exit");
+
+  RunArgs run_args;
+  CLI::App* run = cli.add_subcommand("run", "one simulation run: metrics.json, trajectories.csv, top.png");
+  add_run_options(run, run_args);
+
+  simulator::TableArgs table_args;
+  CLI::App* table = cli.add_subcommand("table", "reproduce a table of the paper's section V");
+  table->add_option("--paper", table_args.paper, "table number 1..4")->required()->check(CLI::Range(1, 4));
+  table->add_option("--repeats", table_args.repeats, "runs per table cell (each its own seed)");
+  table->add_option("--jobs", table_args.jobs, "runs in parallel (independent processes)");
+  table->add_option("--out", table_args.out, "output directory");
+  table->add_option("--max-time", table_args.max_time, "simulated time limit per run (s)");
+  table->add_flag("--list", table_args.list, "print the run commands (for GNU parallel / Slurm) and exit");
+  table->add_flag("--perfect-sensing", table_args.perfect_sensing, "ground-truth sensing in every run");
+
+  std::string plot_dir = "build/sim/run";
+  CLI::App* plot = cli.add_subcommand("plot", "render top.png of a run directory (matplotlib)");
+  plot->add_option("--out", plot_dir, "run directory");
+
+  RunArgs demo_args;
+  demo_args.scenario = "forest";
+  demo_args.robots = 5;
+  demo_args.fov = "half";
+  demo_args.out = "build/demo";
+  CLI::App* demo = cli.add_subcommand("demo", "the default demo: forest, N = 5, half FoV, delta = 0.2 m");
+  demo->add_option("--out", demo_args.out, "output directory");
+  demo->add_option("--seed", demo_args.seed, "seed");
+
+  CLI11_PARSE(cli, argc, argv);
+  if (version) {
+    std::fputs(app::build_info_text("irbl-sim").c_str(), stdout);
+    return 0;
+  }
+  table_args.self = argv[0];
+  if (*run) return do_run(run_args);
+  if (*table) return simulator::run_table(table_args);
+  if (*plot) return render_plot(plot_dir) == 0 ? 0 : 1;
+  if (*demo) {
+    const int rc = do_run(demo_args);
+    if (rc != 0) return rc;
+    std::ifstream in(demo_args.out + "/metrics.json");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::printf("%s\n", simulator::summary_table_from_metrics(ss.str()).c_str());
+    std::printf("report: %s/metrics.json, trajectories: %s/trajectories.csv, plot: %s/top.png\n", demo_args.out.c_str(),
+                demo_args.out.c_str(), demo_args.out.c_str());
+    return 0;
+  }
+  std::fputs(cli.help().c_str(), stdout);
+  return 0;
+}

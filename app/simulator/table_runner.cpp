@@ -1,0 +1,187 @@
+#include "table_runner.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include "paper_tables.hpp"
+
+namespace fs = std::filesystem;
+
+namespace irbl::simulator {
+namespace {
+
+struct Job {
+  std::size_t row = 0;
+  int repeat = 0;
+  std::string dir;
+  std::string cmd;
+};
+
+double num(const nlohmann::json& j, const char* key) {
+  if (!j.contains(key) || j[key].is_null()) return std::nan("");
+  return j[key].get<double>();
+}
+
+std::string fmt(double v, int prec = 2) {
+  if (!std::isfinite(v)) return "-";
+  char b[32];
+  std::snprintf(b, sizeof(b), "%.*f", prec, v);
+  return b;
+}
+
+struct Agg {
+  double sum_l = 0, sum_t = 0, sum_v = 0, sum_d = 0;
+  int n_reached_runs = 0, runs = 0, n_d = 0;
+  double sr[3] = {0, 0, 0};
+  std::uint64_t collisions = 0;
+  double tau_sum = 0;
+  int tau_n = 0;
+};
+
+}  // namespace
+
+int run_table(const TableArgs& a) {
+  const PaperTable* table = paper_table(a.paper);
+  if (!table) {
+    std::fprintf(stderr, "irbl-sim table: no table %d (1..4)\n", a.paper);
+    return 2;
+  }
+  std::vector<Job> jobs;
+  for (std::size_t r = 0; r < table->rows.size(); ++r) {
+    const PaperRow& row = table->rows[r];
+    for (int k = 0; k < a.repeats; ++k) {
+      Job j;
+      j.row = r;
+      j.repeat = k;
+      j.dir = a.out + "/runs/t" + std::to_string(a.paper) + "_r" + std::to_string(r) + "_k" + std::to_string(k);
+      std::ostringstream c;
+      c << "'" << a.self << "' run --scenario " << table->scenario << " --robots " << table->robots << " --fov "
+        << row.fov << " --delta " << row.delta << " --method " << row.method << " --seed " << (k + 1);
+      if (std::isfinite(row.tau)) c << " --tau " << row.tau;
+      c << " --max-time " << a.max_time << " --threads 1 --quiet --no-plot --deterministic";
+      if (a.perfect_sensing) c << " --perfect-sensing";
+      c << " --out '" << j.dir << "'";
+      j.cmd = c.str();
+      jobs.push_back(j);
+    }
+  }
+  if (a.list) {
+    for (const Job& j : jobs) std::printf("%s\n", j.cmd.c_str());
+    return 0;
+  }
+  std::error_code ec;
+  fs::create_directories(a.out, ec);
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> failed{0};
+  std::mutex io;
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, a.jobs); ++t) {
+    pool.emplace_back([&] {
+      for (std::size_t i = next++; i < jobs.size(); i = next++) {
+        const int rc = std::system((jobs[i].cmd + " 2> '" + jobs[i].dir + ".log'").c_str());
+        std::lock_guard<std::mutex> lk(io);
+        std::fprintf(stderr, "table %d: run %zu/%zu %s%s\n", a.paper, i + 1, jobs.size(), jobs[i].dir.c_str(),
+                     rc == 0 ? "" : " FAILED");
+        if (rc != 0) ++failed;
+      }
+    });
+  }
+  for (auto& th : pool) th.join();
+
+  std::vector<Agg> agg(table->rows.size());
+  for (const Job& j : jobs) {
+    std::ifstream in(j.dir + "/metrics.json");
+    if (!in) continue;
+    nlohmann::json m = nlohmann::json::parse(in, nullptr, false);
+    if (m.is_discarded()) continue;
+    Agg& g = agg[j.row];
+    const nlohmann::json& s = m["summary"];
+    ++g.runs;
+    if (std::isfinite(num(m, "tau"))) {
+      g.tau_sum += num(m, "tau");
+      ++g.tau_n;
+    }
+    for (int i = 0; i < 3; ++i) g.sr[i] += s["sr"][static_cast<std::size_t>(i)].get<double>();
+    g.collisions += s.value("collisions", 0ull);
+    const double d = a.paper == 1 ? num(s, "d_obs_min") : num(s, "d_min");
+    if (std::isfinite(d)) {
+      g.sum_d += d;
+      ++g.n_d;
+    }
+    if (std::isfinite(num(s, "t"))) {
+      g.sum_l += num(s, "l");
+      g.sum_t += num(s, "t");
+      g.sum_v += num(s, "v_mean");
+      ++g.n_reached_runs;
+    }
+  }
+
+  std::ostringstream md, csv;
+  const char* dname = a.paper == 1 ? "d^o_min" : "d_min";
+  md << "# Table " << table->number << ": " << table->title << "\n\n"
+     << "Each cell: ours / paper. " << a.repeats << " run(s) per row (seeds 1.." << a.repeats
+     << "); l, t, v_mean are means over the runs where every robot reached its goal (radius 0.5 m); SR = "
+        "[no acceleration-limit violation | reached goal | d^o_min >= delta] over robot-runs.\n\n";
+  md << "| method | FoV | delta (m) | tau target (m) | tau ours (m) | l (m) | t (s) | v_mean (m/s) | " << dname
+     << " (m) | SR | collisions |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  csv << "method,fov,delta,tau_target,tau_ours,l,l_paper,t,t_paper,v_mean,v_mean_paper," << "d,d_paper,sr_acc,sr_goal,sr_safe,sr_paper,runs,collisions\n";
+  for (std::size_t r = 0; r < table->rows.size(); ++r) {
+    const PaperRow& p = table->rows[r];
+    const Agg& g = agg[r];
+    const double n = g.n_reached_runs ? g.n_reached_runs : std::nan("");
+    const double l = g.sum_l / n, t = g.sum_t / n, v = g.sum_v / n;
+    const double d = g.n_d ? g.sum_d / g.n_d : std::nan("");
+    const double tau_ours = g.tau_n ? g.tau_sum / g.tau_n : std::nan("");
+    const double runs = g.runs ? g.runs : std::nan("");
+    const double sr0 = g.sr[0] / runs, sr1 = g.sr[1] / runs, sr2 = g.sr[2] / runs;
+    md << "| " << (p.method == "rbl" ? "RBL" : "iRBL") << " | " << p.fov << " | " << fmt(p.delta, 1) << " | "
+       << fmt(p.tau, 3) << " | " << fmt(tau_ours, 3) << " | " << fmt(l) << " / " << fmt(p.l) << " | " << fmt(t)
+       << " / " << fmt(p.t) << " | " << fmt(v) << " / " << fmt(p.v_mean) << " | " << fmt(d, 3) << " / "
+       << fmt(p.d_min, 3) << " | " << fmt(sr0, 1) << "|" << fmt(sr1, 1) << "|" << fmt(sr2, 1)
+       << (p.sr.empty() ? "" : " / " + p.sr) << " | " << g.collisions << " |\n";
+    csv << p.method << "," << p.fov << "," << p.delta << "," << fmt(p.tau, 3) << "," << fmt(tau_ours, 3) << ","
+        << fmt(l) << "," << fmt(p.l) << "," << fmt(t) << "," << fmt(p.t) << "," << fmt(v) << "," << fmt(p.v_mean)
+        << "," << fmt(d, 3) << "," << fmt(p.d_min, 3) << "," << fmt(sr0, 2) << "," << fmt(sr1, 2) << ","
+        << fmt(sr2, 2) << "," << p.sr << "," << g.runs << "," << g.collisions << "\n";
+  }
+  const std::string base = a.out + "/table" + std::to_string(a.paper);
+  std::ofstream(base + ".md") << md.str();
+  std::ofstream(base + ".csv") << csv.str();
+  std::printf("%s\nwritten: %s.md, %s.csv%s\n", md.str().c_str(), base.c_str(), base.c_str(),
+              failed ? " (some runs failed: see their .log)" : "");
+  return failed ? 1 : 0;
+}
+
+std::string summary_table_from_metrics(const std::string& text) {
+  nlohmann::json m = nlohmann::json::parse(text, nullptr, false);
+  if (m.is_discarded()) return "(metrics.json unreadable)";
+  std::ostringstream o;
+  o << "robot |    l (m) |    t (s) | v_mean | v_max | d_min (m) | d_obs_min (m) | reached | acc_ok | safe\n";
+  std::size_t i = 0;
+  for (const auto& r : m["per_robot"]) {
+    char line[256];
+    std::snprintf(line, sizeof(line), "%5zu | %8s | %8s | %6s | %5s | %9s | %13s | %7s | %6s | %4s\n", i++,
+                  fmt(num(r, "l")).c_str(), fmt(num(r, "t")).c_str(), fmt(num(r, "v_mean")).c_str(),
+                  fmt(num(r, "v_max")).c_str(), fmt(num(r, "d_min"), 3).c_str(), fmt(num(r, "d_obs_min"), 3).c_str(),
+                  r.value("reached", false) ? "yes" : "no", r.value("acc_ok", false) ? "yes" : "no",
+                  r.value("safe", false) ? "yes" : "no");
+    o << line;
+  }
+  const auto& s = m["summary"];
+  o << "summary: l " << fmt(num(s, "l")) << " m, t " << fmt(num(s, "t")) << " s, v_mean " << fmt(num(s, "v_mean"))
+    << " m/s, d_min " << fmt(num(s, "d_min"), 3) << " m, d_obs_min " << fmt(num(s, "d_obs_min"), 3) << " m, SR "
+    << fmt(s["sr"][0].get<double>(), 2) << "|" << fmt(s["sr"][1].get<double>(), 2) << "|"
+    << fmt(s["sr"][2].get<double>(), 2) << ", collisions " << s.value("collisions", 0ull) << ", sim/wall "
+    << fmt(num(m, "realtime_factor"), 1) << "x";
+  return o.str();
+}
+
+}  // namespace irbl::simulator

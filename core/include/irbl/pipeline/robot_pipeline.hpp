@@ -1,0 +1,250 @@
+#pragma once
+// RobotPipeline: the per-robot iRBL computation, one step function per rate group, shared by the
+// flight binary (hal/linux RT executive: one thread per group) and the simulator (a deterministic
+// stepper calling the same functions at the same rates). Communication-free: nothing here knows
+// about other robots except what this robot's own sensors saw.
+//
+//   map      10 Hz  step_map():      LiDAR frame -> neighbour markers + tracker, local map insert
+//                                    (neighbours excluded), obstacle points of the ball r_s + delta
+//                                    published for the cell group
+//   planner   2 Hz  step_plan():     global map accumulated from the local map, A* on it (runs in
+//                                    the map thread: both touch the maps, serialised without a lock)
+//   cell     20 Hz  step_cell():     moving waypoint on the latest path (paper Fig. 6), the iRBL
+//                                    cell (sec. III: CWVD, CIRI, FoV, centroid, rules), MPC target
+//   position 100 Hz step_position(): MPC tracker (eqs. 9-10) -> reference p, v, a, jerk, heading
+//   attitude 400 Hz step_attitude(): attitude estimate + SE(3) controller + mixer -> ESC commands
+//
+// Groups hand data to each other through TripleBuffers (lock-free latest value): each buffer has
+// exactly one writer group and one reader group. Every buffer is a member (no heap in core): the
+// object is large (maps, cell workspace, A* pool), so the caller creates it once at init
+// (std::make_unique in app/ and tests); no step allocates.
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <span>
+
+#include "irbl/cell/cell.hpp"
+#include "irbl/config/capacities.hpp"
+#include "irbl/control/mixer.hpp"
+#include "irbl/control/motor_geometry.hpp"
+#include "irbl/control/mpc_tracker.hpp"
+#include "irbl/control/se3_controller.hpp"
+#include "irbl/estimation/mahony_filter.hpp"
+#include "irbl/estimation/marker_detector.hpp"
+#include "irbl/estimation/neighbour_tracker.hpp"
+#include "irbl/estimation/scan_point.hpp"
+#include "irbl/map/global_map.hpp"
+#include "irbl/map/local_map.hpp"
+#include "irbl/map/replanner.hpp"
+#include "irbl/map/waypoint.hpp"
+#include "irbl/pipeline/failsafe_monitor.hpp"
+#include "irbl/support/static_vector.hpp"
+#include "irbl/support/triple_buffer.hpp"
+
+namespace irbl::pipeline {
+
+/// Planner defaults for flight: the global map is mostly unknown while the robot advances, so
+/// unknown space is costed only lightly (1.2) and the heuristic weighted at 1.5 (paths within 1.5x
+/// of optimal); with exact A* (weight 1) a mostly unknown map costs the whole expansion budget.
+/// Expansions are bounded (typed kBudgetExhausted + best partial path).
+inline map::ReplanConfig default_replan() {
+  map::ReplanConfig r;
+  r.period_s = 1.0;
+  r.planner.unknown_cost_factor = 1.2;
+  r.planner.heuristic_weight = 1.5;
+  r.planner.max_expansions = 60000;
+  return r;
+}
+
+struct PipelineConfig {
+  cell::CellParams cell;
+  control::MpcConfig mpc;
+  control::Se3Params se3;
+  control::MotorGeometry motors = control::MotorGeometry::quad_x(0.25, 12.0, 0.016);
+  estimation::MahonyConfig attitude_filter;
+  map::LocalMapConfig local_map;
+  map::GlobalMapConfig global_map;
+  map::ReplanConfig replan = default_replan();
+  map::WaypointConfig waypoint;
+  estimation::MarkerDetectorConfig markers;
+  estimation::TrackerConfig tracker;
+  Vec3 goal = Vec3::Zero();
+  double goal_radius = 0.5;         ///< reaching the goal region (m): hold there
+  bool use_replanner = true;        ///< iRBL: A* moving waypoint; RBL baseline: wp = goal
+  bool external_neighbours = false; ///< neighbours given by the caller (sim --perfect-sensing)
+  double neighbour_radius = 0.2;    ///< delta_j assumed for detected robots (same team)
+  double neighbour_exclusion_margin = 0.15;  ///< returns this close to a neighbour are not obstacles
+  double landing_speed = 0.5;       ///< failsafe descent (m/s)
+  double ground_z = 0.0;            ///< failsafe landing height of the body centre (m)
+  double min_altitude = 0.8;        ///< geofence floor above ground_z (m): the cell never goes lower
+  double max_altitude = 5.0;        ///< geofence ceiling above ground_z (m); inside the local map's 6 m
+};
+
+/// Pose estimate of this robot in the world frame (odometry).
+struct PoseEstimate {
+  std::int64_t stamp_ns = 0;
+  Vec3 p = Vec3::Zero();
+  Vec3 v = Vec3::Zero();
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();  ///< body to world
+};
+
+/// Sensor mounting: sensor frame to body frame.
+struct SensorMount {
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  Vec3 t = Vec3::Zero();
+};
+
+using NeighbourList = StaticVector<cell::NeighbourEstimate, cap::kMaxNeighbours>;
+
+struct ObstacleSnapshot {
+  std::int64_t stamp_ns = 0;
+  StaticVector<Vec3, cap::kMaxObstaclePoints> points;
+};
+struct NeighbourSnapshot {
+  std::int64_t stamp_ns = 0;
+  StaticVector<estimation::NeighbourEstimate, cap::kMaxNeighbours> tracks;
+};
+struct PathSnapshot {
+  std::int64_t stamp_ns = 0;
+  map::PlanStatus status = map::PlanStatus::kBadInput;
+  StaticVector<Vec3, cap::kMaxPathPoints> path;
+};
+/// What the cell group asks of the position group (eqs. 9-10).
+struct CellTarget {
+  std::int64_t stamp_ns = 0;
+  bool valid = false;
+  Vec3 desired_position = Vec3::Zero();
+  double desired_heading = 0.0;  ///< rad, atan2 of h^D
+};
+/// The position group's reference for the attitude group.
+struct PositionReference {
+  std::int64_t stamp_ns = 0;
+  bool valid = false;
+  Vec3 p = Vec3::Zero(), v = Vec3::Zero(), a = Vec3::Zero(), j = Vec3::Zero();
+  double heading = 0.0, heading_rate = 0.0;
+};
+
+/// Inputs of the attitude group: the IMU sample and the latest odometry (position, velocity and
+/// attitude of the onboard odometry; `odometry_fresh` when this sample is new since last call).
+struct AttitudeInput {
+  Vec3 gyro = Vec3::Zero();   ///< rad/s body
+  Vec3 accel = Vec3::Zero();  ///< m/s^2 specific force, body
+  double dt = 0.0025;         ///< s since the previous IMU sample
+  PoseEstimate odometry;
+  bool odometry_fresh = false;
+  double odometry_dt = 0.01;  ///< s between odometry samples
+};
+
+struct AttitudeOutput {
+  control::Se3Output se3;
+  control::MixerOutput motors;
+  control::Se3Status se3_status = control::Se3Status::kOk;
+  control::MixerStatus mixer_status = control::MixerStatus::kOk;
+};
+
+struct MapStepReport {
+  map::ScanInsertStats insert;
+  map::QueryResult query;
+  estimation::DetectorStatus detector = estimation::DetectorStatus::kOk;
+  std::uint32_t points_in = 0;
+  std::uint32_t points_dropped = 0;  ///< over cap::kMaxScanPoints (counted, not processed)
+  std::uint32_t markers = 0;
+};
+
+class RobotPipeline {
+ public:
+  using Local = map::LocalMap<>;
+  using Global = map::GlobalMap<>;
+  using Mpc = control::MpcTracker<cap::kMpcHorizon>;
+
+  /// Init only (the maps size themselves from the config). Check configure_error() after.
+  RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount);
+  RobotPipeline(const RobotPipeline&) = delete;
+  RobotPipeline& operator=(const RobotPipeline&) = delete;
+
+  /// nullptr when the configuration is usable, else what is wrong. Steps of a pipeline with a
+  /// configuration error do nothing and publish hold-position targets.
+  [[nodiscard]] const char* configure_error() const { return config_error_; }
+
+  // ---- rate-group steps (each called by exactly one thread) ------------------------------------
+  /// Map group. `points` in the sensor frame; `pose` at the frame time. `external` is used only
+  /// when config().external_neighbours (sim ground truth); it must then hold the other robots.
+  MapStepReport step_map(std::int64_t now_ns, std::span<const estimation::ScanPoint> points, const PoseEstimate& pose,
+                         std::span<const cell::NeighbourEstimate> external = {});
+  /// Planner (map thread).
+  map::PlanStatus step_plan(std::int64_t now_ns, const PoseEstimate& pose);
+  /// Cell group.
+  cell::CellStatus step_cell(std::int64_t now_ns, const PoseEstimate& pose,
+                             std::span<const cell::NeighbourEstimate> external = {});
+  /// Position group (100 Hz). `mode` comes from the failsafe monitor.
+  control::MpcStatus step_position(std::int64_t now_ns, const PoseEstimate& pose, VehicleMode mode);
+  /// Attitude group (400 Hz): attitude estimate (Mahony, gyro bias, odometry attitude fused),
+  /// SE(3) controller on the latest position reference, mixer -> per-motor commands.
+  /// In kLanded the motors are commanded to idle.
+  void step_attitude(std::int64_t now_ns, const AttitudeInput& in, VehicleMode mode, AttitudeOutput& out);
+
+  // ---- hand-off buffers (reader side of each) --------------------------------------------------
+  /// The latest position reference (reader: the attitude group, or the simulator's reference
+  /// vehicle; one reader only).
+  [[nodiscard]] const PositionReference& latest_reference() {
+    ref_out_.update();
+    return ref_out_.read();
+  }
+  [[nodiscard]] const estimation::MahonyFilter& attitude_estimate() const { return attitude_; }
+
+  // ---- inspection (logging, tests, the simulator's report; not for other rate groups) --------
+  [[nodiscard]] const PipelineConfig& config() const { return cfg_; }
+  [[nodiscard]] const cell::CellOutput& last_cell_output() const { return cell_out_; }
+  [[nodiscard]] const cell::Cell& cell() const { return cell_; }
+  [[nodiscard]] const Vec3& last_waypoint() const { return waypoint_; }
+  [[nodiscard]] const Local& local_map() const { return local_; }
+  [[nodiscard]] const Global& global_map() const { return global_; }
+  [[nodiscard]] std::span<const Vec3> current_path() const { return replanner_.path().span(); }
+  [[nodiscard]] const NeighbourList& last_neighbours() const { return cell_neighbours_; }
+  [[nodiscard]] bool goal_reached() const { return goal_reached_; }
+  [[nodiscard]] std::uint64_t cell_failures() const { return cell_failures_; }
+
+ private:
+  PipelineConfig cfg_;
+  SensorMount mount_;
+  const char* config_error_ = nullptr;
+  // Map thread state.
+  Local local_;
+  Global global_;
+  map::Replanner<> replanner_;
+  estimation::MarkerDetector detector_;
+  estimation::NeighbourTracker tracker_;
+  StaticVector<Vec3, cap::kMaxScanPoints> world_points_;
+  StaticVector<estimation::ScanPoint, cap::kMaxScanPoints> world_scan_;
+  estimation::MarkerDetections detections_;
+  StaticVector<map::NeighbourSphere, cap::kMaxNeighbours> exclude_;
+  // Hand-offs (one writer group, one reader group each).
+  TripleBuffer<ObstacleSnapshot> obstacles_;
+  TripleBuffer<NeighbourSnapshot> neighbours_;
+  TripleBuffer<PathSnapshot> paths_;
+  TripleBuffer<CellTarget> cell_target_;
+  TripleBuffer<PositionReference> ref_out_;
+  // Cell thread state.
+  cell::Cell cell_;
+  cell::CellOutput cell_out_;
+  NeighbourList cell_neighbours_;
+  StaticVector<geom::HalfSpace, 2> geofence_;
+  Vec3 waypoint_ = Vec3::Zero();
+  bool goal_reached_ = false;
+  std::uint64_t cell_failures_ = 0;
+  // Position thread state.
+  Mpc mpc_;
+  control::MpcCommand<cap::kMpcHorizon> mpc_cmd_;
+  control::MpcState mpc_state_;
+  bool mpc_started_ = false;
+  VehicleMode last_mode_ = VehicleMode::kNominal;
+  Vec3 hold_position_ = Vec3::Zero();
+  double hold_heading_ = 0.0;
+  // Attitude thread state.
+  estimation::MahonyFilter attitude_;
+  control::Se3Controller se3_;
+  control::Mixer mixer_;
+  bool attitude_started_ = false;
+  PositionReference att_ref_;
+};
+
+}  // namespace irbl::pipeline

@@ -1,0 +1,288 @@
+#include "irbl/pipeline/robot_pipeline.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace irbl::pipeline {
+namespace {
+
+constexpr double kNsToS = 1e-9;
+constexpr double kMaxPlannerInflationVoxels = 3.8;  // 255 offsets hold a ball of ~3.9 voxels
+
+double seconds(std::int64_t ns) { return static_cast<double>(ns) * kNsToS; }
+
+double yaw_of(const Eigen::Quaterniond& q) {
+  const Vec3 x = q * Vec3::UnitX();
+  return std::atan2(x.y(), x.x());
+}
+
+map::GlobalMapConfig planner_map_config(const PipelineConfig& cfg) {
+  map::GlobalMapConfig g = cfg.global_map;
+  // The planner keeps the robot centre delta away from every occupied voxel centre, plus half a
+  // voxel diagonal for the discretisation, up to the largest inflation the global map supports
+  // (cap::kMaxInflationOffsets). Beyond that the planner's path is less conservative than the
+  // robot; the cell (CIRI with delta) still keeps the robot clear.
+  const double wanted = std::max(g.inflation_radius, cfg.cell.delta + 0.5 * std::sqrt(3.0) * g.resolution);
+  g.inflation_radius = std::min(wanted, kMaxPlannerInflationVoxels * g.resolution);
+  return g;
+}
+
+}  // namespace
+
+RobotPipeline::RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount)
+    : cfg_(cfg),
+      mount_(mount),
+      local_(cfg.local_map),
+      global_(planner_map_config(cfg)),
+      replanner_(cfg.replan),
+      detector_(cfg.markers),
+      tracker_(cfg.tracker) {
+  // Obstacle points are voxel centres: keep delta from the surface they stand for.
+  cfg_.cell.obstacle_margin = std::max(cfg_.cell.obstacle_margin, 0.5 * std::sqrt(3.0) * cfg_.local_map.resolution);
+  if (!cfg_.cell.validate().ok()) {
+    config_error_ = "cell parameters invalid";
+  } else if (local_.status() != map::MapStatus::kOk) {
+    config_error_ = "local map configuration invalid";
+  } else if (global_.status() != map::MapStatus::kOk) {
+    config_error_ = "global map configuration invalid";
+  } else if (mpc_.configure(cfg_.mpc) != control::MpcStatus::kOk) {
+    config_error_ = "MPC configuration invalid";
+  } else if (!cfg_.goal.allFinite() || !(cfg_.goal_radius > 0)) {
+    config_error_ = "goal invalid";
+  } else if (!mount_.t.allFinite() || !mount_.q.coeffs().allFinite()) {
+    config_error_ = "sensor mount invalid";
+  } else if (se3_.configure(cfg_.se3) != control::Se3Status::kOk) {
+    config_error_ = "SE(3) controller parameters invalid";
+  } else if (mixer_.configure(cfg_.motors) != control::MixerStatus::kOk) {
+    config_error_ = "motor geometry invalid";
+  } else if (attitude_.configure(cfg_.attitude_filter) != estimation::EstimatorStatus::kOk) {
+    config_error_ = "attitude filter parameters invalid";
+  }
+  mount_.q.normalize();
+  // Geofence of every cell: floor and ceiling (the ground is not in the obstacle map when the
+  // LiDAR does not look down, and the local map is 6 m tall).
+  (void)geofence_.push_back(geom::HalfSpace{-Vec3::UnitZ(), -(cfg_.ground_z + cfg_.min_altitude)});
+  (void)geofence_.push_back(geom::HalfSpace{Vec3::UnitZ(), cfg_.ground_z + cfg_.max_altitude});
+}
+
+MapStepReport RobotPipeline::step_map(std::int64_t now_ns, std::span<const estimation::ScanPoint> points,
+                                      const PoseEstimate& pose, std::span<const cell::NeighbourEstimate> external) {
+  MapStepReport rep;
+  rep.points_in = static_cast<std::uint32_t>(points.size());
+  if (config_error_ || !pose.p.allFinite() || !pose.q.coeffs().allFinite()) return rep;
+
+  // Sensor frame -> world frame with the pose at the frame time.
+  const Eigen::Quaterniond q_ws = pose.q.normalized() * mount_.q;
+  const Vec3 origin = pose.p + pose.q.normalized() * mount_.t;
+  world_points_.clear();
+  world_scan_.clear();
+  for (const estimation::ScanPoint& sp : points) {
+    if (world_points_.full()) {
+      ++rep.points_dropped;
+      continue;
+    }
+    const Vec3 w = origin + q_ws * sp.p;
+    (void)world_points_.push_back(w);
+    (void)world_scan_.push_back(estimation::ScanPoint{w, sp.reflectivity, sp.t_ns});
+  }
+
+  // Neighbours: reflective markers -> detections -> constant-velocity tracks (the paper's relative
+  // localisation), or the caller's ground truth. Their returns are not obstacles (sec. III-A).
+  exclude_.clear();
+  NeighbourSnapshot& snap = neighbours_.write_slot();
+  snap.tracks.clear();
+  snap.stamp_ns = now_ns;
+  if (cfg_.external_neighbours) {
+    for (const cell::NeighbourEstimate& e : external) {
+      (void)exclude_.push_back(map::NeighbourSphere{e.position, e.radius + cfg_.neighbour_exclusion_margin});
+    }
+  } else {
+    rep.detector = detector_.detect(world_scan_.span(), origin, &detections_);
+    rep.markers = static_cast<std::uint32_t>(detections_.size());
+    (void)tracker_.update(seconds(now_ns), detections_.span());
+    estimation::NeighbourEstimates est;
+    tracker_.estimates(seconds(now_ns), &est);
+    for (const estimation::NeighbourEstimate& e : est) (void)snap.tracks.push_back(e);
+    for (const estimation::MarkerDetection& d : detections_) {
+      (void)exclude_.push_back(map::NeighbourSphere{d.position, cfg_.neighbour_radius + cfg_.neighbour_exclusion_margin});
+    }
+  }
+  neighbours_.publish();
+
+  // Local map (robot-centric, rolling), then the global map for the planner.
+  (void)local_.recenter(pose.p);
+  rep.insert = local_.insert_scan(origin, world_points_.span(), exclude_.span());
+
+  // Bounded-point input of CIRI: occupied voxel centres in the ball r_s + delta, nearest first.
+  ObstacleSnapshot& obs = obstacles_.write_slot();
+  obs.points.clear();
+  obs.stamp_ns = now_ns;
+  rep.query = local_.query_occupied(pose.p, cfg_.cell.r_s + cfg_.cell.delta, obs.points);
+  obstacles_.publish();
+  return rep;
+}
+
+map::PlanStatus RobotPipeline::step_plan(std::int64_t now_ns, const PoseEstimate& pose) {
+  if (config_error_ || !cfg_.use_replanner) return map::PlanStatus::kBadInput;
+  // The global map takes the local map's content at the planner's rate (a full sweep of the local
+  // window: ~10 ms, too much for every scan). Same thread as step_map: no race.
+  (void)global_.accumulate(local_);
+  const map::ReplanOutcome out = replanner_.update(seconds(now_ns), pose.p, cfg_.goal, global_);
+  if (out.replanned) {
+    PathSnapshot& ps = paths_.write_slot();
+    ps.stamp_ns = now_ns;
+    ps.status = out.result.status;
+    ps.path.clear();
+    for (const Vec3& v : replanner_.path()) (void)ps.path.push_back(v);
+    paths_.publish();
+    return out.result.status;
+  }
+  return replanner_.last_result().status;
+}
+
+cell::CellStatus RobotPipeline::step_cell(std::int64_t now_ns, const PoseEstimate& pose,
+                                          std::span<const cell::NeighbourEstimate> external) {
+  obstacles_.update();
+  neighbours_.update();
+  paths_.update();
+  CellTarget& target = cell_target_.write_slot();
+  target.stamp_ns = now_ns;
+  if (config_error_) {
+    target.valid = false;
+    cell_target_.publish();
+    return cell::CellStatus::kInvalidParams;
+  }
+
+  // Neighbour estimates at this time (tracks extrapolated with their constant-velocity model).
+  cell_neighbours_.clear();
+  if (cfg_.external_neighbours) {
+    for (const cell::NeighbourEstimate& e : external) (void)cell_neighbours_.push_back(e);
+  } else {
+    const NeighbourSnapshot& ns = neighbours_.read();
+    const double dt = seconds(now_ns - ns.stamp_ns);
+    for (const estimation::NeighbourEstimate& e : ns.tracks) {
+      (void)cell_neighbours_.push_back(cell::NeighbourEstimate{e.position + e.velocity * dt, cfg_.neighbour_radius});
+    }
+  }
+
+  // Moving waypoint wp_i (Fig. 6) on the latest A* path; RBL: the goal itself. Before the first
+  // path, or when planning failed outright, the goal direction clipped to r_s.
+  const Vec3 to_goal = cfg_.goal - pose.p;
+  const double goal_dist = to_goal.norm();
+  goal_reached_ = goal_reached_ || to_goal.head<2>().norm() <= cfg_.goal_radius;  // vertical cylinder, as the metrics
+  Vec3 wp = goal_dist > cfg_.cell.r_s ? Vec3(pose.p + to_goal * (cfg_.cell.r_s / goal_dist)) : cfg_.goal;
+  if (!cfg_.use_replanner) {
+    wp = cfg_.goal;  // p-bar = goal in the RBL baseline
+  } else if (!paths_.read().path.empty()) {
+    const map::WaypointResult r = map::waypoint_on_path(paths_.read().path.span(), pose.p, cfg_.waypoint);
+    if (r.status == map::WaypointStatus::kOk) wp = r.wp;
+  }
+  waypoint_ = wp;
+
+  // Heading h: the body x axis in the horizontal plane (the FoV is defined about it).
+  const double yaw = yaw_of(pose.q);
+  cell::CellInput in;
+  in.position = pose.p;
+  in.heading = Vec3(std::cos(yaw), std::sin(yaw), 0.0);
+  in.velocity = pose.v;
+  in.neighbours = cell_neighbours_.span();
+  in.obstacle_points = obstacles_.read().points.span();
+  in.waypoint = wp;
+  in.geofence = geofence_.span();
+  const cell::CellStatus st = cell_.step(in, cfg_.cell, cell_out_);
+  if (cell::is_failure(st)) ++cell_failures_;
+  // On failure the cell's output already is the safe hold (p^D = p): pass it on either way.
+  target.valid = true;
+  target.desired_position = cell_out_.desired_position;
+  const Vec3& hd = cell_out_.desired_heading;
+  target.desired_heading = (hd.head<2>().norm() > 1e-6) ? std::atan2(hd.y(), hd.x()) : yaw;
+  cell_target_.publish();
+  return st;
+}
+
+control::MpcStatus RobotPipeline::step_position(std::int64_t now_ns, const PoseEstimate& pose, VehicleMode mode) {
+  cell_target_.update();
+  const CellTarget& ct = cell_target_.read();
+  const double dt = cfg_.mpc.dt_first;
+  if (!mpc_started_) {
+    // The tracker starts from the measured state, then follows its own reference (MRS style).
+    mpc_state_ = control::MpcState{};
+    mpc_state_.p = pose.p;
+    mpc_state_.v = pose.v;
+    mpc_state_.heading = yaw_of(pose.q);
+    hold_position_ = pose.p;
+    hold_heading_ = mpc_state_.heading;
+    mpc_started_ = true;
+  }
+  if (mode != VehicleMode::kNominal && last_mode_ == VehicleMode::kNominal) {
+    hold_position_ = mpc_state_.p;  // failsafe: hold where the reference is now, then descend
+    hold_heading_ = mpc_state_.heading;
+  }
+  last_mode_ = mode;
+
+  control::MpcTarget target;
+  if (config_error_) {
+    target.p = hold_position_;
+    target.heading = hold_heading_;
+  } else if (mode == VehicleMode::kNominal) {
+    target.p = ct.valid ? ct.desired_position : Vec3(mpc_state_.p);
+    target.heading = ct.valid ? ct.desired_heading : mpc_state_.heading;
+  } else {
+    if (mode == VehicleMode::kLand || mode == VehicleMode::kLanded) {
+      hold_position_.z() = std::max(cfg_.ground_z, hold_position_.z() - cfg_.landing_speed * dt);
+    }
+    target.p = hold_position_;
+    target.heading = hold_heading_;
+  }
+  const control::MpcStatus st = mpc_.solve(mpc_state_, target, mpc_cmd_);
+  mpc_state_ = mpc_cmd_.next_state();
+
+  PositionReference& ref = ref_out_.write_slot();
+  ref.stamp_ns = now_ns;
+  ref.valid = true;
+  for (std::size_t c = 0; c < 3; ++c) {
+    const auto i = static_cast<Eigen::Index>(c);
+    const control::MpcAxisReference& n = mpc_cmd_.node[c][0];
+    ref.p[i] = n.p;
+    ref.v[i] = n.v;
+    ref.a[i] = n.a;
+    ref.j[i] = n.j;
+  }
+  ref.heading = mpc_cmd_.node[3][0].p;
+  ref.heading_rate = mpc_cmd_.node[3][0].v;
+  ref_out_.publish();
+  return st;
+}
+
+void RobotPipeline::step_attitude(std::int64_t now_ns, const AttitudeInput& in, VehicleMode mode, AttitudeOutput& out) {
+  (void)now_ns;
+  if (!attitude_started_ && in.odometry_fresh) {
+    attitude_.reset(in.odometry.q);
+    attitude_started_ = true;
+  }
+  (void)attitude_.update_imu(in.gyro, in.accel, in.dt);
+  if (in.odometry_fresh) (void)attitude_.update_odometry(in.odometry.q, in.odometry_dt);
+
+  const PositionReference& r = latest_reference();
+  if (r.valid) att_ref_ = r;
+  control::Se3Reference ref;
+  ref.p = att_ref_.valid ? att_ref_.p : in.odometry.p;
+  ref.v = att_ref_.v;
+  ref.a = att_ref_.a;
+  ref.j = att_ref_.j;
+  ref.heading = att_ref_.valid ? att_ref_.heading : yaw_of(in.odometry.q);
+  ref.heading_rate = att_ref_.heading_rate;
+  control::Se3State st;
+  st.p = in.odometry.p;
+  st.v = in.odometry.v;
+  st.q = attitude_.attitude();
+  st.w = attitude_.angular_velocity();
+  out.se3_status = se3_.update(ref, st, out.se3);
+  if (mode == VehicleMode::kLanded || config_error_) {
+    out.mixer_status = mixer_.mix(0.0, Vec3::Zero(), out.motors);  // idle
+  } else {
+    out.mixer_status = mixer_.mix(out.se3.thrust, out.se3.torque, out.motors);
+  }
+}
+
+}  // namespace irbl::pipeline

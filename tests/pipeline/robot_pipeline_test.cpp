@@ -1,0 +1,141 @@
+// The per-robot pipeline closed around an ideal vehicle (it flies the MPC reference exactly), in a
+// synthetic world of vertical cylinders seen by a simple surface-sampling "LiDAR". Oracles: the
+// analytic distance to the cylinders (safety), the goal (arrival), the allocation guard (zero heap
+// after init across thousands of rate-group cycles).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "alloc_guard.hpp"
+#include "eigen_no_malloc.hpp"
+#include "irbl/pipeline/robot_pipeline.hpp"
+
+namespace {
+
+using irbl::Vec3;
+using irbl::pipeline::PipelineConfig;
+using irbl::pipeline::PoseEstimate;
+using irbl::pipeline::RobotPipeline;
+using irbl::pipeline::SensorMount;
+using irbl::pipeline::VehicleMode;
+
+struct Trunk {
+  double x, y, r;
+};
+
+// Surface points of the trunks within `range` of the sensor, in the sensor frame (identity mount:
+// the body frame, rotated by the body attitude q). Dense enough at 0.1 m for the map.
+void sample_scan(const std::vector<Trunk>& trunks, const Vec3& sensor, const Eigen::Quaterniond& q, double range,
+                 irbl::StaticVector<irbl::estimation::ScanPoint, irbl::cap::kMaxScanPoints>& out) {
+  out.clear();
+  for (const Trunk& t : trunks) {
+    const double d = std::hypot(t.x - sensor.x(), t.y - sensor.y());
+    if (d - t.r > range) continue;
+    for (int k = 0; k < 48; ++k) {
+      const double a = 2.0 * M_PI * k / 48.0;
+      const Vec3 s(t.x + t.r * std::cos(a), t.y + t.r * std::sin(a), 0.0);
+      // Only the side facing the sensor is visible.
+      if ((s - Vec3(t.x, t.y, 0.0)).head<2>().dot((sensor - s).head<2>()) <= 0.0) continue;
+      for (double z = 0.2; z <= 4.0; z += 0.15) {
+        const Vec3 w(s.x(), s.y(), z);
+        if ((w - sensor).norm() > range) continue;
+        (void)out.push_back(irbl::estimation::ScanPoint{q.conjugate() * (w - sensor), 10.0, 0});
+      }
+    }
+  }
+}
+
+double clearance(const std::vector<Trunk>& trunks, const Vec3& p) {
+  double best = 1e9;
+  for (const Trunk& t : trunks) best = std::min(best, std::hypot(p.x() - t.x, p.y() - t.y) - t.r);
+  return best;
+}
+
+TEST(RobotPipeline, FliesThroughTrunksSafelyWithoutHeapAfterInit) {
+  const std::vector<Trunk> trunks = {{4.0, 0.3, 0.4}, {7.0, -1.0, 0.5}, {9.5, 1.2, 0.4}, {12.0, -0.2, 0.6}};
+  PipelineConfig cfg;
+  cfg.goal = Vec3(16.0, 0.0, 1.5);
+  cfg.cell.fov = irbl::cell::FieldOfView::full();
+  cfg.cell.sample_spacing = 0.35;  // coarse: keeps the Debug+ASan run short
+  cfg.external_neighbours = true;  // alone: no neighbours
+  cfg.global_map.origin = Vec3(-10.0, -30.0, -1.0);
+  auto pipe = std::make_unique<RobotPipeline>(cfg, SensorMount{});
+  ASSERT_EQ(pipe->configure_error(), nullptr) << pipe->configure_error();
+  auto scan = std::make_unique<irbl::StaticVector<irbl::estimation::ScanPoint, irbl::cap::kMaxScanPoints>>();
+
+  PoseEstimate pose;
+  pose.p = Vec3(0.0, 0.0, 1.5);
+  constexpr std::int64_t kTick = 2'500'000;  // 400 Hz
+  double min_clear = 1e9;
+  std::uint64_t allocs_after_init = 0;
+  std::int64_t reached_at = -1;
+  for (std::int64_t k = 0; k < 400 * 60; ++k) {
+    const std::int64_t now = k * kTick;
+    const bool measure = k >= 400;  // the first second is init: first path, first solves
+    irbl::test::AllocGuard guard;
+    {
+      irbl::test::EigenNoMallocScope no_eigen_malloc;
+      if (k % 40 == 0) {
+        sample_scan(trunks, pose.p, pose.q, 12.0, *scan);
+        (void)pipe->step_map(now, scan->span(), pose);
+      }
+      if (k % 200 == 0) (void)pipe->step_plan(now, pose);
+      if (k % 20 == 0) (void)pipe->step_cell(now, pose);
+      if (k % 4 == 0) (void)pipe->step_position(now, pose, VehicleMode::kNominal);
+      const auto& ref = pipe->latest_reference();
+      if (ref.valid) {
+        pose.p = ref.p;
+        pose.v = ref.v;
+        pose.q = Eigen::Quaterniond(Eigen::AngleAxisd(ref.heading, Vec3::UnitZ()));
+      }
+    }
+    if (measure) allocs_after_init += guard.allocations();
+    min_clear = std::min(min_clear, clearance(trunks, pose.p));
+    if (reached_at < 0 && (pose.p - cfg.goal).norm() < 0.5) reached_at = now;
+    if (reached_at >= 0 && now > reached_at + 1'000'000'000) break;
+  }
+  EXPECT_EQ(allocs_after_init, 0u);
+  EXPECT_GE(min_clear, cfg.cell.delta) << "came closer than delta to a trunk";
+  EXPECT_GE(reached_at, 0) << "did not reach the goal in 60 s; final " << pose.p.transpose();
+  EXPECT_EQ(pipe->cell_failures(), 0u);
+}
+
+TEST(RobotPipeline, FailsafeHoldsThenDescends) {
+  PipelineConfig cfg;
+  cfg.goal = Vec3(20.0, 0.0, 2.0);
+  cfg.external_neighbours = true;
+  cfg.cell.sample_spacing = 0.4;
+  auto pipe = std::make_unique<RobotPipeline>(cfg, SensorMount{});
+  ASSERT_EQ(pipe->configure_error(), nullptr) << pipe->configure_error();
+  PoseEstimate pose;
+  pose.p = Vec3(0.0, 0.0, 2.0);
+  const irbl::StaticVector<irbl::estimation::ScanPoint, 1> empty{};
+  VehicleMode mode = VehicleMode::kNominal;
+  Vec3 at_failsafe = Vec3::Zero();
+  for (std::int64_t k = 0; k < 400 * 12; ++k) {
+    const std::int64_t now = k * 2'500'000;
+    if (k == 400 * 3) {
+      mode = VehicleMode::kHover;
+      at_failsafe = pose.p;
+    }
+    if (k == 400 * 6) mode = VehicleMode::kLand;
+    if (k % 40 == 0) (void)pipe->step_map(now, empty.span(), pose);
+    if (k % 20 == 0) (void)pipe->step_cell(now, pose);
+    if (k % 4 == 0) (void)pipe->step_position(now, pose, mode);
+    const auto& ref = pipe->latest_reference();
+    pose.p = ref.p;
+    pose.v = ref.v;
+    if (k == 400 * 6 - 1) {
+      // Hover: within the braking distance of where the failsafe began (5 m/s, 4 m/s^2: < 4 m).
+      EXPECT_LT((pose.p - at_failsafe).head<2>().norm(), 4.0);
+      EXPECT_LT(pose.v.norm(), 0.05) << "still moving after 3 s of hover";
+    }
+  }
+  EXPECT_LT(pose.p.z(), 0.1) << "did not descend";
+  EXPECT_GT(pose.p.z(), -0.05);
+  EXPECT_GT(pose.p.x(), 0.5) << "never moved toward the goal before the failsafe";
+}
+
+}  // namespace
