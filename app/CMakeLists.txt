@@ -44,7 +44,7 @@ install(TARGETS irbl-logconv RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Simulator pieces (metrics, plots), the simulator/experiment runner, and the flight binary.
 option(IRBL_BUILD_SIMULATOR "Build irbl-sim (host tool; off in cross builds)" ON)
-if(TARGET irbl_hal_sim AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
+if(IRBL_BUILD_SIMULATOR AND TARGET irbl_hal_sim)
   add_subdirectory(sim)
 endif()
 if(IRBL_BUILD_SIMULATOR AND TARGET irbl_sim_metrics AND TARGET irbl_core_pipeline)

@@ -153,7 +153,7 @@ struct AttitudeTask final : RtTask {
     failsafe.on_sensor(pipeline::Sensor::kImu, now);
     failsafe.on_sensor(pipeline::Sensor::kEsc, now);
     for (std::size_t g = 0; g < exec.group_count(); ++g) {
-      failsafe.on_group_cycle(g, exec.consecutive_misses(g) > 0, now);
+      failsafe.on_group_misses(g, exec.consecutive_misses(g), now);
     }
     const pipeline::VehicleMode before = fs.mode.load(std::memory_order_relaxed);
     const pipeline::VehicleMode mode = failsafe.update(now);
@@ -322,6 +322,7 @@ int main(int argc, char** argv) {
   const hal::linux_backend::RtSetupReport setup = exec.start();
   if (!setup.warnings.empty()) std::fprintf(stderr, "irbl-flight: warning: %s", setup.warnings.c_str());
   const auto t_start = std::chrono::steady_clock::now();
+  const std::int64_t start_ns = clock.now_ns();
   bool lidar_stopped = false;
   while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() < duration) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -357,7 +358,7 @@ int main(int argc, char** argv) {
   nlohmann::json events = nlohmann::json::array();
   for (std::size_t i = 0; i < failsafe.events().size(); ++i) {
     const auto* e = failsafe.events().at(i);
-    events.push_back({{"t_s", 1e-9 * static_cast<double>(e->stamp_ns)}, {"mode", pipeline::to_string(e->mode)},
+    events.push_back({{"t_s", 1e-9 * static_cast<double>(e->stamp_ns - start_ns)}, {"mode", pipeline::to_string(e->mode)},
                       {"reason", pipeline::to_string(e->reason)}});
   }
   rep["failsafe_events"] = events;

@@ -78,7 +78,11 @@ int run_table(const TableArgs& a) {
     return 0;
   }
   std::error_code ec;
-  fs::create_directories(a.out, ec);
+  fs::create_directories(a.out + "/runs", ec);
+  if (ec) {
+    std::fprintf(stderr, "irbl-sim table: cannot create %s/runs: %s\n", a.out.c_str(), ec.message().c_str());
+    return 1;
+  }
   std::atomic<std::size_t> next{0};
   std::atomic<int> failed{0};
   std::mutex io;

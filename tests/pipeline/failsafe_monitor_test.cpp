@@ -60,6 +60,17 @@ TEST(FailsafeMonitor, ConsecutiveDeadlineMissesTrigger) {
   EXPECT_EQ(fm.events().at(0)->source, 1);
 }
 
+TEST(FailsafeMonitor, PolledMissCountTriggersOnlyAtTheLimit) {
+  FailsafeConfig cfg;
+  cfg.max_consecutive_misses = 4;
+  FailsafeMonitor fm(cfg);
+  for (int i = 0; i < 100; ++i) fm.on_group_misses(3, 3, i);  // polled often: the count is what matters
+  EXPECT_EQ(fm.mode(), VehicleMode::kNominal);
+  fm.on_group_misses(3, 4, 101);
+  EXPECT_EQ(fm.mode(), VehicleMode::kHover);
+  EXPECT_EQ(fm.events().at(0)->source, 3);
+}
+
 TEST(FailsafeMonitor, ImuLossLandsImmediatelyAndIsLatched) {
   FailsafeMonitor fm;
   fm.arm(0);

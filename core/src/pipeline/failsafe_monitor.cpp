@@ -42,6 +42,14 @@ void FailsafeMonitor::on_group_cycle(std::size_t group, bool deadline_missed, st
   }
 }
 
+void FailsafeMonitor::on_group_misses(std::size_t group, std::uint32_t consecutive_misses, std::int64_t now_ns) {
+  if (group >= kMaxGroups) return;
+  consecutive_misses_[group] = consecutive_misses;
+  if (consecutive_misses >= cfg_.max_consecutive_misses && mode_ == VehicleMode::kNominal) {
+    enter(VehicleMode::kHover, FailsafeReason::kDeadlineMisses, static_cast<std::uint8_t>(group), now_ns);
+  }
+}
+
 void FailsafeMonitor::on_sensor(Sensor s, std::int64_t stamp_ns) {
   const auto i = static_cast<std::size_t>(s);
   if (i < last_seen_.size() && stamp_ns > last_seen_[i]) last_seen_[i] = stamp_ns;

@@ -52,6 +52,9 @@ class FailsafeMonitor {
 
   /// A rate group finished a cycle; `deadline_missed` when it overran its period or budget.
   void on_group_cycle(std::size_t group, bool deadline_missed, std::int64_t now_ns);
+  /// The executive's running count of consecutive missed deadlines of a group (polled from a
+  /// faster group: the count only changes when the watched group runs).
+  void on_group_misses(std::size_t group, std::uint32_t consecutive_misses, std::int64_t now_ns);
   /// A sensor produced data at `stamp_ns`. Sensors never heard from are not watched until
   /// arm() (then silence counts from the arm time).
   void on_sensor(Sensor s, std::int64_t stamp_ns);

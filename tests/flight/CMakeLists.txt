@@ -1,0 +1,8 @@
+# Timing-budget test of the flight binary (label timing: real time, tolerant bounds, release build).
+if(TARGET irbl-flight)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME flight_sitl_timing_and_failsafe
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_flight.py $<TARGET_FILE:irbl-flight>
+            ${CMAKE_BINARY_DIR}/flight_timing_report.json)
+  set_tests_properties(flight_sitl_timing_and_failsafe PROPERTIES LABELS timing TIMEOUT 120)
+endif()
