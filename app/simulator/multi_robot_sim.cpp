@@ -1,5 +1,6 @@
 #include "multi_robot_sim.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <thread>
@@ -39,6 +40,8 @@ std::string MultiRobotSim::init(const hal::sim::World& world, const SimOptions& 
     pc.external_neighbours = opt.perfect_sensing;
     pc.neighbour_radius = opt.delta;
     pc.markers.marker_radius = opt.delta;
+    // A robot's marker sphere spans 2 delta: clusters up to that size (plus noise) are robots.
+    pc.markers.max_cluster_extent = std::max(pc.markers.max_cluster_extent, 2.0 * opt.delta + 0.5);
     pc.global_map.origin = Vec3(centre.x() - 50.0, centre.y() - 50.0, -1.0);
     pc.waypoint.r_s = pc.cell.r_s;
     r.pipe = std::make_unique<pipeline::RobotPipeline>(pc, pipeline::SensorMount{});
