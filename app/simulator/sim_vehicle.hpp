@@ -2,7 +2,7 @@
 // The simulated vehicle of one robot: what turns the pipeline's position reference into motion.
 //   kReference  the vehicle flies the MPC reference exactly (kinematic; for fast sweeps and as
 //               the idealised tracking the paper's MRS stack approximates)
-// The full quadrotor chain (rigid body + SE(3) + mixer) plugs in behind the same interface.
+// The full quadrotor chain (rigid body + SE(3) + mixer) is QuadrotorVehicle.
 #include <Eigen/Geometry>
 
 #include "irbl/geometry/types.hpp"
@@ -17,26 +17,18 @@ struct VehicleState {
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
 };
 
-class SimVehicle {
- public:
-  virtual ~SimVehicle() = default;
-  /// Advances by dt under the latest reference.
-  virtual void step(double dt, const pipeline::PositionReference& ref) = 0;
-  [[nodiscard]] virtual const VehicleState& state() const = 0;
-};
-
 /// Flies the reference exactly (position, velocity, acceleration, heading).
-class ReferenceVehicle final : public SimVehicle {
+class ReferenceVehicle {
  public:
   explicit ReferenceVehicle(const VehicleState& s0) : s_(s0) {}
-  void step(double /*dt*/, const pipeline::PositionReference& ref) override {
+  void step(double /*dt*/, const pipeline::PositionReference& ref) {
     if (!ref.valid) return;
     s_.p = ref.p;
     s_.v = ref.v;
     s_.a = ref.a;
     s_.q = Eigen::Quaterniond(Eigen::AngleAxisd(ref.heading, Vec3::UnitZ()));
   }
-  [[nodiscard]] const VehicleState& state() const override { return s_; }
+  [[nodiscard]] const VehicleState& state() const { return s_; }
 
  private:
   VehicleState s_;

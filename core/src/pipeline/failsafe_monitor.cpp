@@ -35,11 +35,7 @@ void FailsafeMonitor::enter(VehicleMode m, FailsafeReason r, std::uint8_t source
 
 void FailsafeMonitor::on_group_cycle(std::size_t group, bool deadline_missed, std::int64_t now_ns) {
   if (group >= kMaxGroups) return;
-  std::uint32_t& misses = consecutive_misses_[group];
-  misses = deadline_missed ? misses + 1 : 0;
-  if (misses >= cfg_.max_consecutive_misses && mode_ == VehicleMode::kNominal) {
-    enter(VehicleMode::kHover, FailsafeReason::kDeadlineMisses, static_cast<std::uint8_t>(group), now_ns);
-  }
+  on_group_misses(group, deadline_missed ? consecutive_misses_[group] + 1 : 0, now_ns);
 }
 
 void FailsafeMonitor::on_group_misses(std::size_t group, std::uint32_t consecutive_misses, std::int64_t now_ns) {
