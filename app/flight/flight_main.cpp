@@ -13,164 +13,22 @@
 #include <thread>
 
 #include "build_info.hpp"
+#include "flight_backend.hpp"
 #include "flight_config.hpp"
+#include "flight_tasks.hpp"
 #include "irbl/hal/linux/file_log_writer.hpp"
 #include "irbl/hal/linux/monotonic_clock.hpp"
 #include "irbl/hal/linux/rt_executive.hpp"
-#include "irbl/hal/sim/world_generators.hpp"
 #include "irbl/pipeline/failsafe_monitor.hpp"
 #include "irbl/pipeline/robot_pipeline.hpp"
 #include "rt_alloc_counter.hpp"
-#include "sitl_world.hpp"
+#include "sim_backend.hpp"
 
 using namespace irbl;
 using hal::linux_backend::RtExecutive;
-using hal::linux_backend::RtTask;
+using namespace irbl::app;
 
 namespace {
-
-pipeline::PoseEstimate pose_of(const hal::OdometrySample& o) {
-  pipeline::PoseEstimate p;
-  p.stamp_ns = o.stamp_ns;
-  p.p = o.position;
-  p.v = o.velocity;
-  p.q = o.attitude;
-  return p;
-}
-
-// Shared, written by the attitude group only (the failsafe authority); read by the others.
-struct FlightState {
-  std::atomic<pipeline::VehicleMode> mode{pipeline::VehicleMode::kNominal};
-};
-
-struct MapTask final : RtTask {
-  pipeline::RobotPipeline& pipe;
-  hal::LidarSource& lidar;
-  hal::OdometrySource& odom;
-  hal::LogSink* log;
-  hal::OdometrySample last{};
-  StaticVector<estimation::ScanPoint, cap::kMaxScanPoints> points;
-  std::uint32_t seq = 0;
-  MapTask(pipeline::RobotPipeline& p, hal::LidarSource& l, hal::OdometrySource& o, hal::LogSink* lg)
-      : pipe(p), lidar(l), odom(o), log(lg) {}
-  void run(std::int64_t now) override {
-    (void)odom.poll(last);
-    const hal::LidarFrame* f = lidar.acquire_frame();
-    if (!f) return;
-    points.clear();
-    for (std::uint32_t i = 0; i < f->count; ++i) {
-      const hal::LidarPoint& lp = f->points[i];
-      (void)points.push_back(estimation::ScanPoint{Vec3(lp.x, lp.y, lp.z), static_cast<double>(lp.reflectivity),
-                                                   f->stamp_ns + lp.dt_ns});
-    }
-    lidar.release_frame(f);
-    const pipeline::MapStepReport rep = pipe.step_map(now, points.span(), pose_of(last));
-    if (log) {
-      hal::LogRecord r;
-      r.stamp_ns = now;
-      r.kind = 1;  // map step
-      r.seq = seq++;
-      r.values[0] = rep.points_in;
-      r.values[1] = rep.insert.hits;
-      r.values[2] = static_cast<double>(rep.query.found);
-      r.values[3] = rep.markers;
-      (void)log->write(r);
-    }
-  }
-};
-
-struct PlanTask final : RtTask {
-  pipeline::RobotPipeline& pipe;
-  MapTask& map;  // same thread: reads the map task's latest pose
-  PlanTask(pipeline::RobotPipeline& p, MapTask& m) : pipe(p), map(m) {}
-  void run(std::int64_t now) override { (void)pipe.step_plan(now, pose_of(map.last)); }
-};
-
-struct CellTask final : RtTask {
-  pipeline::RobotPipeline& pipe;
-  hal::OdometrySource& odom;
-  hal::LogSink* log;
-  hal::OdometrySample last{};
-  std::uint32_t seq = 0;
-  CellTask(pipeline::RobotPipeline& p, hal::OdometrySource& o, hal::LogSink* lg) : pipe(p), odom(o), log(lg) {}
-  void run(std::int64_t now) override {
-    (void)odom.poll(last);
-    const cell::CellStatus st = pipe.step_cell(now, pose_of(last));
-    if (log) {
-      const cell::CellOutput& o = pipe.last_cell_output();
-      hal::LogRecord r;
-      r.stamp_ns = now;
-      r.kind = 2;  // cell step: c_B, proj_W, status, samples
-      r.seq = seq++;
-      r.values[0] = o.c_b.x();
-      r.values[1] = o.c_b.y();
-      r.values[2] = o.c_b.z();
-      r.values[3] = o.proj_w.x();
-      r.values[4] = o.proj_w.y();
-      r.values[5] = o.proj_w.z();
-      r.values[6] = static_cast<double>(st);
-      r.values[7] = o.diag.sample_count;
-      r.values[8] = o.beta;
-      (void)log->write(r);
-    }
-  }
-};
-
-struct PositionTask final : RtTask {
-  pipeline::RobotPipeline& pipe;
-  hal::OdometrySource& odom;
-  FlightState& fs;
-  hal::OdometrySample last{};
-  PositionTask(pipeline::RobotPipeline& p, hal::OdometrySource& o, FlightState& f) : pipe(p), odom(o), fs(f) {}
-  void run(std::int64_t now) override {
-    (void)odom.poll(last);
-    (void)pipe.step_position(now, pose_of(last), fs.mode.load(std::memory_order_relaxed));
-  }
-};
-
-struct AttitudeTask final : RtTask {
-  pipeline::RobotPipeline& pipe;
-  app::SitlWorld& world;
-  hal::OdometrySource& odom;
-  RtExecutive& exec;
-  pipeline::FailsafeMonitor& failsafe;
-  FlightState& fs;
-  hal::LogSink* log;
-  hal::OdometrySample last{};
-  bool armed = false;
-  std::uint32_t seq = 0;
-  AttitudeTask(pipeline::RobotPipeline& p, app::SitlWorld& w, hal::OdometrySource& o, RtExecutive& e,
-               pipeline::FailsafeMonitor& f, FlightState& s, hal::LogSink* lg)
-      : pipe(p), world(w), odom(o), exec(e), failsafe(f), fs(s), log(lg) {}
-  void run(std::int64_t now) override {
-    if (!armed) {
-      failsafe.arm(now);
-      armed = true;
-    }
-    if (odom.poll(last)) failsafe.on_sensor(pipeline::Sensor::kOdometry, last.stamp_ns);
-    failsafe.on_sensor(pipeline::Sensor::kLidar, world.last_frame_ns());
-    // SITL's reference vehicle has no IMU or ESC link to lose: they count as alive.
-    failsafe.on_sensor(pipeline::Sensor::kImu, now);
-    failsafe.on_sensor(pipeline::Sensor::kEsc, now);
-    for (std::size_t g = 0; g < exec.group_count(); ++g) {
-      failsafe.on_group_misses(g, exec.consecutive_misses(g), now);
-    }
-    const pipeline::VehicleMode before = fs.mode.load(std::memory_order_relaxed);
-    const pipeline::VehicleMode mode = failsafe.update(now);
-    fs.mode.store(mode, std::memory_order_relaxed);
-    // The SE(3) attitude loop + mixer drive the ESCs here on the quadrotor; SITL's reference
-    // vehicle takes the position reference directly.
-    world.command(pipe.latest_reference());
-    if (log && mode != before) {
-      hal::LogRecord r;
-      r.stamp_ns = now;
-      r.kind = 3;  // mode change
-      r.seq = seq++;
-      r.values[0] = static_cast<double>(mode);
-      (void)log->write(r);
-    }
-  }
-};
 
 nlohmann::json perf_json(const PerfCounter& pc) {
   return {{"name", pc.name()},
@@ -195,12 +53,15 @@ int main(int argc, char** argv) {
   double duration = 20.0, stop_lidar_at = -1.0;
   std::uint64_t seed = 1;
   bool version = false;
+  std::string vehicle = "quadrotor";
   cli.add_flag("--version", version, "print build identity and capacities, then exit");
   cli.add_option("--hal", hal_name, "backend: sim (SITL), linux (real drivers), replay (captures)")
       ->check(CLI::IsMember({"sim", "linux", "replay"}));
   cli.add_option("--config", config_path, "flight configuration (TOML)");
   cli.add_option("--scenario", scenario, "sim: world generator (single, crossing, crossing-obstacles, forest)");
   cli.add_option("--world", world_file, "sim: load the world JSON instead");
+  cli.add_option("--vehicle", vehicle, "sim: quadrotor (motor level: IMU, SE(3), mixer, ESC bus) or reference")
+      ->check(CLI::IsMember({"quadrotor", "reference"}));
   cli.add_option("--robots", robots, "sim: robots (SITL flies robot 0 under the executive)")->check(CLI::Range(1, 1));
   cli.add_option("--seed", seed, "sim: world seed");
   cli.add_option("--duration", duration, "seconds to run")->check(CLI::Range(0.5, 86400.0));
@@ -213,12 +74,6 @@ int main(int argc, char** argv) {
     std::fputs(identity.c_str(), stdout);
     return 0;
   }
-  if (hal_name != "sim") {
-    std::fprintf(stderr, "irbl-flight: --hal %s is not available in this build yet (drivers: later milestone)\n",
-                 hal_name.c_str());
-    return 2;
-  }
-
   app::FlightConfig fc;
   if (!config_path.empty()) {
     const std::string err = app::load_flight_config(config_path, fc);
@@ -229,48 +84,36 @@ int main(int argc, char** argv) {
   }
 
   // ---- init: everything is allocated here, before the executive starts -----------------------
-  hal::sim::World world;
+  hal::linux_backend::MonotonicClock clock;
   std::string err;
-  if (!world_file.empty()) {
-    if (!world.load(world_file, &err)) {
-      std::fprintf(stderr, "irbl-flight: %s\n", err.c_str());
-      return 1;
-    }
+  std::unique_ptr<FlightBackend> backend;
+  if (hal_name == "sim") {
+    SimBackendOptions so;
+    so.scenario = scenario;
+    so.world_file = world_file;
+    so.seed = seed;
+    so.delta = fc.cell_params.delta;
+    so.quadrotor = vehicle == "quadrotor";
+    backend = make_sim_backend(so, clock, err);
   } else {
-    hal::sim::GeneratorParams gp;
-    if (!hal::sim::parse_scenario(scenario, &gp.scenario)) {
-      std::fprintf(stderr, "irbl-flight: unknown scenario '%s'\n", scenario.c_str());
-      return 2;
-    }
-    gp.robots = 1;
-    gp.seed = seed;
-    gp.delta = fc.cell_params.delta;
-    hal::sim::GeneratorInfo info;
-    world = hal::sim::generate_world(gp, &info);
-    if (!info.ok) {
-      std::fprintf(stderr, "irbl-flight: world: %s\n", info.message.c_str());
-      return 1;
-    }
+    // Backends of the driver and replay issues register here (one factory each).
+    err = "--hal " + hal_name + " is not available in this build";
   }
-  const auto& task = world.tasks().at(0);
+  if (!backend) {
+    std::fprintf(stderr, "irbl-flight: %s\n", err.c_str());
+    return 2;
+  }
+  const FlightMission mission = backend->mission();
   pipeline::PipelineConfig pc;
   pc.cell = fc.cell_params;
-  pc.goal = task.goal;
-  pc.external_neighbours = true;  // SITL with one robot: nobody else to see
-  pc.global_map.origin = Vec3(0.5 * (task.start.x() + task.goal.x()) - 50.0, 0.5 * (task.start.y() + task.goal.y()) - 50.0, -1.0);
+  pc.goal = mission.goal;
+  pc.external_neighbours = mission.external_neighbours;
+  pc.global_map.origin = mission.global_map_origin;
   auto pipe = std::make_unique<pipeline::RobotPipeline>(pc, pipeline::SensorMount{});
   if (const char* e = pipe->configure_error()) {
     std::fprintf(stderr, "irbl-flight: pipeline: %s\n", e);
     return 2;
   }
-  hal::linux_backend::MonotonicClock clock;
-  simulator::VehicleState s0;
-  s0.p = task.start;
-  const Vec3 d = task.goal - task.start;
-  s0.q = Eigen::Quaterniond(Eigen::AngleAxisd(std::atan2(d.y(), d.x()), Vec3::UnitZ()));
-  hal::sim::LidarConfig lc;
-  lc.seed = seed;
-  auto sitl = std::make_unique<app::SitlWorld>(world, clock, s0, lc);
 
   hal::linux_backend::FileLogWriter logw;
   hal::LogSink* log_map = nullptr;
@@ -292,14 +135,20 @@ int main(int argc, char** argv) {
   RtExecutive exec;
   auto ns = [](double us) { return static_cast<std::int64_t>(us * 1e3); };
   auto period = [](const app::RateGroupSpec& g) { return static_cast<std::int64_t>(1e9 / g.rate_hz); };
-  const int g_att = exec.add_group({"attitude", period(fc.attitude), ns(fc.attitude.budget_us), fc.attitude.priority, fc.attitude.cpu});
-  const int g_pos = exec.add_group({"position", period(fc.position), ns(fc.position.budget_us), fc.position.priority, fc.position.cpu});
+  const int g_att = exec.add_group(
+      {"attitude", period(fc.attitude), ns(fc.attitude.budget_us), fc.attitude.priority, fc.attitude.cpu});
+  const int g_pos = exec.add_group(
+      {"position", period(fc.position), ns(fc.position.budget_us), fc.position.priority, fc.position.cpu});
   const int g_cell = exec.add_group({"cell", period(fc.cell), ns(fc.cell.budget_us), fc.cell.priority, fc.cell.cpu});
-  const int g_map = exec.add_group({"map", period(fc.map), ns(fc.map.budget_us + fc.planner.budget_us), fc.map.priority, fc.map.cpu});
-  auto att = std::make_unique<AttitudeTask>(*pipe, *sitl, sitl->odometry(0), exec, failsafe, fs, log_att);
-  auto pos = std::make_unique<PositionTask>(*pipe, sitl->odometry(1), fs);
-  auto cel = std::make_unique<CellTask>(*pipe, sitl->odometry(2), log_cell);
-  auto map = std::make_unique<MapTask>(*pipe, *sitl, sitl->odometry(3), log_map);
+  const int g_map =
+      exec.add_group({"map", period(fc.map), ns(fc.map.budget_us + fc.planner.budget_us), fc.map.priority, fc.map.cpu});
+  // A motor command older than one attitude period plus the ESC bus latency is stale.
+  const std::int64_t esc_deadline_ns = 2 * period(fc.attitude);
+  auto att = std::make_unique<AttitudeTask>(*pipe, *backend, backend->odometry(0), exec, failsafe, fs, log_att,
+                                            esc_deadline_ns);
+  auto pos = std::make_unique<PositionTask>(*pipe, backend->odometry(1), fs);
+  auto cel = std::make_unique<CellTask>(*pipe, backend->odometry(2), log_cell);
+  auto map = std::make_unique<MapTask>(*pipe, backend->lidar(), backend->odometry(3), log_map);
   auto plan = std::make_unique<PlanTask>(*pipe, *map);
   const auto planner_divider = static_cast<std::uint32_t>(std::lround(fc.map.rate_hz / fc.planner.rate_hz));
   bool ok = exec.add_task(g_att, *att, "attitude", 1, ns(fc.attitude.budget_us)) &&
@@ -316,7 +165,7 @@ int main(int argc, char** argv) {
   // ---- run ---------------------------------------------------------------------------------------
   std::fputs(identity.c_str(), stderr);
   if (!log_path.empty()) logw.start();
-  sitl->start();
+  backend->start();
   // Let the first LiDAR frame and odometry arrive before the RT groups begin.
   std::this_thread::sleep_for(std::chrono::milliseconds(150));
   const hal::linux_backend::RtSetupReport setup = exec.start();
@@ -324,17 +173,21 @@ int main(int argc, char** argv) {
   const auto t_start = std::chrono::steady_clock::now();
   const std::int64_t start_ns = clock.now_ns();
   bool lidar_stopped = false;
-  while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() < duration) {
+  while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() < duration &&
+         !backend->finished()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     if (!lidar_stopped && stop_lidar_at >= 0 &&
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() >= stop_lidar_at) {
-      sitl->stop_lidar();
       lidar_stopped = true;
-      std::fprintf(stderr, "irbl-flight: LiDAR stopped (test)\n");
+      if (backend->silence_lidar()) {
+        std::fprintf(stderr, "irbl-flight: LiDAR stopped (test)\n");
+      } else {
+        std::fprintf(stderr, "irbl-flight: --stop-lidar-at: backend %s cannot silence its LiDAR\n", backend->name());
+      }
     }
   }
   exec.stop();
-  sitl->stop();
+  backend->stop();
   if (!log_path.empty()) logw.stop();
   const std::uint64_t rt_allocs = app::rt_allocations();
 
@@ -342,10 +195,13 @@ int main(int argc, char** argv) {
   nlohmann::json rep;
   rep["build"] = identity;
   rep["hal"] = hal_name;
-  rep["vehicle"] = "reference";
+  rep["vehicle"] = backend->vehicle();
   rep["duration_s"] = duration;
-  rep["rt"] = {{"memory_locked", setup.memory_locked}, {"groups_fifo", setup.groups_fifo},
-               {"groups_pinned", setup.groups_pinned}, {"warnings", setup.warnings}};
+  rep["clock_start_ns"] = start_ns;  // HAL clock at the start of the run (event times are relative to it)
+  rep["rt"] = {{"memory_locked", setup.memory_locked},
+               {"groups_fifo", setup.groups_fifo},
+               {"groups_pinned", setup.groups_pinned},
+               {"warnings", setup.warnings}};
   rep["allocations_after_init"] = rt_allocs;
   nlohmann::json tasks = nlohmann::json::array();
   nlohmann::json groups = nlohmann::json::array();
@@ -358,15 +214,14 @@ int main(int argc, char** argv) {
   nlohmann::json events = nlohmann::json::array();
   for (std::size_t i = 0; i < failsafe.events().size(); ++i) {
     const auto* e = failsafe.events().at(i);
-    events.push_back({{"t_s", 1e-9 * static_cast<double>(e->stamp_ns - start_ns)}, {"mode", pipeline::to_string(e->mode)},
+    events.push_back({{"t_s", 1e-9 * static_cast<double>(e->stamp_ns - start_ns)},
+                      {"mode", pipeline::to_string(e->mode)},
                       {"reason", pipeline::to_string(e->reason)}});
   }
   rep["failsafe_events"] = events;
   rep["final_mode"] = pipeline::to_string(failsafe.mode());
-  const auto& truth = sitl->truth();
-  rep["final_position"] = {truth.p.x(), truth.p.y(), truth.p.z()};
-  rep["goal"] = {task.goal.x(), task.goal.y(), task.goal.z()};
-  rep["lidar_frames_dropped"] = sitl->frames_dropped();
+  rep["esc_commands_rejected"] = att->esc_rejected;
+  backend->report(rep);
   rep["log_records"] = logw.written();
   rep["log_dropped"] = logw.dropped();
   const std::string text = rep.dump(2);
@@ -376,7 +231,8 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "irbl-flight: %.1f s, allocations after init %llu, final mode %s\n", duration,
                static_cast<unsigned long long>(rt_allocs), pipeline::to_string(failsafe.mode()));
   for (const auto& t : tasks) {
-    std::fprintf(stderr, "  %-9s runs %6llu  p50 %8.1f us  p99 %8.1f us  max %8.1f us  budget %8.1f us  overruns %llu\n",
+    std::fprintf(stderr,
+                 "  %-9s runs %6llu  p50 %8.1f us  p99 %8.1f us  max %8.1f us  budget %8.1f us  overruns %llu\n",
                  t["name"].get<std::string>().c_str(), static_cast<unsigned long long>(t["runs"].get<std::uint64_t>()),
                  t["p50_us"].get<double>(), t["p99_us"].get<double>(), t["max_us"].get<double>(),
                  t["budget_us"].get<double>(), static_cast<unsigned long long>(t["overruns"].get<std::uint64_t>()));

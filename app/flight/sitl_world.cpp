@@ -1,11 +1,19 @@
 #include "sitl_world.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <pthread.h>
+#include <sched.h>
+#include <cmath>
+#include <span>
 
 namespace irbl::app {
 namespace {
 constexpr std::int64_t kPhysicsPeriodNs = 2'500'000;  // 400 Hz
 constexpr std::int64_t kLidarPeriodNs = 100'000'000;  // 10 Hz frames
+constexpr double kGyroNoise = 0.003;                  // rad/s per sample (MEMS class, as the simulator's IMU)
+constexpr double kAccelNoise = 0.05;                  // m/s^2 per sample
+constexpr double kMaxRpm = 9000.0;                    // telemetry scale of the normalised rotor speed
 
 void sleep_until_ns(const hal::Clock& clock, std::int64_t t) {
   const std::int64_t now = clock.now_ns();
@@ -19,15 +27,41 @@ bool SitlWorld::OdometryChannel::poll(hal::OdometrySample& out) {
   return true;
 }
 
+hal::EscSendStatus SitlWorld::EscBus::send(const hal::EscCommand& cmd) {
+  cmd_.write_slot() = cmd;
+  cmd_.publish();
+  return hal::EscSendStatus::kQueued;
+}
+
+hal::EscTelemetry SitlWorld::EscBus::telemetry(std::uint8_t motor) const {
+  hal::EscTelemetry t;
+  if (motor >= cap::kMaxMotors) return t;
+  t.stamp_ns = stamp_[motor].load();
+  t.rpm = rpm_[motor].load();
+  t.voltage = 22.2f;  // 6S pack, nominal
+  return t;
+}
+
 SitlWorld::SitlWorld(const hal::sim::World& world, const hal::Clock& clock, const simulator::VehicleState& start,
-                     const hal::sim::LidarConfig& lidar)
-    : world_(world),
+                     const hal::sim::LidarConfig& lidar, SitlVehicle vehicle, std::uint64_t seed)
+    : kind_(vehicle),
+      truth_(start),
+      imu_rng_(seed ^ 0x1a2b3c4dULL),
+      world_(world),
       clock_(clock),
       vehicle_(std::make_unique<simulator::ReferenceVehicle>(start)),
       lidar_(std::make_unique<hal::sim::LidarSim>(lidar)),
       scan_(std::make_unique<hal::sim::LidarScan>()),
       frames_(std::make_unique<hal::LidarFrame[]>(kPool)) {
   for (std::uint8_t i = 0; i < kPool; ++i) (void)free_.try_push(i);
+  (void)quad_.configure(control::QuadrotorParams{});
+  control::QuadrotorState x;
+  x.p = start.p;
+  x.v = start.v;
+  x.q = start.q;
+  x.rotor.fill(quad_.hover_command());  // airborne in hover at the start position
+  quad_.reset(x);
+  motor_cmd_.fill(quad_.hover_command());
   lidar_pose_.write_slot() = start;
   lidar_pose_.publish();
 }
@@ -37,6 +71,12 @@ SitlWorld::~SitlWorld() { stop(); }
 void SitlWorld::start() {
   if (running_.exchange(true)) return;
   physics_ = std::thread([this] { physics_main(); });
+  // The physics thread stands in for the IMU and ESC hardware: it must not be starved by the RT
+  // groups or a loaded machine (a 50 ms stall reads as a silent IMU). SCHED_FIFO above the
+  // attitude group when permitted; otherwise normal priority (reported).
+  sched_param sp{};
+  sp.sched_priority = std::min(sched_get_priority_max(SCHED_FIFO), 95);
+  physics_rt_ = pthread_setschedparam(physics_.native_handle(), SCHED_FIFO, &sp) == 0;
   lidar_thread_ = std::thread([this] { lidar_main(); });
 }
 
@@ -56,10 +96,21 @@ void SitlWorld::physics_main() {
   while (running_.load()) {
     next += kPhysicsPeriodNs;
     sleep_until_ns(clock_, next);
-    cmd_.update();
-    vehicle_->step(1e-9 * kPhysicsPeriodNs, cmd_.read());
-    const simulator::VehicleState& s = vehicle_->state();
     const std::int64_t now = clock_.now_ns();
+    if (prev_tick_ns_ > 0 && 1e-6 * static_cast<double>(now - prev_tick_ns_) > stats_.max_physics_gap_ms) {
+      stats_.max_physics_gap_ms = 1e-6 * static_cast<double>(now - prev_tick_ns_);
+      stats_.max_physics_gap_at_ns = now;
+    }
+    prev_tick_ns_ = now;
+    if (kind_ == SitlVehicle::kQuadrotor) {
+      step_quadrotor(1e-9 * kPhysicsPeriodNs, now);
+    } else {
+      cmd_.update();
+      vehicle_->step(1e-9 * kPhysicsPeriodNs, cmd_.read());
+      truth_ = vehicle_->state();
+    }
+    const simulator::VehicleState& s = truth_;
+    update_stats(s);
     if (odom_enabled_.load()) {
       for (OdometryChannel& ch : odom_) {
         hal::OdometrySample& o = ch.buf_.write_slot();
@@ -73,6 +124,50 @@ void SitlWorld::physics_main() {
     }
     lidar_pose_.write_slot() = s;
     lidar_pose_.publish();
+  }
+}
+
+void SitlWorld::update_stats(const simulator::VehicleState& s) {
+  if (have_prev_) stats_.path_length += (s.p - prev_p_).norm();
+  prev_p_ = s.p;
+  have_prev_ = true;
+  stats_.min_obstacle_distance = std::min(stats_.min_obstacle_distance, world_.distance(s.p, 3.0));
+  stats_.min_height = std::min(stats_.min_height, s.p.z() - (world_.ground_enabled() ? world_.ground_z() : 0.0));
+  const double cos_tilt = std::clamp((s.q * Vec3::UnitZ()).z(), -1.0, 1.0);
+  stats_.max_tilt_deg = std::max(stats_.max_tilt_deg, std::acos(cos_tilt) * 180.0 / 3.14159265358979323846);
+}
+
+void SitlWorld::step_quadrotor(double dt, std::int64_t now) {
+  if (esc_.enabled_.load()) {
+    if (esc_.cmd_.update()) {
+      const hal::EscCommand& c = esc_.cmd_.read();
+      if (c.deadline_ns != 0 && now > c.deadline_ns) {
+        esc_.stale_.fetch_add(1);  // late on the "bus": the motors keep the previous command
+      } else {
+        for (std::size_t m = 0; m < c.motor_count && m < cap::kMaxMotors; ++m) motor_cmd_[m] = c.throttle[m];
+      }
+    }
+  }
+  const std::size_t n = quad_.params().geometry.count;
+  const Vec3 v_before = quad_.state().v;
+  (void)quad_.step(dt, std::span<const double>(motor_cmd_.data(), n));
+  const control::QuadrotorState& x = quad_.state();
+  truth_.p = x.p;
+  truth_.v = x.v;
+  truth_.a = (x.v - v_before) / dt;
+  truth_.q = x.q;
+  const control::ImuSample m = quad_.imu();
+  hal::ImuSample s;
+  s.stamp_ns = now;
+  s.gyro = m.gyro + Vec3(imu_rng_.normal(), imu_rng_.normal(), imu_rng_.normal()) * kGyroNoise;
+  s.accel = m.accel + Vec3(imu_rng_.normal(), imu_rng_.normal(), imu_rng_.normal()) * kAccelNoise;
+  if (imu_.q_.try_push(s) != ContainerStatus::kOk) imu_.overflows_.fetch_add(1);
+  imu_.last_ns_.store(now);
+  if (esc_.enabled_.load()) {
+    for (std::size_t i = 0; i < n; ++i) {
+      esc_.rpm_[i].store(static_cast<float>(x.rotor[i] * kMaxRpm));
+      esc_.stamp_[i].store(now);
+    }
   }
 }
 

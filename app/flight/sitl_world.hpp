@@ -4,16 +4,25 @@
 // command and publishes the true state as odometry; a LiDAR thread renders a frame every 100 ms
 // into a fixed pool and hands it to the map group through an SPSC queue (the same hand-off the
 // Livox driver uses). The sensor threads can be stopped on request (failsafe tests).
+// Two vehicles:
+//   kReference  flies the position reference exactly (command());
+//   kQuadrotor  the core's rigid-body quadrotor model driven by ESC commands from an in-process
+//               ESC bus (hal::EscBus), with a noisy IMU (hal::ImuSource): the attitude group runs
+//               the real Mahony + SE(3) + mixer chain, exactly as on the robot.
 #include <array>
 #include <atomic>
 #include <cstdint>
 #include <memory>
 #include <thread>
 
+#include "irbl/control/quadrotor_model.hpp"
 #include "irbl/hal/clock.hpp"
+#include "irbl/hal/esc_bus.hpp"
+#include "irbl/hal/imu_source.hpp"
 #include "irbl/hal/lidar_source.hpp"
 #include "irbl/hal/odometry_source.hpp"
 #include "irbl/hal/sim/lidar_sim.hpp"
+#include "irbl/hal/sim/sim_rng.hpp"
 #include "irbl/hal/sim/world.hpp"
 #include "irbl/pipeline/robot_pipeline.hpp"
 #include "irbl/support/spsc_queue.hpp"
@@ -22,8 +31,48 @@
 
 namespace irbl::app {
 
+enum class SitlVehicle : std::uint8_t { kReference = 0, kQuadrotor };
+
+/// What the vehicle did, from the true state (physics thread; read after stop()).
+struct SitlFlightStats {
+  double min_obstacle_distance = 1e9;  ///< closest approach of the centre to an obstacle surface (m)
+  double min_height = 1e9;             ///< lowest z above the ground (m)
+  double max_tilt_deg = 0.0;           ///< largest angle between body z and world z
+  double path_length = 0.0;            ///< distance flown (m)
+  double max_physics_gap_ms = 0.0;     ///< longest gap between physics ticks (scheduling stalls)
+  std::int64_t max_physics_gap_at_ns = 0;  ///< clock time at the end of that gap
+};
+
 class SitlWorld final : public hal::LidarSource {
  public:
+  /// IMU of the quadrotor (physics thread -> attitude group, SPSC: one sample per physics tick).
+  class Imu final : public hal::ImuSource {
+   public:
+    bool poll(hal::ImuSample& out) override { return q_.try_pop(out) == ContainerStatus::kOk; }
+    [[nodiscard]] std::int64_t last_sample_ns() const override { return last_ns_.load(); }
+
+   private:
+    friend class SitlWorld;
+    SpscQueue<hal::ImuSample, 64> q_;
+    std::atomic<std::int64_t> last_ns_{0};
+    std::atomic<std::uint64_t> overflows_{0};
+  };
+  /// In-process ESC bus: the attitude group enqueues, the physics thread applies the newest
+  /// command still inside its deadline (a stale one is dropped and counted, as on the CAN bus).
+  class EscBus final : public hal::EscBus {
+   public:
+    [[nodiscard]] hal::EscSendStatus send(const hal::EscCommand& cmd) override;
+    [[nodiscard]] hal::EscTelemetry telemetry(std::uint8_t motor) const override;
+
+   private:
+    friend class SitlWorld;
+    TripleBuffer<hal::EscCommand> cmd_;
+    std::array<std::atomic<std::int64_t>, cap::kMaxMotors> stamp_{};
+    std::array<std::atomic<float>, cap::kMaxMotors> rpm_{};
+    std::atomic<std::uint64_t> stale_{0};
+    std::atomic<bool> enabled_{true};
+  };
+
   /// One odometry reader (TripleBuffers have one reader each; every rate group gets its own).
   class OdometryChannel final : public hal::OdometrySource {
    public:
@@ -38,7 +87,7 @@ class SitlWorld final : public hal::LidarSource {
   static constexpr std::size_t kOdometryChannels = 4;
 
   SitlWorld(const hal::sim::World& world, const hal::Clock& clock, const simulator::VehicleState& start,
-            const hal::sim::LidarConfig& lidar);
+            const hal::sim::LidarConfig& lidar, SitlVehicle vehicle = SitlVehicle::kReference, std::uint64_t seed = 1);
   ~SitlWorld() override;
 
   void start();
@@ -57,14 +106,40 @@ class SitlWorld final : public hal::LidarSource {
   OdometryChannel& odometry(std::size_t i) { return odom_[i]; }
   /// Stops the odometry output (sensor-loss tests).
   void stop_odometry() { odom_enabled_.store(false); }
+  /// The ESCs stop reporting (and stop applying commands: the motors hold their last one).
+  void stop_esc() { esc_.enabled_.store(false); }
+  [[nodiscard]] SitlVehicle vehicle() const { return kind_; }
+  /// True when the physics thread runs SCHED_FIFO (needs root, CAP_SYS_NICE or RLIMIT_RTPRIO).
+  [[nodiscard]] bool physics_realtime() const { return physics_rt_; }
+  Imu& imu() { return imu_; }
+  EscBus& esc() { return esc_; }
+  [[nodiscard]] std::uint64_t esc_stale_dropped() const { return esc_.stale_.load(); }
+  [[nodiscard]] std::uint64_t imu_overflows() const { return imu_.overflows_.load(); }
 
   /// True vehicle state; valid after stop().
-  [[nodiscard]] const simulator::VehicleState& truth() const { return vehicle_->state(); }
+  [[nodiscard]] const simulator::VehicleState& truth() const { return truth_; }
+  /// Valid after stop().
+  [[nodiscard]] const SitlFlightStats& flight_stats() const { return stats_; }
   [[nodiscard]] std::uint64_t frames_dropped() const { return frames_dropped_.load(); }
 
  private:
   void physics_main();
   void lidar_main();
+  void step_quadrotor(double dt, std::int64_t now);
+  void update_stats(const simulator::VehicleState& s);
+
+  SitlVehicle kind_;
+  simulator::VehicleState truth_;
+  SitlFlightStats stats_;
+  Vec3 prev_p_ = Vec3::Zero();
+  bool have_prev_ = false;
+  bool physics_rt_ = false;
+  std::int64_t prev_tick_ns_ = 0;
+  control::QuadrotorModel quad_;
+  hal::sim::SimRng imu_rng_;
+  Imu imu_;
+  EscBus esc_;
+  std::array<double, cap::kMaxMotors> motor_cmd_{};
 
   const hal::sim::World& world_;
   const hal::Clock& clock_;
@@ -73,11 +148,11 @@ class SitlWorld final : public hal::LidarSource {
   std::unique_ptr<hal::sim::LidarScan> scan_;
   static constexpr std::size_t kPool = cap::kLidarFramePool;
   std::unique_ptr<hal::LidarFrame[]> frames_;
-  SpscQueue<std::uint8_t, 8> ready_;   // LiDAR thread -> map group: filled frame indices
-  SpscQueue<std::uint8_t, 8> free_;    // map group -> LiDAR thread: released frame indices
-  TripleBuffer<pipeline::PositionReference> cmd_;    // attitude group -> physics
+  SpscQueue<std::uint8_t, 8> ready_;               // LiDAR thread -> map group: filled frame indices
+  SpscQueue<std::uint8_t, 8> free_;                // map group -> LiDAR thread: released frame indices
+  TripleBuffer<pipeline::PositionReference> cmd_;  // attitude group -> physics
   std::array<OdometryChannel, kOdometryChannels> odom_;
-  TripleBuffer<simulator::VehicleState> lidar_pose_; // physics -> LiDAR thread
+  TripleBuffer<simulator::VehicleState> lidar_pose_;  // physics -> LiDAR thread
   std::atomic<std::int64_t> last_frame_ns_{0};
   std::atomic<std::uint64_t> frames_dropped_{0};
   std::atomic<bool> running_{false};

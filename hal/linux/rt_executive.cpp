@@ -69,9 +69,10 @@ RtSetupReport RtExecutive::start() {
   for (std::size_t i = 0; i < group_count_; ++i) {
     groups_[i].thread = std::thread([this, i, origin] { thread_main(i, origin); });
   }
-  // Wait until every thread has tried its scheduling setup (they do it before the first sleep).
-  const std::int64_t until = origin + 10'000'000;
-  while (now_ns() < until) std::this_thread::yield();
+  // Wait until every thread has tried its scheduling setup (they do it before the first sleep);
+  // a loaded machine may start them late, so count them rather than guess a delay (2 s cap).
+  const std::int64_t until = now_ns() + 2'000'000'000;
+  while (setup_done_.load() < static_cast<int>(group_count_) && now_ns() < until) std::this_thread::yield();
   rep.groups_fifo = fifo_ok_.load();
   rep.groups_pinned = pinned_ok_.load();
   int wanted_fifo = 0;
@@ -107,6 +108,7 @@ void RtExecutive::thread_main(std::size_t index, std::int64_t origin_ns) {
   char name[16] = {};
   std::strncpy(name, g.cfg.name, sizeof(name) - 1);
   pthread_setname_np(pthread_self(), name);
+  setup_done_.fetch_add(1);
   prefault_stack();
 
   const std::int64_t period = g.cfg.period_ns;

@@ -1,30 +1,83 @@
 #!/usr/bin/env python3
-"""Timing-budget test of the flight binary on the sim backend (SITL, real time): runs
-`irbl-flight --hal sim` for 10 s with the LiDAR stopped at 5 s and checks the JSON report:
-zero heap allocations in RT threads after init, no overrun of the attitude and position groups at
-their budgets (generous, for a shared VM), and the failsafe fired for the silent LiDAR."""
+"""Timing-budget and SITL flight test of the flight binary on the sim backend (real time).
+
+Run 1, nominal: `irbl-flight --hal sim --vehicle quadrotor` for 10 s over a forest world. The
+attitude group runs the real Mahony + SE(3) + mixer chain and drives the quadrotor model through
+the in-process ESC bus. Checks: zero heap allocations in RT threads after init, no overrun of the
+attitude and position groups at their budgets (generous, for a shared VM), every task ran, and the
+vehicle flew (truth from the physics thread, an independent oracle of the controller): it made
+progress towards the goal, stayed above the ground, level within a bound, and off the obstacles.
+
+Run 2, failsafe: the LiDAR is stopped at 5 s; the failsafe must fire for the silent LiDAR."""
 import json
+import math
 import subprocess
 import sys
 
 flight, report = sys.argv[1], sys.argv[2]
-subprocess.run([flight, "--hal", "sim", "--scenario", "forest", "--robots", "1", "--duration", "10",
-                "--stop-lidar-at", "5", "--timing-report", report], check=True)
-r = json.load(open(report))
 bad = []
-if r["allocations_after_init"] != 0:
-    bad.append(f"allocations after init: {r['allocations_after_init']}")
-for t in r["tasks"]:
-    print(f"{t['name']:9s} runs {t['runs']:6d} p50 {t['p50_us']:9.1f} p99 {t['p99_us']:9.1f} "
-          f"max {t['max_us']:9.1f} budget {t['budget_us']:9.1f} overruns {t['overruns']}")
-    if t["name"] in ("attitude", "position") and t["overruns"] > 0:
-        bad.append(f"{t['name']} overran its budget {t['overruns']} times")
-    if t["runs"] == 0:
-        bad.append(f"{t['name']} never ran")
-reasons = [e["reason"] for e in r["failsafe_events"]]
+
+
+def run(extra, path):
+    # The simulated IMU/ESC hardware is a host thread: when the host itself stalls it (a loaded
+    # shared VM, seen as a physics gap > 40 ms, which the IMU watchdog rightly reads as a silent
+    # IMU), the run says nothing about our code. Retry such runs, twice at most, and say so.
+    for attempt in range(3):
+        subprocess.run([flight, "--hal", "sim", "--scenario", "forest", "--robots", "1", "--duration", "10",
+                        "--timing-report", path] + extra, check=True)
+        r = json.load(open(path))
+        gap = r["flight"]["max_physics_gap_ms"]
+        if gap <= 40.0:
+            return r
+        print(f"host stalled the simulated hardware for {gap:.1f} ms (attempt {attempt + 1}): retrying")
+    return r
+
+
+def check_timing(r, tag):
+    if r["allocations_after_init"] != 0:
+        bad.append(f"{tag}: allocations after init: {r['allocations_after_init']}")
+    for t in r["tasks"]:
+        print(f"{tag} {t['name']:9s} runs {t['runs']:6d} p50 {t['p50_us']:9.1f} p99 {t['p99_us']:9.1f} "
+              f"max {t['max_us']:9.1f} budget {t['budget_us']:9.1f} overruns {t['overruns']}")
+        if t["name"] in ("attitude", "position") and t["overruns"] > 0:
+            bad.append(f"{tag}: {t['name']} overran its budget {t['overruns']} times")
+        if t["runs"] == 0:
+            bad.append(f"{tag}: {t['name']} never ran")
+
+
+# ---- run 1: nominal quadrotor flight --------------------------------------------------------------
+r = run(["--vehicle", "quadrotor"], report)
+check_timing(r, "nominal")
+if r["vehicle"] != "quadrotor":
+    bad.append(f"vehicle is {r['vehicle']}, expected quadrotor")
+f = r["flight"]
+start, goal, final = f["start"], r["goal"], r["final_position"]
+progress = math.dist(start, goal) - math.dist(final, goal)
+print(f"nominal flight: progress {progress:.2f} m, path {f['path_length_m']:.2f} m, min height "
+      f"{f['min_height_m']:.2f} m, max tilt {f['max_tilt_deg']:.1f} deg, min obstacle distance "
+      f"{f['min_obstacle_distance_m']:.2f} m, mode {r['final_mode']}, esc rejected "
+      f"{r['esc_commands_rejected']}, esc stale {r['esc_stale_dropped']}")
+if progress < 2.0:
+    bad.append(f"the quadrotor made only {progress:.2f} m of progress towards the goal in 10 s")
+if f["min_height_m"] < 0.3:
+    bad.append(f"the quadrotor came down to {f['min_height_m']:.2f} m")
+if f["max_tilt_deg"] > 40.0:
+    bad.append(f"the quadrotor tilted {f['max_tilt_deg']:.1f} deg")
+if f["min_obstacle_distance_m"] < 0.4:
+    bad.append(f"the quadrotor's centre came within {f['min_obstacle_distance_m']:.2f} m of an obstacle")
+if r["final_mode"] != "nominal" or r["failsafe_events"]:
+    bad.append(f"failsafe fired in a nominal flight: {r['failsafe_events']}")
+
+# ---- run 2: LiDAR silenced at 5 s ------------------------------------------------------------------
+r2 = run(["--vehicle", "quadrotor", "--stop-lidar-at", "5"], report.replace(".json", "_failsafe.json"))
+check_timing(r2, "failsafe")
+reasons = [e["reason"] for e in r2["failsafe_events"]]
 if "lidar_silent" not in reasons:
-    bad.append(f"failsafe did not fire for the silent LiDAR (events: {r['failsafe_events']})")
+    bad.append(f"failsafe did not fire for the silent LiDAR (events: {r2['failsafe_events']})")
+if r2["flight"]["min_height_m"] < -0.05:
+    bad.append("the quadrotor went through the ground while landing")
+
 if bad:
     print("FAIL: " + "; ".join(bad))
     sys.exit(1)
-print("OK: failsafe events", r["failsafe_events"])
+print("OK: failsafe events", r2["failsafe_events"])

@@ -88,6 +88,7 @@ class RtExecutive {
   std::atomic<bool> running_{false};
   std::atomic<int> fifo_ok_{0};
   std::atomic<int> pinned_ok_{0};
+  std::atomic<int> setup_done_{0};  ///< threads that have tried their scheduling setup
   bool started_ = false;
   void (*thread_start_hook_)() = nullptr;
 };

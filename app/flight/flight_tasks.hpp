@@ -1,0 +1,222 @@
+#pragma once
+// The rate-group tasks of irbl-flight (PX4-style work items): each wraps one step function of the
+// core pipeline and reads its inputs from the FlightBackend's HAL interfaces. Nothing here knows
+// which backend runs. Every member is allocated before the executive starts; run() allocates
+// nothing (the RT allocation counter checks it).
+#include <algorithm>
+#include <atomic>
+#include <cstdint>
+
+#include "flight_backend.hpp"
+#include "irbl/hal/linux/rt_executive.hpp"
+#include "irbl/hal/log_sink.hpp"
+#include "irbl/pipeline/failsafe_monitor.hpp"
+#include "irbl/pipeline/robot_pipeline.hpp"
+#include "irbl/support/static_vector.hpp"
+
+namespace irbl::app {
+
+inline pipeline::PoseEstimate pose_of(const hal::OdometrySample& o) {
+  pipeline::PoseEstimate p;
+  p.stamp_ns = o.stamp_ns;
+  p.p = o.position;
+  p.v = o.velocity;
+  p.q = o.attitude;
+  return p;
+}
+
+/// Shared, written by the attitude group only (the failsafe authority); read by the others.
+struct FlightState {
+  std::atomic<pipeline::VehicleMode> mode{pipeline::VehicleMode::kNominal};
+};
+
+/// Flight-log record kinds (irbl-logconv decodes them).
+enum class LogKind : std::uint16_t { kMap = 1, kCell = 2, kModeChange = 3, kMotors = 4 };
+
+struct MapTask final : hal::linux_backend::RtTask {
+  pipeline::RobotPipeline& pipe;
+  hal::LidarSource& lidar;
+  hal::OdometrySource& odom;
+  hal::LogSink* log;
+  hal::OdometrySample last{};
+  StaticVector<estimation::ScanPoint, cap::kMaxScanPoints> points;
+  std::uint32_t seq = 0;
+  MapTask(pipeline::RobotPipeline& p, hal::LidarSource& l, hal::OdometrySource& o, hal::LogSink* lg)
+      : pipe(p), lidar(l), odom(o), log(lg) {}
+  void run(std::int64_t now) override {
+    (void)odom.poll(last);
+    const hal::LidarFrame* f = lidar.acquire_frame();
+    if (!f) return;
+    points.clear();
+    for (std::uint32_t i = 0; i < f->count; ++i) {
+      const hal::LidarPoint& lp = f->points[i];
+      (void)points.push_back(
+          estimation::ScanPoint{Vec3(lp.x, lp.y, lp.z), static_cast<double>(lp.reflectivity), f->stamp_ns + lp.dt_ns});
+    }
+    lidar.release_frame(f);
+    const pipeline::MapStepReport rep = pipe.step_map(now, points.span(), pose_of(last));
+    if (log) {
+      hal::LogRecord r;
+      r.stamp_ns = now;
+      r.kind = static_cast<std::uint16_t>(LogKind::kMap);
+      r.seq = seq++;
+      r.values[0] = rep.points_in;
+      r.values[1] = rep.insert.hits;
+      r.values[2] = static_cast<double>(rep.query.found);
+      r.values[3] = rep.markers;
+      (void)log->write(r);
+    }
+  }
+};
+
+/// A* replanning, in the map thread (both touch the maps: serialised without a lock).
+struct PlanTask final : hal::linux_backend::RtTask {
+  pipeline::RobotPipeline& pipe;
+  MapTask& map;  // same thread: reads the map task's latest pose
+  PlanTask(pipeline::RobotPipeline& p, MapTask& m) : pipe(p), map(m) {}
+  void run(std::int64_t now) override { (void)pipe.step_plan(now, pose_of(map.last)); }
+};
+
+struct CellTask final : hal::linux_backend::RtTask {
+  pipeline::RobotPipeline& pipe;
+  hal::OdometrySource& odom;
+  hal::LogSink* log;
+  hal::OdometrySample last{};
+  std::uint32_t seq = 0;
+  CellTask(pipeline::RobotPipeline& p, hal::OdometrySource& o, hal::LogSink* lg) : pipe(p), odom(o), log(lg) {}
+  void run(std::int64_t now) override {
+    (void)odom.poll(last);
+    const cell::CellStatus st = pipe.step_cell(now, pose_of(last));
+    if (log) {
+      const cell::CellOutput& o = pipe.last_cell_output();
+      hal::LogRecord r;
+      r.stamp_ns = now;
+      r.kind = static_cast<std::uint16_t>(LogKind::kCell);  // c_B, proj_W, status, samples, beta
+      r.seq = seq++;
+      r.values[0] = o.c_b.x();
+      r.values[1] = o.c_b.y();
+      r.values[2] = o.c_b.z();
+      r.values[3] = o.proj_w.x();
+      r.values[4] = o.proj_w.y();
+      r.values[5] = o.proj_w.z();
+      r.values[6] = static_cast<double>(st);
+      r.values[7] = o.diag.sample_count;
+      r.values[8] = o.beta;
+      (void)log->write(r);
+    }
+  }
+};
+
+struct PositionTask final : hal::linux_backend::RtTask {
+  pipeline::RobotPipeline& pipe;
+  hal::OdometrySource& odom;
+  FlightState& fs;
+  hal::OdometrySample last{};
+  PositionTask(pipeline::RobotPipeline& p, hal::OdometrySource& o, FlightState& f) : pipe(p), odom(o), fs(f) {}
+  void run(std::int64_t now) override {
+    (void)odom.poll(last);
+    (void)pipe.step_position(now, pose_of(last), fs.mode.load(std::memory_order_relaxed));
+  }
+};
+
+/// Attitude group: the failsafe authority (sensor silence, group deadline misses) and the
+/// vehicle output. Motor-level backends (IMU + ESC bus) run the SE(3) controller and mixer and
+/// enqueue ESC commands; reference-vehicle backends take the position reference directly.
+struct AttitudeTask final : hal::linux_backend::RtTask {
+  pipeline::RobotPipeline& pipe;
+  FlightBackend& backend;
+  hal::OdometrySource& odom;
+  hal::linux_backend::RtExecutive& exec;
+  pipeline::FailsafeMonitor& failsafe;
+  FlightState& fs;
+  hal::LogSink* log;
+  std::int64_t esc_deadline_ns;
+  hal::OdometrySample last{};
+  hal::ImuSample imu_last{};
+  std::int64_t prev_odom_ns = 0;
+  pipeline::AttitudeOutput out{};
+  bool armed = false;
+  std::uint32_t seq = 0;
+  std::uint64_t esc_rejected = 0;
+  AttitudeTask(pipeline::RobotPipeline& p, FlightBackend& b, hal::OdometrySource& o, hal::linux_backend::RtExecutive& e,
+               pipeline::FailsafeMonitor& f, FlightState& s, hal::LogSink* lg, std::int64_t esc_deadline)
+      : pipe(p), backend(b), odom(o), exec(e), failsafe(f), fs(s), log(lg), esc_deadline_ns(esc_deadline) {}
+
+  void run(std::int64_t now) override {
+    if (!armed) {
+      failsafe.arm(now);
+      armed = true;
+    }
+    const bool odom_fresh = odom.poll(last);
+    if (odom_fresh) failsafe.on_sensor(pipeline::Sensor::kOdometry, last.stamp_ns);
+    failsafe.on_sensor(pipeline::Sensor::kLidar, backend.lidar().last_frame_ns());
+    hal::ImuSource* imu = backend.imu();
+    hal::EscBus* esc = backend.esc();
+    // A backend without an IMU or ESC link has none to lose: they count as alive.
+    failsafe.on_sensor(pipeline::Sensor::kImu, imu ? imu->last_sample_ns() : now);
+    failsafe.on_sensor(pipeline::Sensor::kEsc, esc ? oldest_esc_report(*esc) : now);
+    for (std::size_t g = 0; g < exec.group_count(); ++g) {
+      failsafe.on_group_misses(g, exec.consecutive_misses(g), now);
+    }
+    const pipeline::VehicleMode before = fs.mode.load(std::memory_order_relaxed);
+    const pipeline::VehicleMode mode = failsafe.update(now);
+    fs.mode.store(mode, std::memory_order_relaxed);
+
+    if (imu && esc) {
+      run_motor_level(now, *imu, *esc, mode, odom_fresh);
+    } else {
+      backend.command_reference(pipe.latest_reference());
+    }
+    if (log && mode != before) {
+      hal::LogRecord r;
+      r.stamp_ns = now;
+      r.kind = static_cast<std::uint16_t>(LogKind::kModeChange);
+      r.seq = seq++;
+      r.values[0] = static_cast<double>(mode);
+      (void)log->write(r);
+    }
+  }
+
+ private:
+  static std::int64_t oldest_esc_report(const hal::EscBus& esc) {
+    std::int64_t oldest = 0;
+    for (std::uint8_t m = 0; m < cap::kMaxMotors; ++m) {
+      const std::int64_t t = esc.telemetry(m).stamp_ns;
+      if (t == 0) continue;  // motor not present / never reported
+      oldest = oldest == 0 ? t : std::min(oldest, t);
+    }
+    return oldest;
+  }
+
+  void run_motor_level(std::int64_t now, hal::ImuSource& imu, hal::EscBus& esc, pipeline::VehicleMode mode,
+                       bool odom_fresh) {
+    // Drain to the newest IMU sample; the Mahony filter integrates over the real gap.
+    hal::ImuSample s;
+    bool got = false;
+    while (imu.poll(s)) {
+      got = true;
+      pipeline::AttitudeInput in;
+      in.gyro = s.gyro;
+      in.accel = s.accel;
+      in.dt = imu_last.stamp_ns > 0 ? std::clamp(1e-9 * static_cast<double>(s.stamp_ns - imu_last.stamp_ns), 1e-4, 0.05)
+                                    : 0.0025;
+      imu_last = s;
+      in.odometry = pose_of(last);
+      in.odometry_fresh = odom_fresh;
+      in.odometry_dt =
+          prev_odom_ns > 0 ? std::clamp(1e-9 * static_cast<double>(last.stamp_ns - prev_odom_ns), 1e-3, 0.5) : 0.01;
+      if (odom_fresh) prev_odom_ns = last.stamp_ns;
+      odom_fresh = false;  // fuse a new odometry sample once
+      pipe.step_attitude(now, in, mode, out);
+    }
+    if (!got) return;  // no new IMU sample: keep the last command on the bus (ESC timeouts catch a stall)
+    hal::EscCommand cmd;
+    cmd.stamp_ns = now;
+    cmd.deadline_ns = now + esc_deadline_ns;
+    cmd.motor_count = static_cast<std::uint8_t>(out.motors.count);
+    for (std::size_t m = 0; m < out.motors.count; ++m) cmd.throttle[m] = static_cast<float>(out.motors.command[m]);
+    if (esc.send(cmd) != hal::EscSendStatus::kQueued) ++esc_rejected;
+  }
+};
+
+}  // namespace irbl::app

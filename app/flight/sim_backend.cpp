@@ -1,0 +1,104 @@
+#include "sim_backend.hpp"
+
+#include <cmath>
+
+#include "irbl/hal/sim/world_generators.hpp"
+#include "sitl_world.hpp"
+
+namespace irbl::app {
+namespace {
+
+class SimBackend final : public FlightBackend {
+ public:
+  SimBackend(hal::sim::World world, const hal::Clock& clock, std::uint64_t seed, bool quadrotor)
+      : world_(std::move(world)) {
+    const auto& task = world_.tasks().at(0);
+    mission_.start = task.start;
+    mission_.goal = task.goal;
+    // A 100 m x 100 m global map centred between start and goal, 1 m below the ground.
+    mission_.global_map_origin =
+        Vec3(0.5 * (task.start.x() + task.goal.x()) - 50.0, 0.5 * (task.start.y() + task.goal.y()) - 50.0, -1.0);
+    mission_.external_neighbours = true;  // SITL flies one robot: nobody else to see
+    simulator::VehicleState s0;
+    s0.p = task.start;
+    const Vec3 d = task.goal - task.start;
+    s0.q = Eigen::Quaterniond(Eigen::AngleAxisd(std::atan2(d.y(), d.x()), Vec3::UnitZ()));
+    hal::sim::LidarConfig lc;
+    lc.seed = seed;
+    sitl_ = std::make_unique<SitlWorld>(world_, clock, s0, lc,
+                                        quadrotor ? SitlVehicle::kQuadrotor : SitlVehicle::kReference, seed);
+  }
+
+  [[nodiscard]] const char* name() const override { return "sim"; }
+  [[nodiscard]] const char* vehicle() const override {
+    return sitl_->vehicle() == SitlVehicle::kQuadrotor ? "quadrotor" : "reference";
+  }
+  [[nodiscard]] FlightMission mission() const override { return mission_; }
+  hal::LidarSource& lidar() override { return *sitl_; }
+  hal::OdometrySource& odometry(std::size_t reader) override { return sitl_->odometry(reader); }
+  hal::ImuSource* imu() override { return quadrotor() ? &sitl_->imu() : nullptr; }
+  hal::EscBus* esc() override { return quadrotor() ? &sitl_->esc() : nullptr; }
+  void command_reference(const pipeline::PositionReference& ref) override { sitl_->command(ref); }
+  void start() override { sitl_->start(); }
+  void stop() override { sitl_->stop(); }
+  bool silence_lidar() override {
+    sitl_->stop_lidar();
+    return true;
+  }
+  void report(nlohmann::json& rep) const override {
+    const auto& truth = sitl_->truth();
+    rep["final_position"] = {truth.p.x(), truth.p.y(), truth.p.z()};
+    rep["goal"] = {mission_.goal.x(), mission_.goal.y(), mission_.goal.z()};
+    rep["lidar_frames_dropped"] = sitl_->frames_dropped();
+    rep["esc_stale_dropped"] = sitl_->esc_stale_dropped();
+    const SitlFlightStats& st = sitl_->flight_stats();
+    rep["flight"] = {{"start", {mission_.start.x(), mission_.start.y(), mission_.start.z()}},
+                     {"min_obstacle_distance_m", st.min_obstacle_distance},
+                     {"min_height_m", st.min_height},
+                     {"max_tilt_deg", st.max_tilt_deg},
+                     {"path_length_m", st.path_length},
+                     {"max_physics_gap_ms", st.max_physics_gap_ms},
+                     {"max_physics_gap_at_ns", st.max_physics_gap_at_ns}};
+    rep["imu_overflows"] = sitl_->imu_overflows();
+    rep["sitl_physics_fifo"] = sitl_->physics_realtime();
+  }
+
+ private:
+  [[nodiscard]] bool quadrotor() const { return sitl_->vehicle() == SitlVehicle::kQuadrotor; }
+
+  hal::sim::World world_;  // SitlWorld keeps a reference: declared first, destroyed last
+  FlightMission mission_;
+  std::unique_ptr<SitlWorld> sitl_;
+};
+
+}  // namespace
+
+std::unique_ptr<FlightBackend> make_sim_backend(const SimBackendOptions& opt, const hal::Clock& clock,
+                                                std::string& err) {
+  hal::sim::World world;
+  if (!opt.world_file.empty()) {
+    if (!world.load(opt.world_file, &err)) return nullptr;
+  } else {
+    hal::sim::GeneratorParams gp;
+    if (!hal::sim::parse_scenario(opt.scenario, &gp.scenario)) {
+      err = "unknown scenario '" + opt.scenario + "'";
+      return nullptr;
+    }
+    gp.robots = 1;
+    gp.seed = opt.seed;
+    gp.delta = opt.delta;
+    hal::sim::GeneratorInfo info;
+    world = hal::sim::generate_world(gp, &info);
+    if (!info.ok) {
+      err = "world: " + info.message;
+      return nullptr;
+    }
+  }
+  if (world.tasks().empty()) {
+    err = "world has no robot task";
+    return nullptr;
+  }
+  return std::make_unique<SimBackend>(std::move(world), clock, opt.seed, opt.quadrotor);
+}
+
+}  // namespace irbl::app

@@ -1,0 +1,26 @@
+#pragma once
+// --hal sim: SITL backend. One simulated robot in a generated (or loaded) world, flown in real
+// time by SitlWorld's physics and LiDAR threads. The default vehicle is the quadrotor model behind
+// an in-process IMU and ESC bus, so the attitude group runs Mahony + SE(3) + mixer as on the robot.
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "flight_backend.hpp"
+#include "irbl/hal/clock.hpp"
+
+namespace irbl::app {
+
+struct SimBackendOptions {
+  std::string scenario = "forest";  ///< world generator when no world file is given
+  std::string world_file;           ///< world JSON (irbl-sim-world), overrides the scenario
+  std::uint64_t seed = 1;           ///< world and LiDAR noise seed
+  double delta = 0.4;               ///< robot radius the world is generated for (m)
+  bool quadrotor = true;            ///< motor-level quadrotor (IMU + ESC bus); false: reference vehicle
+};
+
+/// Builds the SITL backend; null and `err` set on a bad scenario or world file.
+std::unique_ptr<FlightBackend> make_sim_backend(const SimBackendOptions& opt, const hal::Clock& clock,
+                                                std::string& err);
+
+}  // namespace irbl::app
