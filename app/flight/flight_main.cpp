@@ -3,6 +3,7 @@
 // monitor, and writes a timing report.
 //   irbl-flight --hal sim --scenario forest --robots 1 --duration 20 --timing-report FILE
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -109,6 +110,8 @@ int main(int argc, char** argv) {
   pc.goal = mission.goal;
   pc.external_neighbours = mission.external_neighbours;
   pc.global_map.origin = mission.global_map_origin;
+  pc.waypoint.r_s = pc.cell.r_s;  // the waypoint never leaves the sensing ball
+  pc.waypoint.lookahead = std::min(pc.waypoint.lookahead, pc.cell.r_s);
   auto pipe = std::make_unique<pipeline::RobotPipeline>(pc, pipeline::SensorMount{});
   if (const char* e = pipe->configure_error()) {
     std::fprintf(stderr, "irbl-flight: pipeline: %s\n", e);

@@ -44,6 +44,11 @@ std::string MultiRobotSim::init(const hal::sim::World& world, const SimOptions& 
     pc.markers.max_cluster_extent = std::max(pc.markers.max_cluster_extent, 2.0 * opt.delta + 0.5);
     pc.global_map.origin = Vec3(centre.x() - 50.0, centre.y() - 50.0, -1.0);
     pc.waypoint.r_s = pc.cell.r_s;
+    pc.waypoint.lookahead = std::min(pc.waypoint.lookahead, pc.cell.r_s);
+    if (!std::isnan(opt.waypoint_lookahead)) pc.waypoint.lookahead = opt.waypoint_lookahead;
+    if (!std::isnan(opt.mpc_velocity_weight)) {
+      for (std::size_t c = 0; c < 3; ++c) pc.mpc.channel[c].weights.q_v = opt.mpc_velocity_weight;
+    }
     r.pipe = std::make_unique<pipeline::RobotPipeline>(pc, pipeline::SensorMount{});
     if (const char* e = r.pipe->configure_error()) return std::string("robot ") + std::to_string(i) + ": " + e;
 

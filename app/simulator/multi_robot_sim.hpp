@@ -8,6 +8,7 @@
 // window start) against the other robots' poses frozen at the window start, so robots run in
 // parallel threads and the result does not depend on the thread count or scheduling.
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,6 +40,10 @@ struct SimOptions {
   int threads = 2;
   VehicleKind vehicle = VehicleKind::kQuadrotor;
   double cell_sample_spacing = 0.2;
+  /// MPC velocity weight q_v on x, y, z (NaN: the core's default). Tuning knob for the tables.
+  double mpc_velocity_weight = std::numeric_limits<double>::quiet_NaN();
+  /// Moving-waypoint look-ahead along the A* path (m; NaN: the core's default).
+  double waypoint_lookahead = std::numeric_limits<double>::quiet_NaN();
   bool progress = false;        ///< progress lines on stderr
 };
 

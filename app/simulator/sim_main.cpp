@@ -60,6 +60,8 @@ struct RunArgs {
   bool quiet = false;
   bool deterministic = false;
   std::string vehicle = "quadrotor";
+  double mpc_qv = std::nan("");
+  double lookahead = std::nan("");
 };
 
 void add_run_options(CLI::App* c, RunArgs& a) {
@@ -82,6 +84,9 @@ void add_run_options(CLI::App* c, RunArgs& a) {
   c->add_flag("--deterministic", a.deterministic, "write wall time as null so equal seeds give equal files");
   c->add_option("--vehicle", a.vehicle, "quadrotor (rigid body + SE(3) + mixer) | reference (flies the MPC reference)")
       ->check(CLI::IsMember({"quadrotor", "reference"}));
+  c->add_option("--mpc-velocity-weight", a.mpc_qv, "MPC q_v on x, y, z (default: the core's)")->check(CLI::Range(0.0, 100.0));
+  c->add_option("--waypoint-lookahead", a.lookahead, "moving-waypoint look-ahead on the A* path (m)")
+      ->check(CLI::Range(0.1, 20.0));
 }
 
 std::string plot_script() {
@@ -118,6 +123,8 @@ int do_run(const RunArgs& a) {
   opt.threads = a.threads;
   opt.cell_sample_spacing = a.sample_spacing;
   opt.progress = !a.quiet;
+  opt.mpc_velocity_weight = a.mpc_qv;
+  opt.waypoint_lookahead = a.lookahead;
   opt.vehicle = a.vehicle == "reference" ? simulator::VehicleKind::kReference : simulator::VehicleKind::kQuadrotor;
 
   std::error_code ec;

@@ -122,6 +122,41 @@ TEST_F(MpcTrackerTest, StaticTargetFromRestWithoutOvershoot) {
   }
 }
 
+// Horizontal norm bounds: a diagonal move from rest, closed loop on the tracker's own reference.
+// Oracle: the per-axis limits alone let |a| reach sqrt(2) a_max on the diagonal (checked first,
+// so the test would notice if the direction scaling did nothing); with the direction set every
+// solve, |a_xy| and |v_xy| stay within sqrt(1 + kMinAxisScale^2) of the bound and the target is
+// still reached.
+TEST_F(MpcTrackerTest, HorizontalDirectionBoundsTheNormOnADiagonal) {
+  const double a_max = cfg.channel[0].limits.a_max, v_max = cfg.channel[0].limits.v_max;
+  const double slack = std::sqrt(1.0 + MpcTracker<kN>::kMinAxisScale * MpcTracker<kN>::kMinAxisScale);
+  for (bool scaled : {false, true}) {
+    mpc->clear_horizontal_direction();
+    mpc->reset_warm_start();
+    MpcState s;
+    MpcTarget t;
+    t.p = Eigen::Vector3d(25.0, 25.0, 0.0);
+    t.heading = 0.0;
+    double max_a = 0.0, max_v = 0.0;
+    for (int k = 0; k < 3000; ++k) {
+      if (scaled) mpc->set_horizontal_direction(t.p.x() - s.p.x(), t.p.y() - s.p.y());
+      const MpcStatus st = mpc->solve(s, t, *cmd);
+      ASSERT_TRUE(st == MpcStatus::kOk || st == MpcStatus::kRecovered) << to_string(st);
+      s = cmd->next_state();
+      max_a = std::max(max_a, s.a.head<2>().norm());
+      max_v = std::max(max_v, s.v.head<2>().norm());
+    }
+    if (!scaled) {
+      EXPECT_GT(max_a, 1.3 * a_max) << "per-axis limits should exceed the norm on a diagonal";
+    } else {
+      EXPECT_LE(max_a, slack * a_max + 1e-6);
+      EXPECT_LE(max_v, slack * v_max + 1e-6);
+      EXPECT_GT(max_a, 0.9 * a_max) << "the bound should still be used";
+    }
+    EXPECT_LE((s.p - t.p).norm(), 1e-2) << (scaled ? "scaled" : "per-axis");
+  }
+}
+
 TEST_F(MpcTrackerTest, HeadingTargetIsUnwrapped) {
   MpcState s;
   s.heading = 3.0;

@@ -42,6 +42,31 @@ TEST(Waypoint, LookaheadAlongAStraightPath) {
   EXPECT_NEAR((r.wp - Vec3(2.0, 0.5, 0.0)).norm(), 5.0, 1e-9);
 }
 
+// Corner cap, closed form on an L-shaped path (corner at (6, 0)): far from the corner the full
+// look-ahead applies; once the corner is more than corner_lookahead ahead the waypoint stops at
+// it; within corner_lookahead of it, the waypoint passes it (up to the next corner or the end).
+TEST(Waypoint, CornerCapStopsAtTheNextCorner) {
+  const std::vector<Vec3> path{Vec3(0, 0, 0), Vec3(6, 0, 0), Vec3(6, 6, 0), Vec3(12, 6, 0)};
+  WaypointConfig c;
+  c.lookahead = 5.0;
+  c.r_s = 5.0;
+  c.corner_lookahead = 2.0;
+  // Robot at x = 0.5: lookahead point x = 5.5 is before the corner (arc 6 > 0.5 + 2): not capped.
+  auto r = irbl::map::waypoint_on_path(path, Vec3(0.5, 0, 0), c);
+  EXPECT_NEAR((r.wp - Vec3(5.5, 0, 0)).norm(), 0.0, 1e-12);
+  // Robot at x = 3: uncapped it would be (6, 2) round the corner; capped at the corner (6, 0).
+  r = irbl::map::waypoint_on_path(path, Vec3(3, 0, 0), c);
+  EXPECT_NEAR((r.wp - Vec3(6, 0, 0)).norm(), 0.0, 1e-12);
+  // Robot at x = 4.5 (corner 1.5 ahead < 2): passes it; the next corner (arc 12) is beyond
+  // 4.5 + 5, so the look-ahead point (6, 3.5) stands.
+  r = irbl::map::waypoint_on_path(path, Vec3(4.5, 0, 0), c);
+  EXPECT_NEAR((r.wp - Vec3(6, 3.5, 0)).norm(), 0.0, 1e-12);
+  // Off: the look-ahead point round the corner.
+  c.corner_lookahead = 0.0;
+  r = irbl::map::waypoint_on_path(path, Vec3(3, 0, 0), c);
+  EXPECT_NEAR((r.wp - Vec3(6, 2, 0)).norm(), 0.0, 1e-12);
+}
+
 TEST(Waypoint, RadiusLimitOnALaterSegmentAndOffPath) {
   const std::vector<Vec3> path{Vec3(0, 0, 0), Vec3(3, 0, 0), Vec3(3, 10, 0)};
   WaypointConfig c;

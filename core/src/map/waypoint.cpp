@@ -31,7 +31,17 @@ WaypointResult waypoint_on_path(std::span<const Vec3> path, const Vec3& robot, c
     return r;
   }
   const double total = path_length(path);
-  const double s_c = std::min(proj.arc + cfg.lookahead, total);
+  double s_c = std::min(proj.arc + cfg.lookahead, total);
+  if (cfg.corner_lookahead > 0.0 && std::isfinite(cfg.corner_lookahead)) {
+    double a = 0.0;
+    for (std::size_t i = 0; i + 2 < path.size(); ++i) {  // interior vertices path[1..n-2]
+      a += (path[i + 1] - path[i]).norm();
+      if (a > proj.arc + cfg.corner_lookahead) {
+        s_c = std::min(s_c, a);
+        break;
+      }
+    }
+  }
   // Walk the path from the projection to the candidate: wp is the candidate unless the path
   // leaves the ball of radius r_s before it; then the first exit point (the path from the
   // projection to wp stays inside the sensing ball).

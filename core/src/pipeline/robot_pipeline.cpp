@@ -234,6 +234,9 @@ control::MpcStatus RobotPipeline::step_position(std::int64_t now_ns, const PoseE
     target.p = hold_position_;
     target.heading = hold_heading_;
   }
+  if (cfg_.mpc_norm_bounds) {
+    mpc_.set_horizontal_direction(target.p.x() - mpc_state_.p.x(), target.p.y() - mpc_state_.p.y());
+  }
   const control::MpcStatus st = mpc_.solve(mpc_state_, target, mpc_cmd_);
   mpc_state_ = mpc_cmd_.next_state();
 

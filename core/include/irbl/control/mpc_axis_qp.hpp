@@ -134,6 +134,7 @@ class MpcAxisQp {
       inv_sqrt_diag_[r] = 1.0 / std::sqrt(m_[r * kRows + r]);
     }
     limits_ = lim;
+    nominal_ = lim;
     dt0_ = cfg.dt_first;
     max_iterations_ = cfg.max_iterations > 0 ? cfg.max_iterations : 1;
     tol_ = cfg.feasibility_tolerance > 0.0 ? cfg.feasibility_tolerance : 1e-9;
@@ -143,6 +144,17 @@ class MpcAxisQp {
   }
 
   void reset_warm_start() { warm_count_ = 0; }
+
+  /// Scales this channel's v_max, a_max and j_max for the following solves (s in (0, 1]; anything
+  /// else means 1). MpcTracker uses it to bound the horizontal norm of v, a and j rather than
+  /// each axis alone. Only the bound vector changes (O(3N)); the warm start stays valid because
+  /// warm_enter() re-derives the multipliers against the current bounds and drops negative ones.
+  void set_limit_scale(double s) {
+    if (!(s > 0.0) || s > 1.0) s = 1.0;
+    limits_ = MpcChannelLimits{nominal_.v_max * s, nominal_.a_max * s, nominal_.j_max * s};
+    for (std::size_t r = 0; r < kRows; ++r) b_[r] = row_bound(limits_, r);
+  }
+  [[nodiscard]] const MpcChannelLimits& limits() const { return limits_; }
 
   /// Solves for x0 = (p0, v0, a0) and target p_target. u receives the jerks (always finite and
   /// |u_0| one-step feasible). iterations receives the number of active-set changes.
@@ -403,6 +415,7 @@ class MpcAxisQp {
   std::array<double, kRows> b_{};
   std::array<double, kRows> inv_sqrt_diag_{};
   MpcChannelLimits limits_{1.0, 1.0, 1.0};
+  MpcChannelLimits nominal_{1.0, 1.0, 1.0};  ///< the configured limits (limits_ = nominal_ * scale)
   double dt0_ = 0.01;
   int max_iterations_ = 1;
   double tol_ = 1e-9;

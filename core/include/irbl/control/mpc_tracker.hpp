@@ -10,6 +10,7 @@
 //   MpcCommand<cap::kMpcHorizon> cmd;
 //   const MpcStatus s = mpc->solve(x, target, cmd);  // cmd.node[c][0] = reference at t + 0.01 s
 //   x = cmd.next_state();
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -82,6 +83,26 @@ class MpcTracker final : public MpcSolver<N> {
     out.status = overall;
     return overall;
   }
+
+  /// Bounds the horizontal (x, y) norm of velocity, acceleration and jerk, not only each axis:
+  /// the x and y limits are scaled by |d_x| / |d| and |d_y| / |d| for a planar direction d of
+  /// motion (floored at kMinAxisScale so the other axis can still correct), so a diagonal move
+  /// does not get sqrt(2) times the acceleration bound. The paper's acceleration constraint is
+  /// on the vector (its SR counts violations of |a|). A direction shorter than 1 cm keeps the
+  /// previous scales. sqrt(1 + kMinAxisScale^2) = 1.06 bounds the norm overshoot.
+  static constexpr double kMinAxisScale = 0.35;
+  void set_horizontal_direction(double dx, double dy) {
+    const double n = std::hypot(dx, dy);
+    if (!(n > 0.01)) return;
+    qp_[0].set_limit_scale(std::max(kMinAxisScale, std::fabs(dx) / n));
+    qp_[1].set_limit_scale(std::max(kMinAxisScale, std::fabs(dy) / n));
+  }
+  /// Back to the configured per-axis limits.
+  void clear_horizontal_direction() {
+    qp_[0].set_limit_scale(1.0);
+    qp_[1].set_limit_scale(1.0);
+  }
+  [[nodiscard]] const MpcChannelLimits& channel_limits(std::size_t c) const { return qp_[c].limits(); }
 
   /// Forget the active sets (next solve starts cold).
   void reset_warm_start() {

@@ -4,7 +4,8 @@
 // from the robot, and clamped to free space.
 //
 // 1. s_p = arc length of the robot's projection on the path; candidate = point at s_p + lookahead
-//    (the path end if shorter).
+//    (the path end if shorter), but not past the first interior vertex (corner) beyond
+//    s_p + corner_lookahead when that is set.
 // 2. If the path leaves the ball of radius r_s around the robot between the projection and the
 //    candidate, wp is that first exit point (so the path from the projection to wp stays inside the
 //    sensing ball). If even the projection is farther than r_s (robot far off the path),
@@ -26,6 +27,11 @@ namespace irbl::map {
 
 struct WaypointConfig {
   double lookahead = 2.0;    ///< [m] beyond the projection, along the path
+  /// [m] corner cap (0: off). The planner's path is line-of-sight shortened, so its interior
+  /// vertices are corners: wp does not pass the first corner lying more than this beyond the
+  /// projection. On straight stretches wp runs the full look-ahead ahead; before a turn it waits
+  /// at the corner, so the straight line robot -> wp does not cut through what the path avoids.
+  double corner_lookahead = 0.0;
   double r_s = 5.0;          ///< [m] sensing radius: wp is never farther from the robot
   double clamp_step = 0.1;   ///< [m] step of the walk back to free space
 };

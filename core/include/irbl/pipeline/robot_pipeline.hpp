@@ -55,6 +55,18 @@ inline map::ReplanConfig default_replan() {
   return r;
 }
 
+/// Moving waypoint for flight: look ahead along the path as far as the sensing ball allows
+/// (r_s). The waypoint is p-bar's target (eq. 7), so the look-ahead sets how far ahead c_B sits
+/// and hence the cruise speed: measured on the N = 10 crossing (full FoV, delta 0.2 m), 2 m gave
+/// v-bar 0.75 m/s, 3.5 m 1.2 m/s and 5 m 1.55 m/s (paper: 1.67) with the same d_min margin.
+inline map::WaypointConfig default_waypoint() {
+  map::WaypointConfig w;
+  w.lookahead = 5.0;
+  w.corner_lookahead = 0.0;  // off: capping at corners did worse in the forest demo (2/5 vs 3/5)
+  w.r_s = 5.0;
+  return w;
+}
+
 struct PipelineConfig {
   cell::CellParams cell;
   control::MpcConfig mpc;
@@ -64,7 +76,7 @@ struct PipelineConfig {
   map::LocalMapConfig local_map;
   map::GlobalMapConfig global_map;
   map::ReplanConfig replan = default_replan();
-  map::WaypointConfig waypoint;
+  map::WaypointConfig waypoint = default_waypoint();  ///< keep r_s equal to cell.r_s
   estimation::MarkerDetectorConfig markers;
   estimation::TrackerConfig tracker;
   Vec3 goal = Vec3::Zero();
@@ -73,6 +85,9 @@ struct PipelineConfig {
   bool external_neighbours = false; ///< neighbours given by the caller (sim --perfect-sensing)
   double neighbour_radius = 0.2;    ///< delta_j assumed for detected robots (same team)
   double neighbour_exclusion_margin = 0.15;  ///< returns this close to a neighbour are not obstacles
+  /// Bound the horizontal norm of v, a, j (the paper's |a| limit), not each axis: the MPC's x/y
+  /// limits are scaled along the direction to the target (MpcTracker::set_horizontal_direction).
+  bool mpc_norm_bounds = true;
   double landing_speed = 0.5;       ///< failsafe descent (m/s)
   double ground_z = 0.0;            ///< failsafe landing height of the body centre (m)
   double min_altitude = 0.8;        ///< geofence floor above ground_z (m): the cell never goes lower
