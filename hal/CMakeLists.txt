@@ -7,6 +7,7 @@ target_include_directories(irbl_hal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_include_directories(irbl_hal INTERFACE ${PROJECT_SOURCE_DIR}/core/include)
 target_link_libraries(irbl_hal INTERFACE Eigen3::Eigen)
 
+add_subdirectory(dronecan)  # issue 9: DroneCAN codec (pure), used by linux/replay
 add_subdirectory(linux)
 add_subdirectory(sim)
 add_subdirectory(replay)

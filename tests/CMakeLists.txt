@@ -54,6 +54,10 @@ foreach(module geometry cell map control estimation pipeline hal app sim sim_e2e
   endif()
 endforeach()
 
+# --- CAN ESC bus (issue 9): DroneCAN codec, SocketCAN bus, candump logs ---
+add_subdirectory(can)
+# --- end CAN ESC bus
+
 if(IRBL_BUILD_BENCH AND NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(bench)
 endif()
