@@ -2,3 +2,4 @@ add_library(irbl_hal_linux STATIC monotonic_clock.cpp rt_executive.cpp file_log_
 target_include_directories(irbl_hal_linux PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(irbl_hal_linux PUBLIC irbl_hal Threads::Threads)
 irbl_warnings(irbl_hal_linux)
+add_subdirectory(can)  # issue 9: DroneCAN ESC bus + SocketCAN transport

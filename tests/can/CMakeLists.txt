@@ -25,3 +25,8 @@ if(IRBL_BUILD_FUZZ AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   target_link_options(fuzz_dronecan_reassembler PRIVATE -fsanitize=fuzzer,address,undefined)
   irbl_warnings(fuzz_dronecan_reassembler)
 endif()
+
+# DroneCAN ESC bus logic on the in-process loopback fake (the host kernel has no CAN).
+if(TARGET irbl_hal_linux_can AND TARGET irbl_core)
+  irbl_add_test(test_dronecan_esc_bus SOURCES dronecan_esc_bus_test.cpp LIBS irbl_hal_linux_can irbl_core LABEL unit)
+endif()
