@@ -53,3 +53,4 @@ endif()
 if(TARGET irbl_flight_config AND TARGET irbl_core_pipeline AND TARGET irbl_hal_sim)
   add_subdirectory(flight)
 endif()
+add_subdirectory(esc_sim)  # issue 9: irbl-esc-sim, irbl-can-loadtest, irbl-candump-tool

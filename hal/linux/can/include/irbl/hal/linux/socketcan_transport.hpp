@@ -38,6 +38,8 @@ class SocketCanTransport final : public CanTransport {
   [[nodiscard]] std::int64_t now_ns() const override;
   /// errno of the last failed call (e.g. EAFNOSUPPORT: the kernel has no CAN).
   [[nodiscard]] int last_errno() const { return last_errno_; }
+  /// The socket, for poll(2) in an I/O loop (-1 while closed).
+  [[nodiscard]] int fd() const { return fd_; }
   /// Whether this kernel has PF_CAN at all (socket() does not fail with EAFNOSUPPORT).
   static bool kernel_has_can();
 
