@@ -40,8 +40,13 @@ check-cross-elves:
 	@scripts/check-elves.sh build/aarch64/bin "ARM aarch64"
 	@scripts/check-elves.sh build/armhf/bin "ARM, EABI5"
 
-test: test-dev test-release clang test-cross
+test: test-dev test-release clang test-cross test-vm
 	@echo "make test: dev (ASan+UBSan) + release + clang + aarch64/armhf (qemu) all passed"
+
+# SocketCAN tests on a real kernel in the qemu VM rig (hil/vm/); release binaries (issue 9).
+.PHONY: test-vm
+test-vm: release
+	@scripts/test-vm.sh build/release
 
 # ---- benchmarks ---------------------------------------------------------------------------------
 bench: release

@@ -95,9 +95,12 @@ TEST(SocketCan, InterfaceDownIsReportedThenReopened) {
   ASSERT_EQ(t.open(), CanIoStatus::kOk);
   ASSERT_EQ(std::system("ip link set vcan0 down"), 0);
   EXPECT_FALSE(t.link_up());
-  EXPECT_EQ(t.write(frame(0x10040A14, 3)), CanIoStatus::kDown);
+  // The kernel reports ENETDOWN once through sk_err (to whichever call comes first: read here);
+  // writes then fail on the interface's IFF_UP check (net/can/af_can.c can_send).
   CanRxEvent ev;
-  EXPECT_EQ(t.read(ev), CanIoStatus::kDown);  // ENETDOWN through sk_err
+  EXPECT_EQ(t.read(ev), CanIoStatus::kDown);
+  EXPECT_EQ(t.write(frame(0x10040A14, 3)), CanIoStatus::kDown);
+  EXPECT_EQ(t.write(frame(0x10040A14, 3)), CanIoStatus::kDown);
   ASSERT_EQ(std::system("ip link set vcan0 up"), 0);
   EXPECT_TRUE(t.link_up());
   ASSERT_EQ(t.open(), CanIoStatus::kOk);
