@@ -1,11 +1,10 @@
 // irbl-can-loadtest: the flight side of the HIL ESC loop on a real CAN interface. An RT thread
 // sends RawCommand at --rate Hz through DroneCanEscBus::send() (enqueue only); the bus's I/O poll
-// runs in its own thread (--io thread, woken by the socket or every --io-period-us) or right after
+// runs in its own thread (--io thread, woken on the RT grid --io-offset-us after each cycle) or right after
 // send() in the RT thread (--io inline). At the end it prints a JSON report: every command
 // accounted for (sent / dropped stale / dropped bus down / failed, by counted reason), Status
 // received, command latency (enqueue -> own echo, CAN_RAW_RECV_OWN_MSGS) p50/p99/max, and the
 // fault raised/recovered times. Exit 1 when the accounting does not add up or an expectation fails.
-#include <poll.h>
 #include <pthread.h>
 #include <time.h>
 
@@ -31,8 +30,9 @@ int main(int argc, char** argv) {
   CLI::App app{"irbl-can-loadtest: RawCommand at a fixed rate to DroneCAN ESCs, with an accounting report"};
   std::string iface = "vcan0", io = "thread", report;
   double rate = 400, duration = 10, deadline_ms = 2.5;
-  int motors = 4, io_period_us = 250, min_status = 0;
+  int motors = 4, io_offset_us = 100, min_status = 0;
   bool expect_fault = false;
+  int rt_priority = 0;
   app.add_option("--iface", iface)->capture_default_str();
   app.add_option("--rate", rate, "command rate [Hz]")->check(CLI::Range(1.0, 4000.0))->capture_default_str();
   app.add_option("--duration", duration, "[s]")->check(CLI::PositiveNumber)->capture_default_str();
@@ -40,10 +40,12 @@ int main(int argc, char** argv) {
   app.add_option("--deadline-ms", deadline_ms, "a command not on the bus this long after its stamp is dropped")
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--io", io, "thread | inline")->check(CLI::IsMember({"thread", "inline"}))->capture_default_str();
-  app.add_option("--io-period-us", io_period_us, "I/O thread wake-up period when idle")->capture_default_str();
+  app.add_option("--io-offset-us", io_offset_us, "I/O thread wake-up after each RT cycle's start")->capture_default_str();
   app.add_option("--min-status", min_status, "fail unless at least this many Status transfers arrived");
   app.add_flag("--expect-fault", expect_fault, "fail unless a fault was raised and then recovered");
   app.add_option("--report", report, "also write the JSON report here");
+  app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority of the RT and I/O threads (0 = normal)")
+      ->check(CLI::Range(0, 99));
   CLI11_PARSE(app, argc, argv);
 
   namespace h = irbl::hal;
@@ -65,31 +67,40 @@ int main(int argc, char** argv) {
   h::DroneCanEscBus esc(t, cfg);
   if (!esc.start()) std::fprintf(stderr, "irbl-can-loadtest: %s not up yet (errno %d), retrying\n", iface.c_str(), t.last_errno());
 
+  auto set_fifo = [&](const char* who) {
+    if (rt_priority <= 0) return;
+    sched_param sp{};
+    sp.sched_priority = rt_priority;
+    if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0)
+      std::fprintf(stderr, "irbl-can-loadtest: SCHED_FIFO %d refused for the %s thread\n", rt_priority, who);
+  };
+  set_fifo("RT");
   std::atomic<bool> stop{false};
   const bool inline_io = io == "inline";
   std::thread io_thread;
+  const auto period = static_cast<std::int64_t>(1e9 / rate);
+  const std::int64_t t0 = mono_ns() + 50'000'000;
   if (!inline_io) {
+    // The I/O thread wakes on the RT group's grid, io_offset_us after each command is enqueued,
+    // and then does every pending syscall in one poll(): one deterministic wake-up per cycle.
     io_thread = std::thread([&] {
+      set_fifo("I/O");
+      std::int64_t wake = t0 + static_cast<std::int64_t>(io_offset_us) * 1000;
       while (!stop.load(std::memory_order_relaxed)) {
-        if (t.fd() >= 0) {
-          pollfd pfd{t.fd(), POLLIN, 0};
-          timespec ts{0, static_cast<long>(io_period_us) * 1000};
-          (void)ppoll(&pfd, 1, &ts, nullptr);
-        } else {
-          timespec ts{0, static_cast<long>(io_period_us) * 1000};
-          nanosleep(&ts, nullptr);
-        }
+        timespec ts{static_cast<time_t>(wake / 1'000'000'000), static_cast<long>(wake % 1'000'000'000)};
+        clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
         esc.poll();
+        wake += period;
+        const std::int64_t now = mono_ns();
+        while (wake < now) wake += period;  // overran: skip to the next grid point
       }
     });
   }
 
-  const auto period = static_cast<std::int64_t>(1e9 / rate);
   const auto n_cmds = static_cast<std::int64_t>(std::llround(duration * rate));
   std::uint64_t attempted = 0, queued = 0, refused_full = 0, refused_stale = 0, refused_down = 0;
   std::int64_t fault_raised_ns = -1, fault_recovered_ns = -1;
   std::uint32_t worst_silent = 0;
-  const std::int64_t t0 = mono_ns() + 50'000'000;
   std::int64_t wake = t0;
   for (std::int64_t k = 0; k < n_cmds; ++k) {
     timespec ts{static_cast<time_t>(wake / 1'000'000'000), static_cast<long>(wake % 1'000'000'000)};
@@ -140,7 +151,7 @@ int main(int argc, char** argv) {
   char buf[2048];
   const int len = std::snprintf(
       buf, sizeof buf,
-      "{\"iface\": \"%s\", \"io\": \"%s\", \"rate_hz\": %.0f, \"duration_s\": %.1f, \"motors\": %d,\n"
+      "{\"iface\": \"%s\", \"io\": \"%s\", \"rt_priority\": %d, \"rate_hz\": %.0f, \"duration_s\": %.1f, \"motors\": %d,\n"
       " \"commands\": {\"attempted\": %llu, \"queued\": %llu, \"refused_queue_full\": %llu, \"refused_stale\": %llu, "
       "\"refused_bus_down\": %llu,\n  \"sent\": %llu, \"confirmed\": %llu, \"dropped_stale\": %llu, \"dropped_partial\": %llu, "
       "\"dropped_bus_down\": %llu, \"dropped_queue_full\": %llu, \"failed_write\": %llu, \"in_queue\": %llu},\n"
@@ -150,7 +161,7 @@ int main(int argc, char** argv) {
       " \"latency_us\": {\"count\": %llu, \"p50\": %.0f, \"p99\": %.0f, \"max\": %.0f},\n"
       " \"fault\": {\"raised_at_s\": %.3f, \"recovered_at_s\": %.3f, \"silent_motor_mask\": %u},\n"
       " \"ok\": {\"accounting\": %s, \"status\": %s, \"fault\": %s}}\n",
-      iface.c_str(), io.c_str(), rate, duration, motors, static_cast<unsigned long long>(attempted),
+      iface.c_str(), io.c_str(), rt_priority, rate, duration, motors, static_cast<unsigned long long>(attempted),
       static_cast<unsigned long long>(queued), static_cast<unsigned long long>(refused_full),
       static_cast<unsigned long long>(refused_stale), static_cast<unsigned long long>(refused_down),
       static_cast<unsigned long long>(s.sent), static_cast<unsigned long long>(s.confirmed),

@@ -28,16 +28,24 @@ if grep -q "SKIPPED \*\*\*" "$T/gtest.txt"; then echo "tests skipped inside the 
 check $rc "test_socketcan_transport"
 
 step "e2e: 400 Hz RawCommand for 10 s -> irbl-esc-sim -> Status (I/O thread)"
-"$B/irbl-esc-sim" --iface vcan0 --motors 4 > "$T/esc_sim.json" &
+# The simulated ESCs stand for separate devices: on a real bus they take no flight CPU, so here they
+# run below the flight side's SCHED_FIFO 50 (but above normal tasks, so they answer promptly).
+chrt -f 40 "$B/irbl-esc-sim" --iface vcan0 --motors 4 > "$T/esc_sim.json" &
 SIM=$!
 sleep 0.3
-"$B/irbl-can-loadtest" --iface vcan0 --rate 400 --duration 10 --motors 4 --min-status 8000 --report "$OUT/loadtest_400hz.json"
-check $? "400 Hz x 10 s, every command accounted for"
+"$B/irbl-can-loadtest" --iface vcan0 --rate 400 --duration 10 --motors 4 --min-status 8000 --rt-priority 50 \
+  --report "$OUT/loadtest_400hz.json"
+check $? "400 Hz x 10 s (SCHED_FIFO RT + I/O threads), every command accounted for"
+
+step "e2e: the same for 5 s with the I/O poll inline in the RT thread (--io inline)"
+"$B/irbl-can-loadtest" --iface vcan0 --rate 400 --duration 5 --motors 4 --min-status 4000 --rt-priority 50 --io inline \
+  --report "$OUT/loadtest_400hz_inline.json"
+check $? "400 Hz x 5 s inline I/O, every command accounted for"
 
 step "e2e: ip link set vcan0 down injected (fault raised, then recovered)"
 ( sleep 1.5; ip link set vcan0 down; echo "   [injected: vcan0 down]"; sleep 0.5; ip link set vcan0 up; echo "   [vcan0 up]" ) &
 INJ=$!
-"$B/irbl-can-loadtest" --iface vcan0 --rate 400 --duration 4 --motors 4 --expect-fault --report "$OUT/loadtest_link_down.json"
+"$B/irbl-can-loadtest" --iface vcan0 --rate 400 --duration 4 --motors 4 --expect-fault --rt-priority 50 --report "$OUT/loadtest_link_down.json"
 check $? "link down -> fault raised and recovered, commands accounted for"
 wait $INJ
 kill $SIM 2>/dev/null; wait $SIM 2>/dev/null

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "alloc_guard.hpp"
 #include "fake_can_bus.hpp"
 #include "irbl/dronecan/messages.hpp"
 #include "irbl/dronecan/reassembler.hpp"
@@ -280,6 +281,34 @@ TEST_F(EscBusTest, InterfaceDownThenReopenedAndRecovered) {
   const auto s = esc.stats();
   EXPECT_EQ(outcomes(s), s.accepted);
   EXPECT_EQ(s.rejected_bus_down, refused);
+}
+
+}  // namespace
+}  // namespace irbl::test
+
+namespace irbl::test {
+namespace {
+
+TEST(EscBusRt, RtSideNeverAllocates) {
+  FakeCanBus bus;
+  FakeCanTransport t(bus);
+  hal::DroneCanEscBus esc(t, hal::DroneCanEscBusConfig{});
+  ASSERT_TRUE(esc.start());
+  std::uint64_t rt_allocs = 0;
+  for (int k = 0; k < 1000; ++k) {
+    {
+      AllocGuard g;  // what the attitude group calls: send, telemetry, faults, oldest stamp
+      (void)esc.send(command(bus.now, 0.4F, 0.4F, 0.4F, 0.4F));
+      (void)esc.telemetry(1);
+      (void)esc.faults(bus.now);
+      (void)esc.oldest_motor_stamp_ns();
+      rt_allocs += g.allocations();
+    }
+    esc.poll();  // the I/O side (the fake's deques allocate; the real transport does not)
+    bus.now += 2'500'000;
+  }
+  EXPECT_EQ(rt_allocs, 0U);
+  EXPECT_EQ(esc.stats().sent, 1000U);
 }
 
 }  // namespace

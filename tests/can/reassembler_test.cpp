@@ -253,3 +253,34 @@ TEST_F(ReassemblerTest, RawCommandMultiFrame) {
 
 }  // namespace
 }  // namespace irbl::dronecan
+
+#include "alloc_guard.hpp"
+
+namespace irbl::dronecan {
+namespace {
+
+TEST(DroneCanAlloc, EncodeAndReassembleNeverAllocate) {
+  Reassembler rx;
+  ASSERT_TRUE(rx.accept_type({TransferKind::kMessage, kEscStatusId, kEscStatusSignature, kEscStatusSize}));
+  std::uint64_t complete = 0;
+  IRBL_EXPECT_NO_HEAP_ALLOC({
+    for (int k = 0; k < 2000; ++k) {
+      EscStatus st{static_cast<std::uint32_t>(k), 16.F, 1.F, 300.F, k, 5, static_cast<std::uint8_t>(k % 4)};
+      std::array<std::uint8_t, kEscStatusSize> p{};
+      std::size_t size = 0;
+      std::array<hal::CanFrame, kMaxTransferFrames> f{};
+      std::size_t n = 0;
+      (void)encode_esc_status(st, p, size);
+      (void)encode_transfer({CanId{16, TransferKind::kMessage, kEscStatusId, static_cast<std::uint8_t>(20 + k % 4), 0, 0},
+                             static_cast<std::uint8_t>((k / 4) & 31), kEscStatusSignature},
+                            p, f, n);
+      for (std::size_t i = 0; i < n; ++i) complete += rx.accept(f[i], k) == RxResult::kComplete;
+      EscStatus back;
+      (void)decode_esc_status(rx.transfer().payload, back);
+    }
+  });
+  EXPECT_EQ(complete, 2000U);
+}
+
+}  // namespace
+}  // namespace irbl::dronecan
