@@ -56,3 +56,6 @@ configure_package_config_file(cmake/irblConfig.cmake.in ${CMAKE_BINARY_DIR}/irbl
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/irblConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/irblConfig.cmake ${CMAKE_BINARY_DIR}/irblConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/irbl)
+
+# ---- Debian packages (issue 10: make package) -----------------------------------------------------
+include(cmake/IrblPackaging.cmake)

@@ -40,8 +40,21 @@ check-cross-elves:
 	@scripts/check-elves.sh build/aarch64/bin "ARM aarch64"
 	@scripts/check-elves.sh build/armhf/bin "ARM, EABI5"
 
-test: test-dev test-release clang test-cross
+test: test-dev test-release clang test-cross test-deploy
 	@echo "make test: dev (ASan+UBSan) + release + clang + aarch64/armhf (qemu) all passed"
+
+# ---- issue 10: Debian packages, their checks, the arm64 SITL run in an emulated board -------------
+.PHONY: package test-package test-vm-sitl test-deploy
+package: deps
+	@scripts/package.sh release aarch64 armhf
+
+test-package: package
+	@scripts/check-packages.sh build/packages
+
+test-vm-sitl: package
+	@scripts/vm-sitl.sh build/packages
+
+test-deploy: test-package test-vm-sitl
 
 # ---- benchmarks ---------------------------------------------------------------------------------
 bench: release

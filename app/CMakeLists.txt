@@ -53,3 +53,8 @@ endif()
 if(TARGET irbl_flight_config AND TARGET irbl_core_pipeline AND TARGET irbl_hal_sim)
   add_subdirectory(flight)
 endif()
+
+# ---- issue 10: irbl-odom-send (external odometry UDP sender for tests) ----------------------------
+add_executable(irbl-odom-send odom_send_main.cpp)
+target_link_libraries(irbl-odom-send PRIVATE irbl_app_common irbl_hal_odometry_udp)
+irbl_warnings(irbl-odom-send)

@@ -54,6 +54,9 @@ foreach(module geometry cell map control estimation pipeline hal app sim sim_e2e
   endif()
 endforeach()
 
+add_subdirectory(deploy)  # issue 10: preflight, systemd notify, packages
+add_subdirectory(odometry_udp)  # issue 10: external odometry input
+
 if(IRBL_BUILD_BENCH AND NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(bench)
 endif()

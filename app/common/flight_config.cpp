@@ -124,7 +124,7 @@ bool fov_preset(const std::string& s, cell::FieldOfView& f) {
 std::string parse_table(const toml::table& root, FlightConfig& c) {
   std::string err;
   Reader top(root, "", err);
-  top.only({"rates", "cell", "lidar", "esc", "failsafe", "mission"});
+  top.only({"rates", "cell", "lidar", "esc", "failsafe", "mission", "deploy"});
   if (const toml::table* rates = root["rates"].as_table()) {
     Reader(*rates, "rates.", err).only({"attitude", "position", "cell", "map", "planner"});
   }
@@ -231,6 +231,17 @@ std::string parse_table(const toml::table& root, FlightConfig& c) {
     r.only({"goal"});
     r.vec3("goal", c.goal);
   }
+  if (const toml::table* t = root["deploy"].as_table()) {  // issue 10: preflight + systemd unit
+    DeployConfig& d = c.deploy;
+    Reader r(*t, "deploy.", err);
+    r.only({"lidar_interface", "can_bitrate", "log_dir", "min_free_disk_mb", "discovery_timeout_s", "can_listen_s"});
+    r.string("lidar_interface", d.lidar_interface);
+    r.integer("can_bitrate", d.can_bitrate);
+    r.string("log_dir", d.log_dir);
+    r.integer("min_free_disk_mb", d.min_free_disk_mb);
+    r.number("discovery_timeout_s", d.discovery_timeout_s);
+    r.number("can_listen_s", d.can_listen_s);
+  }
   if (!err.empty()) return err;
   return validate_flight_config(c);
 }
@@ -278,6 +289,15 @@ std::string validate_flight_config(const FlightConfig& c) {
   }
   if (!std::isfinite(c.lidar.pitch_deg) || std::abs(c.lidar.pitch_deg) > 90) return "lidar.pitch_deg: must be in [-90, 90]";
   if (!c.goal.allFinite()) return "mission.goal: must be finite";
+  if (c.deploy.lidar_interface.empty() || c.deploy.lidar_interface.size() > 15) {
+    return "deploy.lidar_interface: must be an interface name of 1 to 15 characters";
+  }
+  if (c.esc.interface.empty() || c.esc.interface.size() > 15) return "esc.interface: must be an interface name of 1 to 15 characters";
+  if (c.deploy.can_bitrate < 10000 || c.deploy.can_bitrate > 1000000) return "deploy.can_bitrate: must be in [10000, 1000000]";
+  if (c.deploy.log_dir.empty() || c.deploy.log_dir[0] != '/') return "deploy.log_dir: must be an absolute path";
+  if (c.deploy.min_free_disk_mb < 0) return "deploy.min_free_disk_mb: must be >= 0";
+  if (!(c.deploy.discovery_timeout_s > 0 && c.deploy.discovery_timeout_s <= 10)) return "deploy.discovery_timeout_s: must be in (0, 10]";
+  if (!(c.deploy.can_listen_s > 0 && c.deploy.can_listen_s <= 10)) return "deploy.can_listen_s: must be in (0, 10]";
   return {};
 }
 

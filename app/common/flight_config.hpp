@@ -36,6 +36,16 @@ struct EscConfig {
   int node_id = 100;                                     ///< our DroneCAN node ID
 };
 
+// ---- deployment (issue 10): what the preflight and the systemd unit check on the target -------
+struct DeployConfig {
+  std::string lidar_interface = "eth0";  ///< Ethernet port of the LiDAR (must hold lidar.host_ip)
+  int can_bitrate = 1000000;             ///< expected ESC bus bitrate (DroneCAN buses run 1 Mbit/s)
+  std::string log_dir = "/var/log/irbl"; ///< flight logs and timing reports (free space checked)
+  int min_free_disk_mb = 512;            ///< preflight FAILs below this, WARNs below 4x
+  double discovery_timeout_s = 1.0;      ///< LiDAR discovery answer timeout (preflight)
+  double can_listen_s = 1.5;             ///< how long the preflight listens for ESC NodeStatus
+};
+
 struct FlightConfig {
   RateGroupSpec attitude{400, 1000, 80, -1};
   RateGroupSpec position{100, 3000, 70, -1};
@@ -47,6 +57,7 @@ struct FlightConfig {
   EscConfig esc;
   pipeline::FailsafeConfig failsafe;
   Vec3 goal = Vec3(0.0, 0.0, 1.5);
+  DeployConfig deploy;
 };
 
 /// Loads `path` into `out` (starting from defaults). Returns an empty string on success, else a

@@ -5,3 +5,12 @@ target_link_libraries(irbl-flight PRIVATE irbl_flight_config irbl_app_common irb
                                   nlohmann_json::nlohmann_json Threads::Threads)
 irbl_warnings(irbl-flight)
 install(TARGETS irbl-flight RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# ---- issue 10: preflight self-test (--preflight) and systemd notify/watchdog ----------------------
+add_library(irbl_flight_deploy STATIC preflight/preflight.cpp preflight/preflight_rt.cpp preflight/preflight_lidar.cpp
+                                      preflight/preflight_can.cpp preflight/preflight_system.cpp
+                                      preflight/livox_discovery.cpp preflight/net_link.cpp sd_notify.cpp)
+target_include_directories(irbl_flight_deploy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(irbl_flight_deploy PUBLIC irbl_flight_config Threads::Threads)
+irbl_warnings(irbl_flight_deploy)
+target_link_libraries(irbl-flight PRIVATE irbl_flight_deploy)

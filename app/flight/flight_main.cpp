@@ -20,6 +20,8 @@
 #include "irbl/hal/sim/world_generators.hpp"
 #include "irbl/pipeline/failsafe_monitor.hpp"
 #include "irbl/pipeline/robot_pipeline.hpp"
+#include "preflight/preflight.hpp"  // issue 10
+#include "sd_notify.hpp"            // issue 10
 #include "rt_alloc_counter.hpp"
 #include "sitl_world.hpp"
 
@@ -41,6 +43,7 @@ pipeline::PoseEstimate pose_of(const hal::OdometrySample& o) {
 // Shared, written by the attitude group only (the failsafe authority); read by the others.
 struct FlightState {
   std::atomic<pipeline::VehicleMode> mode{pipeline::VehicleMode::kNominal};
+  std::atomic<std::uint64_t> heartbeat{0};  ///< attitude cycles (the systemd watchdog feeds on it)
 };
 
 struct MapTask final : RtTask {
@@ -143,6 +146,7 @@ struct AttitudeTask final : RtTask {
                pipeline::FailsafeMonitor& f, FlightState& s, hal::LogSink* lg)
       : pipe(p), world(w), odom(o), exec(e), failsafe(f), fs(s), log(lg) {}
   void run(std::int64_t now) override {
+    fs.heartbeat.fetch_add(1, std::memory_order_relaxed);
     if (!armed) {
       failsafe.arm(now);
       armed = true;
@@ -207,12 +211,19 @@ int main(int argc, char** argv) {
   cli.add_option("--timing-report", report_path, "write the JSON timing report here");
   cli.add_option("--log", log_path, "binary flight log (convert with irbl-logconv)");
   cli.add_option("--stop-lidar-at", stop_lidar_at, "sim: silence the LiDAR after this many seconds (failsafe test)");
+  // ---- issue 10: preflight self-test ----
+  bool preflight = false;
+  std::string preflight_only, sys_root;
+  cli.add_flag("--preflight", preflight, "check this machine against --config, print a PASS/WARN/FAIL table; exit 1 on FAIL");
+  cli.add_option("--only", preflight_only, "preflight: comma-separated checks to run (default: all)");
+  cli.add_option("--sys-root", sys_root, "preflight: read /sys from this prefix (tests with fake trees)");
   CLI11_PARSE(cli, argc, argv);
   const std::string identity = app::build_info_text("irbl-flight");
   if (version) {
     std::fputs(identity.c_str(), stdout);
     return 0;
   }
+  if (preflight) return app::preflight::run_cli(config_path, log_path, preflight_only, sys_root);
   if (hal_name != "sim") {
     std::fprintf(stderr, "irbl-flight: --hal %s is not available in this build yet (drivers: later milestone)\n",
                  hal_name.c_str());
@@ -321,11 +332,16 @@ int main(int argc, char** argv) {
   std::this_thread::sleep_for(std::chrono::milliseconds(150));
   const hal::linux_backend::RtSetupReport setup = exec.start();
   if (!setup.warnings.empty()) std::fprintf(stderr, "irbl-flight: warning: %s", setup.warnings.c_str());
+  // issue 10: systemd Type=notify readiness + watchdog (no-op without $NOTIFY_SOCKET).
+  app::SdNotifier notifier(fc.failsafe.hover_before_land_ns + fc.failsafe.land_duration_ns);
+  notifier.ready("flying: " + std::to_string(exec.group_count()) + " rate groups running");
   const auto t_start = std::chrono::steady_clock::now();
   const std::int64_t start_ns = clock.now_ns();
   bool lidar_stopped = false;
   while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() < duration) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    notifier.tick(clock.now_ns(), fs.mode.load(std::memory_order_relaxed) == pipeline::VehicleMode::kNominal,
+                  fs.heartbeat.load(std::memory_order_relaxed));
     if (!lidar_stopped && stop_lidar_at >= 0 &&
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() >= stop_lidar_at) {
       sitl->stop_lidar();
@@ -333,13 +349,14 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "irbl-flight: LiDAR stopped (test)\n");
     }
   }
+  notifier.stopping();
   exec.stop();
   sitl->stop();
   if (!log_path.empty()) logw.stop();
   const std::uint64_t rt_allocs = app::rt_allocations();
 
   // ---- report ----------------------------------------------------------------------------------
-  nlohmann::json rep;
+  nlohmann::ordered_json rep;  // ordered: the build identity heads the report
   rep["build"] = identity;
   rep["hal"] = hal_name;
   rep["vehicle"] = "reference";
@@ -369,6 +386,8 @@ int main(int argc, char** argv) {
   rep["lidar_frames_dropped"] = sitl->frames_dropped();
   rep["log_records"] = logw.written();
   rep["log_dropped"] = logw.dropped();
+  rep["systemd"] = {{"notify", notifier.enabled()}, {"watchdog_us", notifier.watchdog_ns() / 1000},
+                    {"watchdog_feeds", notifier.feeds()}, {"watchdog_extended", notifier.extended()}};
   const std::string text = rep.dump(2);
   if (!report_path.empty()) {
     std::ofstream(report_path) << text << "\n";

@@ -21,6 +21,7 @@ const char* to_string(FailsafeReason r) {
     case FailsafeReason::kOdometrySilent: return "odometry_silent";
     case FailsafeReason::kEscSilent: return "esc_silent";
     case FailsafeReason::kCommanded: return "commanded";
+    case FailsafeReason::kSensorFault: return "sensor_fault";
   }
   return "unknown";
 }
@@ -56,6 +57,10 @@ void FailsafeMonitor::arm(std::int64_t now_ns) {
   for (std::int64_t& t : last_seen_) {
     if (t < now_ns) t = now_ns;
   }
+}
+
+void FailsafeMonitor::on_sensor_fault(Sensor s, std::int64_t now_ns) {
+  if (mode_ == VehicleMode::kNominal) enter(VehicleMode::kHover, FailsafeReason::kSensorFault, static_cast<std::uint8_t>(s), now_ns);
 }
 
 void FailsafeMonitor::command_failsafe(std::int64_t now_ns) {

@@ -19,6 +19,7 @@ enum class FailsafeReason : std::uint8_t {
   kOdometrySilent,
   kEscSilent,
   kCommanded,       ///< operator/test request
+  kSensorFault,     ///< a sensor reported bad data (odometry jump or NaN); source = Sensor index
 };
 
 const char* to_string(VehicleMode m);
@@ -58,6 +59,9 @@ class FailsafeMonitor {
   /// A sensor produced data at `stamp_ns`. Sensors never heard from are not watched until
   /// arm() (then silence counts from the arm time).
   void on_sensor(Sensor s, std::int64_t stamp_ns);
+  /// A sensor delivered data that must not be used (e.g. an odometry jump or NaN): hover, like
+  /// silence, at once (issue 10).
+  void on_sensor_fault(Sensor s, std::int64_t now_ns);
   /// Starts watching every sensor from now.
   void arm(std::int64_t now_ns);
   /// Force a failsafe (operator command, preflight failure).

@@ -1,0 +1,69 @@
+#pragma once
+// External odometry message (issue 10): what a LiDAR-inertial odometry process (Point-LIO on the
+// real robots) sends to irbl-flight over UDP, one datagram per estimate. Our own format, defined
+// here; all fields little-endian, no padding, 172 bytes:
+//
+//   off size type        field
+//     0    4 u32         magic 0x4F425249 ("IRBO" on the wire)
+//     4    1 u8          version = 1
+//     5    1 u8          flags: bit 0 = covariance valid; other bits must be 0
+//     6    2 u16         length = 172 (whole datagram)
+//     8    4 u32         sequence, +1 per message (wraps)
+//    12    8 i64         stamp_ns: time of the estimate, CLOCK_MONOTONIC of the flight computer
+//                        (a remote sender must be clock-synchronised, e.g. PTP)
+//    20   24 f64[3]      position, m, mission (world) frame
+//    44   12 f32[3]      velocity, m/s, world frame
+//    56   16 f32[4]      attitude quaternion w, x, y, z, body to world, unit norm
+//    72   12 f32[3]      angular rate, rad/s, body frame
+//    84   84 f32[21]     pose covariance (x, y, z, roll, pitch, yaw), upper triangle row by row
+//   168    4 u32         CRC-32 (IEEE 802.3 / zlib: reflected 0x04C11DB7, init and xorout
+//                        0xFFFFFFFF) of bytes 0..167
+//
+// Pure functions on byte spans: no OS headers, no allocation (tests label "core").
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+namespace irbl::hal::odometry_udp {
+
+inline constexpr std::uint32_t kMagic = 0x4F425249u;
+inline constexpr std::uint8_t kVersion = 1;
+inline constexpr std::size_t kMessageSize = 172;
+inline constexpr std::size_t kCrcOffset = 168;
+inline constexpr std::uint8_t kFlagCovariance = 0x01;
+
+struct OdometryMessage {
+  std::uint32_t sequence = 0;
+  std::int64_t stamp_ns = 0;
+  std::array<double, 3> position{};
+  std::array<float, 3> velocity{};
+  std::array<float, 4> attitude{1.0f, 0.0f, 0.0f, 0.0f};  ///< w, x, y, z
+  std::array<float, 3> angular_rate{};
+  std::array<float, 21> covariance{};
+  bool covariance_valid = false;
+};
+
+enum class DecodeError : std::uint8_t {
+  kOk = 0,
+  kTruncated,       ///< shorter than the header or than its length field
+  kBadMagic,
+  kBadVersion,
+  kBadLength,       ///< length field is not 172, or the datagram is longer than it says
+  kBadFlags,        ///< reserved flag bits set
+  kBadCrc,
+  kNotFinite,       ///< NaN or infinity in any number
+  kBadQuaternion,   ///< norm not within 1 +- 1e-3
+  kBadCovariance,   ///< a variance (diagonal) is negative
+};
+const char* to_string(DecodeError e);
+
+/// CRC-32 IEEE (check value of "123456789": 0xCBF43926).
+std::uint32_t crc32(std::span<const std::uint8_t> data);
+
+/// Writes the 172-byte datagram. Does not validate (the sender tool writes bad ones on purpose).
+void encode(const OdometryMessage& m, std::span<std::uint8_t, kMessageSize> out);
+/// Decodes and validates one datagram (the whole UDP payload).
+DecodeError decode(std::span<const std::uint8_t> datagram, OdometryMessage& out);
+
+}  // namespace irbl::hal::odometry_udp
