@@ -17,6 +17,9 @@ packages=(
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libpcap-dev python3 python3-matplotlib libsystemd-dev
   # cross builds for the ARM boards and running their tests in user-mode emulation
   g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user-static
+  # --- CAN ESC / VM rig (issue 9): qemu system emulators, busybox initramfs, modprobe/depmod, can-utils
+  qemu-system-x86 qemu-system-arm busybox-static cpio kmod can-utils python3-can
+  # --- end CAN ESC / VM rig
 )
 if [[ "${1:-}" == "--ros" ]]; then
   packages+=(ros-base-dev librosbag-dev libsensor-msgs-dev libnav-msgs-dev libvisualization-msgs-dev)
