@@ -20,6 +20,11 @@ add_custom_target(irbl_package_binaries DEPENDS ${IRBL_PACKAGED_TARGETS})
 
 install(FILES ${PROJECT_SOURCE_DIR}/deploy/flight.toml DESTINATION /etc/irbl COMPONENT flight)
 install(FILES ${PROJECT_SOURCE_DIR}/deploy/irbl-flight.service DESTINATION /lib/systemd/system COMPONENT flight)
+# Debian policy: /usr/share/doc/<package>/changelog.gz, compressed with gzip -9n (reproducible).
+execute_process(COMMAND gzip -9nc ${PROJECT_SOURCE_DIR}/deploy/changelog
+                OUTPUT_FILE ${CMAKE_BINARY_DIR}/deploy-changelog.gz)
+install(FILES ${CMAKE_BINARY_DIR}/deploy-changelog.gz DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/irbl-flight
+        RENAME changelog.gz COMPONENT flight)
 install(FILES ${PROJECT_SOURCE_DIR}/deploy/README.deploy.md ${PROJECT_SOURCE_DIR}/deploy/copyright
         DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/irbl-flight COMPONENT flight)
 
@@ -37,11 +42,11 @@ endif()
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME irbl-flight)
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
-set(CPACK_PACKAGE_CONTACT "iRBL flight module maintainers <irbl@localhost>")
+set(CPACK_PACKAGE_CONTACT "iRBL flight module maintainers <flight@irbl.example.org>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "iRBL flight module: communication-free multi-UAV coordination")
-set(CPACK_PACKAGE_DESCRIPTION "Real-time flight binary of the iRBL multi-UAV coordination method with its
-default configuration (/etc/irbl/flight.toml), the systemd unit irbl-flight.service (RT limits,
-watchdog) and a preflight self-test (irbl-flight --preflight).")
+set(CPACK_PACKAGE_DESCRIPTION "Real-time flight binary of the iRBL multi-UAV coordination method,
+with its default configuration (/etc/irbl/flight.toml), the systemd unit
+irbl-flight.service (RT limits, watchdog) and a preflight self-test.")
 set(CPACK_PACKAGE_FILE_NAME irbl-flight_${PROJECT_VERSION}_${IRBL_DEB_ARCH})
 set(CPACK_OUTPUT_FILE_PREFIX ${CMAKE_BINARY_DIR}/package)
 set(CPACK_STRIP_FILES ON)
@@ -54,9 +59,10 @@ set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE ${IRBL_DEB_ARCH})
 set(CPACK_DEBIAN_PACKAGE_SECTION misc)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS OFF)
-# GCC 12 runtime (bookworm): libstdc++6 >= 12 for GLIBCXX_3.4.30; glibc >= 2.34 (pthread in libc,
-# the newest GLIBC_ symbol version the binaries use is checked by scripts/check-packages.sh).
-set(IRBL_DEB_LIBC_MIN 2.34 CACHE STRING "minimum libc6 version declared in the package")
+# GCC 12 runtime (bookworm): libstdc++6 >= 12 for GLIBCXX_3.4.30; libc6 >= 2.36, bookworm's glibc,
+# which the binaries are built against on every architecture (they use GLIBC_2.35 symbols; the
+# newest one used is checked against this by scripts/check-packages.sh).
+set(IRBL_DEB_LIBC_MIN 2.36)  # not a cache entry: a stale cache must not keep an old minimum
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "libc6 (>= ${IRBL_DEB_LIBC_MIN}), libgcc-s1 (>= 3.0), libstdc++6 (>= 12)")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "systemd")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${PROJECT_SOURCE_DIR}/deploy/conffiles)

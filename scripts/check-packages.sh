@@ -37,7 +37,7 @@ for deb in "${debs[@]}"; do
   [[ $(field Architecture) == "$arch" ]] || fail "$deb: Architecture $(field Architecture) != $arch"
   depends=$(field Depends)
   [[ -n $depends ]] || fail "$deb: no Depends"
-  grep -q '^ *conffiles' <<<"$info" || fail "$deb: no conffiles control file"
+  grep -Eq ' conffiles *$' <<<"$info" || fail "$deb: no conffiles control file"
   [[ $(dpkg-deb --ctrl-tarfile "$deb" | tar -xO ./conffiles) == /etc/irbl/flight.toml ]] || fail "$deb: conffiles"
   contents=$(dpkg-deb --contents "$deb")
   for f in ./usr/bin/irbl-flight ./usr/bin/irbl-selfcheck ./usr/bin/irbl-logconv ./etc/irbl/flight.toml \
@@ -63,7 +63,7 @@ for deb in "${debs[@]}"; do
         libgcc_s.so.1) pkg=libgcc-s1 ;;
         *) fail "$(basename "$f") needs $lib, which no Depends entry provides" ;;
       esac
-      grep -Eq "(^|, )$pkg( |,|$)" <<<"$depends" || fail "$(basename "$f") needs $lib but Depends lacks $pkg"
+      [[ ", $depends," == *", $pkg "* || ", $depends," == *", $pkg,"* ]] || fail "$(basename "$f") needs $lib but Depends lacks $pkg"
     done
     glibc=$(readelf -V "$f" | grep -o 'GLIBC_[0-9.]*' | sed 's/GLIBC_//' | sort -V | tail -1)
     [[ -z $glibc ]] || vercmp_le "$glibc" "$libc_min" || fail "$(basename "$f") uses GLIBC_$glibc > declared libc6 >= $libc_min"
@@ -88,7 +88,7 @@ for deb in "${debs[@]}"; do
   for b in "$tmp"/root/usr/bin/*; do
     out=$("${run[@]}" "$b" --version) || fail "$(basename "$b") --version exited non-zero"
     for key in "revision:" "build:      Release" "target:" "compiler:" "capacities: neighbours=" "obstacle_points=" \
-               "faces=" "cell_samples=" "local_map=" "global_map="; do
+               "faces=" "cell_samples=" "local_map=" "global_map=" "mpc_horizon=" "scan_points="; do
       grep -qF -- "$key" <<<"$out" || fail "$(basename "$b") --version lacks '$key': $out"
     done
     rev=$(sed -n 's/^  revision: *//p' <<<"$out")
@@ -120,14 +120,16 @@ print(" ".join(map(str,sorted(s))))' "$aff")
     grep -q "^$key" "$unit" || fail "$base: unit lacks $key"
   done
   if command -v systemd-analyze >/dev/null; then
-    # verify needs the ExecStart binaries at their paths: check against the unpacked tree.
-    v=$(systemd-analyze verify --root="$tmp/root" /lib/systemd/system/irbl-flight.service 2>&1) \
-      || fail "$base: systemd-analyze verify: $v"
-    grep -v -e '^$' <<<"$v" | grep -i -e 'irbl-flight.service' && fail "$base: systemd-analyze verify warns: $v"
+    # verify resolves ExecStart= on this machine: check a copy whose /usr/bin paths point into the
+    # unpacked tree (everything else in the unit is verified as shipped).
+    mkdir -p "$tmp/verify"
+    sed "s|/usr/bin/|$tmp/root/usr/bin/|g" "$unit" > "$tmp/verify/irbl-flight.service"
+    v=$(systemd-analyze verify "$tmp/verify/irbl-flight.service" 2>&1) || fail "$base: systemd-analyze verify: $v"
+    if grep -q 'irbl-flight' <<<"$v"; then fail "$base: systemd-analyze verify warns: $v"; fi
     echo "check-packages: $base: systemd-analyze verify clean"
   fi
   if command -v lintian >/dev/null; then
-    l=$(lintian --no-tag-display-limit "$deb" 2>&1 || true)
+    l=$(lintian --tag-display-limit 0 "$deb" 2>&1 || true)
     grep -q '^E:' <<<"$l" && fail "$base: lintian errors: $l"
     echo "check-packages: $base: lintian: $(grep -c '^W:' <<<"$l" || true) warnings, 0 errors"
   fi

@@ -15,6 +15,8 @@ packages=(
   liboctomap-dev
   # app side: command line, config, reports, captures, plots
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libpcap-dev python3 python3-matplotlib libsystemd-dev
+  # Debian package checks (issue 10: scripts/check-packages.sh)
+  lintian
   # cross builds for the ARM boards and running their tests in user-mode emulation
   g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user-static
   # --- CAN ESC / VM rig (issue 9): qemu system emulators, busybox initramfs, modprobe/depmod, can-utils

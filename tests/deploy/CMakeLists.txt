@@ -13,6 +13,9 @@ if(TARGET irbl-flight AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME deploy_preflight_netns
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/preflight_netns_test.sh $<TARGET_FILE:irbl-flight> ${CMAKE_CURRENT_SOURCE_DIR}/fake_livox.py)
   set_tests_properties(deploy_preflight_netns PROPERTIES LABELS unit TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL ON)
+  # sched_fifo / mlockall rows with and without the rights (prlimit + a user namespace).
+  add_test(NAME deploy_preflight_rt_limits COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/preflight_rt_limits_test.sh $<TARGET_FILE:irbl-flight>)
+  set_tests_properties(deploy_preflight_rt_limits PROPERTIES LABELS unit TIMEOUT 60 SKIP_RETURN_CODE 77)
   # irbl-flight --hal sim under a fake systemd: READY=1, WATCHDOG=1 while nominal, none after the
   # LiDAR-silence failsafe.
   add_test(NAME deploy_flight_sd_notify

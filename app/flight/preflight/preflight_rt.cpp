@@ -6,9 +6,11 @@
 #include <sched.h>
 #include <sys/mman.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <string>
 #include <thread>
@@ -57,6 +59,16 @@ CheckResult check_fifo(const FlightConfig& c) {
   return {"sched_fifo", Status::kPass, "SCHED_FIFO priority " + std::to_string(prio) + " permitted" + lim};
 }
 
+// Root in the initial user namespace holds CAP_IPC_LOCK there and is not bound by the rlimit.
+bool root_in_init_userns() {
+  if (geteuid() != 0) return false;
+  std::string map;
+  if (!read_text("/proc/self/uid_map", map)) return false;
+  unsigned inner = 1, outer = 1, count = 0;
+  return std::sscanf(map.c_str(), "%u %u %u", &inner, &outer, &count) == 3 && inner == 0 && outer == 0 &&
+         count == 4294967295u;
+}
+
 CheckResult check_mlock() {
   rlimit rl{};
   getrlimit(RLIMIT_MEMLOCK, &rl);
@@ -67,12 +79,15 @@ CheckResult check_mlock() {
     return {"mlockall", Status::kFail, std::string("mlockall refused: ") + std::strerror(e) + " (" + lim + ")"};
   }
   munlockall();
-  if (rl.rlim_cur != RLIM_INFINITY) {
-    // Root (CAP_IPC_LOCK) ignores the limit; anyone else is capped at it.
-    if (geteuid() == 0) return {"mlockall", Status::kPass, "permitted (root: " + lim + " does not apply)"};
-    return {"mlockall", Status::kWarn, "permitted but capped at " + lim + " bytes; the unit sets LimitMEMLOCK=infinity"};
+  if (rl.rlim_cur == RLIM_INFINITY) return {"mlockall", Status::kPass, "permitted (" + lim + ")"};
+  if (root_in_init_userns()) return {"mlockall", Status::kPass, "permitted (root: " + lim + " does not apply)"};
+  // The flight binary locks all its memory at start (maps, arenas, stacks: tens of MB).
+  constexpr rlim_t kMinLock = 64u << 20;
+  if (rl.rlim_cur < kMinLock) {
+    return {"mlockall", Status::kFail,
+            lim + " bytes is too small to lock the flight binary's memory (>= 64 MiB); the unit sets LimitMEMLOCK=infinity"};
   }
-  return {"mlockall", Status::kPass, "permitted (" + lim + ")"};
+  return {"mlockall", Status::kWarn, "permitted but capped at " + lim + " bytes; the unit sets LimitMEMLOCK=infinity"};
 }
 
 CheckResult check_affinity(const FlightConfig& c, const Environment& env) {
