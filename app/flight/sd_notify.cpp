@@ -47,7 +47,7 @@ void SdNotifier::tick(std::int64_t now_ns, bool nominal, std::uint64_t heartbeat
     if (!extended_) {
       // Give the failsafe its landing time (+1 s), then let the watchdog expire.
       const std::int64_t us = (landing_ns_ + 1'000'000'000) / 1000;
-      send("WATCHDOG_USEC=" + std::to_string(us) + "\nSTATUS=failsafe: landing, watchdog no longer fed");
+      send(std::string("WATCHDOG_USEC=") + std::to_string(us) + "\nSTATUS=failsafe: landing, watchdog no longer fed");
       extended_ = true;
     }
     return;

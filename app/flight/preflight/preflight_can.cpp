@@ -141,7 +141,7 @@ CheckResult listen_nodestatus(const FlightConfig& cfg, int ifindex) {
     if (seen[i]) append_item(ids, std::to_string(i));
   }
   const std::string text = std::to_string(nodes) + " of " + std::to_string(cfg.esc.motor_count) +
-                           " ESC nodes sent NodeStatus" + (ids.empty() ? "" : " (node " + ids + ")");
+                           " ESC nodes sent NodeStatus" + (ids.empty() ? "" : std::string(" (node ") + ids + ")");
   if (nodes < cfg.esc.motor_count) return {"esc_nodestatus", Status::kFail, text};
   return {"esc_nodestatus", Status::kPass, text};
 }

@@ -82,7 +82,7 @@ CheckResult probe(const FlightConfig& cfg, const Addr& host) {
   local.sin_addr.s_addr = htonl(INADDR_ANY);  // the answer is broadcast: bind the wildcard
   if (bind(s.get(), reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0) {
     return {"lidar_discovery", Status::kFail,
-            "bind UDP " + std::to_string(livox::kDiscoveryListenPort) + ": " + std::strerror(errno) +
+            std::string("bind UDP ") + std::to_string(livox::kDiscoveryListenPort) + ": " + std::strerror(errno) +
                 " (another Livox client running?)"};
   }
   std::array<std::uint8_t, livox::kHeaderSize> req{};
@@ -123,19 +123,19 @@ CheckResult probe(const FlightConfig& cfg, const Addr& host) {
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       char t[32];
       std::snprintf(t, sizeof t, "%.1f", ms);
-      return {"lidar_discovery", Status::kPass, "sensor " + cfg.lidar.sensor_ip + " answered discovery in " + t + " ms"};
+      return {"lidar_discovery", Status::kPass, std::string("sensor ") + cfg.lidar.sensor_ip + " answered discovery in " + t + " ms"};
     }
     append_item(others, ip);
   }
   if (!others.empty()) {
     return {"lidar_discovery", Status::kFail,
-            "no answer from lidar.sensor_ip " + cfg.lidar.sensor_ip + "; answers came from " + others};
+            std::string("no answer from lidar.sensor_ip ") + cfg.lidar.sensor_ip + "; answers came from " + others};
   }
   char t[32];
   std::snprintf(t, sizeof t, "%.1f", cfg.deploy.discovery_timeout_s);
   return {"lidar_discovery", Status::kFail,
           std::string("no discovery answer within ") + t + " s (sent to " + bcast + ":56000 on " + ifname +
-              (bad ? ", " + std::to_string(bad) + " non-ACK frames ignored)" : ")")};
+              (bad ? std::string(", ") + std::to_string(bad) + " non-ACK frames ignored)" : ")")};
 }
 
 }  // namespace
@@ -148,11 +148,11 @@ std::vector<CheckResult> check_lidar(const FlightConfig& cfg, const Environment&
   if (!l.exists) {
     link.detail = ifname + ": no such interface";
   } else if (!l.usable()) {
-    link.detail = ifname + " is " + (l.admin_up() ? "up without carrier (" + l.operstate + ")" : std::string("down"));
+    link.detail = ifname + " is " + (l.admin_up() ? std::string("up without carrier (") + l.operstate + ")" : std::string("down"));
   } else if (!a.found) {
     link.detail = ifname + " up but nothing holds lidar.host_ip " + cfg.lidar.host_ip;
   } else if (a.ifname != ifname) {
-    link.detail = "lidar.host_ip " + cfg.lidar.host_ip + " is on " + a.ifname + ", not on " + ifname;
+    link.detail = std::string("lidar.host_ip ") + cfg.lidar.host_ip + " is on " + a.ifname + ", not on " + ifname;
   } else {
     link = {"lidar_link", Status::kPass, ifname + " up (" + l.operstate + ") with " + cfg.lidar.host_ip};
   }

@@ -50,13 +50,13 @@ CheckResult check_fifo(const FlightConfig& c) {
     err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
   });
   t.join();
-  const std::string lim = " (RLIMIT_RTPRIO " + limit_text(rl.rlim_cur) + ")";
+  const std::string lim = std::string(" (RLIMIT_RTPRIO ") + limit_text(rl.rlim_cur) + ")";
   if (err != 0) {
     return {"sched_fifo", Status::kFail,
-            "SCHED_FIFO priority " + std::to_string(prio) + " refused: " + std::strerror(err) + lim +
+            std::string("SCHED_FIFO priority ") + std::to_string(prio) + " refused: " + std::strerror(err) + lim +
                 "; the unit sets LimitRTPRIO=90"};
   }
-  return {"sched_fifo", Status::kPass, "SCHED_FIFO priority " + std::to_string(prio) + " permitted" + lim};
+  return {"sched_fifo", Status::kPass, std::string("SCHED_FIFO priority ") + std::to_string(prio) + " permitted" + lim};
 }
 
 // Root in the initial user namespace holds CAP_IPC_LOCK there and is not bound by the rlimit.
@@ -72,22 +72,22 @@ bool root_in_init_userns() {
 CheckResult check_mlock() {
   rlimit rl{};
   getrlimit(RLIMIT_MEMLOCK, &rl);
-  const std::string lim = "RLIMIT_MEMLOCK " + limit_text(rl.rlim_cur);
+  const std::string lim = std::string("RLIMIT_MEMLOCK ") + limit_text(rl.rlim_cur);
   // MCL_FUTURE only: proves the right without faulting in this process (sanitizer shadow maps).
   if (mlockall(MCL_FUTURE) != 0) {
     const int e = errno;
     return {"mlockall", Status::kFail, std::string("mlockall refused: ") + std::strerror(e) + " (" + lim + ")"};
   }
   munlockall();
-  if (rl.rlim_cur == RLIM_INFINITY) return {"mlockall", Status::kPass, "permitted (" + lim + ")"};
-  if (root_in_init_userns()) return {"mlockall", Status::kPass, "permitted (root: " + lim + " does not apply)"};
+  if (rl.rlim_cur == RLIM_INFINITY) return {"mlockall", Status::kPass, std::string("permitted (") + lim + ")"};
+  if (root_in_init_userns()) return {"mlockall", Status::kPass, std::string("permitted (root: ") + lim + " does not apply)"};
   // The flight binary locks all its memory at start (maps, arenas, stacks: tens of MB).
   constexpr rlim_t kMinLock = 64u << 20;
   if (rl.rlim_cur < kMinLock) {
     return {"mlockall", Status::kFail,
             lim + " bytes is too small to lock the flight binary's memory (>= 64 MiB); the unit sets LimitMEMLOCK=infinity"};
   }
-  return {"mlockall", Status::kWarn, "permitted but capped at " + lim + " bytes; the unit sets LimitMEMLOCK=infinity"};
+  return {"mlockall", Status::kWarn, std::string("permitted but capped at ") + lim + " bytes; the unit sets LimitMEMLOCK=infinity"};
 }
 
 CheckResult check_affinity(const FlightConfig& c, const Environment& env) {
@@ -106,16 +106,16 @@ CheckResult check_affinity(const FlightConfig& c, const Environment& env) {
   }
   for (int cpu : want) {
     if (std::find(online.begin(), online.end(), cpu) == online.end()) {
-      return {"cpu_affinity", Status::kFail, "config pins CPU " + std::to_string(cpu) + " but online CPUs are " + online_text};
+      return {"cpu_affinity", Status::kFail, std::string("config pins CPU ") + std::to_string(cpu) + " but online CPUs are " + online_text};
     }
     if (std::find(allowed.begin(), allowed.end(), cpu) == allowed.end()) {
       return {"cpu_affinity", Status::kFail,
-              "config pins CPU " + std::to_string(cpu) + " outside this process's affinity " + list(allowed) +
+              std::string("config pins CPU ") + std::to_string(cpu) + " outside this process's affinity " + list(allowed) +
                   " (unit CPUAffinity=)"};
     }
   }
-  if (want.empty()) return {"cpu_affinity", Status::kWarn, "no group pinned to a CPU (online " + online_text + ")"};
-  return {"cpu_affinity", Status::kPass, "pinned CPUs " + list(want) + " online and allowed (" + list(allowed) + ")"};
+  if (want.empty()) return {"cpu_affinity", Status::kWarn, std::string("no group pinned to a CPU (online ") + online_text + ")"};
+  return {"cpu_affinity", Status::kPass, std::string("pinned CPUs ") + list(want) + " online and allowed (" + list(allowed) + ")"};
 }
 
 CheckResult check_governor(const FlightConfig& c, const Environment& env) {
@@ -133,8 +133,8 @@ CheckResult check_governor(const FlightConfig& c, const Environment& env) {
     }
   }
   if (!slow.empty()) return {"cpu_governor", Status::kWarn, slow + " (want performance: frequency changes add latency)"};
-  if (!missing.empty()) return {"cpu_governor", Status::kWarn, "no cpufreq for CPU " + missing + " (VM or fixed clock)"};
-  return {"cpu_governor", Status::kPass, "performance on CPU " + list(cpus)};
+  if (!missing.empty()) return {"cpu_governor", Status::kWarn, std::string("no cpufreq for CPU ") + missing + " (VM or fixed clock)"};
+  return {"cpu_governor", Status::kPass, std::string("performance on CPU ") + list(cpus)};
 }
 
 CheckResult check_isolated(const FlightConfig& c, const Environment& env) {
@@ -144,17 +144,17 @@ CheckResult check_isolated(const FlightConfig& c, const Environment& env) {
   if (!read_text(env.sys_root + "/sys/devices/system/cpu/isolated", text) || !parse_cpu_list(text, iso)) {
     return {"isolated_cpus", Status::kWarn, "cannot read /sys/devices/system/cpu/isolated"};
   }
-  if (want.empty()) return {"isolated_cpus", Status::kWarn, "no group pinned, isolated: " + (text.empty() ? "none" : text)};
+  if (want.empty()) return {"isolated_cpus", Status::kWarn, std::string("no group pinned, isolated: ") + (text.empty() ? "none" : text)};
   std::string shared;
   for (int cpu : want) {
     if (std::find(iso.begin(), iso.end(), cpu) == iso.end()) append_item(shared, std::to_string(cpu));
   }
   if (!shared.empty()) {
     return {"isolated_cpus", Status::kWarn,
-            "RT CPU " + shared + " not isolated (isolated: " + (text.empty() ? "none" : text) + "; boot with isolcpus=" +
+            std::string("RT CPU ") + shared + " not isolated (isolated: " + (text.empty() ? "none" : text) + "; boot with isolcpus=" +
                 list(want) + ")"};
   }
-  return {"isolated_cpus", Status::kPass, "RT CPUs " + list(want) + " isolated"};
+  return {"isolated_cpus", Status::kPass, std::string("RT CPUs ") + list(want) + " isolated"};
 }
 
 }  // namespace

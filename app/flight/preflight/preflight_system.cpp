@@ -15,7 +15,7 @@ CheckResult check_clocksource(const Environment& env) {
   clock_getres(CLOCK_MONOTONIC, &res);
   const long res_ns = res.tv_sec * 1000000000L + res.tv_nsec;
   if (res_ns > 1000) {
-    return {"clocksource", Status::kFail, "CLOCK_MONOTONIC resolution " + std::to_string(res_ns) + " ns (no high-resolution timers)"};
+    return {"clocksource", Status::kFail, std::string("CLOCK_MONOTONIC resolution ") + std::to_string(res_ns) + " ns (no high-resolution timers)"};
   }
   std::string cs;
   if (!read_text(env.sys_root + "/sys/devices/system/clocksource/clocksource0/current_clocksource", cs)) {
@@ -41,7 +41,7 @@ CheckResult check_disk(const FlightConfig& cfg, const Environment& env) {
   while (statvfs(probe.c_str(), &st) != 0) {
     exists = false;
     const auto slash = probe.find_last_of('/');
-    if (slash == std::string::npos || probe == "/") return {"log_disk", Status::kFail, "no file system for " + dir};
+    if (slash == std::string::npos || probe == "/") return {"log_disk", Status::kFail, std::string("no file system for ") + dir};
     probe = slash == 0 ? "/" : probe.substr(0, slash);
   }
   if (exists && access(dir.c_str(), W_OK) != 0) return {"log_disk", Status::kFail, dir + " not writable by this user"};
