@@ -17,6 +17,11 @@ grep -Eq '^mlockall +FAIL' <<<"$out" || { echo "FAIL: mlockall row"; fails=1; }
 # Finite limits without the capability: too small (FAIL), or large but capped (WARN).
 out=$(prlimit --memlock=65536 unshare -U "$flight" --preflight --only mlockall); echo "$out"
 grep -Eq '^mlockall +FAIL .*RLIMIT_MEMLOCK 65536 bytes is too small' <<<"$out" || { echo "FAIL: small mlockall row"; fails=1; }
-out=$(prlimit --memlock=1073741824 unshare -U "$flight" --preflight --only mlockall); echo "$out"
-grep -Eq '^mlockall +WARN .*capped at RLIMIT_MEMLOCK 1073741824' <<<"$out" || { echo "FAIL: capped mlockall row"; fails=1; }
+hard=$(ulimit -H -l)  # KiB; raising the hard limit needs CAP_SYS_RESOURCE, which containers may lack
+if [[ $hard == unlimited || $hard -ge 131072 ]]; then
+  out=$(prlimit --memlock=134217728 unshare -U "$flight" --preflight --only mlockall); echo "$out"
+  grep -Eq '^mlockall +WARN .*capped at RLIMIT_MEMLOCK 134217728' <<<"$out" || { echo "FAIL: capped mlockall row"; fails=1; }
+else
+  echo "note: hard RLIMIT_MEMLOCK is $hard KiB here: the 128 MiB (WARN) case is not run"
+fi
 exit $fails
