@@ -54,3 +54,8 @@ if(TARGET irbl_flight_config AND TARGET irbl_core_pipeline AND TARGET irbl_hal_s
   add_subdirectory(flight)
 endif()
 add_subdirectory(esc_sim)  # issue 9: irbl-esc-sim, irbl-can-loadtest, irbl-candump-tool
+
+# ---- issue 10: irbl-odom-send (external odometry UDP sender for tests) ----------------------------
+add_executable(irbl-odom-send odom_send_main.cpp)
+target_link_libraries(irbl-odom-send PRIVATE irbl_app_common irbl_hal_odometry_udp)
+irbl_warnings(irbl-odom-send)

@@ -57,6 +57,8 @@ endforeach()
 # --- CAN ESC bus (issue 9): DroneCAN codec, SocketCAN bus, candump logs ---
 add_subdirectory(can)
 # --- end CAN ESC bus
+add_subdirectory(deploy)  # issue 10: preflight, systemd notify, packages
+add_subdirectory(odometry_udp)  # issue 10: external odometry input
 
 if(IRBL_BUILD_BENCH AND NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(bench)

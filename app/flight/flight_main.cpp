@@ -22,7 +22,9 @@
 #include "irbl/hal/linux/rt_executive.hpp"
 #include "irbl/pipeline/failsafe_monitor.hpp"
 #include "irbl/pipeline/robot_pipeline.hpp"
+#include "preflight/preflight.hpp"  // issue 10
 #include "rt_alloc_counter.hpp"
+#include "sd_notify.hpp"  // issue 10
 #include "sim_backend.hpp"
 
 using namespace irbl;
@@ -69,12 +71,19 @@ int main(int argc, char** argv) {
   cli.add_option("--timing-report", report_path, "write the JSON timing report here");
   cli.add_option("--log", log_path, "binary flight log (convert with irbl-logconv)");
   cli.add_option("--stop-lidar-at", stop_lidar_at, "sim: silence the LiDAR after this many seconds (failsafe test)");
+  // ---- issue 10: preflight self-test ----
+  bool preflight = false;
+  std::string preflight_only, sys_root;
+  cli.add_flag("--preflight", preflight, "check this machine against --config, print a PASS/WARN/FAIL table; exit 1 on FAIL");
+  cli.add_option("--only", preflight_only, "preflight: comma-separated checks to run (default: all)");
+  cli.add_option("--sys-root", sys_root, "preflight: read /sys from this prefix (tests with fake trees)");
   CLI11_PARSE(cli, argc, argv);
   const std::string identity = app::build_info_text("irbl-flight");
   if (version) {
     std::fputs(identity.c_str(), stdout);
     return 0;
   }
+  if (preflight) return app::preflight::run_cli(config_path, log_path, preflight_only, sys_root);
   app::FlightConfig fc;
   if (!config_path.empty()) {
     const std::string err = app::load_flight_config(config_path, fc);
@@ -173,12 +182,17 @@ int main(int argc, char** argv) {
   std::this_thread::sleep_for(std::chrono::milliseconds(150));
   const hal::linux_backend::RtSetupReport setup = exec.start();
   if (!setup.warnings.empty()) std::fprintf(stderr, "irbl-flight: warning: %s", setup.warnings.c_str());
+  // issue 10: systemd Type=notify readiness + watchdog (no-op without $NOTIFY_SOCKET).
+  app::SdNotifier notifier(fc.failsafe.hover_before_land_ns + fc.failsafe.land_duration_ns);
+  notifier.ready("flying: " + std::to_string(exec.group_count()) + " rate groups running");
   const auto t_start = std::chrono::steady_clock::now();
   const std::int64_t start_ns = clock.now_ns();
   bool lidar_stopped = false;
   while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() < duration &&
          !backend->finished()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    notifier.tick(clock.now_ns(), fs.mode.load(std::memory_order_relaxed) == pipeline::VehicleMode::kNominal,
+                  fs.heartbeat.load(std::memory_order_relaxed));
     if (!lidar_stopped && stop_lidar_at >= 0 &&
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() >= stop_lidar_at) {
       lidar_stopped = true;
@@ -189,6 +203,7 @@ int main(int argc, char** argv) {
       }
     }
   }
+  notifier.stopping();
   exec.stop();
   backend->stop();
   if (!log_path.empty()) logw.stop();
@@ -227,7 +242,15 @@ int main(int argc, char** argv) {
   backend->report(rep);
   rep["log_records"] = logw.written();
   rep["log_dropped"] = logw.dropped();
-  const std::string text = rep.dump(2);
+  rep["systemd"] = {{"notify", notifier.enabled()}, {"watchdog_us", notifier.watchdog_ns() / 1000},
+                    {"watchdog_feeds", notifier.feeds()}, {"watchdog_extended", notifier.extended()}};
+  // Ordered: the build identity heads the report (issue 10), then the rest.
+  nlohmann::ordered_json ordered;
+  ordered["build"] = rep["build"];
+  for (auto it = rep.begin(); it != rep.end(); ++it) {
+    if (it.key() != "build") ordered[it.key()] = it.value();
+  }
+  const std::string text = ordered.dump(2);
   if (!report_path.empty()) {
     std::ofstream(report_path) << text << "\n";
   }

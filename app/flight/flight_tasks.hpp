@@ -28,6 +28,7 @@ inline pipeline::PoseEstimate pose_of(const hal::OdometrySample& o) {
 /// Shared, written by the attitude group only (the failsafe authority); read by the others.
 struct FlightState {
   std::atomic<pipeline::VehicleMode> mode{pipeline::VehicleMode::kNominal};
+  std::atomic<std::uint64_t> heartbeat{0};  ///< attitude cycles (the systemd watchdog feeds on it)
 };
 
 /// Flight-log record kinds (irbl-logconv decodes them).
@@ -143,6 +144,7 @@ struct AttitudeTask final : hal::linux_backend::RtTask {
       : pipe(p), backend(b), odom(o), exec(e), failsafe(f), fs(s), log(lg), esc_deadline_ns(esc_deadline) {}
 
   void run(std::int64_t now) override {
+    fs.heartbeat.fetch_add(1, std::memory_order_relaxed);
     if (!armed) {
       failsafe.arm(now);
       armed = true;
