@@ -40,8 +40,23 @@ check-cross-elves:
 	@scripts/check-elves.sh build/aarch64/bin "ARM aarch64"
 	@scripts/check-elves.sh build/armhf/bin "ARM, EABI5"
 
-test: test-dev test-release clang test-cross
+test: test-dev test-release clang test-cross fuzz-smoke
 	@echo "make test: dev (ASan+UBSan) + release + clang + aarch64/armhf (qemu) all passed"
+
+# ---- Livox MID-360 parser fuzzing (issue #8): libFuzzer, clang, build/fuzz ----------------------
+FUZZ_RUNS ?= 20000
+FUZZ_SECONDS ?= 600
+.PHONY: fuzz fuzz-smoke fuzz-build
+fuzz-build: deps
+	cmake -S . -B build/fuzz -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+	  -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIRBL_BUILD_FUZZERS=ON \
+	  -DIRBL_BUILD_TESTS=OFF -DIRBL_BUILD_BENCH=OFF -DIRBL_BUILD_APPS=OFF -DIRBL_WITH_REFERENCE=OFF >/dev/null
+	cmake --build build/fuzz -j $(JOBS) --target fuzz_livox_parser
+	mkdir -p build/fuzz/corpus
+fuzz-smoke: fuzz-build
+	build/fuzz/bin/fuzz_livox_parser -runs=$(FUZZ_RUNS) -max_len=1500 build/fuzz/corpus hal/livox/fuzz/corpus
+fuzz: fuzz-build
+	build/fuzz/bin/fuzz_livox_parser -max_total_time=$(FUZZ_SECONDS) -max_len=1500 build/fuzz/corpus hal/livox/fuzz/corpus
 
 # ---- benchmarks ---------------------------------------------------------------------------------
 bench: release

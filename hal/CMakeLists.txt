@@ -7,6 +7,7 @@ target_include_directories(irbl_hal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_include_directories(irbl_hal INTERFACE ${PROJECT_SOURCE_DIR}/core/include)
 target_link_libraries(irbl_hal INTERFACE Eigen3::Eigen)
 
+add_subdirectory(livox)  # Livox MID-360 protocol, pure (issue #8)
 add_subdirectory(linux)
 add_subdirectory(sim)
 add_subdirectory(replay)

@@ -53,6 +53,7 @@ foreach(module geometry cell map control estimation pipeline hal app sim sim_e2e
     add_subdirectory(${module})
   endif()
 endforeach()
+add_subdirectory(livox)  # Livox MID-360 HAL tests (issue #8)
 
 if(IRBL_BUILD_BENCH AND NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(bench)

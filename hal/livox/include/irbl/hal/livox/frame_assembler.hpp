@@ -1,0 +1,75 @@
+#pragma once
+// Frame assembly by time window (issue #8: the MID-360's non-repetitive scan has no frame
+// boundary, a frame is 100 ms of points). Windows are aligned to multiples of the window length
+// in sensor time, so the same packets always give the same frames. Frames come from a fixed pool
+// and travel producer -> consumer and back through two SPSC queues, so an I/O thread can
+// assemble while an RT thread reads (acquire_frame/release_frame on the consumer side only).
+// Nothing is lost silently: every dropped point or frame is counted.
+#include <array>
+#include <bit>
+#include <cstdint>
+#include <span>
+
+#include "irbl/config/capacities.hpp"
+#include "irbl/hal/lidar_source.hpp"
+#include "irbl/hal/livox/deskew.hpp"
+#include "irbl/hal/livox/packet.hpp"
+#include "irbl/support/spsc_queue.hpp"
+
+namespace irbl::hal::livox {
+
+struct AssemblerCounters {
+  std::uint64_t frames_published = 0;
+  std::uint64_t frames_no_buffer = 0;   ///< windows that found the pool empty (their points dropped)
+  std::uint64_t points_no_buffer = 0;
+  std::uint64_t points_frame_full = 0;  ///< beyond cap::kMaxScanPoints (also in frame->dropped)
+  std::uint64_t points_late = 0;        ///< older than the open window (reordered across windows)
+  std::uint64_t time_resets = 0;        ///< sensor time jumped back more than a second
+  std::uint64_t frames_superseded = 0;  ///< acquire_frame returned a newer one and recycled these
+};
+
+class FrameAssembler {
+ public:
+  static constexpr std::size_t kPool = cap::kLidarFramePool;
+  /// `time_offset_ns` maps sensor time to the HAL clock in published stamps (set_time_offset).
+  explicit FrameAssembler(std::int64_t window_ns = 100'000'000, DeskewHook* deskew = nullptr);
+  FrameAssembler(const FrameAssembler&) = delete;
+  FrameAssembler& operator=(const FrameAssembler&) = delete;
+
+  // ---- producer side ----
+  void add_points(std::span<const Point> pts);
+  void add_packet(const ParsedPacket& pkt);
+  void add_imu(const ImuRecord& imu);
+  /// Publishes the open frame (end of capture, or before a long pause).
+  void flush();
+  void set_time_offset(std::int64_t offset_ns) { offset_ns_ = offset_ns; }
+  [[nodiscard]] std::int64_t time_offset() const { return offset_ns_; }
+
+  // ---- consumer side ----
+  /// Newest complete frame or nullptr; older complete frames are recycled (frames_superseded).
+  const hal::LidarFrame* acquire_frame();
+  /// Oldest complete frame or nullptr (replay and tests that must see every frame).
+  const hal::LidarFrame* acquire_next_frame();
+  void release_frame(const hal::LidarFrame* frame);
+
+  [[nodiscard]] const AssemblerCounters& counters() const { return counters_; }
+  [[nodiscard]] std::int64_t window_ns() const { return window_ns_; }
+
+ private:
+  static constexpr std::size_t kQueue = std::bit_ceil(kPool < 2 ? std::size_t{2} : kPool);
+  void open_window(std::int64_t start);
+  void publish();
+
+  std::int64_t window_ns_;
+  DeskewHook* deskew_;
+  std::int64_t offset_ns_ = 0;
+  std::array<hal::LidarFrame, kPool> frames_{};
+  SpscQueue<hal::LidarFrame*, kQueue> free_;   // consumer -> producer
+  SpscQueue<hal::LidarFrame*, kQueue> ready_;  // producer -> consumer
+  hal::LidarFrame* cur_ = nullptr;
+  bool open_ = false;
+  std::int64_t start_ = 0;  // open window [start_, start_ + window_ns_), sensor time
+  AssemblerCounters counters_{};
+};
+
+}  // namespace irbl::hal::livox
