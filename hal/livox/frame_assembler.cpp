@@ -44,6 +44,10 @@ void FrameAssembler::publish() {
 
 void FrameAssembler::add_points(std::span<const Point> pts) {
   for (const Point& p : pts) {
+    if (skip_no_return_ && p.x == 0.0f && p.y == 0.0f && p.z == 0.0f) {
+      ++counters_.points_no_return;
+      continue;
+    }
     if (!open_) {
       open_window(floor_to(p.t_ns, window_ns_));
     } else if (p.t_ns >= start_ + window_ns_) {

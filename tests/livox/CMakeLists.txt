@@ -9,3 +9,26 @@ if(TARGET test_livox_fuzz_corpus)
   target_compile_definitions(test_livox_fuzz_corpus PRIVATE
     IRBL_LIVOX_CORPUS_DIR="${PROJECT_SOURCE_DIR}/hal/livox/fuzz/corpus")
 endif()
+
+# pcap replay + synthesiser (host only: libpcap is not in the cross sysroots)
+find_package(nlohmann_json 3 QUIET CONFIG)
+if(TARGET irbl_hal_replay_pcap AND TARGET nlohmann_json::nlohmann_json AND NOT CMAKE_CROSSCOMPILING)
+  irbl_add_test(test_livox_pcap_replay SOURCES pcap_replay_test.cpp
+                LIBS irbl_hal_replay_pcap nlohmann_json::nlohmann_json LABEL unit)
+  target_compile_definitions(test_livox_pcap_replay PRIVATE IRBL_HIL_CAPTURES="${PROJECT_SOURCE_DIR}/hil/captures")
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_FOUND)
+    # Independent oracle: the committed capture checked with Python struct + zlib only.
+    add_test(NAME livox_capture_python_check
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/hil/captures/check_capture.py
+                     ${PROJECT_SOURCE_DIR}/hil/captures/forest_flight.pcap ${PROJECT_SOURCE_DIR}/hil/captures/forest_flight.truth.json)
+    set_tests_properties(livox_capture_python_check PROPERTIES LABELS unit)
+  endif()
+  if(TARGET irbl-lidar-synth)
+    # The committed capture is what the current synthesiser makes (bit-exact, deterministic).
+    add_test(NAME livox_capture_regenerates
+             COMMAND ${CMAKE_COMMAND} -DSYNTH=$<TARGET_FILE:irbl-lidar-synth> -DCAPTURES=${PROJECT_SOURCE_DIR}/hil/captures
+                     -DWORK=${CMAKE_BINARY_DIR}/livox_regen -P ${CMAKE_CURRENT_SOURCE_DIR}/regenerate_capture.cmake)
+    set_tests_properties(livox_capture_regenerates PROPERTIES LABELS unit)
+  endif()
+endif()

@@ -26,6 +26,7 @@ struct AssemblerCounters {
   std::uint64_t points_late = 0;        ///< older than the open window (reordered across windows)
   std::uint64_t time_resets = 0;        ///< sensor time jumped back more than a second
   std::uint64_t frames_superseded = 0;  ///< acquire_frame returned a newer one and recycled these
+  std::uint64_t points_no_return = 0;   ///< (0, 0, 0) records: the sensor's "no return" (skipped)
 };
 
 class FrameAssembler {
@@ -43,6 +44,9 @@ class FrameAssembler {
   /// Publishes the open frame (end of capture, or before a long pause).
   void flush();
   void set_time_offset(std::int64_t offset_ns) { offset_ns_ = offset_ns; }
+  /// Skip exact (0, 0, 0) points (default on): a ray without a return carries zero coordinates
+  /// (our reading of the stream; the fact sheet does not say), and it is no obstacle.
+  void set_skip_no_return(bool skip) { skip_no_return_ = skip; }
   [[nodiscard]] std::int64_t time_offset() const { return offset_ns_; }
 
   // ---- consumer side ----
@@ -63,6 +67,7 @@ class FrameAssembler {
   std::int64_t window_ns_;
   DeskewHook* deskew_;
   std::int64_t offset_ns_ = 0;
+  bool skip_no_return_ = true;
   std::array<hal::LidarFrame, kPool> frames_{};
   SpscQueue<hal::LidarFrame*, kQueue> free_;   // consumer -> producer
   SpscQueue<hal::LidarFrame*, kQueue> ready_;  // producer -> consumer

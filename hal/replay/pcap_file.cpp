@@ -1,0 +1,90 @@
+#include "irbl/hal/replay/pcap_file.hpp"
+
+#include <pcap/pcap.h>
+
+namespace irbl::hal::replay {
+
+PcapWriter::~PcapWriter() { close(); }
+
+bool PcapWriter::open(const std::string& path, std::string* error) {
+  close();
+  dead_ = pcap_open_dead_with_tstamp_precision(DLT_EN10MB, 65535, PCAP_TSTAMP_PRECISION_NANO);
+  if (dead_ == nullptr) {
+    if (error) *error = "pcap_open_dead failed";
+    return false;
+  }
+  dumper_ = pcap_dump_open(dead_, path.c_str());
+  if (dumper_ == nullptr) {
+    if (error) *error = std::string("cannot write ") + path + ": " + pcap_geterr(dead_);
+    pcap_close(dead_);
+    dead_ = nullptr;
+    return false;
+  }
+  return true;
+}
+
+void PcapWriter::write(std::int64_t stamp_ns, std::span<const std::uint8_t> frame) {
+  if (dumper_ == nullptr) return;
+  pcap_pkthdr h{};
+  h.ts.tv_sec = static_cast<decltype(h.ts.tv_sec)>(stamp_ns / 1'000'000'000);
+  h.ts.tv_usec = static_cast<decltype(h.ts.tv_usec)>(stamp_ns % 1'000'000'000);  // ns: nano file
+  h.caplen = static_cast<bpf_u_int32>(frame.size());
+  h.len = h.caplen;
+  pcap_dump(reinterpret_cast<u_char*>(dumper_), &h, frame.data());
+  ++records_;
+}
+
+void PcapWriter::close() {
+  if (dumper_ != nullptr) pcap_dump_close(dumper_);
+  if (dead_ != nullptr) pcap_close(dead_);
+  dumper_ = nullptr;
+  dead_ = nullptr;
+}
+
+PcapReader::~PcapReader() {
+  if (p_ != nullptr) pcap_close(p_);
+}
+
+bool PcapReader::open(const std::string& path, std::string* error) {
+  if (p_ != nullptr) pcap_close(p_);
+  char err[PCAP_ERRBUF_SIZE] = {0};
+  path_ = path;
+  p_ = pcap_open_offline_with_tstamp_precision(path.c_str(), PCAP_TSTAMP_PRECISION_NANO, err);
+  if (p_ == nullptr) {
+    error_ = std::string("cannot read ") + path + ": " + err;
+    if (error) *error = error_;
+    return false;
+  }
+  if (pcap_datalink(p_) != DLT_EN10MB) {
+    error_ = path + ": not an Ethernet capture (link type " + std::to_string(pcap_datalink(p_)) + ")";
+    if (error) *error = error_;
+    pcap_close(p_);
+    p_ = nullptr;
+    return false;
+  }
+  return true;
+}
+
+bool PcapReader::next(std::int64_t& stamp_ns, std::span<const std::uint8_t>& frame) {
+  if (p_ == nullptr) return false;
+  pcap_pkthdr* h = nullptr;
+  const u_char* data = nullptr;
+  for (;;) {
+    const int r = pcap_next_ex(p_, &h, &data);
+    if (r == 1) {
+      if (h->caplen < h->len) {  // snapped record: the datagram is incomplete, count and skip
+        ++truncated_;
+        continue;
+      }
+      stamp_ns = static_cast<std::int64_t>(h->ts.tv_sec) * 1'000'000'000 + static_cast<std::int64_t>(h->ts.tv_usec);
+      frame = std::span<const std::uint8_t>(data, h->caplen);
+      return true;
+    }
+    if (r == PCAP_ERROR) error_ = pcap_geterr(p_);
+    return false;
+  }
+}
+
+bool PcapReader::rewind() { return open(path_); }
+
+}  // namespace irbl::hal::replay
