@@ -11,3 +11,25 @@ if(TARGET irbl_hal_replay_pcap AND TARGET irbl_hal_sim)
   irbl_warnings(irbl-lidar-synth)
   install(TARGETS irbl-lidar-synth RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
+
+if(TARGET irbl_hal_replay_pcap AND TARGET irbl_hal_linux_livox)
+  add_library(irbl_livox_fake_sensor STATIC fake_sensor.cpp)
+  target_include_directories(irbl_livox_fake_sensor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(irbl_livox_fake_sensor PUBLIC irbl_hal_linux_livox irbl_hal_replay_pcap Threads::Threads)
+  irbl_warnings(irbl_livox_fake_sensor)
+
+  add_executable(irbl-livox-fake-sensor fake_sensor_main.cpp)
+  target_link_libraries(irbl-livox-fake-sensor PRIVATE irbl_livox_fake_sensor CLI11::CLI11)
+  irbl_warnings(irbl-livox-fake-sensor)
+
+  add_executable(irbl-livox-listen listen_main.cpp)
+  target_link_libraries(irbl-livox-listen PRIVATE irbl_hal_linux_livox irbl_hal_linux irbl_hal_replay_pcap CLI11::CLI11
+                                                  nlohmann_json::nlohmann_json)
+  irbl_warnings(irbl-livox-listen)
+
+  add_executable(irbl-capture capture_main.cpp)
+  target_include_directories(irbl-capture SYSTEM PRIVATE ${IRBL_PCAP_INCLUDE_DIR})
+  target_link_libraries(irbl-capture PRIVATE CLI11::CLI11 ${IRBL_PCAP_LIBRARY})
+  irbl_warnings(irbl-capture)
+  install(TARGETS irbl-livox-fake-sensor irbl-livox-listen irbl-capture RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

@@ -2,3 +2,11 @@ add_library(irbl_hal_linux STATIC monotonic_clock.cpp rt_executive.cpp file_log_
 target_include_directories(irbl_hal_linux PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(irbl_hal_linux PUBLIC irbl_hal Threads::Threads)
 irbl_warnings(irbl_hal_linux)
+
+# ---- Livox MID-360 live receiver + control client (issue #8) ------------------------------------
+if(TARGET irbl_hal_livox)
+  add_library(irbl_hal_linux_livox STATIC livox_receiver.cpp livox_control_client.cpp)
+  target_include_directories(irbl_hal_linux_livox PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(irbl_hal_linux_livox PUBLIC irbl_hal_livox Threads::Threads)
+  irbl_warnings(irbl_hal_linux_livox)
+endif()

@@ -32,3 +32,10 @@ if(TARGET irbl_hal_replay_pcap AND TARGET nlohmann_json::nlohmann_json AND NOT C
     set_tests_properties(livox_capture_regenerates PROPERTIES LABELS unit)
   endif()
 endif()
+
+# live receiver + control client on loopback, against the fake sensor (host only)
+if(TARGET irbl_livox_fake_sensor AND TARGET nlohmann_json::nlohmann_json AND NOT CMAKE_CROSSCOMPILING)
+  irbl_add_test(test_livox_live_loopback SOURCES live_loopback_test.cpp
+                LIBS irbl_livox_fake_sensor irbl_hal_linux nlohmann_json::nlohmann_json LABEL unit)
+  target_compile_definitions(test_livox_live_loopback PRIVATE IRBL_HIL_CAPTURES="${PROJECT_SOURCE_DIR}/hil/captures")
+endif()

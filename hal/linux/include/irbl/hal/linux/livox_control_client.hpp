@@ -1,0 +1,61 @@
+#pragma once
+// MID-360 control client (issue #8): discovery broadcast to port 56000, then the parameter
+// commands (cmd 0x0100) that set the host address/ports of the point and IMU streams and start
+// sampling. Control frames per fact sheet A2c (hal/livox/control_frame.hpp). Init-time only
+// (blocking with a timeout); every failure is a typed ControlError, never a hang.
+#include <cstdint>
+#include <string>
+
+namespace irbl::hal::linux_backend {
+
+enum class ControlError : std::uint8_t {
+  kOk = 0,
+  kSocket,    ///< socket/bind/send failed (errno text in the message)
+  kNoAnswer,  ///< nothing valid came back before the timeout: sensor off, wrong address or subnet
+  kBadReply,  ///< answers came, none a valid ACK of our request (counted in bad_replies)
+  kRefused,   ///< the sensor acknowledged with a non-zero return code
+};
+const char* to_string(ControlError e);
+
+struct DiscoveredSensor {
+  std::uint32_t ip = 0;       ///< source address of the discovery ACK (host order)
+  std::uint16_t cmd_port = 0; ///< its source port
+  std::uint8_t ret_code = 0xFF;
+};
+
+struct ControlPorts {             ///< fact sheet A1 defaults; tests move them
+  std::uint16_t discovery = 56000;       ///< LiDAR side
+  std::uint16_t discovery_host = 56001;  ///< host side (SDK kDetectionListenPort)
+  std::uint16_t lidar_cmd = 56100;
+  std::uint16_t host_cmd = 56101;
+};
+
+class LivoxControlClient {
+ public:
+  LivoxControlClient() = default;
+  ~LivoxControlClient();
+  LivoxControlClient(const LivoxControlClient&) = delete;
+  LivoxControlClient& operator=(const LivoxControlClient&) = delete;
+
+  /// Binds the host command and discovery sockets on host_ip (host order, 0 = any).
+  ControlError open(std::uint32_t host_ip, const ControlPorts& ports, std::string* message);
+  /// Sends discovery to `target` (255.255.255.255 or a subnet broadcast, or a unicast address)
+  /// and waits for the first ACK from a LiDAR.
+  ControlError discover(std::uint32_t target, int timeout_ms, DiscoveredSensor& out, std::string* message);
+  /// Keys 0x0006 / 0x0007: where the sensor sends points and IMU.
+  ControlError set_host(std::uint32_t sensor_ip, std::uint32_t host_ip, std::uint16_t point_port, std::uint16_t imu_port,
+                        int timeout_ms, std::string* message);
+  /// Key 0x001A (work mode) = 0x01 sampling.
+  ControlError start_sampling(std::uint32_t sensor_ip, int timeout_ms, std::string* message);
+  [[nodiscard]] std::uint64_t bad_replies() const { return bad_replies_; }
+
+ private:
+  ControlError request(std::uint32_t sensor_ip, std::uint16_t cmd_id, const std::uint8_t* data, std::size_t len,
+                       int timeout_ms, std::string* message);
+  int fd_cmd_ = -1, fd_disc_ = -1;
+  ControlPorts ports_{};
+  std::uint32_t seq_ = 1;
+  std::uint64_t bad_replies_ = 0;
+};
+
+}  // namespace irbl::hal::linux_backend

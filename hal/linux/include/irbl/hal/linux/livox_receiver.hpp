@@ -1,0 +1,103 @@
+#pragma once
+// Live MID-360 receiver (issue #8): non-blocking UDP sockets bound to the host address and the
+// point/IMU ports (fact sheet A1), recvmmsg batches, kernel receive stamps (SO_TIMESTAMPNS),
+// datagrams accepted only from the configured sensor address (others counted and dropped), then
+// the same hal/livox parser and frame assembler as the replay. Runs its own I/O thread; frames go
+// to the RT side through the assembler's fixed pool and SPSC queues, IMU samples through an
+// SpscQueue. After open() nothing allocates.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "irbl/hal/clock.hpp"
+#include "irbl/hal/imu_source.hpp"
+#include "irbl/hal/lidar_source.hpp"
+#include "irbl/hal/livox/frame_assembler.hpp"
+#include "irbl/hal/livox/packet_parser.hpp"
+#include "irbl/support/spsc_queue.hpp"
+
+namespace irbl::hal::linux_backend {
+
+struct LivoxReceiverConfig {
+  std::uint32_t host_ip = 0;         ///< bind address, host order; 0 = any
+  std::uint16_t point_port = 56301;  ///< A1 host point-cloud port
+  std::uint16_t imu_port = 56401;    ///< A1 host IMU port
+  std::uint32_t sensor_ip = 0;       ///< accepted source, host order; 0 = any
+  livox::CrcMode crc = livox::CrcMode::kAllowZero;
+  std::int64_t window_ns = 100'000'000;
+  bool deskew = false;
+  int rcvbuf_bytes = 4 << 20;        ///< SO_RCVBUF request (~1.4 s of MID-360 traffic)
+  int poll_timeout_ms = 20;          ///< I/O thread wake-up when idle (stop latency)
+};
+
+struct ReceiverCounters {
+  std::atomic<std::uint64_t> datagrams{0};
+  std::atomic<std::uint64_t> batches{0};          ///< recvmmsg calls that returned data
+  std::atomic<std::uint64_t> foreign_sensor{0};   ///< from another source address
+  std::atomic<std::uint64_t> truncated{0};        ///< larger than the receive buffer (MSG_TRUNC)
+  std::atomic<std::uint64_t> rejected{0};         ///< by the parser
+  std::atomic<std::uint64_t> imu_queue_full{0};
+  std::atomic<std::int64_t> last_kernel_stamp_ns{0};  ///< CLOCK_REALTIME of the last datagram
+};
+
+class LivoxReceiver final : public LidarSource, public ImuSource {
+ public:
+  LivoxReceiver();
+  ~LivoxReceiver() override;
+  LivoxReceiver(const LivoxReceiver&) = delete;
+  LivoxReceiver& operator=(const LivoxReceiver&) = delete;
+
+  /// Creates and binds the sockets; false + *error (with errno text) on failure. `clock` maps
+  /// sensor time onto the HAL clock (offset fixed at the first accepted packet).
+  bool open(const LivoxReceiverConfig& cfg, const Clock& clock, std::string* error);
+  /// Starts the I/O thread (or call poll_once() yourself from one thread instead).
+  void start();
+  /// Stops the thread and publishes the open frame.
+  void stop();
+  /// Drains both sockets once (recvmmsg until EAGAIN), waiting up to timeout_ms for the first
+  /// datagram. Returns datagrams handled. Producer side: one thread only.
+  int poll_once(int timeout_ms);
+  void flush() { assembler_->flush(); }
+
+  // LidarSource (consumer side)
+  const LidarFrame* acquire_frame() override;
+  const LidarFrame* acquire_next_frame();
+  void release_frame(const LidarFrame* f) override { assembler_->release_frame(f); }
+  [[nodiscard]] std::int64_t last_frame_ns() const override { return last_frame_ns_.load(std::memory_order_acquire); }
+  // ImuSource (consumer side)
+  bool poll(ImuSample& out) override { return imu_.try_pop(out) == ContainerStatus::kOk; }
+  [[nodiscard]] std::int64_t last_sample_ns() const override { return last_imu_ns_.load(std::memory_order_acquire); }
+
+  [[nodiscard]] const ReceiverCounters& counters() const { return counters_; }
+  /// Parser/assembler counters: read them after stop() (written by the I/O thread).
+  [[nodiscard]] const livox::ParserCounters& decoder() const { return decoder_->counters(); }
+  [[nodiscard]] const livox::AssemblerCounters& assembler() const { return assembler_->counters(); }
+
+ private:
+  static constexpr int kBatch = 32;
+  static constexpr std::size_t kBuf = 2048;  // > 1380 (A2 largest packet); bigger ones are truncated
+  void handle(const std::uint8_t* data, std::size_t len, std::uint32_t src_ip, bool truncated);
+  int drain(int fd);
+  void run();
+
+  LivoxReceiverConfig cfg_;
+  const Clock* clock_ = nullptr;
+  int fd_points_ = -1, fd_imu_ = -1;
+  struct Batch;
+  std::unique_ptr<Batch> batch_;
+  std::unique_ptr<livox::PacketDecoder> decoder_;
+  std::unique_ptr<livox::GyroDeskew> deskew_;
+  std::unique_ptr<livox::FrameAssembler> assembler_;
+  std::unique_ptr<livox::ParsedPacket> pkt_;
+  SpscQueue<ImuSample, 256> imu_;
+  ReceiverCounters counters_;
+  bool mapped_ = false;
+  std::uint64_t published_seen_ = 0;
+  std::atomic<std::int64_t> last_frame_ns_{0}, last_imu_ns_{0};
+  std::atomic<bool> running_{false};
+  std::thread thread_;
+};
+
+}  // namespace irbl::hal::linux_backend

@@ -1,0 +1,189 @@
+#include "irbl/hal/linux/livox_control_client.hpp"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <array>
+#include <cerrno>
+#include <cstring>
+
+#include "irbl/hal/livox/control_frame.hpp"
+
+namespace irbl::hal::linux_backend {
+
+namespace lv = hal::livox;
+
+const char* to_string(ControlError e) {
+  switch (e) {
+    case ControlError::kOk: return "ok";
+    case ControlError::kSocket: return "socket error";
+    case ControlError::kNoAnswer: return "no answer from the sensor";
+    case ControlError::kBadReply: return "no valid reply";
+    case ControlError::kRefused: return "refused by the sensor";
+  }
+  return "unknown";
+}
+
+namespace {
+std::int64_t mono_ms() {
+  timespec t;
+  ::clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * 1000 + t.tv_nsec / 1'000'000;
+}
+std::string ip_text(std::uint32_t ip) {
+  in_addr a{htonl(ip)};
+  char b[INET_ADDRSTRLEN];
+  ::inet_ntop(AF_INET, &a, b, sizeof b);
+  return b;
+}
+int bind_udp(std::uint32_t ip, std::uint16_t port, bool broadcast, std::string* message) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (fd < 0) {
+    if (message) *message = std::string("socket: ") + std::strerror(errno);
+    return -1;
+  }
+  const int one = 1;
+  (void)::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+  if (broadcast) (void)::setsockopt(fd, SOL_SOCKET, SO_BROADCAST, &one, sizeof one);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(port);
+  a.sin_addr.s_addr = htonl(ip);
+  if (::bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
+    if (message) *message = "bind " + ip_text(ip) + ":" + std::to_string(port) + ": " + std::strerror(errno);
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+bool send_to(int fd, std::uint32_t ip, std::uint16_t port, const std::uint8_t* b, std::size_t n, std::string* message) {
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(port);
+  a.sin_addr.s_addr = htonl(ip);
+  if (::sendto(fd, b, n, 0, reinterpret_cast<const sockaddr*>(&a), sizeof a) != static_cast<ssize_t>(n)) {
+    if (message) *message = "send to " + ip_text(ip) + ":" + std::to_string(port) + ": " + std::strerror(errno);
+    return false;
+  }
+  return true;
+}
+}  // namespace
+
+LivoxControlClient::~LivoxControlClient() {
+  if (fd_cmd_ >= 0) ::close(fd_cmd_);
+  if (fd_disc_ >= 0) ::close(fd_disc_);
+}
+
+ControlError LivoxControlClient::open(std::uint32_t host_ip, const ControlPorts& ports, std::string* message) {
+  ports_ = ports;
+  fd_cmd_ = bind_udp(host_ip, ports.host_cmd, false, message);
+  if (fd_cmd_ < 0) return ControlError::kSocket;
+  // The discovery ACK is broadcast (A1), so this socket listens on the wildcard address.
+  fd_disc_ = bind_udp(0, ports.discovery_host, true, message);
+  return fd_disc_ < 0 ? ControlError::kSocket : ControlError::kOk;
+}
+
+ControlError LivoxControlClient::discover(std::uint32_t target, int timeout_ms, DiscoveredSensor& out,
+                                          std::string* message) {
+  std::array<std::uint8_t, 64> buf{};
+  lv::CommandFrame req;
+  req.seq = seq_++;
+  req.cmd_id = lv::kCmdDiscovery;
+  const std::size_t n = lv::encode_command(req, buf);
+  if (!send_to(fd_disc_, target, ports_.discovery, buf.data(), n, message)) return ControlError::kSocket;
+  const std::int64_t deadline = mono_ms() + timeout_ms;
+  bool any = false;
+  std::array<std::uint8_t, 1500> rx{};
+  for (std::int64_t left; (left = deadline - mono_ms()) > 0;) {
+    pollfd p{fd_disc_, POLLIN, 0};
+    if (::poll(&p, 1, static_cast<int>(left)) <= 0) continue;
+    sockaddr_in from{};
+    socklen_t fl = sizeof from;
+    const ssize_t r = ::recvfrom(fd_disc_, rx.data(), rx.size(), 0, reinterpret_cast<sockaddr*>(&from), &fl);
+    if (r <= 0) continue;
+    lv::CommandFrame ack;
+    if (lv::parse_command(std::span<const std::uint8_t>(rx.data(), static_cast<std::size_t>(r)), ack) != lv::CommandStatus::kOk ||
+        ack.cmd_id != lv::kCmdDiscovery || ack.cmd_type != lv::kCmdTypeAck || ack.sender != lv::kSenderLidar) {
+      ++bad_replies_;  // includes our own broadcast looping back
+      any = true;
+      continue;
+    }
+    out.ip = ntohl(from.sin_addr.s_addr);
+    out.cmd_port = ntohs(from.sin_port);
+    out.ret_code = ack.data.empty() ? 0 : ack.data[0];
+    return ControlError::kOk;
+  }
+  if (message) *message = "no discovery ACK from a MID-360 within " + std::to_string(timeout_ms) + " ms (sent to " +
+                          ip_text(target) + ":" + std::to_string(ports_.discovery) + ")";
+  return any ? ControlError::kBadReply : ControlError::kNoAnswer;
+}
+
+ControlError LivoxControlClient::request(std::uint32_t sensor_ip, std::uint16_t cmd_id, const std::uint8_t* data,
+                                         std::size_t len, int timeout_ms, std::string* message) {
+  std::array<std::uint8_t, lv::kCmdMaxLength> buf{};
+  lv::CommandFrame req;
+  req.seq = seq_++;
+  req.cmd_id = cmd_id;
+  req.data = std::span<const std::uint8_t>(data, len);
+  const std::size_t n = lv::encode_command(req, buf);
+  if (n == 0) {
+    if (message) *message = "command too long";
+    return ControlError::kSocket;
+  }
+  if (!send_to(fd_cmd_, sensor_ip, ports_.lidar_cmd, buf.data(), n, message)) return ControlError::kSocket;
+  const std::int64_t deadline = mono_ms() + timeout_ms;
+  bool any = false;
+  std::array<std::uint8_t, 1500> rx{};
+  for (std::int64_t left; (left = deadline - mono_ms()) > 0;) {
+    pollfd p{fd_cmd_, POLLIN, 0};
+    if (::poll(&p, 1, static_cast<int>(left)) <= 0) continue;
+    sockaddr_in from{};
+    socklen_t fl = sizeof from;
+    const ssize_t r = ::recvfrom(fd_cmd_, rx.data(), rx.size(), 0, reinterpret_cast<sockaddr*>(&from), &fl);
+    if (r <= 0) continue;
+    lv::CommandFrame ack;
+    // A2c: the ACK echoes seq_num.
+    if (ntohl(from.sin_addr.s_addr) != sensor_ip ||
+        lv::parse_command(std::span<const std::uint8_t>(rx.data(), static_cast<std::size_t>(r)), ack) != lv::CommandStatus::kOk ||
+        ack.seq != req.seq || ack.cmd_id != cmd_id || ack.cmd_type != lv::kCmdTypeAck) {
+      ++bad_replies_;
+      any = true;
+      continue;
+    }
+    // ACK data starts with ret_code (0 = success), per Livox-SDK2's LivoxLidarAsyncControlResponse.
+    if (!ack.data.empty() && ack.data[0] != 0) {
+      if (message) *message = "sensor " + ip_text(sensor_ip) + " refused cmd " + std::to_string(cmd_id) + " (ret_code " +
+                              std::to_string(ack.data[0]) + ")";
+      return ControlError::kRefused;
+    }
+    return ControlError::kOk;
+  }
+  if (message) *message = "no ACK from " + ip_text(sensor_ip) + ":" + std::to_string(ports_.lidar_cmd) + " within " +
+                          std::to_string(timeout_ms) + " ms";
+  return any ? ControlError::kBadReply : ControlError::kNoAnswer;
+}
+
+ControlError LivoxControlClient::set_host(std::uint32_t sensor_ip, std::uint32_t host_ip, std::uint16_t point_port,
+                                          std::uint16_t imu_port, int timeout_ms, std::string* message) {
+  std::array<std::uint8_t, 64> body{};
+  lv::KeyValueWriter kv(body);
+  const std::uint8_t ip[4] = {static_cast<std::uint8_t>(host_ip >> 24), static_cast<std::uint8_t>(host_ip >> 16),
+                              static_cast<std::uint8_t>(host_ip >> 8), static_cast<std::uint8_t>(host_ip)};
+  (void)kv.add_host_ip(lv::kKeyPointHostIpCfg, ip, point_port, lv::kLidarPointPort);
+  (void)kv.add_host_ip(lv::kKeyImuHostIpCfg, ip, imu_port, lv::kLidarImuPort);
+  return request(sensor_ip, lv::kCmdParamConfig, kv.bytes().data(), kv.bytes().size(), timeout_ms, message);
+}
+
+ControlError LivoxControlClient::start_sampling(std::uint32_t sensor_ip, int timeout_ms, std::string* message) {
+  std::array<std::uint8_t, 16> body{};
+  lv::KeyValueWriter kv(body);
+  const std::uint8_t mode = lv::kWorkModeSampling;
+  (void)kv.add(lv::kKeyWorkMode, std::span<const std::uint8_t>(&mode, 1));
+  return request(sensor_ip, lv::kCmdParamConfig, kv.bytes().data(), kv.bytes().size(), timeout_ms, message);
+}
+
+}  // namespace irbl::hal::linux_backend

@@ -1,0 +1,182 @@
+#include "irbl/hal/linux/livox_receiver.hpp"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+namespace irbl::hal::linux_backend {
+
+struct LivoxReceiver::Batch {
+  mmsghdr msgs[kBatch];
+  iovec iov[kBatch];
+  sockaddr_in from[kBatch];
+  alignas(cmsghdr) char ctrl[kBatch][CMSG_SPACE(sizeof(timespec))];
+  std::uint8_t data[kBatch][kBuf];
+};
+
+LivoxReceiver::LivoxReceiver() : batch_(std::make_unique<Batch>()), pkt_(std::make_unique<livox::ParsedPacket>()) {}
+
+LivoxReceiver::~LivoxReceiver() {
+  stop();
+  if (fd_points_ >= 0) ::close(fd_points_);
+  if (fd_imu_ >= 0) ::close(fd_imu_);
+}
+
+namespace {
+int open_socket(std::uint32_t host_ip, std::uint16_t port, int rcvbuf, std::string* error) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (fd < 0) {
+    if (error) *error = std::string("socket: ") + std::strerror(errno);
+    return -1;
+  }
+  const int one = 1;
+  (void)::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+  // SO_RCVBUFFORCE (CAP_NET_ADMIN) passes net.core.rmem_max; otherwise the capped SO_RCVBUF.
+  if (::setsockopt(fd, SOL_SOCKET, SO_RCVBUFFORCE, &rcvbuf, sizeof rcvbuf) != 0)
+    (void)::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
+  if (::setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one) != 0) {
+    if (error) *error = std::string("SO_TIMESTAMPNS: ") + std::strerror(errno);
+    ::close(fd);
+    return -1;
+  }
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(port);
+  a.sin_addr.s_addr = htonl(host_ip);
+  if (::bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
+    if (error) {
+      char ip[INET_ADDRSTRLEN];
+      ::inet_ntop(AF_INET, &a.sin_addr, ip, sizeof ip);
+      *error = std::string("bind ") + ip + ":" + std::to_string(port) + ": " + std::strerror(errno);
+    }
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+}  // namespace
+
+bool LivoxReceiver::open(const LivoxReceiverConfig& cfg, const Clock& clock, std::string* error) {
+  stop();
+  cfg_ = cfg;
+  clock_ = &clock;
+  decoder_ = std::make_unique<livox::PacketDecoder>(cfg.crc);
+  deskew_ = cfg.deskew ? std::make_unique<livox::GyroDeskew>(cfg.window_ns) : nullptr;
+  assembler_ = std::make_unique<livox::FrameAssembler>(cfg.window_ns, deskew_.get());
+  mapped_ = false;
+  published_seen_ = 0;
+  fd_points_ = open_socket(cfg.host_ip, cfg.point_port, cfg.rcvbuf_bytes, error);
+  if (fd_points_ < 0) return false;
+  fd_imu_ = open_socket(cfg.host_ip, cfg.imu_port, cfg.rcvbuf_bytes, error);
+  if (fd_imu_ < 0) {
+    ::close(fd_points_);
+    fd_points_ = -1;
+    return false;
+  }
+  return true;
+}
+
+void LivoxReceiver::handle(const std::uint8_t* data, std::size_t len, std::uint32_t src_ip, bool truncated) {
+  counters_.datagrams.fetch_add(1, std::memory_order_relaxed);
+  if (cfg_.sensor_ip != 0 && src_ip != cfg_.sensor_ip) {
+    counters_.foreign_sensor.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  if (truncated) {
+    counters_.truncated.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  if (decoder_->decode(std::span<const std::uint8_t>(data, len), *pkt_) != livox::ParseStatus::kOk) {
+    counters_.rejected.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  if (!mapped_) {
+    assembler_->set_time_offset(clock_->now_ns() - static_cast<std::int64_t>(pkt_->header.timestamp_ns));
+    mapped_ = true;
+  }
+  if (pkt_->is_imu()) {
+    assembler_->add_imu(pkt_->imu);
+    ImuSample s;
+    s.stamp_ns = pkt_->imu.t_ns + assembler_->time_offset();
+    s.gyro = Vec3(pkt_->imu.gyro[0], pkt_->imu.gyro[1], pkt_->imu.gyro[2]);
+    s.accel = Vec3(pkt_->imu.accel[0], pkt_->imu.accel[1], pkt_->imu.accel[2]);
+    if (imu_.try_push(s) != ContainerStatus::kOk) counters_.imu_queue_full.fetch_add(1, std::memory_order_relaxed);
+    last_imu_ns_.store(s.stamp_ns, std::memory_order_release);
+  } else {
+    assembler_->add_packet(*pkt_);
+    if (assembler_->counters().frames_published != published_seen_) {
+      published_seen_ = assembler_->counters().frames_published;
+      last_frame_ns_.store(clock_->now_ns(), std::memory_order_release);
+    }
+  }
+}
+
+int LivoxReceiver::drain(int fd) {
+  int total = 0;
+  Batch& b = *batch_;
+  for (;;) {
+    for (int i = 0; i < kBatch; ++i) {
+      b.iov[i] = {b.data[i], kBuf};
+      msghdr& h = b.msgs[i].msg_hdr;
+      h = msghdr{};
+      h.msg_name = &b.from[i];
+      h.msg_namelen = sizeof(sockaddr_in);
+      h.msg_iov = &b.iov[i];
+      h.msg_iovlen = 1;
+      h.msg_control = b.ctrl[i];
+      h.msg_controllen = sizeof b.ctrl[i];
+      b.msgs[i].msg_len = 0;
+    }
+    const int n = ::recvmmsg(fd, b.msgs, kBatch, MSG_DONTWAIT, nullptr);
+    if (n <= 0) return total;  // EAGAIN (drained) or an error: poll again later
+    counters_.batches.fetch_add(1, std::memory_order_relaxed);
+    for (int i = 0; i < n; ++i) {
+      const msghdr& h = b.msgs[i].msg_hdr;
+      for (cmsghdr* c = CMSG_FIRSTHDR(&h); c != nullptr; c = CMSG_NXTHDR(const_cast<msghdr*>(&h), c)) {
+        if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
+          timespec ts;
+          std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
+          counters_.last_kernel_stamp_ns.store(static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec,
+                                               std::memory_order_relaxed);
+        }
+      }
+      handle(b.data[i], b.msgs[i].msg_len, ntohl(b.from[i].sin_addr.s_addr), (h.msg_flags & MSG_TRUNC) != 0);
+    }
+    total += n;
+    if (n < kBatch) return total;
+  }
+}
+
+int LivoxReceiver::poll_once(int timeout_ms) {
+  pollfd p[2] = {{fd_points_, POLLIN, 0}, {fd_imu_, POLLIN, 0}};
+  if (::poll(p, 2, timeout_ms) <= 0) return 0;
+  int n = 0;
+  if (p[1].revents & POLLIN) n += drain(fd_imu_);  // IMU first: de-skew wants it before the frame closes
+  if (p[0].revents & POLLIN) n += drain(fd_points_);
+  return n;
+}
+
+void LivoxReceiver::run() {
+  while (running_.load(std::memory_order_acquire)) (void)poll_once(cfg_.poll_timeout_ms);
+}
+
+void LivoxReceiver::start() {
+  if (running_.exchange(true)) return;
+  thread_ = std::thread([this] { run(); });
+}
+
+void LivoxReceiver::stop() {
+  if (running_.exchange(false) && thread_.joinable()) thread_.join();
+  if (assembler_) assembler_->flush();
+}
+
+const LidarFrame* LivoxReceiver::acquire_frame() { return assembler_->acquire_frame(); }
+const LidarFrame* LivoxReceiver::acquire_next_frame() { return assembler_->acquire_next_frame(); }
+
+}  // namespace irbl::hal::linux_backend
