@@ -15,6 +15,8 @@ packages=(
   liboctomap-dev
   # app side: command line, config, reports, captures, plots
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libpcap-dev python3 python3-matplotlib libsystemd-dev
+  # Livox MID-360 live test (issue #8): replay captures into a veth inside a network namespace
+  tcpreplay iproute2
   # cross builds for the ARM boards and running their tests in user-mode emulation
   g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user-static
 )

@@ -39,3 +39,16 @@ if(TARGET irbl_livox_fake_sensor AND TARGET nlohmann_json::nlohmann_json AND NOT
                 LIBS irbl_livox_fake_sensor irbl_hal_linux nlohmann_json::nlohmann_json LABEL unit)
   target_compile_definitions(test_livox_live_loopback PRIVATE IRBL_HIL_CAPTURES="${PROJECT_SOURCE_DIR}/hil/captures")
 endif()
+
+# tcpreplay -> veth -> network namespace -> live receiver (needs root; skipped otherwise).
+# Labels e2e (make test-release runs it) and netns (ctest -L netns runs only these).
+if(TARGET irbl-livox-listen AND NOT CMAKE_CROSSCOMPILING)
+  foreach(mult 1 10)
+    add_test(NAME livox_netns_tcpreplay_${mult}x
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns_tcpreplay_test.sh $<TARGET_FILE:irbl-livox-listen>
+                     ${PROJECT_SOURCE_DIR}/hil/captures/forest_flight.pcap ${PROJECT_SOURCE_DIR}/hil/captures/forest_flight.truth.json
+                     ${mult} ${CMAKE_BINARY_DIR}/livox_netns_${mult}x.json)
+    set_tests_properties(livox_netns_tcpreplay_${mult}x PROPERTIES LABELS "e2e;netns" SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+                         TIMEOUT 120)
+  endforeach()
+endif()
