@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   std::string host = "0.0.0.0", sensor = "0.0.0.0", truth_path, report_path, ready_file;
   double idle_s = 1.0, timeout_s = 30.0;
   bool control = false;
+  double batch_ms = 5.0;
   hal::linux_backend::LivoxReceiverConfig rc;
   app.add_option("--host-ip", host, "bind address");
   app.add_option("--sensor-ip", sensor, "accept only this source (0.0.0.0 = any)");
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", timeout_s, "give up when nothing arrives for this long (s)");
   app.add_option("--report", report_path, "write the JSON report here too");
   app.add_option("--ready-file", ready_file, "touch this file once the sockets are bound");
+  app.add_option("--batch-ms", batch_ms, "wake every this many ms and drain (0 = wake per datagram)");
   app.add_flag("--control", control, "discover the sensor, set host IP/ports, start sampling first");
   CLI11_PARSE(app, argc, argv);
   if (!hal::replay::parse_ipv4(host.c_str(), rc.host_ip) || !hal::replay::parse_ipv4(sensor.c_str(), rc.sensor_ip)) {
@@ -86,14 +88,37 @@ int main(int argc, char** argv) {
   };
   // The receive loop runs on this thread: poll_once is the whole receive path, so the process
   // CPU time over the streaming interval is the receive path's cost.
-  const double cpu0 = cpu_seconds();
+  // CPU time is sampled at the first and the last wake-up that got data: the share of one core
+  // over the streaming interval, without the start-up and the idle tail.
+  double cpu_first = 0, cpu_last = 0;
+  std::uint64_t dgrams_first = 0;
   std::int64_t first_ns = 0, last_ns = clock.now_ns();
   const std::int64_t start_ns = last_ns;
+  const auto period_ns = static_cast<std::int64_t>(batch_ms * 1e6);
+  timespec next;
+  ::clock_gettime(CLOCK_MONOTONIC, &next);
   for (;;) {
-    const int n = rx.poll_once(20);
+    int n = 0;
+    if (period_ns > 0) {
+      n = rx.drain_all();
+      next.tv_nsec += period_ns;
+      while (next.tv_nsec >= 1'000'000'000) {
+        next.tv_nsec -= 1'000'000'000;
+        ++next.tv_sec;
+      }
+      (void)::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+    } else {
+      n = rx.poll_once(20);
+    }
     const std::int64_t now = clock.now_ns();
     if (n > 0) {
-      if (first_ns == 0) first_ns = now;
+      if (first_ns == 0) {
+        first_ns = now;
+        cpu_first = cpu_seconds();
+        dgrams_first = rx.counters().datagrams.load();
+      } else {
+        cpu_last = cpu_seconds();
+      }
       last_ns = now;
     }
     drain();
@@ -102,8 +127,9 @@ int main(int argc, char** argv) {
   }
   rx.flush();
   drain();
-  const double cpu = cpu_seconds() - cpu0;
+  const double cpu = cpu_last > cpu_first ? cpu_last - cpu_first : 0.0;
   const double span = first_ns ? static_cast<double>(last_ns - first_ns) * 1e-9 : 0.0;
+  const auto dgrams_in_span = static_cast<double>(rx.counters().datagrams.load() - dgrams_first);
 
   nlohmann::json j;
   j["datagrams"] = rx.counters().datagrams.load();
@@ -127,6 +153,11 @@ int main(int argc, char** argv) {
   j["stream_seconds"] = span;
   j["cpu_seconds"] = cpu;
   j["cpu_share_of_one_core"] = span > 0 ? cpu / span : 0.0;
+  j["datagrams_per_second"] = span > 0 ? dgrams_in_span / span : 0.0;
+  // Scaled to the MID-360's own packet rate (200,000 pts/s / 96 = 2,083 point + 200 IMU packets/s,
+  // fact sheet A4 "Derived"), in case the sender ran slower than the capture's timing.
+  j["cpu_share_at_sensor_rate"] = dgrams_in_span > 0 ? cpu / dgrams_in_span * (200000.0 / 96.0 + 200.0) : 0.0;
+  j["batch_ms"] = batch_ms;
   int rc_exit = first_ns == 0 ? 3 : 0;
   if (!truth_path.empty()) {
     std::ifstream in(truth_path);

@@ -5,6 +5,7 @@
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -162,8 +163,24 @@ int LivoxReceiver::poll_once(int timeout_ms) {
   return n;
 }
 
+int LivoxReceiver::drain_all() { return drain(fd_imu_) + drain(fd_points_); }
+
 void LivoxReceiver::run() {
-  while (running_.load(std::memory_order_acquire)) (void)poll_once(cfg_.poll_timeout_ms);
+  if (cfg_.batch_period_ns <= 0) {
+    while (running_.load(std::memory_order_acquire)) (void)poll_once(cfg_.poll_timeout_ms);
+    return;
+  }
+  timespec next;
+  ::clock_gettime(CLOCK_MONOTONIC, &next);
+  while (running_.load(std::memory_order_acquire)) {
+    (void)drain_all();
+    next.tv_nsec += cfg_.batch_period_ns;
+    while (next.tv_nsec >= 1'000'000'000) {
+      next.tv_nsec -= 1'000'000'000;
+      ++next.tv_sec;
+    }
+    (void)::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+  }
 }
 
 void LivoxReceiver::start() {

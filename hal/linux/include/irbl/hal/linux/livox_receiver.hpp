@@ -30,6 +30,10 @@ struct LivoxReceiverConfig {
   bool deskew = false;
   int rcvbuf_bytes = 4 << 20;        ///< SO_RCVBUF request (~1.4 s of MID-360 traffic)
   int poll_timeout_ms = 20;          ///< I/O thread wake-up when idle (stop latency)
+  /// > 0: the I/O thread wakes on this period and drains whatever queued (recvmmsg batches of
+  /// ~period x 2,083 packets/s) instead of waking per datagram: fewer syscalls per packet, at
+  /// most one period of added latency (5 ms against 100 ms frames).
+  std::int64_t batch_period_ns = 5'000'000;
 };
 
 struct ReceiverCounters {
@@ -59,6 +63,8 @@ class LivoxReceiver final : public LidarSource, public ImuSource {
   /// Drains both sockets once (recvmmsg until EAGAIN), waiting up to timeout_ms for the first
   /// datagram. Returns datagrams handled. Producer side: one thread only.
   int poll_once(int timeout_ms);
+  /// Drains both sockets without waiting. Returns datagrams handled.
+  int drain_all();
   void flush() { assembler_->flush(); }
 
   // LidarSource (consumer side)

@@ -1,0 +1,1 @@
+irbl_add_bench(bench_livox SOURCES livox_bench.cpp LIBS irbl_hal_livox)
