@@ -5,3 +5,11 @@ target_link_libraries(irbl-flight PRIVATE irbl_flight_config irbl_app_common irb
                                   nlohmann_json::nlohmann_json Threads::Threads)
 irbl_warnings(irbl-flight)
 install(TARGETS irbl-flight RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# --hal replay (issue #8): MID-360 capture + ground-truth trajectory, open loop.
+if(TARGET irbl_hal_replay_pcap)
+  target_sources(irbl-flight PRIVATE pcap_replay_backend.cpp ${PROJECT_SOURCE_DIR}/app/livox/trajectory_csv.cpp)
+  target_include_directories(irbl-flight PRIVATE ${PROJECT_SOURCE_DIR}/app/livox)
+  target_link_libraries(irbl-flight PRIVATE irbl_hal_replay_pcap)
+  target_compile_definitions(irbl-flight PRIVATE IRBL_FLIGHT_HAS_PCAP_REPLAY=1)
+endif()

@@ -23,6 +23,9 @@
 #include "irbl/pipeline/robot_pipeline.hpp"
 #include "rt_alloc_counter.hpp"
 #include "sim_backend.hpp"
+#ifdef IRBL_FLIGHT_HAS_PCAP_REPLAY
+#include "pcap_replay_backend.hpp"  // --hal replay (issue #8)
+#endif
 
 using namespace irbl;
 using hal::linux_backend::RtExecutive;
@@ -68,6 +71,9 @@ int main(int argc, char** argv) {
   cli.add_option("--timing-report", report_path, "write the JSON timing report here");
   cli.add_option("--log", log_path, "binary flight log (convert with irbl-logconv)");
   cli.add_option("--stop-lidar-at", stop_lidar_at, "sim: silence the LiDAR after this many seconds (failsafe test)");
+  std::string replay_lidar, replay_trajectory;  // --hal replay (issue #8)
+  cli.add_option("--lidar", replay_lidar, "replay: MID-360 capture (pcap)");
+  cli.add_option("--trajectory", replay_trajectory, "replay: ground-truth trajectory CSV (open-loop odometry)");
   CLI11_PARSE(cli, argc, argv);
   const std::string identity = app::build_info_text("irbl-flight");
   if (version) {
@@ -95,6 +101,13 @@ int main(int argc, char** argv) {
     so.delta = fc.cell_params.delta;
     so.quadrotor = vehicle == "quadrotor";
     backend = make_sim_backend(so, clock, err);
+#ifdef IRBL_FLIGHT_HAS_PCAP_REPLAY
+  } else if (hal_name == "replay") {
+    PcapReplayOptions ro;
+    ro.lidar_pcap = replay_lidar;
+    ro.trajectory = replay_trajectory;
+    backend = make_pcap_replay_backend(ro, clock, err);
+#endif
   } else {
     // Backends of the driver and replay issues register here (one factory each).
     err = "--hal " + hal_name + " is not available in this build";

@@ -15,7 +15,9 @@ void LivoxPcapReplay::reset_state() {
   imu_.clear();
   counters_ = ReplayCounters{};
   mapped_ = finished_ = have_first_ = false;
-  first_record_ns_ = last_frame_ns_ = last_imu_ns_ = 0;
+  first_record_ns_ = 0;
+  last_frame_ns_ = 0;
+  last_imu_ns_ = 0;
   published_seen_ = 0;
 }
 
@@ -52,7 +54,7 @@ void LivoxPcapReplay::handle(std::int64_t stamp_ns, std::span<const std::uint8_t
     return;
   }
   if (!mapped_) {  // sensor clock -> capture clock, fixed at the first accepted packet
-    assembler_->set_time_offset(clock_.now_ns() - static_cast<std::int64_t>(pkt_->header.timestamp_ns));
+    assembler_->set_time_offset(clock_.now_ns() + shift() - static_cast<std::int64_t>(pkt_->header.timestamp_ns));
     mapped_ = true;
   }
   if (pkt_->is_imu()) {
@@ -63,13 +65,17 @@ void LivoxPcapReplay::handle(std::int64_t stamp_ns, std::span<const std::uint8_t
     s.accel = Vec3(pkt_->imu.accel[0], pkt_->imu.accel[1], pkt_->imu.accel[2]);
     if (imu_.full()) ++counters_.imu_overflow;
     imu_.push_overwrite(s);
-    last_imu_ns_ = s.stamp_ns;
+    last_imu_ns_.store(s.stamp_ns, std::memory_order_release);
   } else {
     assembler_->add_packet(*pkt_);
   }
+  note_published();
+}
+
+void LivoxPcapReplay::note_published() {
   if (assembler_->counters().frames_published != published_seen_) {
     published_seen_ = assembler_->counters().frames_published;
-    last_frame_ns_ = clock_.now_ns();
+    last_frame_ns_.store(clock_.now_ns() + shift(), std::memory_order_release);
   }
 }
 
@@ -79,10 +85,7 @@ bool LivoxPcapReplay::pump_one() {
   std::span<const std::uint8_t> frame;
   if (!reader_.next(stamp, frame)) {
     assembler_->flush();
-    if (assembler_->counters().frames_published != published_seen_) {
-      published_seen_ = assembler_->counters().frames_published;
-      last_frame_ns_ = clock_.now_ns();
-    }
+    note_published();
     finished_ = true;
     return false;
   }

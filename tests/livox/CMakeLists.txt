@@ -52,3 +52,11 @@ if(TARGET irbl-livox-listen AND NOT CMAKE_CROSSCOMPILING)
                          TIMEOUT 120)
   endforeach()
 endif()
+
+# irbl-flight --hal replay end to end (real-time executive, ~2 s)
+if(TARGET irbl-flight AND TARGET irbl_hal_replay_pcap AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME livox_flight_replay
+           COMMAND ${CMAKE_COMMAND} -DFLIGHT=$<TARGET_FILE:irbl-flight> -DCAPTURES=${PROJECT_SOURCE_DIR}/hil/captures
+                   -DWORK=${CMAKE_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/flight_replay_check.cmake)
+  set_tests_properties(livox_flight_replay PROPERTIES LABELS e2e TIMEOUT 120)
+endif()

@@ -4,6 +4,7 @@
 // the capture (CaptureClock); frame and IMU stamps are mapped onto it (record time of the first
 // accepted packet minus its sensor timestamp). Pumped by the caller, either as fast as possible
 // (pump_one / pump_frame) or paced against elapsed wall time at any speed (pump_paced).
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -57,11 +58,17 @@ class LivoxPcapReplay final : public LidarSource, public ImuSource {
   /// Oldest complete frame (replays that must see every frame).
   const LidarFrame* acquire_next_frame() { return assembler_->acquire_next_frame(); }
   void release_frame(const LidarFrame* f) override { assembler_->release_frame(f); }
-  [[nodiscard]] std::int64_t last_frame_ns() const override { return last_frame_ns_; }
+  [[nodiscard]] std::int64_t last_frame_ns() const override { return last_frame_ns_.load(std::memory_order_acquire); }
   // ImuSource
   bool poll(ImuSample& out) override;
-  [[nodiscard]] std::int64_t last_sample_ns() const override { return last_imu_ns_; }
+  [[nodiscard]] std::int64_t last_sample_ns() const override { return last_imu_ns_.load(std::memory_order_acquire); }
 
+  /// Publish stamps on another clock: the capture's first record is mapped to `hal_start_ns`
+  /// (e.g. the flight binary's monotonic clock when a 1x replay starts). Call before pumping.
+  void map_first_record_to(std::int64_t hal_start_ns) {
+    hal_start_ns_ = hal_start_ns;
+    hal_map_ = true;
+  }
   [[nodiscard]] const CaptureClock& clock() const { return clock_; }
   [[nodiscard]] const livox::ParserCounters& decoder() const { return decoder_->counters(); }
   [[nodiscard]] const livox::AssemblerCounters& assembler() const { return assembler_->counters(); }
@@ -70,6 +77,8 @@ class LivoxPcapReplay final : public LidarSource, public ImuSource {
 
  private:
   void handle(std::int64_t stamp_ns, std::span<const std::uint8_t> frame);
+  [[nodiscard]] std::int64_t shift() const { return hal_map_ ? hal_start_ns_ - first_record_ns_ : 0; }
+  void note_published();
   void reset_state();
 
   LivoxReplayConfig cfg_;
@@ -84,7 +93,10 @@ class LivoxPcapReplay final : public LidarSource, public ImuSource {
   bool mapped_ = false, finished_ = false;
   std::int64_t first_record_ns_ = 0;
   bool have_first_ = false;
-  std::int64_t last_frame_ns_ = 0, last_imu_ns_ = 0;
+  std::int64_t hal_start_ns_ = 0;
+  bool hal_map_ = false;
+  // Read by other threads (the executive's LiDAR watchdog) while the pump thread writes them.
+  std::atomic<std::int64_t> last_frame_ns_{0}, last_imu_ns_{0};
   std::uint64_t published_seen_ = 0;
 };
 
