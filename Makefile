@@ -45,8 +45,8 @@ check-cross-elves:
 .PHONY: test-vm
 test-vm: release
 	@scripts/test-vm.sh build/release
-test: test-dev test-release clang test-cross test-vm test-deploy
-	@echo "make test: dev (ASan+UBSan) + release + clang + aarch64/armhf (qemu) + VM + packages all passed"
+test: test-dev test-release clang test-cross fuzz-smoke test-vm test-deploy
+	@echo "make test: dev (ASan+UBSan) + release + clang + aarch64/armhf (qemu) + fuzz smoke + VM + packages all passed"
 
 # ---- issue 10: Debian packages, their checks, the arm64 SITL run in an emulated board -------------
 .PHONY: package test-package test-vm-sitl test-deploy
@@ -60,6 +60,21 @@ test-vm-sitl: package
 	@scripts/vm-sitl.sh build/packages
 
 test-deploy: test-package test-vm-sitl
+
+# ---- Livox MID-360 parser fuzzing (issue #8): libFuzzer, clang, build/fuzz ----------------------
+FUZZ_RUNS ?= 20000
+FUZZ_SECONDS ?= 600
+.PHONY: fuzz fuzz-smoke fuzz-build
+fuzz-build: deps
+	cmake -S . -B build/fuzz -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+	  -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIRBL_BUILD_FUZZERS=ON \
+	  -DIRBL_BUILD_TESTS=OFF -DIRBL_BUILD_BENCH=OFF -DIRBL_BUILD_APPS=OFF -DIRBL_WITH_REFERENCE=OFF >/dev/null
+	cmake --build build/fuzz -j $(JOBS) --target fuzz_livox_parser
+	mkdir -p build/fuzz/corpus
+fuzz-smoke: fuzz-build
+	build/fuzz/bin/fuzz_livox_parser -runs=$(FUZZ_RUNS) -max_len=1500 build/fuzz/corpus hal/livox/fuzz/corpus
+fuzz: fuzz-build
+	build/fuzz/bin/fuzz_livox_parser -max_total_time=$(FUZZ_SECONDS) -max_len=1500 build/fuzz/corpus hal/livox/fuzz/corpus
 
 # ---- benchmarks ---------------------------------------------------------------------------------
 bench: release

@@ -59,3 +59,4 @@ add_subdirectory(esc_sim)  # issue 9: irbl-esc-sim, irbl-can-loadtest, irbl-cand
 add_executable(irbl-odom-send odom_send_main.cpp)
 target_link_libraries(irbl-odom-send PRIVATE irbl_app_common irbl_hal_odometry_udp)
 irbl_warnings(irbl-odom-send)
+add_subdirectory(livox)  # Livox MID-360 tools (issue #8)

@@ -9,6 +9,7 @@ target_link_libraries(irbl_hal INTERFACE Eigen3::Eigen)
 
 add_subdirectory(dronecan)  # issue 9: DroneCAN codec (pure), used by linux/replay
 add_subdirectory(odometry_udp)  # issue 10: external odometry codec (pure)
+add_subdirectory(livox)  # Livox MID-360 protocol, pure (issue #8)
 add_subdirectory(linux)
 add_subdirectory(sim)
 add_subdirectory(replay)

@@ -53,6 +53,7 @@ foreach(module geometry cell map control estimation pipeline hal app sim sim_e2e
     add_subdirectory(${module})
   endif()
 endforeach()
+add_subdirectory(livox)  # Livox MID-360 HAL tests (issue #8)
 
 # --- CAN ESC bus (issue 9): DroneCAN codec, SocketCAN bus, candump logs ---
 add_subdirectory(can)

@@ -26,6 +26,9 @@
 #include "rt_alloc_counter.hpp"
 #include "sd_notify.hpp"  // issue 10
 #include "sim_backend.hpp"
+#ifdef IRBL_FLIGHT_HAS_PCAP_REPLAY
+#include "pcap_replay_backend.hpp"  // --hal replay (issue #8)
+#endif
 
 using namespace irbl;
 using hal::linux_backend::RtExecutive;
@@ -77,6 +80,9 @@ int main(int argc, char** argv) {
   cli.add_flag("--preflight", preflight, "check this machine against --config, print a PASS/WARN/FAIL table; exit 1 on FAIL");
   cli.add_option("--only", preflight_only, "preflight: comma-separated checks to run (default: all)");
   cli.add_option("--sys-root", sys_root, "preflight: read /sys from this prefix (tests with fake trees)");
+  std::string replay_lidar, replay_trajectory;  // --hal replay (issue #8)
+  cli.add_option("--lidar", replay_lidar, "replay: MID-360 capture (pcap)");
+  cli.add_option("--trajectory", replay_trajectory, "replay: ground-truth trajectory CSV (open-loop odometry)");
   CLI11_PARSE(cli, argc, argv);
   const std::string identity = app::build_info_text("irbl-flight");
   if (version) {
@@ -105,6 +111,13 @@ int main(int argc, char** argv) {
     so.delta = fc.cell_params.delta;
     so.quadrotor = vehicle == "quadrotor";
     backend = make_sim_backend(so, clock, err);
+#ifdef IRBL_FLIGHT_HAS_PCAP_REPLAY
+  } else if (hal_name == "replay") {
+    PcapReplayOptions ro;
+    ro.lidar_pcap = replay_lidar;
+    ro.trajectory = replay_trajectory;
+    backend = make_pcap_replay_backend(ro, clock, err);
+#endif
   } else {
     // Backends of the driver and replay issues register here (one factory each).
     err = "--hal " + hal_name + " is not available in this build";

@@ -9,3 +9,11 @@ add_library(irbl_hal_linux_odometry STATIC udp_odometry_source.cpp)
 target_include_directories(irbl_hal_linux_odometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(irbl_hal_linux_odometry PUBLIC irbl_hal irbl_hal_odometry_udp)
 irbl_warnings(irbl_hal_linux_odometry)
+
+# ---- Livox MID-360 live receiver + control client (issue #8) ------------------------------------
+if(TARGET irbl_hal_livox)
+  add_library(irbl_hal_linux_livox STATIC livox_receiver.cpp livox_control_client.cpp)
+  target_include_directories(irbl_hal_linux_livox PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(irbl_hal_linux_livox PUBLIC irbl_hal_livox Threads::Threads)
+  irbl_warnings(irbl_hal_linux_livox)
+endif()
