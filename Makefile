@@ -12,8 +12,11 @@ CTEST_JOBS ?= 2
 
 all: release
 
+# ROS=1 (default): also install Debian's ROS 1 packages for the optional bridge/rosbag replay
+# (issue #11; about 3 min on a fresh machine). `make ROS=0 ...` skips them (ROS targets then skip).
+ROS ?= 1
 deps:
-	@toolchain/install-deps.sh
+	@toolchain/install-deps.sh $(if $(filter 1,$(ROS)),--ros)
 
 # ---- builds: one configure + build per preset ----------------------------------------------------
 dev release clang aarch64 armhf: deps

@@ -10,3 +10,7 @@ target_link_libraries(irbl_hal INTERFACE Eigen3::Eigen)
 add_subdirectory(linux)
 add_subdirectory(sim)
 add_subdirectory(replay)
+# Optional ROS 1 backend (issue #11); configures to nothing when Debian's ROS packages are absent.
+if(NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(ros)
+endif()

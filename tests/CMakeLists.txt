@@ -53,6 +53,10 @@ foreach(module geometry cell map control estimation pipeline hal app sim sim_e2e
     add_subdirectory(${module})
   endif()
 endforeach()
+# ROS 1 bridge / rosbag tests (issue #11, LABEL ros): only when hal/ros found Debian's ROS packages.
+if(TARGET irbl_hal_ros)
+  add_subdirectory(ros)
+endif()
 
 if(IRBL_BUILD_BENCH AND NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(bench)

@@ -19,7 +19,9 @@ packages=(
   g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user-static
 )
 if [[ "${1:-}" == "--ros" ]]; then
-  packages+=(ros-base-dev librosbag-dev libsensor-msgs-dev libnav-msgs-dev libvisualization-msgs-dev)
+  # ---- ROS 1 bridge and rosbag replay (issue #11): libraries, roscore/rosbag, RViz + Xvfb screenshot
+  packages+=(ros-base-dev librosbag-dev libsensor-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
+             rviz xvfb imagemagick)
 fi
 
 missing=()
