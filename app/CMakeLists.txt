@@ -53,3 +53,7 @@ endif()
 if(TARGET irbl_flight_config AND TARGET irbl_core_pipeline AND TARGET irbl_hal_sim)
   add_subdirectory(flight)
 endif()
+# Optional ROS 1 tools (issue #11): only when hal/ros found Debian's ROS packages.
+if(TARGET irbl_hal_ros AND TARGET irbl_core_pipeline)
+  add_subdirectory(ros)
+endif()

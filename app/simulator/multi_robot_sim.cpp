@@ -150,6 +150,9 @@ void MultiRobotSim::run(sim::MetricsRecorder& metrics) {
       }
       for (auto& th : pool) th.join();
     }
+    if (recorder_) {
+      for (std::size_t i = 0; i < n; ++i) recorder_->on_window(i, t0, robots_[i]);
+    }
     for (int k = 0; k < kTicksPerWindow; ++k) {
       for (std::size_t i = 0; i < n; ++i) tick[i] = window_samples_[i][static_cast<std::size_t>(k)];
       metrics.record(1e-9 * static_cast<double>(t0 + (k + 1) * kTickNs), tick);

@@ -20,6 +20,7 @@
 #include "metrics.hpp"
 #include "quadrotor_vehicle.hpp"
 #include "sim_vehicle.hpp"
+#include "step_recorder.hpp"
 
 namespace irbl::simulator {
 
@@ -65,6 +66,8 @@ class MultiRobotSim {
   void run(sim::MetricsRecorder& metrics);
   [[nodiscard]] double sim_time_s() const { return static_cast<double>(now_ns_) * 1e-9; }
   [[nodiscard]] const std::vector<RobotRecord>& robots() const { return robots_; }
+  /// Optional: called after every window for each robot (nullptr = none). Not owned.
+  void set_recorder(StepRecorder* recorder) { recorder_ = recorder; }
 
  private:
   void step_robot_window(std::size_t i, std::int64_t t0_ns, const std::vector<VehicleState>& frozen);
@@ -73,6 +76,7 @@ class MultiRobotSim {
   SimOptions opt_;
   std::vector<RobotRecord> robots_;
   std::int64_t now_ns_ = 0;
+  StepRecorder* recorder_ = nullptr;
   // Per-window true samples of each robot at every 400 Hz tick (for the metrics).
   std::vector<std::vector<sim::RobotSample>> window_samples_;
 };

@@ -21,6 +21,9 @@
 #include "multi_robot_sim.hpp"
 #include "paper_tables.hpp"
 #include "table_runner.hpp"
+#ifdef IRBL_HAVE_ROS
+#include "sim_bag_recorder.hpp"  // app/ros: linked in only when ROS 1 is found
+#endif
 
 namespace fs = std::filesystem;
 using namespace irbl;
@@ -60,6 +63,7 @@ struct RunArgs {
   bool quiet = false;
   bool deterministic = false;
   std::string vehicle = "quadrotor";
+  std::string bag;  ///< rosbag output (ROS builds only)
 };
 
 void add_run_options(CLI::App* c, RunArgs& a) {
@@ -82,6 +86,7 @@ void add_run_options(CLI::App* c, RunArgs& a) {
   c->add_flag("--deterministic", a.deterministic, "write wall time as null so equal seeds give equal files");
   c->add_option("--vehicle", a.vehicle, "quadrotor (rigid body + SE(3) + mixer) | reference (flies the MPC reference)")
       ->check(CLI::IsMember({"quadrotor", "reference"}));
+  c->add_option("--bag", a.bag, "also write a rosbag (odometry, clouds, Fig. 6 markers; needs a ROS build)");
 }
 
 std::string plot_script() {
@@ -153,6 +158,20 @@ int do_run(const RunArgs& a) {
   if (!err.empty()) {
     std::fprintf(stderr, "irbl-sim: %s\n", err.c_str());
     return 1;
+  }
+  std::unique_ptr<simulator::StepRecorder> bag;
+  if (!a.bag.empty()) {
+#ifdef IRBL_HAVE_ROS
+    bag = rosapp::make_sim_bag_recorder(a.bag, &err);
+    if (!bag) {
+      std::fprintf(stderr, "irbl-sim: %s\n", err.c_str());
+      return 1;
+    }
+    sim.set_recorder(bag.get());
+#else
+    std::fprintf(stderr, "irbl-sim: --bag needs a build with ROS 1 (toolchain/install-deps.sh --ros, reconfigure)\n");
+    return 2;
+#endif
   }
   std::vector<Vec3> goals;
   std::vector<double> deltas;

@@ -1,0 +1,23 @@
+# ROS 1 tools (issue #11): irbl-sim --bag, irbl-ros-bridge, the RViz config. Added by app/ only
+# when hal/ros found Debian's ROS packages. ROS-facing sources are C++17 (ROS 1 message headers
+# do not compile as C++20); pipeline-facing sources are C++20; they meet through ROS-free headers.
+add_library(irbl_ros_fig6 STATIC fig6_markers.cpp fig6_bag_writer.cpp)
+set_target_properties(irbl_ros_fig6 PROPERTIES CXX_STANDARD 17)
+target_include_directories(irbl_ros_fig6 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(irbl_ros_fig6 PUBLIC irbl_hal_ros_io)
+irbl_warnings(irbl_ros_fig6)
+
+add_library(irbl_ros_pipeline STATIC pipeline_view.cpp)
+target_include_directories(irbl_ros_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(irbl_ros_pipeline PUBLIC irbl_core irbl_hal irbl_hal_ros)
+irbl_warnings(irbl_ros_pipeline)
+
+# irbl-sim --bag: the recorder behind the simulator's StepRecorder hook.
+if(TARGET irbl-sim)
+  add_library(irbl_ros_sim_recorder STATIC sim_bag_recorder.cpp)
+  target_include_directories(irbl_ros_sim_recorder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(irbl_ros_sim_recorder PUBLIC irbl_simulator PRIVATE irbl_ros_pipeline irbl_ros_fig6)
+  irbl_warnings(irbl_ros_sim_recorder)
+  target_link_libraries(irbl-sim PRIVATE irbl_ros_sim_recorder)
+  target_compile_definitions(irbl-sim PRIVATE IRBL_HAVE_ROS=1)
+endif()
