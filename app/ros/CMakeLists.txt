@@ -7,7 +7,7 @@ target_include_directories(irbl_ros_fig6 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(irbl_ros_fig6 PUBLIC irbl_hal_ros_io)
 irbl_warnings(irbl_ros_fig6)
 
-add_library(irbl_ros_pipeline STATIC pipeline_view.cpp)
+add_library(irbl_ros_pipeline STATIC pipeline_view.cpp lockstep_runner.cpp)
 target_include_directories(irbl_ros_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(irbl_ros_pipeline PUBLIC irbl_core irbl_hal irbl_hal_ros)
 irbl_warnings(irbl_ros_pipeline)
