@@ -1,7 +1,7 @@
 # ROS 1 tools (issue #11): irbl-sim --bag, irbl-ros-bridge, the RViz config. Added by app/ only
 # when hal/ros found Debian's ROS packages. ROS-facing sources are C++17 (ROS 1 message headers
 # do not compile as C++20); pipeline-facing sources are C++20; they meet through ROS-free headers.
-add_library(irbl_ros_fig6 STATIC fig6_markers.cpp fig6_bag_writer.cpp)
+add_library(irbl_ros_fig6 STATIC fig6_markers.cpp fig6_bag_writer.cpp fig6_publisher.cpp)
 set_target_properties(irbl_ros_fig6 PROPERTIES CXX_STANDARD 17)
 target_include_directories(irbl_ros_fig6 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(irbl_ros_fig6 PUBLIC irbl_hal_ros_io)
@@ -21,3 +21,10 @@ if(TARGET irbl-sim)
   target_link_libraries(irbl-sim PRIVATE irbl_ros_sim_recorder)
   target_compile_definitions(irbl-sim PRIVATE IRBL_HAVE_ROS=1)
 endif()
+
+# irbl-ros-bridge: live topics in (HAL backend hal/ros), the same lockstep pipeline, markers out.
+add_executable(irbl-ros-bridge bridge_main.cpp)
+target_link_libraries(irbl-ros-bridge PRIVATE irbl_ros_pipeline irbl_ros_fig6 irbl_hal_ros CLI11::CLI11)
+irbl_warnings(irbl-ros-bridge)
+install(TARGETS irbl-ros-bridge RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES irbl.rviz DESTINATION ${CMAKE_INSTALL_DATADIR}/irbl)

@@ -7,3 +7,15 @@ set_target_properties(test_ros_bag PROPERTIES CXX_STANDARD 17)
 if(TARGET irbl_ros_pipeline)
   irbl_add_test(test_ros_roundtrip SOURCES bag_roundtrip_test.cpp LIBS irbl_ros_pipeline irbl_hal_sim irbl_core LABEL ros)
 endif()
+
+# Live bridge: roscore + rosbag play + irbl-ros-bridge + a marker subscriber (tests/ros/live_bridge_test.sh).
+if(TARGET irbl-ros-bridge AND TARGET irbl-sim)
+  add_executable(irbl_marker_listener marker_listener.cpp)
+  set_target_properties(irbl_marker_listener PROPERTIES CXX_STANDARD 17)
+  target_link_libraries(irbl_marker_listener PRIVATE irbl_ros_deps)
+  irbl_warnings(irbl_marker_listener)
+  add_test(NAME ros_live_bridge
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live_bridge_test.sh $<TARGET_FILE:irbl-sim> $<TARGET_FILE:irbl-ros-bridge>
+            $<TARGET_FILE:irbl_marker_listener> ${CMAKE_CURRENT_BINARY_DIR}/live_bridge)
+  set_tests_properties(ros_live_bridge PROPERTIES LABELS ros TIMEOUT 240 SKIP_RETURN_CODE 77 RUN_SERIAL ON)
+endif()

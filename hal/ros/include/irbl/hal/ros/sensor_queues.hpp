@@ -62,6 +62,12 @@ class QueuedOdometry final : public OdometrySource {
   void push(const OdometrySample& s);
   /// The oldest unread sample (callers wanting the latest drain the queue).
   bool poll(OdometrySample& out) override;
+  /// The oldest unread sample without taking it (false when empty).
+  bool peek_oldest(OdometrySample* out) const {
+    const OdometrySample* s = ring_.at(0);
+    if (s) *out = *s;
+    return s != nullptr;
+  }
   [[nodiscard]] std::int64_t last_sample_ns() const override { return last_ns_; }
   [[nodiscard]] std::uint64_t dropped() const { return ring_.overwritten(); }
 
