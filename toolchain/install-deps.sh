@@ -21,7 +21,7 @@ packages=(
 if [[ "${1:-}" == "--ros" ]]; then
   # ---- ROS 1 bridge and rosbag replay (issue #11): libraries, roscore/rosbag, RViz + Xvfb screenshot
   packages+=(ros-base-dev librosbag-dev libsensor-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
-             rviz xvfb imagemagick)
+             libtf2-msgs-dev rviz xvfb imagemagick)
 fi
 
 missing=()

@@ -6,6 +6,7 @@
 //   PREFIX/robotI/cloud_world  sensor_msgs/PointCloud2  the same returns in "world" (display)
 //   PREFIX/robotI/markers      visualization_msgs/MarkerArray (Fig. 6, see fig6_markers.hpp)
 //   PREFIX/robotI/state        std_msgs/String          module state (JSON)
+//   /tf                        tf2_msgs/TFMessage       world -> robotI/base_link -> robotI/livox
 // ROS-free header (C++17 implementation).
 #include <memory>
 #include <string>

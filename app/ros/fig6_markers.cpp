@@ -48,8 +48,8 @@ visualization_msgs::Marker sphere(const RobotView& v, const std::string& frame, 
 visualization_msgs::Marker label(const RobotView& v, const std::string& frame, const char* ns, const Vec3& at,
                                  const std::string& text) {
   visualization_msgs::Marker m = base(v, frame, ns, 1, visualization_msgs::Marker::TEXT_VIEW_FACING);
-  m.pose.position = pt(at + Vec3(0, 0, 0.35));
-  m.scale.z = 0.3;
+  m.pose.position = pt(at + Vec3(0, 0, 0.6));
+  m.scale.z = 0.5;
   m.color = rgba(1, 1, 1);
   m.text = text;
   return m;
@@ -68,12 +68,12 @@ visualization_msgs::MarkerArray fig6_markers(const RobotView& v, const std::stri
   // p_i as an axis reference frame.
   {
     visualization_msgs::Marker m = base(v, frame, "pose", 0, visualization_msgs::Marker::LINE_LIST);
-    m.scale.x = 0.06;
+    m.scale.x = 0.1;
     const Eigen::Matrix3d r = v.q.toRotationMatrix();
     const std_msgs::ColorRGBA cols[3] = {rgba(1, 0, 0), rgba(0, 1, 0), rgba(0, 0.3f, 1)};
     for (int k = 0; k < 3; ++k) {
       m.points.push_back(pt(v.p));
-      m.points.push_back(pt(v.p + 0.6 * r.col(k)));
+      m.points.push_back(pt(v.p + 1.0 * r.col(k)));
       m.colors.push_back(cols[k]);
       m.colors.push_back(cols[k]);
     }
@@ -82,23 +82,23 @@ visualization_msgs::MarkerArray fig6_markers(const RobotView& v, const std::stri
   }
   if (v.cell_valid) {
     visualization_msgs::Marker w = base(v, frame, "W", 0, visualization_msgs::Marker::POINTS);
-    w.scale.x = w.scale.y = 0.06;
-    w.color = rgba(1, 0, 1, 0.55f);  // magenta (Fig. 6)
+    w.scale.x = w.scale.y = 0.1;
+    w.color = rgba(1, 0, 1, 0.8f);  // magenta (Fig. 6)
     for (const Vec3& q : v.w_samples) w.points.push_back(pt(q));
     a.markers.push_back(w);
-    a.markers.push_back(sphere(v, frame, "c_B", v.c_b, 0.22, rgba(1, 0.5f, 0)));       // orange (Fig. 6)
-    a.markers.push_back(sphere(v, frame, "proj_W", v.proj_w, 0.16, rgba(1, 1, 0)));   // yellow (ours)
+    a.markers.push_back(sphere(v, frame, "c_B", v.c_b, 0.45, rgba(1, 0.5f, 0)));       // orange (Fig. 6)
+    a.markers.push_back(sphere(v, frame, "proj_W", v.proj_w, 0.32, rgba(1, 1, 0)));   // yellow (ours)
   }
   if (v.path.size() >= 2) {
     visualization_msgs::Marker m = base(v, frame, "path", 0, visualization_msgs::Marker::LINE_STRIP);
-    m.scale.x = 0.05;
+    m.scale.x = 0.1;
     m.color = rgba(1, 0, 0);  // red (Fig. 6)
     for (const Vec3& q : v.path) m.points.push_back(pt(q));
     a.markers.push_back(m);
   }
-  a.markers.push_back(sphere(v, frame, "wp", v.waypoint, 0.2, rgba(0, 0.8f, 0)));  // green (ours)
+  a.markers.push_back(sphere(v, frame, "wp", v.waypoint, 0.4, rgba(0, 0.8f, 0)));  // green (ours)
   a.markers.push_back(label(v, frame, "wp", v.waypoint, "wp_" + idx));
-  a.markers.push_back(sphere(v, frame, "goal", v.goal, 0.3, rgba(0, 0.4f, 1)));    // blue (ours)
+  a.markers.push_back(sphere(v, frame, "goal", v.goal, 0.5, rgba(0, 0.4f, 1)));    // blue (ours)
   a.markers.push_back(label(v, frame, "goal", v.goal, "e_" + idx));
   int id = 0;
   for (const NeighbourView& n : v.neighbours) {

@@ -23,7 +23,7 @@ if(NOT IRBL_ROSBAG_CONFIG)
   return()
 endif()
 set(irbl_ros_ok TRUE)
-foreach(pkg rosbag roscpp sensor_msgs nav_msgs visualization_msgs std_msgs)
+foreach(pkg rosbag roscpp sensor_msgs nav_msgs visualization_msgs std_msgs tf2_msgs)
   find_package(${pkg} QUIET)
   if(NOT ${pkg}_FOUND)
     message(STATUS "ROS 1 package ${pkg} not found: the ROS bridge is not built (toolchain/install-deps.sh --ros)")
@@ -39,7 +39,7 @@ message(STATUS "ROS 1 found (rosbag ${rosbag_VERSION}): building irbl_hal_ros, i
 # find_package of their own. SYSTEM: ROS/Boost headers are not ours to keep warning-free.
 add_library(irbl_ros_deps INTERFACE)
 set(irbl_ros_includes ${rosbag_INCLUDE_DIRS} ${roscpp_INCLUDE_DIRS} ${sensor_msgs_INCLUDE_DIRS} ${nav_msgs_INCLUDE_DIRS}
-                      ${visualization_msgs_INCLUDE_DIRS} ${std_msgs_INCLUDE_DIRS})
+                      ${visualization_msgs_INCLUDE_DIRS} ${std_msgs_INCLUDE_DIRS} ${tf2_msgs_INCLUDE_DIRS})
 list(REMOVE_DUPLICATES irbl_ros_includes)
 target_include_directories(irbl_ros_deps SYSTEM INTERFACE ${irbl_ros_includes})
 target_link_libraries(irbl_ros_deps INTERFACE ${rosbag_LIBRARIES} ${roscpp_LIBRARIES})
