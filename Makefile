@@ -8,7 +8,7 @@ export CCACHE_MAXSIZE ?= 5G
 export CCACHE_NOHASHDIR := 1
 CTEST_JOBS ?= 2
 
-.PHONY: all deps demo test bench format lint clean dev release clang aarch64 armhf test-dev test-release test-cross check-cross-elves
+.PHONY: all deps demo demo-ros test bench format lint clean dev release clang aarch64 armhf test-dev test-release test-cross check-cross-elves
 
 all: release
 
@@ -26,6 +26,10 @@ dev release clang aarch64 armhf: deps
 # ---- demo ---------------------------------------------------------------------------------------
 demo: release
 	@scripts/demo.sh
+
+# RViz screenshot of a replayed run (ROS 1, issue #11): build/demo-ros/rviz.png
+demo-ros: release
+	@scripts/demo-ros.sh build/release
 
 # ---- tests --------------------------------------------------------------------------------------
 test-dev: dev
