@@ -5,3 +5,9 @@ target_link_libraries(irbl-flight PRIVATE irbl_flight_config irbl_app_common irb
                                   nlohmann_json::nlohmann_json Threads::Threads)
 irbl_warnings(irbl-flight)
 install(TARGETS irbl-flight RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# --hal replay --rosbag (issue #11): only when hal/ros found Debian's ROS 1 packages.
+if(TARGET irbl_hal_ros_io)
+  target_sources(irbl-flight PRIVATE rosbag_backend.cpp)
+  target_link_libraries(irbl-flight PRIVATE irbl_hal_ros_io)
+  target_compile_definitions(irbl-flight PRIVATE IRBL_HAVE_ROS=1)
+endif()

@@ -23,6 +23,9 @@
 #include "irbl/pipeline/robot_pipeline.hpp"
 #include "rt_alloc_counter.hpp"
 #include "sim_backend.hpp"
+#ifdef IRBL_HAVE_ROS
+#include "rosbag_backend.hpp"  // --hal replay --rosbag (ROS 1 builds only)
+#endif
 
 using namespace irbl;
 using hal::linux_backend::RtExecutive;
@@ -68,6 +71,10 @@ int main(int argc, char** argv) {
   cli.add_option("--timing-report", report_path, "write the JSON timing report here");
   cli.add_option("--log", log_path, "binary flight log (convert with irbl-logconv)");
   cli.add_option("--stop-lidar-at", stop_lidar_at, "sim: silence the LiDAR after this many seconds (failsafe test)");
+#ifdef IRBL_HAVE_ROS
+  RosbagBackendOptions rosbag_opt;
+  add_rosbag_options(cli, rosbag_opt);
+#endif
   CLI11_PARSE(cli, argc, argv);
   const std::string identity = app::build_info_text("irbl-flight");
   if (version) {
@@ -95,6 +102,10 @@ int main(int argc, char** argv) {
     so.delta = fc.cell_params.delta;
     so.quadrotor = vehicle == "quadrotor";
     backend = make_sim_backend(so, clock, err);
+#ifdef IRBL_HAVE_ROS
+  } else if (hal_name == "replay" && !rosbag_opt.bag.empty()) {
+    backend = make_rosbag_backend(rosbag_opt, clock, err);
+#endif
   } else {
     // Backends of the driver and replay issues register here (one factory each).
     err = "--hal " + hal_name + " is not available in this build";

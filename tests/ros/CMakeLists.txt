@@ -19,3 +19,11 @@ if(TARGET irbl-ros-bridge AND TARGET irbl-sim)
             $<TARGET_FILE:irbl_marker_listener> ${CMAKE_CURRENT_BINARY_DIR}/live_bridge)
   set_tests_properties(ros_live_bridge PROPERTIES LABELS ros TIMEOUT 240 SKIP_RETURN_CODE 77 RUN_SERIAL ON)
 endif()
+
+# irbl-flight --hal replay --rosbag on a bag recorded by irbl-sim --bag (tests/ros/flight_rosbag_test.sh).
+if(TARGET irbl-flight AND TARGET irbl-sim)
+  add_test(NAME ros_flight_rosbag
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/flight_rosbag_test.sh $<TARGET_FILE:irbl-sim> $<TARGET_FILE:irbl-flight>
+            ${CMAKE_CURRENT_BINARY_DIR}/flight_rosbag)
+  set_tests_properties(ros_flight_rosbag PROPERTIES LABELS ros TIMEOUT 240 RUN_SERIAL ON)
+endif()
