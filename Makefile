@@ -8,12 +8,15 @@ export CCACHE_MAXSIZE ?= 5G
 export CCACHE_NOHASHDIR := 1
 CTEST_JOBS ?= 2
 
-.PHONY: all deps demo test bench format lint clean dev release clang aarch64 armhf test-dev test-release test-cross check-cross-elves
+.PHONY: all deps demo demo-ros test bench format lint clean dev release clang aarch64 armhf test-dev test-release test-cross check-cross-elves
 
 all: release
 
+# ROS=1 (default): also install Debian's ROS 1 packages for the optional bridge/rosbag replay
+# (issue #11; about 3 min on a fresh machine). `make ROS=0 ...` skips them (ROS targets then skip).
+ROS ?= 1
 deps:
-	@toolchain/install-deps.sh
+	@toolchain/install-deps.sh $(if $(filter 1,$(ROS)),--ros)
 
 # ---- builds: one configure + build per preset ----------------------------------------------------
 dev release clang aarch64 armhf: deps
@@ -23,6 +26,10 @@ dev release clang aarch64 armhf: deps
 # ---- demo ---------------------------------------------------------------------------------------
 demo: release
 	@scripts/demo.sh
+
+# RViz screenshot of a replayed run (ROS 1, issue #11): build/demo-ros/rviz.png
+demo-ros: release
+	@scripts/demo-ros.sh build/release
 
 # ---- tests --------------------------------------------------------------------------------------
 test-dev: dev

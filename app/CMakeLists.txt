@@ -60,3 +60,7 @@ add_executable(irbl-odom-send odom_send_main.cpp)
 target_link_libraries(irbl-odom-send PRIVATE irbl_app_common irbl_hal_odometry_udp)
 irbl_warnings(irbl-odom-send)
 add_subdirectory(livox)  # Livox MID-360 tools (issue #8)
+# Optional ROS 1 tools (issue #11): only when hal/ros found Debian's ROS packages.
+if(TARGET irbl_hal_ros AND TARGET irbl_core_pipeline)
+  add_subdirectory(ros)
+endif()

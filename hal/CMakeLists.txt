@@ -13,3 +13,7 @@ add_subdirectory(livox)  # Livox MID-360 protocol, pure (issue #8)
 add_subdirectory(linux)
 add_subdirectory(sim)
 add_subdirectory(replay)
+# Optional ROS 1 backend (issue #11); configures to nothing when Debian's ROS packages are absent.
+if(NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(ros)
+endif()

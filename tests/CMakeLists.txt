@@ -60,6 +60,10 @@ add_subdirectory(can)
 # --- end CAN ESC bus
 add_subdirectory(deploy)  # issue 10: preflight, systemd notify, packages
 add_subdirectory(odometry_udp)  # issue 10: external odometry input
+# ROS 1 bridge / rosbag tests (issue #11, LABEL ros): only when hal/ros found Debian's ROS packages.
+if(TARGET irbl_hal_ros)
+  add_subdirectory(ros)
+endif()
 
 if(IRBL_BUILD_BENCH AND NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(bench)

@@ -26,7 +26,9 @@ packages=(
   # --- end CAN ESC / VM rig
 )
 if [[ "${1:-}" == "--ros" ]]; then
-  packages+=(ros-base-dev librosbag-dev libsensor-msgs-dev libnav-msgs-dev libvisualization-msgs-dev)
+  # ---- ROS 1 bridge and rosbag replay (issue #11): libraries, roscore/rosbag, RViz + Xvfb screenshot
+  packages+=(ros-base-dev librosbag-dev libsensor-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
+             libtf2-msgs-dev rviz xvfb imagemagick)
 fi
 
 missing=()

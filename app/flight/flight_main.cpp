@@ -29,6 +29,9 @@
 #ifdef IRBL_FLIGHT_HAS_PCAP_REPLAY
 #include "pcap_replay_backend.hpp"  // --hal replay (issue #8)
 #endif
+#ifdef IRBL_HAVE_ROS
+#include "rosbag_backend.hpp"  // --hal replay --rosbag (ROS 1 builds only)
+#endif
 
 using namespace irbl;
 using hal::linux_backend::RtExecutive;
@@ -83,6 +86,10 @@ int main(int argc, char** argv) {
   std::string replay_lidar, replay_trajectory;  // --hal replay (issue #8)
   cli.add_option("--lidar", replay_lidar, "replay: MID-360 capture (pcap)");
   cli.add_option("--trajectory", replay_trajectory, "replay: ground-truth trajectory CSV (open-loop odometry)");
+#ifdef IRBL_HAVE_ROS
+  RosbagBackendOptions rosbag_opt;
+  add_rosbag_options(cli, rosbag_opt);
+#endif
   CLI11_PARSE(cli, argc, argv);
   const std::string identity = app::build_info_text("irbl-flight");
   if (version) {
@@ -111,6 +118,10 @@ int main(int argc, char** argv) {
     so.delta = fc.cell_params.delta;
     so.quadrotor = vehicle == "quadrotor";
     backend = make_sim_backend(so, clock, err);
+#ifdef IRBL_HAVE_ROS
+  } else if (hal_name == "replay" && !rosbag_opt.bag.empty()) {
+    backend = make_rosbag_backend(rosbag_opt, clock, err);
+#endif
 #ifdef IRBL_FLIGHT_HAS_PCAP_REPLAY
   } else if (hal_name == "replay") {
     PcapReplayOptions ro;

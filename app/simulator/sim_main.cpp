@@ -21,6 +21,9 @@
 #include "multi_robot_sim.hpp"
 #include "paper_tables.hpp"
 #include "table_runner.hpp"
+#ifdef IRBL_HAVE_ROS
+#include "sim_bag_recorder.hpp"  // app/ros: linked in only when ROS 1 is found
+#endif
 
 namespace fs = std::filesystem;
 using namespace irbl;
@@ -62,6 +65,7 @@ struct RunArgs {
   std::string vehicle = "quadrotor";
   double mpc_qv = std::nan("");
   double lookahead = std::nan("");
+  std::string bag;  ///< rosbag output (ROS builds only)
 };
 
 void add_run_options(CLI::App* c, RunArgs& a) {
@@ -87,6 +91,7 @@ void add_run_options(CLI::App* c, RunArgs& a) {
   c->add_option("--mpc-velocity-weight", a.mpc_qv, "MPC q_v on x, y, z (default: the core's)")->check(CLI::Range(0.0, 100.0));
   c->add_option("--waypoint-lookahead", a.lookahead, "moving-waypoint look-ahead on the A* path (m)")
       ->check(CLI::Range(0.1, 20.0));
+  c->add_option("--bag", a.bag, "also write a rosbag (odometry, clouds, Fig. 6 markers; needs a ROS build)");
 }
 
 std::string plot_script() {
@@ -160,6 +165,20 @@ int do_run(const RunArgs& a) {
   if (!err.empty()) {
     std::fprintf(stderr, "irbl-sim: %s\n", err.c_str());
     return 1;
+  }
+  std::unique_ptr<simulator::StepRecorder> bag;
+  if (!a.bag.empty()) {
+#ifdef IRBL_HAVE_ROS
+    bag = rosapp::make_sim_bag_recorder(a.bag, &err);
+    if (!bag) {
+      std::fprintf(stderr, "irbl-sim: %s\n", err.c_str());
+      return 1;
+    }
+    sim.set_recorder(bag.get());
+#else
+    std::fprintf(stderr, "irbl-sim: --bag needs a build with ROS 1 (toolchain/install-deps.sh --ros, reconfigure)\n");
+    return 2;
+#endif
   }
   std::vector<Vec3> goals;
   std::vector<double> deltas;
