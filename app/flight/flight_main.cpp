@@ -26,6 +26,9 @@
 #include "rt_alloc_counter.hpp"
 #include "sd_notify.hpp"  // issue 10
 #include "sim_backend.hpp"
+#ifdef IRBL_FLIGHT_HAS_LINUX_DRIVERS
+#include "linux_backend.hpp"  // --hal linux: Livox + UDP odometry + DroneCAN over SocketCAN
+#endif
 #ifdef IRBL_FLIGHT_HAS_PCAP_REPLAY
 #include "pcap_replay_backend.hpp"  // --hal replay (issue #8)
 #endif
@@ -88,8 +91,18 @@ int main(int argc, char** argv) {
   cli.add_option("--trajectory", replay_trajectory, "replay: ground-truth trajectory CSV (open-loop odometry)");
 #ifdef IRBL_HAVE_ROS
   RosbagBackendOptions rosbag_opt;
-  add_rosbag_options(cli, rosbag_opt);
+  add_rosbag_options(cli, rosbag_opt);  // registers --goal X,Y,Z (used by --hal linux too)
+  std::string& goal_text = rosbag_opt.goal;
+#else
+  std::string goal_text;
+  cli.add_option("--goal", goal_text, "linux: mission goal X,Y,Z in the odometry frame (m)");
 #endif
+  std::string odom_bind = "127.0.0.1";
+  int odom_port = 5600;
+  bool no_lidar_setup = false;
+  cli.add_option("--odom-bind", odom_bind, "linux: address the external odometry messages arrive on");
+  cli.add_option("--odom-port", odom_port, "linux: UDP port of the external odometry messages")->check(CLI::Range(1, 65535));
+  cli.add_flag("--no-lidar-setup", no_lidar_setup, "linux: the MID-360 is already configured and streaming to us");
   CLI11_PARSE(cli, argc, argv);
   const std::string identity = app::build_info_text("irbl-flight");
   if (version) {
@@ -118,6 +131,20 @@ int main(int argc, char** argv) {
     so.delta = fc.cell_params.delta;
     so.quadrotor = vehicle == "quadrotor";
     backend = make_sim_backend(so, clock, err);
+#ifdef IRBL_FLIGHT_HAS_LINUX_DRIVERS
+  } else if (hal_name == "linux") {
+    LinuxBackendOptions lo;
+    double gx = 0, gy = 0, gz = 0;
+    if (std::sscanf(goal_text.c_str(), "%lf,%lf,%lf", &gx, &gy, &gz) != 3) {
+      err = "--hal linux needs --goal X,Y,Z (got '" + goal_text + "')";
+    } else {
+      lo.goal = Vec3(gx, gy, gz);
+      lo.odom_bind = odom_bind;
+      lo.odom_port = odom_port;
+      lo.setup_lidar = !no_lidar_setup;
+      backend = make_linux_backend(lo, fc, clock, err);
+    }
+#endif
 #ifdef IRBL_HAVE_ROS
   } else if (hal_name == "replay" && !rosbag_opt.bag.empty()) {
     backend = make_rosbag_backend(rosbag_opt, clock, err);

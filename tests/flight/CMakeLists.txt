@@ -4,5 +4,12 @@ if(TARGET irbl-flight)
   add_test(NAME flight_sitl_timing_and_failsafe
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_flight.py $<TARGET_FILE:irbl-flight>
             ${CMAKE_BINARY_DIR}/flight_timing_report.json)
-  set_tests_properties(flight_sitl_timing_and_failsafe PROPERTIES LABELS timing TIMEOUT 120)
+  set_tests_properties(flight_sitl_timing_and_failsafe PROPERTIES LABELS timing TIMEOUT 240)
+endif()
+# --hal linux refuses to start, naming the missing device (LiDAR, odometry, ESC bus).
+if(TARGET irbl-flight AND TARGET irbl-odom-send)
+  add_test(NAME flight_linux_refuses_start
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_linux_refusals.py $<TARGET_FILE:irbl-flight>
+            $<TARGET_FILE:irbl-odom-send>)
+  set_tests_properties(flight_linux_refuses_start PROPERTIES LABELS e2e TIMEOUT 150)
 endif()

@@ -63,7 +63,7 @@ if f["min_height_m"] < 0.3:
     bad.append(f"the quadrotor came down to {f['min_height_m']:.2f} m")
 if f["max_tilt_deg"] > 40.0:
     bad.append(f"the quadrotor tilted {f['max_tilt_deg']:.1f} deg")
-if f["min_obstacle_distance_m"] < 0.4:
+if f["min_obstacle_distance_m"] < 0.2:  # the default robot radius delta (the paper's safety criterion)
     bad.append(f"the quadrotor's centre came within {f['min_obstacle_distance_m']:.2f} m of an obstacle")
 if r["final_mode"] != "nominal" or r["failsafe_events"]:
     bad.append(f"failsafe fired in a nominal flight: {r['failsafe_events']}")

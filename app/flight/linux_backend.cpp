@@ -1,0 +1,231 @@
+#include "linux_backend.hpp"
+
+#include <arpa/inet.h>
+
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+#include "irbl/hal/linux/dronecan_esc_bus.hpp"
+#include "irbl/hal/linux/livox_control_client.hpp"
+#include "irbl/hal/linux/livox_receiver.hpp"
+#include "irbl/hal/linux/socketcan_transport.hpp"
+#include "irbl/hal/linux/udp_odometry_source.hpp"
+#include "irbl/support/triple_buffer.hpp"
+
+namespace irbl::app {
+namespace {
+
+namespace lx = hal::linux_backend;
+
+bool parse_ipv4(const std::string& text, std::uint32_t& host_order) {
+  in_addr a{};
+  if (inet_pton(AF_INET, text.c_str(), &a) != 1) return false;
+  host_order = ntohl(a.s_addr);
+  return true;
+}
+
+/// One odometry reader per rate group, fed by the odometry thread.
+class OdometryFanout final : public hal::OdometrySource {
+ public:
+  bool poll(hal::OdometrySample& out) override {
+    if (!buf_.update()) return false;
+    out = buf_.read();
+    return true;
+  }
+  [[nodiscard]] std::int64_t last_sample_ns() const override { return last_ns_.load(std::memory_order_acquire); }
+  void publish(const hal::OdometrySample& s) {
+    buf_.write_slot() = s;
+    buf_.publish();
+    last_ns_.store(s.stamp_ns, std::memory_order_release);
+  }
+
+ private:
+  TripleBuffer<hal::OdometrySample> buf_;
+  std::atomic<std::int64_t> last_ns_{0};
+};
+
+/// The attitude group's view of the ESC bus: send() enqueues and then runs the bus's I/O cycle
+/// inline (the HAL's own non-blocking socket calls; see linux_backend.hpp for the measurement).
+class InlineEscBus final : public hal::EscBus {
+ public:
+  explicit InlineEscBus(hal::DroneCanEscBus& bus) : bus_(bus) {}
+  [[nodiscard]] hal::EscSendStatus send(const hal::EscCommand& cmd) override {
+    const hal::EscSendStatus st = bus_.send(cmd);
+    bus_.poll();
+    return st;
+  }
+  [[nodiscard]] hal::EscTelemetry telemetry(std::uint8_t motor) const override { return bus_.telemetry(motor); }
+
+ private:
+  hal::DroneCanEscBus& bus_;
+};
+
+class LinuxBackend final : public FlightBackend {
+ public:
+  LinuxBackend(const hal::Clock& clock, const LinuxBackendOptions& opt) : clock_(clock), opt_(opt) {}
+  ~LinuxBackend() override { stop(); }
+
+  bool init(const FlightConfig& fc, std::string& err) {
+    // ---- LiDAR: control client (configure the sensor), then the receiver -------------------------
+    std::uint32_t host_ip = 0, sensor_ip = 0;
+    if (!parse_ipv4(fc.lidar.host_ip, host_ip) || !parse_ipv4(fc.lidar.sensor_ip, sensor_ip)) {
+      err = "lidar.host_ip / lidar.sensor_ip: not an IPv4 address";
+      return false;
+    }
+    // Host ports are the LiDAR's ports + 1 (Livox SDK2 convention, fact sheet A1: 56301, 56401).
+    const auto host_point = static_cast<std::uint16_t>(fc.lidar.point_port + 1);
+    const auto host_imu = static_cast<std::uint16_t>(fc.lidar.imu_port + 1);
+    if (opt_.setup_lidar) {
+      lx::LivoxControlClient ctl;
+      lx::ControlPorts ports;
+      ports.lidar_cmd = static_cast<std::uint16_t>(fc.lidar.control_port);
+      ports.host_cmd = static_cast<std::uint16_t>(fc.lidar.control_port + 1);
+      std::string msg;
+      lx::ControlError e = ctl.open(host_ip, ports, &msg);
+      lx::DiscoveredSensor found;
+      if (e == lx::ControlError::kOk) e = ctl.discover(sensor_ip, 1000, found, &msg);
+      if (e == lx::ControlError::kOk) e = ctl.set_host(sensor_ip, host_ip, host_point, host_imu, 1000, &msg);
+      if (e == lx::ControlError::kOk) e = ctl.start_sampling(sensor_ip, 1000, &msg);
+      if (e != lx::ControlError::kOk) {
+        err = "LiDAR " + fc.lidar.sensor_ip + ": " + lx::to_string(e) + (msg.empty() ? "" : ": " + msg) +
+              " (check the cable, lidar.host_ip on the LiDAR port, or run irbl-flight --preflight)";
+        return false;
+      }
+    }
+    lx::LivoxReceiverConfig rc;
+    rc.host_ip = host_ip;
+    rc.sensor_ip = sensor_ip;
+    rc.point_port = host_point;
+    rc.imu_port = host_imu;
+    rc.crc = fc.lidar.require_crc ? hal::livox::CrcMode::kRequire : hal::livox::CrcMode::kAllowZero;
+    receiver_ = std::make_unique<lx::LivoxReceiver>();
+    if (std::string m; !receiver_->open(rc, clock_, &m)) {
+      err = "LiDAR receiver: " + m;
+      return false;
+    }
+
+    // ---- odometry: wait for the first accepted estimate (it places the global map) ------------
+    lx::UdpOdometryConfig oc;
+    oc.bind_ip = opt_.odom_bind;
+    oc.port = opt_.odom_port;
+    odom_ = std::make_unique<lx::UdpOdometrySource>(oc, clock_);
+    if (!odom_->open_error().empty()) {
+      err = "odometry: " + odom_->open_error();
+      return false;
+    }
+    hal::OdometrySample first;
+    const auto until = std::chrono::steady_clock::now() +
+                       std::chrono::milliseconds(static_cast<int>(opt_.first_odometry_timeout_s * 1000.0));
+    bool got = false;
+    while (!got && std::chrono::steady_clock::now() < until) {
+      got = odom_->poll(first);
+      if (!got) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    if (!got) {
+      err = "odometry: no valid message on " + opt_.odom_bind + ":" + std::to_string(opt_.odom_port) + " within " +
+            std::to_string(opt_.first_odometry_timeout_s) + " s (is the odometry process running?)";
+      return false;
+    }
+    for (auto& ch : fanout_) ch.publish(first);
+    mission_.start = first.position;
+    mission_.goal = opt_.goal;
+    mission_.global_map_origin = Vec3(0.5 * (first.position.x() + opt_.goal.x()) - 50.0,
+                                      0.5 * (first.position.y() + opt_.goal.y()) - 50.0, first.position.z() - 3.0);
+
+    // ---- ESC bus: DroneCAN over SocketCAN ------------------------------------------------------
+    if (!hal::SocketCanTransport::kernel_has_can()) {
+      err = "ESC bus " + fc.esc.interface + ": this kernel has no SocketCAN (PF_CAN unsupported)";
+      return false;
+    }
+    hal::DroneCanEscBusConfig bc;
+    bc.motor_count = static_cast<std::uint8_t>(fc.esc.motor_count);
+    bc.node_id = static_cast<std::uint8_t>(fc.esc.node_id);
+    std::array<hal::SocketCanFilter, 3> kf{};
+    {
+      hal::SocketCanTransport probe(fc.esc.interface.c_str(), {});
+      hal::DroneCanEscBus tmp(probe, bc);
+      const auto f = tmp.filters();
+      for (std::size_t i = 0; i < f.size(); ++i) kf[i] = {f[i].id, f[i].mask};
+    }
+    can_ = std::make_unique<hal::SocketCanTransport>(fc.esc.interface.c_str(), kf);
+    bus_ = std::make_unique<hal::DroneCanEscBus>(*can_, bc);
+    if (!bus_->start()) {
+      err = "ESC bus " + fc.esc.interface + ": cannot open (interface missing or down; errno " +
+            std::to_string(can_->last_errno()) + ")";
+      return false;
+    }
+    esc_ = std::make_unique<InlineEscBus>(*bus_);
+    return true;
+  }
+
+  [[nodiscard]] const char* name() const override { return "linux"; }
+  [[nodiscard]] const char* vehicle() const override { return "quadrotor"; }
+  [[nodiscard]] FlightMission mission() const override { return mission_; }
+  hal::LidarSource& lidar() override { return *receiver_; }
+  hal::OdometrySource& odometry(std::size_t reader) override { return fanout_.at(reader); }
+  hal::ImuSource* imu() override { return receiver_.get(); }
+  hal::EscBus* esc() override { return esc_.get(); }
+
+  void start() override {
+    if (running_.exchange(true)) return;
+    receiver_->start();
+    odom_thread_ = std::thread([this] {
+      hal::OdometrySample s;
+      while (running_.load(std::memory_order_relaxed)) {
+        while (odom_->poll(s)) {
+          for (auto& ch : fanout_) ch.publish(s);
+        }
+        if (odom_->fault() != hal::odometry_udp::OdometryFault::kNone) faults_.fetch_add(1, std::memory_order_relaxed);
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    });
+  }
+  void stop() override {
+    if (!running_.exchange(false)) return;
+    if (odom_thread_.joinable()) odom_thread_.join();
+    receiver_->stop();
+  }
+  void report(nlohmann::json& rep) const override {
+    const auto& rc = receiver_->counters();
+    const auto& pc = receiver_->decoder();
+    rep["lidar"] = {{"datagrams", rc.datagrams.load()},     {"foreign_sensor", rc.foreign_sensor.load()},
+                    {"truncated", rc.truncated.load()},     {"rejected", rc.rejected.load()},
+                    {"points", pc.points},                  {"bad_crc", pc.bad_crc},
+                    {"zero_crc", pc.zero_crc},              {"gaps", pc.gaps},
+                    {"imu_queue_full", rc.imu_queue_full.load()}};
+    const hal::EscBusStats es = bus_->stats();
+    rep["esc"] = {{"accepted", es.accepted},          {"sent", es.sent},
+                  {"confirmed", es.confirmed},        {"dropped_stale", es.dropped_stale},
+                  {"rejected_bus_down", es.rejected_bus_down}, {"status_received", es.status_received},
+                  {"bus_off_events", es.bus_off_events}};
+    rep["odometry_fault_polls"] = faults_.load();
+    rep["goal"] = {mission_.goal.x(), mission_.goal.y(), mission_.goal.z()};
+  }
+
+ private:
+  const hal::Clock& clock_;
+  LinuxBackendOptions opt_;
+  FlightMission mission_;
+  std::unique_ptr<lx::LivoxReceiver> receiver_;
+  std::unique_ptr<lx::UdpOdometrySource> odom_;
+  std::array<OdometryFanout, kOdometryReaders> fanout_;
+  std::unique_ptr<hal::SocketCanTransport> can_;
+  std::unique_ptr<hal::DroneCanEscBus> bus_;
+  std::unique_ptr<InlineEscBus> esc_;
+  std::thread odom_thread_;
+  std::atomic<bool> running_{false};
+  std::atomic<std::uint64_t> faults_{0};
+};
+
+}  // namespace
+
+std::unique_ptr<FlightBackend> make_linux_backend(const LinuxBackendOptions& opt, const FlightConfig& fc,
+                                                  const hal::Clock& clock, std::string& err) {
+  auto b = std::make_unique<LinuxBackend>(clock, opt);
+  if (!b->init(fc, err)) return nullptr;
+  return b;
+}
+
+}  // namespace irbl::app

@@ -1,0 +1,60 @@
+#!/usr/bin/env python3
+"""--hal linux refuses to start, with a clear reason, when a device is missing (issue 7/10: a
+sensor that does not answer is a typed refusal at init, never a half-started vehicle).
+
+Oracle: the reason printed names the device that is missing, checked step by step on loopback:
+  1. no --goal                          -> names --goal
+  2. MID-360 does not answer discovery  -> names the LiDAR and "no answer"
+  3. LiDAR preconfigured, no odometry   -> names the odometry port
+  4. odometry streaming (irbl-odom-send), and this kernel has no CAN (or no can0)
+                                        -> names the ESC bus
+Every run must exit with status 2 within its timeout, and must not crash."""
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+flight, odom_send = sys.argv[1], sys.argv[2]
+cfg_text = """
+[lidar]
+host_ip = "127.0.0.1"
+sensor_ip = "127.0.0.2"
+point_port = 46300
+imu_port = 46400
+control_port = 46100
+[esc]
+interface = "can9"
+"""
+bad = []
+with tempfile.TemporaryDirectory() as d:
+    cfg = os.path.join(d, "flight.toml")
+    open(cfg, "w").write(cfg_text)
+
+    def run(extra, expect, timeout=30):
+        p = subprocess.run([flight, "--hal", "linux", "--config", cfg, "--duration", "2"] + extra,
+                           capture_output=True, text=True, timeout=timeout)
+        err = p.stderr.strip().splitlines()
+        last = err[-1] if err else ""
+        print(f"{' '.join(extra) or '(no options)'} -> rc {p.returncode}: {last}")
+        if p.returncode != 2:
+            bad.append(f"{extra}: exit {p.returncode}, expected 2")
+        if not all(e.lower() in p.stderr.lower() for e in expect):
+            bad.append(f"{extra}: reason does not name {expect}: {last}")
+
+    run([], ["--goal"])
+    run(["--goal", "5,0,2"], ["LiDAR", "127.0.0.2", "answer"])
+    run(["--goal", "5,0,2", "--no-lidar-setup", "--odom-port", "46600"], ["odometry", "46600"])
+    sender = subprocess.Popen([odom_send, "--to", "127.0.0.1:46601", "--rate", "100", "--count", "2000"],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        time.sleep(0.3)
+        run(["--goal", "5,0,2", "--no-lidar-setup", "--odom-port", "46601"], ["ESC bus", "can9"])
+    finally:
+        sender.kill()
+        sender.wait()
+
+if bad:
+    print("FAIL: " + "; ".join(bad))
+    sys.exit(1)
+print("OK: every missing device refused the start with its name")
