@@ -20,7 +20,10 @@ class FakeSystemd {
  public:
   explicit FakeSystemd(bool abstract) {
     fd_ = socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    name_ = (abstract ? "@" : "/tmp/") + std::string("irbl-notify-") + std::to_string(getpid());
+    // Appended piecewise: GCC 12 at -O3 reports a false -Wrestrict for "literal" + std::string&&.
+    name_.assign(abstract ? "@" : "/tmp/");
+    name_.append("irbl-notify-");
+    name_.append(std::to_string(getpid()));
     sockaddr_un a{};
     a.sun_family = AF_UNIX;
     std::memcpy(a.sun_path, name_.data(), name_.size());
