@@ -64,6 +64,11 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS OFF)
 # newest one used is checked against this by scripts/check-packages.sh).
 set(IRBL_DEB_LIBC_MIN 2.36)  # not a cache entry: a stale cache must not keep an old minimum
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "libc6 (>= ${IRBL_DEB_LIBC_MIN}), libgcc-s1 (>= 3.0), libstdc++6 (>= 12)")
+# irbl-flight links libpcap where the pcap replay backend is built (--hal replay --lidar; the
+# host build: the cross sysroots carry no libpcap, so the ARM packages do not need it).
+if(TARGET irbl_hal_replay_pcap)
+  string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", libpcap0.8 (>= 1.5.1)")
+endif()
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "systemd")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${PROJECT_SOURCE_DIR}/deploy/conffiles)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)

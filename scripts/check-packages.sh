@@ -61,6 +61,7 @@ for deb in "${debs[@]}"; do
         libc.so.6|libm.so.6|libpthread.so.0|libdl.so.2|librt.so.1|ld-linux*) pkg=libc6 ;;
         libstdc++.so.6) pkg=libstdc++6 ;;
         libgcc_s.so.1) pkg=libgcc-s1 ;;
+        libpcap.so.0.8) pkg=libpcap0.8 ;;
         *) fail "$(basename "$f") needs $lib, which no Depends entry provides" ;;
       esac
       [[ ", $depends," == *", $pkg "* || ", $depends," == *", $pkg,"* ]] || fail "$(basename "$f") needs $lib but Depends lacks $pkg"
