@@ -57,6 +57,8 @@ class FlightBackend {
   [[nodiscard]] virtual bool finished() const { return false; }
   /// Test hook: the LiDAR goes silent from now on (the failsafe must notice). False if unsupported.
   virtual bool silence_lidar() { return false; }
+  /// Test hook: the ESCs stop reporting (a dead ESC bus). False if unsupported.
+  virtual bool silence_esc() { return false; }
   /// Backend-specific figures for the timing report (truth, drops, parser counters, ...).
   virtual void report(nlohmann::json& rep) const { (void)rep; }
 };

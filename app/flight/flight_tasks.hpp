@@ -180,11 +180,14 @@ struct AttitudeTask final : hal::linux_backend::RtTask {
   }
 
  private:
-  static std::int64_t oldest_esc_report(const hal::EscBus& esc) {
+  /// The oldest last report over the vehicle's motors; 0 while any of them never reported (the
+  /// monitor then counts its silence from arm()), so one dead ESC is a silent ESC.
+  std::int64_t oldest_esc_report(const hal::EscBus& esc) const {
     std::int64_t oldest = 0;
-    for (std::uint8_t m = 0; m < cap::kMaxMotors; ++m) {
-      const std::int64_t t = esc.telemetry(m).stamp_ns;
-      if (t == 0) continue;  // motor not present / never reported
+    const std::size_t n = std::min<std::size_t>(pipe.config().motors.count, cap::kMaxMotors);
+    for (std::size_t m = 0; m < n; ++m) {
+      const std::int64_t t = esc.telemetry(static_cast<std::uint8_t>(m)).stamp_ns;
+      if (t == 0) return 0;
       oldest = oldest == 0 ? t : std::min(oldest, t);
     }
     return oldest;

@@ -41,6 +41,11 @@ class SimBackend final : public FlightBackend {
   void command_reference(const pipeline::PositionReference& ref) override { sitl_->command(ref); }
   void start() override { sitl_->start(); }
   void stop() override { sitl_->stop(); }
+  bool silence_esc() override {
+    if (!quadrotor()) return false;
+    sitl_->stop_esc();
+    return true;
+  }
   bool silence_lidar() override {
     sitl_->stop_lidar();
     return true;

@@ -8,7 +8,8 @@ attitude and position groups at their budgets (generous, for a shared VM), every
 vehicle flew (truth from the physics thread, an independent oracle of the controller): it made
 progress towards the goal, stayed above the ground, level within a bound, and off the obstacles.
 
-Run 2, failsafe: the LiDAR is stopped at 5 s; the failsafe must fire for the silent LiDAR."""
+Run 2, failsafe: the LiDAR is stopped at 5 s; the failsafe must fire for the silent LiDAR.
+Run 3, failsafe: the ESCs stop reporting at 5 s; the failsafe must land for the silent ESCs."""
 import json
 import math
 import subprocess
@@ -76,6 +77,13 @@ if "lidar_silent" not in reasons:
     bad.append(f"failsafe did not fire for the silent LiDAR (events: {r2['failsafe_events']})")
 if r2["flight"]["min_height_m"] < -0.05:
     bad.append("the quadrotor went through the ground while landing")
+
+# ---- run 3: ESC telemetry silenced at 5 s -----------------------------------------------------------
+r3 = run(["--vehicle", "quadrotor", "--stop-esc-at", "5"], report.replace(".json", "_esc.json"))
+esc_events = [e for e in r3["failsafe_events"] if e["reason"] == "esc_silent"]
+print("esc failsafe events", r3["failsafe_events"])
+if not esc_events or esc_events[0]["mode"] != "land" or esc_events[0]["t_s"] < 5.0:
+    bad.append(f"failsafe did not land for the silent ESCs after 5 s (events: {r3['failsafe_events']})")
 
 if bad:
     print("FAIL: " + "; ".join(bad))
