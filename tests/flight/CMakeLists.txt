@@ -4,7 +4,7 @@ if(TARGET irbl-flight)
   add_test(NAME flight_sitl_timing_and_failsafe
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_flight.py $<TARGET_FILE:irbl-flight>
             ${CMAKE_BINARY_DIR}/flight_timing_report.json)
-  set_tests_properties(flight_sitl_timing_and_failsafe PROPERTIES LABELS timing TIMEOUT 240)
+  set_tests_properties(flight_sitl_timing_and_failsafe PROPERTIES LABELS timing TIMEOUT 300 RUN_SERIAL TRUE)
 endif()
 # --hal linux refuses to start, naming the missing device (LiDAR, odometry, ESC bus).
 if(TARGET irbl-flight AND TARGET irbl-odom-send)

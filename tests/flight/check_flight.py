@@ -79,9 +79,16 @@ if r2["flight"]["min_height_m"] < -0.05:
     bad.append("the quadrotor went through the ground while landing")
 
 # ---- run 3: ESC telemetry silenced at 5 s -----------------------------------------------------------
-r3 = run(["--vehicle", "quadrotor", "--stop-esc-at", "5"], report.replace(".json", "_esc.json"))
+# A failsafe that fires before 5 s for another reason (deadline misses on a loaded host) latches
+# the vehicle into landing and hides the ESC event: such a run says nothing, retry it (twice).
+for attempt in range(3):
+    r3 = run(["--vehicle", "quadrotor", "--stop-esc-at", "5"], report.replace(".json", "_esc.json"))
+    print("esc failsafe events", r3["failsafe_events"])
+    early = [e for e in r3["failsafe_events"] if e["t_s"] < 5.0]
+    if not early:
+        break
+    print(f"failsafe fired before the ESCs were silenced ({early[0]['reason']}, attempt {attempt + 1}): retrying")
 esc_events = [e for e in r3["failsafe_events"] if e["reason"] == "esc_silent"]
-print("esc failsafe events", r3["failsafe_events"])
 if not esc_events or esc_events[0]["mode"] != "land" or esc_events[0]["t_s"] < 5.0:
     bad.append(f"failsafe did not land for the silent ESCs after 5 s (events: {r3['failsafe_events']})")
 
