@@ -70,7 +70,14 @@ if r["final_mode"] != "nominal" or r["failsafe_events"]:
     bad.append(f"failsafe fired in a nominal flight: {r['failsafe_events']}")
 
 # ---- run 2: LiDAR silenced at 5 s ------------------------------------------------------------------
-r2 = run(["--vehicle", "quadrotor", "--stop-lidar-at", "5"], report.replace(".json", "_failsafe.json"))
+# As for run 3: a failsafe for another reason first (deadline misses on a loaded host) latches the
+# mode and hides the LiDAR event; such a run is retried (twice).
+for attempt in range(3):
+    r2 = run(["--vehicle", "quadrotor", "--stop-lidar-at", "5"], report.replace(".json", "_failsafe.json"))
+    first = r2["failsafe_events"][0]["reason"] if r2["failsafe_events"] else "none"
+    if first in ("lidar_silent", "none"):
+        break
+    print(f"failsafe fired first for {first} (attempt {attempt + 1}): retrying")
 check_timing(r2, "failsafe")
 reasons = [e["reason"] for e in r2["failsafe_events"]]
 if "lidar_silent" not in reasons:

@@ -55,14 +55,16 @@ inline map::ReplanConfig default_replan() {
   return r;
 }
 
-/// Moving waypoint for flight: look ahead along the path as far as the sensing ball allows
-/// (r_s). The waypoint is p-bar's target (eq. 7), so the look-ahead sets how far ahead c_B sits
-/// and hence the cruise speed: measured on the N = 10 crossing (full FoV, delta 0.2 m), 2 m gave
-/// v-bar 0.75 m/s, 3.5 m 1.2 m/s and 5 m 1.55 m/s (paper: 1.67) with the same d_min margin.
+/// Moving waypoint for flight. The waypoint is p-bar's target (eq. 7), so the look-ahead sets how
+/// far ahead c_B sits and hence the cruise speed: measured on the N = 10 crossing (full FoV,
+/// delta 0.2 m), 2 m gave v-bar 0.75 m/s, 3.5 m 1.2 m/s and 5 m (= r_s) 1.55 m/s (paper: 1.67)
+/// with the same d_min margin. But with 5 m the real-time quadrotor SITL in the forest once came
+/// within 0.11 m of a trunk (6 runs; 2 m: >= 0.46 m), so flight keeps 2 m until that is
+/// understood; irbl-sim --waypoint-lookahead 5 reproduces the faster tables.
 inline map::WaypointConfig default_waypoint() {
   map::WaypointConfig w;
-  w.lookahead = 5.0;
-  w.corner_lookahead = 0.0;  // off: capping at corners did worse in the forest demo (2/5 vs 3/5)
+  w.lookahead = 2.0;
+  w.corner_lookahead = 0.0;  // off: with a 5 m look-ahead, capping at corners did worse in the forest demo
   w.r_s = 5.0;
   return w;
 }
