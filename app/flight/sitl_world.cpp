@@ -71,11 +71,12 @@ SitlWorld::~SitlWorld() { stop(); }
 void SitlWorld::start() {
   if (running_.exchange(true)) return;
   physics_ = std::thread([this] { physics_main(); });
-  // The physics thread stands in for the IMU and ESC hardware: it must not be starved by the RT
-  // groups or a loaded machine (a 50 ms stall reads as a silent IMU). SCHED_FIFO above the
-  // attitude group when permitted; otherwise normal priority (reported).
+  // The physics thread stands in for the IMU and ESC hardware: it must not be starved by a loaded
+  // machine (a 50 ms stall reads as a silent IMU), nor preempt the flight code it simulates (at
+  // priority 95 it added 2 ms spikes to the attitude group's run time). SCHED_FIFO at the lowest
+  // RT priority when permitted: above every normal thread, below every rate group.
   sched_param sp{};
-  sp.sched_priority = std::min(sched_get_priority_max(SCHED_FIFO), 95);
+  sp.sched_priority = sched_get_priority_min(SCHED_FIFO);
   physics_rt_ = pthread_setschedparam(physics_.native_handle(), SCHED_FIFO, &sp) == 0;
   lidar_thread_ = std::thread([this] { lidar_main(); });
 }
@@ -151,6 +152,14 @@ void SitlWorld::step_quadrotor(double dt, std::int64_t now) {
   const std::size_t n = quad_.params().geometry.count;
   const Vec3 v_before = quad_.state().v;
   (void)quad_.step(dt, std::span<const double>(motor_cmd_.data(), n));
+  // Ground contact (the model has none): a vehicle at or below the ground rests on it.
+  if (world_.ground_enabled() && quad_.state().p.z() < world_.ground_z()) {
+    control::QuadrotorState g = quad_.state();
+    g.p.z() = world_.ground_z();
+    g.v = Vec3::Zero();
+    g.w = Vec3::Zero();
+    quad_.reset(g);
+  }
   const control::QuadrotorState& x = quad_.state();
   truth_.p = x.p;
   truth_.v = x.v;
