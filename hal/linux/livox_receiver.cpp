@@ -11,6 +11,8 @@
 #include <cerrno>
 #include <cstring>
 
+#include "irbl/hal/livox/imu_sample.hpp"
+
 namespace irbl::hal::linux_backend {
 
 struct LivoxReceiver::Batch {
@@ -103,10 +105,7 @@ void LivoxReceiver::handle(const std::uint8_t* data, std::size_t len, std::uint3
   }
   if (pkt_->is_imu()) {
     assembler_->add_imu(pkt_->imu);
-    ImuSample s;
-    s.stamp_ns = pkt_->imu.t_ns + assembler_->time_offset();
-    s.gyro = Vec3(pkt_->imu.gyro[0], pkt_->imu.gyro[1], pkt_->imu.gyro[2]);
-    s.accel = Vec3(pkt_->imu.accel[0], pkt_->imu.accel[1], pkt_->imu.accel[2]);
+    const ImuSample s = livox::to_imu_sample(pkt_->imu, assembler_->time_offset());
     if (imu_.try_push(s) != ContainerStatus::kOk) counters_.imu_queue_full.fetch_add(1, std::memory_order_relaxed);
     last_imu_ns_.store(s.stamp_ns, std::memory_order_release);
   } else {

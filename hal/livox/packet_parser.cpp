@@ -18,32 +18,32 @@ inline std::int64_t point_time(std::int64_t t0, std::int64_t interval_ns, std::u
   return t0 + (static_cast<std::int64_t>(i) * interval_ns) / static_cast<std::int64_t>(n);
 }
 
-void decode_cartesian_high(const std::uint8_t* d, const PacketHeader& h, Point* out) {
+// Types 1 and 2 differ only in the coordinate width and unit: int32 mm (14 bytes a point) or
+// int16 cm (8 bytes); reflectivity and tag follow the three coordinates (A3).
+template <std::size_t kStride, typename ReadCoord>
+void decode_cartesian(const std::uint8_t* d, const PacketHeader& h, Point* out, ReadCoord read, float unit) {
+  constexpr std::size_t kWidth = (kStride - 2) / 3;
   const std::int64_t t0 = static_cast<std::int64_t>(h.timestamp_ns);
   const std::int64_t dt = static_cast<std::int64_t>(h.time_interval) * kTimeIntervalUnitNs;
-  for (std::uint32_t i = 0; i < h.dot_num; ++i, d += kCartesianHighSize) {
+  for (std::uint32_t i = 0; i < h.dot_num; ++i, d += kStride) {
     Point& p = out[i];
-    p.x = static_cast<float>(le::i32(d)) * kMm;
-    p.y = static_cast<float>(le::i32(d + 4)) * kMm;
-    p.z = static_cast<float>(le::i32(d + 8)) * kMm;
-    p.reflectivity = d[12];
-    p.tag = d[13];
+    p.x = static_cast<float>(read(d)) * unit;
+    p.y = static_cast<float>(read(d + kWidth)) * unit;
+    p.z = static_cast<float>(read(d + 2 * kWidth)) * unit;
+    p.reflectivity = d[3 * kWidth];
+    p.tag = d[3 * kWidth + 1];
     p.t_ns = point_time(t0, dt, i, h.dot_num);
   }
 }
 
+void decode_cartesian_high(const std::uint8_t* d, const PacketHeader& h, Point* out) {
+  static_assert(kCartesianHighSize == 14);
+  decode_cartesian<kCartesianHighSize>(d, h, out, [](const std::uint8_t* b) { return le::i32(b); }, kMm);
+}
+
 void decode_cartesian_low(const std::uint8_t* d, const PacketHeader& h, Point* out) {
-  const std::int64_t t0 = static_cast<std::int64_t>(h.timestamp_ns);
-  const std::int64_t dt = static_cast<std::int64_t>(h.time_interval) * kTimeIntervalUnitNs;
-  for (std::uint32_t i = 0; i < h.dot_num; ++i, d += kCartesianLowSize) {
-    Point& p = out[i];
-    p.x = static_cast<float>(le::i16(d)) * kCm;
-    p.y = static_cast<float>(le::i16(d + 2)) * kCm;
-    p.z = static_cast<float>(le::i16(d + 4)) * kCm;
-    p.reflectivity = d[6];
-    p.tag = d[7];
-    p.t_ns = point_time(t0, dt, i, h.dot_num);
-  }
+  static_assert(kCartesianLowSize == 8);
+  decode_cartesian<kCartesianLowSize>(d, h, out, [](const std::uint8_t* b) { return le::i16(b); }, kCm);
 }
 
 // A3: theta is the zenith angle (from +z), phi the azimuth (from +x towards +y).

@@ -1,5 +1,6 @@
 #include "irbl/hal/replay/livox_pcap_replay.hpp"
 
+#include "irbl/hal/livox/imu_sample.hpp"
 #include "irbl/hal/replay/udp_frame.hpp"
 
 namespace irbl::hal::replay {
@@ -59,10 +60,7 @@ void LivoxPcapReplay::handle(std::int64_t stamp_ns, std::span<const std::uint8_t
   }
   if (pkt_->is_imu()) {
     assembler_->add_imu(pkt_->imu);
-    ImuSample s;
-    s.stamp_ns = pkt_->imu.t_ns + assembler_->time_offset();
-    s.gyro = Vec3(pkt_->imu.gyro[0], pkt_->imu.gyro[1], pkt_->imu.gyro[2]);
-    s.accel = Vec3(pkt_->imu.accel[0], pkt_->imu.accel[1], pkt_->imu.accel[2]);
+    const ImuSample s = livox::to_imu_sample(pkt_->imu, assembler_->time_offset());
     if (imu_.full()) ++counters_.imu_overflow;
     imu_.push_overwrite(s);
     last_imu_ns_.store(s.stamp_ns, std::memory_order_release);

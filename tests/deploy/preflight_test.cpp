@@ -63,14 +63,12 @@ TEST(LivoxDiscovery, AckAcceptedAndEveryCorruptionRejected) {
   ASSERT_EQ(livox::parse_discovery_ack(f, ack), livox::AckError::kOk);
   EXPECT_EQ(ack.seq, 7u);
   EXPECT_EQ(ack.data_len, 24u);
-  // Any single flipped bit anywhere is caught (a CRC field, a checked field or the length).
+  // Any single flipped bit anywhere is caught (a CRC field, a checked field or the length; the
+  // reserved bytes 12..17 are covered by the header CRC).
   for (std::size_t byte = 0; byte < f.size(); ++byte) {
     for (int bit = 0; bit < 8; ++bit) {
       std::vector<std::uint8_t> g = f;
       g[byte] = static_cast<std::uint8_t>(g[byte] ^ (1u << bit));
-      if (byte >= 12 && byte < 18) {
-        // reserved bytes are covered by the header CRC
-      }
       EXPECT_NE(livox::parse_discovery_ack(g, ack), livox::AckError::kOk) << "byte " << byte << " bit " << bit;
     }
   }

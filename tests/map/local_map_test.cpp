@@ -255,6 +255,51 @@ TEST(LocalMap, BallAndBoxQueriesMatchBruteForce) {
     const auto rb = m->query_occupied_box(lo, hi, box_out);
     EXPECT_EQ(rb.found, allb.size());
     EXPECT_EQ(sorted_distances(box_out, c), sorted_distances(allb, c));
+    // Box over capacity: the nearest 32 to the box centre.
+    StaticVector<Vec3, 32> small_box;
+    const auto rbs = m->query_occupied_box(lo, hi, small_box);
+    EXPECT_EQ(rbs.found, allb.size());
+    if (allb.size() > 32) {
+      const Vec3 mid = 0.5 * (lo + hi);
+      const std::vector<double> want = sorted_distances(allb, mid);
+      const std::vector<double> got = sorted_distances(small_box, mid);
+      ASSERT_EQ(got.size(), 32u);
+      for (std::size_t i = 0; i < 32; ++i) EXPECT_NEAR(got[i], want[i], 1e-12);
+    }
+  }
+}
+
+// Regions larger than the window, from off-grid centres, after the window rolled so the ring
+// wraps: the first and last world blocks of a range share storage and each keeps its own voxels.
+TEST(LocalMap, WindowSizedQueriesOverWrappedRingMatchBruteForce) {
+  auto m = std::make_unique<SmallMap>(cfg());
+  std::mt19937 rng(21);
+  for (int s = 0; s < 6; ++s) {
+    const Vec3 o(0.37 * s, 0.23 * s, 0.05 * s);
+    (void)m->recenter(o);
+    (void)m->insert_scan(o, random_scan(rng, o, 1500));
+  }
+  std::uniform_real_distribution<double> u(-0.2, 0.2);
+  for (int q = 0; q < 20; ++q) {
+    const Vec3 c = Vec3(1.85, 1.15, 0.25) + Vec3(u(rng), u(rng), u(rng));
+    for (const double radius : {2.0, 5.0}) {
+      const auto in_ball = [&](const Vec3& p) { return (p - c).squaredNorm() <= radius * radius; };
+      const std::vector<Vec3> all = brute_occupied(*m, in_ball);
+      StaticVector<Vec3, 4096> out;
+      const auto r = m->query_occupied(c, radius, out);
+      ASSERT_EQ(r.found, all.size());
+      EXPECT_EQ(sorted_distances(out, c), sorted_distances(all, c));
+      StaticVector<Vec3, 100> few;
+      const auto rf = m->query_occupied(c, radius, few);
+      ASSERT_EQ(rf.found, all.size());
+      if (all.size() > 100) {
+        EXPECT_EQ(rf.status, MapStatus::kTruncated);
+        const std::vector<double> want = sorted_distances(all, c);
+        const std::vector<double> got = sorted_distances(few, c);
+        ASSERT_EQ(got.size(), 100u);
+        for (std::size_t i = 0; i < 100; ++i) EXPECT_NEAR(got[i], want[i], 1e-12);
+      }
+    }
   }
 }
 

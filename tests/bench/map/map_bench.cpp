@@ -151,8 +151,11 @@ void BM_AStarMostlyUnknown(benchmark::State& state) { run_astar(state, false); }
 BENCHMARK(BM_AStar)->Arg(100)->Arg(120)->Arg(150)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_AStarMostlyUnknown)->Arg(100)->Arg(150)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
-// Occupied voxel centres within 10 m of the robot in a local map built from 5 forest scans.
+// Occupied voxel centres within R of the robot in a local map built from 5 forest scans. The
+// issue's figure is R = 10 m (over kMaxObstaclePoints: nearest-M selection); the pipeline asks for
+// r_s + delta = 5.2 m every scan. Argument: R in dm.
 void BM_BoxQuery(benchmark::State& state) {
+  const double radius = static_cast<double>(state.range(0)) / 10.0;
   LocalMapConfig c;
   c.max_range = kMaxRange;
   auto map = std::make_unique<LocalMap<>>(c);
@@ -165,14 +168,14 @@ void BM_BoxQuery(benchmark::State& state) {
   auto out = std::make_unique<irbl::StaticVector<Vec3, irbl::cap::kMaxObstaclePoints>>();
   QueryResult q;
   for (auto _ : state) {
-    q = map->query_occupied(kSensor, 10.0, *out);
+    q = map->query_occupied(kSensor, radius, *out);
     benchmark::DoNotOptimize(out->data());
   }
   state.counters["found"] = static_cast<double>(q.found);
   state.counters["returned"] = static_cast<double>(out->size());
   state.counters["occupied_total"] = static_cast<double>(map->occupied_count());
 }
-BENCHMARK(BM_BoxQuery)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_BoxQuery)->Arg(100)->Arg(52)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 // Folding a full default local map into the global map (the per-update cost of the accumulation).
 void BM_GlobalAccumulate(benchmark::State& state) {

@@ -22,6 +22,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 
 #include "irbl/config/capacities.hpp"
@@ -106,6 +107,7 @@ class LocalMap {
     std::fill(values_.begin(), values_.end(), kUnknownLogOdds);
     std::fill(stamps_.begin(), stamps_.end(), std::uint8_t{0});
     std::fill(block_mask_.begin(), block_mask_.end(), std::uint64_t{0});
+    std::fill(row_mask_.begin(), row_mask_.end(), std::uint64_t{0});
     occupied_total_ = 0;
     scan_id_ = 0;
   }
@@ -259,6 +261,7 @@ class LocalMap {
   static constexpr std::size_t kBX = NX / kEdge;
   static constexpr std::size_t kBY = NY / kEdge;
   static constexpr std::size_t kBZ = NZ / kEdge;
+  static constexpr std::size_t kRowWords = (kBX + 63) / 64;
 
   static std::size_t slot(std::int32_t k, std::size_t n) {
     return static_cast<std::size_t>(detail::pos_mod(k, static_cast<std::int32_t>(n)));
@@ -271,6 +274,12 @@ class LocalMap {
     const std::size_t block = sx / kEdge + kBX * (sy / kEdge + kBY * (sz / kEdge));
     const std::size_t bit = sx % kEdge + kEdge * (sy % kEdge + kEdge * (sz % kEdge));
     block_mask_[block] ^= std::uint64_t{1} << bit;
+    // Row summary: bit sx / kEdge of row (sy / kEdge, sz / kEdge) says "this block holds an occupied
+    // voxel", so the query skips empty blocks without touching the 300 KB block-mask array.
+    const std::size_t bx = sx / kEdge;
+    std::uint64_t& word = row_mask_[(block / kBX) * kRowWords + bx / 64];
+    const std::uint64_t row_bit = std::uint64_t{1} << (bx % 64);
+    word = block_mask_[block] != 0 ? (word | row_bit) : (word & ~row_bit);
   }
 
   Return classify(const Vec3& o, const Vec3& p, std::span<const NeighbourSphere> exclude) const {
@@ -372,6 +381,7 @@ class LocalMap {
   void clear_all_values() {
     std::fill(values_.begin(), values_.end(), kUnknownLogOdds);
     std::fill(block_mask_.begin(), block_mask_.end(), std::uint64_t{0});
+    std::fill(row_mask_.begin(), row_mask_.end(), std::uint64_t{0});
     occupied_total_ = 0;
   }
 
@@ -392,9 +402,14 @@ class LocalMap {
     }
   }
 
-  /// Shared by the ball (r2 >= 0: centre distance^2 <= r2) and box (r2 < 0) queries. Keeps a
-  /// max-heap on distance to `ref` once `out` is full; blocks that cannot beat the heap top are
-  /// skipped, as are blocks with no occupied voxel.
+  /// Shared by the ball (r2 >= 0: centre distance^2 <= r2) and box (r2 < 0) queries.
+  ///
+  /// Selection of the nearest M without a heap over all of them: pass 1 visits every occupied
+  /// voxel of the region (empty blocks skipped through the row summary, blocks beyond the ball
+  /// culled), fills `out` while it has room and bins every distance^2 into a histogram. When all
+  /// fit, that is the answer. Otherwise the histogram gives the boundary bin: pass 2 keeps every
+  /// voxel of the nearer bins and, in the slots left, the nearest of the boundary bin by a small
+  /// max-heap over those slots only. Exact nearest-M; no voxel of a nearer bin is ever dropped.
   template <std::size_t M>
   QueryResult query_region(const Vec3& lo, const Vec3& hi, const Vec3& ref, double r2,
                            StaticVector<Vec3, M>& out) const {
@@ -412,22 +427,14 @@ class LocalMap {
         std::min(static_cast<std::int32_t>(std::floor(hi.y() * inv_res_ - 0.5)), min_[1] + static_cast<std::int32_t>(NY) - 1),
         std::min(static_cast<std::int32_t>(std::floor(hi.z() * inv_res_ - 0.5)), min_[2] + static_cast<std::int32_t>(NZ) - 1)};
     QueryResult qr;
-    bool truncated = false;
     if (a0[0] > a1[0] || a0[1] > a1[1] || a0[2] > a1[2]) return qr;
-    const auto farther = [&ref](const Vec3& p, const Vec3& q) {
-      return (p - ref).squaredNorm() < (q - ref).squaredNorm();
-    };
     constexpr auto E = static_cast<std::int32_t>(kEdge);
     const double block_len = res * static_cast<double>(kEdge);
     std::array<std::int32_t, 3> b0{};
     std::array<std::int32_t, 3> b1{};
-    std::array<std::int32_t, 3> cb{};
-    std::int32_t shells = 0;
     for (std::size_t ax = 0; ax < 3; ++ax) {
       b0[ax] = detail::floor_div(a0[ax], E);
       b1[ax] = detail::floor_div(a1[ax], E);
-      cb[ax] = std::clamp(static_cast<std::int32_t>(std::floor(ref[static_cast<Eigen::Index>(ax)] / block_len)), b0[ax], b1[ax]);
-      shells = std::max({shells, cb[ax] - b0[ax], b1[ax] - cb[ax]});
     }
     // Storage block of each world block of the range (no modulo in the block loop). The range lies
     // in the window, so it spans at most kB + 1 blocks per axis.
@@ -437,68 +444,114 @@ class LocalMap {
     for (std::int32_t b = b0[0]; b <= b1[0]; ++b) tx[static_cast<std::size_t>(b - b0[0])] = slot(b * E, NX) / kEdge;
     for (std::int32_t b = b0[1]; b <= b1[1]; ++b) ty[static_cast<std::size_t>(b - b0[1])] = slot(b * E, NY) / kEdge;
     for (std::int32_t b = b0[2]; b <= b1[2]; ++b) tz[static_cast<std::size_t>(b - b0[2])] = slot(b * E, NZ) / kEdge;
-    const auto visit_block = [&](std::int32_t bx, std::int32_t by, std::int32_t bz) {
-      // An aligned world block maps to kEdge consecutive slots per axis (N is a multiple of kEdge).
-      const std::size_t sb = tx[static_cast<std::size_t>(bx - b0[0])] +
-                             kBX * (ty[static_cast<std::size_t>(by - b0[1])] + kBY * tz[static_cast<std::size_t>(bz - b0[2])]);
-      std::uint64_t mask = block_mask_[sb];
-      if (mask == 0) return;
-      // Lower bound of the distance from ref to any centre of this world block.
-      const Vec3 bmin(static_cast<double>(bx) * block_len, static_cast<double>(by) * block_len,
-                      static_cast<double>(bz) * block_len);
-      const Vec3 bmax = bmin + Vec3::Constant(block_len);
-      const double gap2 = (bmin - ref).cwiseMax(ref - bmax).cwiseMax(0.0).squaredNorm();
-      if (r2 >= 0.0 && gap2 > r2) return;
-      if (out.full() && gap2 >= (out.front() - ref).squaredNorm()) {
-        truncated = true;  // the block may hold farther voxels of the region
-        return;
-      }
-      // Occupied voxels only: bit i + 4 j + 16 k is the voxel (bx*4 + i, by*4 + j, bz*4 + k) (the
-      // slot of a key within an aligned block is its offset in the block). Keys outside [a0, a1]
-      // (outside the region or the window) are skipped.
-      while (mask != 0) {
-        const int bit = std::countr_zero(mask);
-        mask &= mask - 1;
-        const std::int32_t x = bx * E + (bit & 3), y = by * E + ((bit >> 2) & 3), z = bz * E + (bit >> 4);
-        if (x < a0[0] || x > a1[0] || y < a0[1] || y > a1[1] || z < a0[2] || z > a1[2]) continue;
-        const Vec3 c = center_of(VoxelKey{x, y, z}, res);
-        const double d2 = (c - ref).squaredNorm();
-        if (r2 >= 0.0 && d2 > r2) continue;
-        ++qr.found;
-        if (!out.full()) {
-          (void)out.push_back(c);
-          if (out.full()) std::make_heap(out.begin(), out.end(), farther);
-        } else if (d2 < (out.front() - ref).squaredNorm()) {
-          replace_top(out.data(), M, ref, c, d2);
+
+    // Calls f(centre, d2) for every occupied voxel centre of the region with d2 <= limit2 (r2 for
+    // the ball, +inf for the box). Blocks are found from the set bits of each row's summary (ring
+    // order: storage block sx is world block b0 + (sx - tx[0]) mod kBX), and culled when their
+    // nearest point is beyond limit2.
+    const std::int32_t span_x = b1[0] - b0[0];  // <= kBX: the first and last may share storage
+    const auto for_each_occupied = [&](double limit2, auto&& f) {
+      const auto visit = [&](std::int32_t bx, std::int32_t by, std::int32_t bz, std::uint64_t mask) {
+        const Vec3 bmin(static_cast<double>(bx) * block_len, static_cast<double>(by) * block_len,
+                        static_cast<double>(bz) * block_len);
+        const Vec3 bmax = bmin + Vec3::Constant(block_len);
+        if ((bmin - ref).cwiseMax(ref - bmax).cwiseMax(0.0).squaredNorm() > limit2) return;
+        // Bit i + 4 j + 16 k is the voxel (bx*4 + i, by*4 + j, bz*4 + k) (the slot of a key within
+        // an aligned block is its offset in the block). Keys outside [a0, a1] (outside the region
+        // or the window) are masked off; distance^2 is a sum of three per-axis table entries.
+        const std::array<std::int32_t, 3> base{bx * E, by * E, bz * E};
+        std::array<std::array<double, kEdge>, 3> d2_axis{};
+        std::array<unsigned, 3> in_range{};  // per axis: bit i set when base + i is in [a0, a1]
+        for (std::size_t ax = 0; ax < 3; ++ax) {
+          for (std::int32_t i = 0; i < E; ++i) {
+            const std::int32_t k = base[ax] + i;
+            const double d = (static_cast<double>(k) + 0.5) * res - ref[static_cast<Eigen::Index>(ax)];
+            d2_axis[ax][static_cast<std::size_t>(i)] = d * d;
+            if (k >= a0[ax] && k <= a1[ax]) in_range[ax] |= 1U << i;
+          }
         }
-      }
-    };
-    // Blocks in shells of growing Chebyshev distance from ref's block: near voxels fill the heap
-    // first, and once it is full the remaining shells (all farther than the heap top) are skipped.
-    for (std::int32_t sh = 0; sh <= shells; ++sh) {
-      if (sh >= 2 && out.full()) {
-        const double inner = static_cast<double>(sh - 1) * block_len;
-        if (inner * inner >= (out.front() - ref).squaredNorm()) {
-          truncated = true;
-          break;
+        if ((in_range[0] & in_range[1] & in_range[2]) != 0xFU) {  // a block on the region's edge
+          std::uint64_t keep = 0;
+          for (unsigned bit = 0; bit < 64; ++bit) {
+            if (((in_range[0] >> (bit & 3U)) & (in_range[1] >> ((bit >> 2) & 3U)) & (in_range[2] >> (bit >> 4))) & 1U) {
+              keep |= std::uint64_t{1} << bit;
+            }
+          }
+          mask &= keep;
         }
-      }
-      for (std::int32_t dz = -sh; dz <= sh; ++dz) {
-        const std::int32_t bz = cb[2] + dz;
-        if (bz < b0[2] || bz > b1[2]) continue;
-        for (std::int32_t dy = -sh; dy <= sh; ++dy) {
-          const std::int32_t by = cb[1] + dy;
-          if (by < b0[1] || by > b1[1]) continue;
-          const bool face = dz == -sh || dz == sh || dy == -sh || dy == sh;
-          for (std::int32_t dx = -sh; dx <= sh; dx += (face || sh == 0) ? 1 : 2 * sh) {
-            const std::int32_t bx = cb[0] + dx;
-            if (bx < b0[0] || bx > b1[0]) continue;
-            visit_block(bx, by, bz);
+        while (mask != 0) {
+          const auto bit = static_cast<unsigned>(std::countr_zero(mask));
+          mask &= mask - 1;
+          const double d2 = d2_axis[0][bit & 3U] + d2_axis[1][(bit >> 2) & 3U] + d2_axis[2][bit >> 4];
+          if (d2 > limit2) continue;
+          f(VoxelKey{base[0] + static_cast<std::int32_t>(bit & 3U), base[1] + static_cast<std::int32_t>((bit >> 2) & 3U),
+                     base[2] + static_cast<std::int32_t>(bit >> 4)},
+            d2);
+        }
+      };
+      for (std::int32_t bz = b0[2]; bz <= b1[2]; ++bz) {
+        for (std::int32_t by = b0[1]; by <= b1[1]; ++by) {
+          const std::size_t row = ty[static_cast<std::size_t>(by - b0[1])] + kBY * tz[static_cast<std::size_t>(bz - b0[2])];
+          for (std::size_t w = 0; w < kRowWords; ++w) {
+            std::uint64_t bits = row_mask_[row * kRowWords + w];
+            while (bits != 0) {
+              const std::size_t sx = 64 * w + static_cast<std::size_t>(std::countr_zero(bits));
+              bits &= bits - 1;
+              const auto off = static_cast<std::int32_t>((sx + kBX - tx[0]) % kBX);
+              if (off > span_x) continue;
+              const std::uint64_t mask = block_mask_[sx + kBX * row];
+              visit(b0[0] + off, by, bz, mask);
+              if (off == 0 && span_x == static_cast<std::int32_t>(kBX)) visit(b0[0] + span_x, by, bz, mask);
+            }
           }
         }
       }
-    }
-    if (truncated || qr.found > M) qr.status = MapStatus::kTruncated;
+    };
+
+    // Histogram of distance^2 over [0, max_d2]: the box's corners bound it for box queries.
+    constexpr std::size_t kBins = 1024;
+    const double max_d2 = r2 >= 0.0 ? r2 : 0.25 * (hi - lo).squaredNorm();
+    const double bin_scale = max_d2 > 0.0 ? static_cast<double>(kBins) / max_d2 : 0.0;
+    const auto bin_of = [&](double d2) {
+      return std::min(kBins - 1, static_cast<std::size_t>(d2 * bin_scale));
+    };
+    std::array<std::uint32_t, kBins> hist{};
+    const double limit2 = r2 >= 0.0 ? r2 : std::numeric_limits<double>::infinity();
+    for_each_occupied(limit2, [&](const VoxelKey& k, double d2) {
+      ++qr.found;
+      ++hist[bin_of(d2)];
+      if (!out.full()) (void)out.push_back(center_of(k, res));
+    });
+    if (qr.found <= M) return qr;
+
+    qr.status = MapStatus::kTruncated;
+    std::size_t boundary = 0;
+    std::size_t below = 0;  // voxels of the bins nearer than the boundary bin (< M)
+    while (below + hist[boundary] <= M) below += hist[boundary++];
+    // `out` is full (pass 1 filled it): its M slots are overwritten in place. Slots [below, M) hold the boundary bin's nearest, as a max-heap once they are full.
+    const std::size_t room = M - below;
+    Vec3* heap = out.data() + below;
+    std::size_t in_heap = 0;
+    std::size_t near = 0;
+    const auto farther = [&ref](const Vec3& p, const Vec3& q) {
+      return (p - ref).squaredNorm() < (q - ref).squaredNorm();
+    };
+    // Only bins up to the boundary matter: blocks beyond its outer edge are culled.
+    const double boundary_d2 = std::min(limit2, (static_cast<double>(boundary + 1) / bin_scale) * (1.0 + 1e-9));
+    for_each_occupied(boundary_d2, [&](const VoxelKey& k, double d2) {
+      const std::size_t b = bin_of(d2);
+      const Vec3 c = center_of(k, res);
+      if (b < boundary) {
+        out[near++] = c;
+      } else if (b == boundary && room > 0) {
+        if (in_heap < room) {
+          heap[in_heap++] = c;
+          if (in_heap == room) std::make_heap(heap, heap + room, farther);
+        } else if (d2 < (heap[0] - ref).squaredNorm()) {
+          replace_top(heap, room, ref, c, d2);
+        }
+      }
+    });
     return qr;
   }
 
@@ -535,6 +588,7 @@ class LocalMap {
   std::array<std::int8_t, kVoxels> values_;
   std::array<std::uint8_t, kVoxels> stamps_;
   std::array<std::uint64_t, kBX * kBY * kBZ> block_mask_;
+  std::array<std::uint64_t, kRowWords * kBY * kBZ> row_mask_;
 };
 
 }  // namespace irbl::map
