@@ -2,6 +2,8 @@
 // a brute-force downsampling, block pool exhaustion.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <memory>
 #include <random>
@@ -109,6 +111,95 @@ TEST(GlobalMap, AccumulatesTheLocalMapByDownsampling) {
     EXPECT_GT(st.visited, 0u);
     for (const auto& [k, want] : expect) ASSERT_EQ(g->state(k), want) << "scan " << s;
   }
+}
+
+// Incremental fold (accumulate_changes) against the full sweep (accumulate) on twin global maps
+// fed the same local map. Window fixed: equal everywhere after every fold, for ratios 1, 2 and 3.
+// Window rolling: equal except in global slabs that straddled a trailing window edge (documented).
+void compare_incremental_with_full_sweep(double global_res, bool rolling, unsigned seed) {
+  LocalMapConfig lc;
+  lc.resolution = 0.1;
+  lc.max_range = 3.0;
+  auto local = std::make_unique<LocalMap<32, 32, 16>>(lc);
+  GlobalMapConfig gc = gcfg(0.0);
+  gc.resolution = global_res;
+  gc.origin = Vec3(-20.0 * global_res, -20.0 * global_res, -6.0 * global_res);  // centred on the window
+  auto full = std::make_unique<GlobalMap<40, 40, 12, 400>>(gc);
+  auto inc = std::make_unique<GlobalMap<40, 40, 12, 400>>(gc);
+  const auto r = static_cast<std::int32_t>(std::lround(global_res / 0.1));
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::array<std::vector<std::int32_t>, 3> straddled;  // global slabs cut by a window edge
+  std::size_t compared = 0;
+  for (int s = 0; s < 12; ++s) {
+    const Vec3 robot = rolling ? Vec3(0.23 * s - 1.0, 0.17 * s - 0.8, 0.04 * s) : Vec3(0.05, 0.05, 0.05);
+    ASSERT_EQ(local->recenter(robot), MapStatus::kOk);
+    const VoxelKey w = local->window_min();
+    const std::array<std::int32_t, 3> wmin{w.x, w.y, w.z};
+    const std::array<std::int32_t, 3> wn{32, 32, 16};
+    for (std::size_t a = 0; a < 3; ++a) {
+      for (const std::int32_t edge : {wmin[a], wmin[a] + wn[a]}) {
+        if (edge % r != 0) straddled[a].push_back(irbl::map::detail::floor_div(edge, r));
+      }
+    }
+    const Vec3 origin = rolling ? robot : robot + Vec3(0.6 * u(rng), 0.6 * u(rng), 0.2 * u(rng));
+    std::vector<Vec3> pts;
+    for (int i = 0; i < 300; ++i) pts.push_back(origin + 1.8 * Vec3(u(rng), u(rng), 0.4 * u(rng)));
+    ASSERT_EQ(local->insert_scan(origin, pts).status, MapStatus::kOk);
+    if (s % 2 == 1 && s != 11) continue;  // fold every other scan, and after the last
+    ASSERT_EQ(full->accumulate(*local).status, MapStatus::kOk);
+    const irbl::map::AccumulateStats st = inc->accumulate_changes(*local);
+    ASSERT_EQ(st.status, MapStatus::kOk);
+    const VoxelKey k0 = full->min_key();
+    for (int x = 0; x < 40; ++x)
+      for (int y = 0; y < 40; ++y)
+        for (int z = 0; z < 12; ++z) {
+          const VoxelKey g{k0.x + x, k0.y + y, k0.z + z};
+          const auto cut = [&](std::size_t a, std::int32_t v) {
+            return std::find(straddled[a].begin(), straddled[a].end(), v) != straddled[a].end();
+          };
+          if (rolling && (cut(0, g.x) || cut(1, g.y) || cut(2, g.z))) continue;
+          ++compared;
+          ASSERT_EQ(inc->state(g), full->state(g)) << "scan " << s << " voxel " << g.x << "," << g.y << "," << g.z;
+        }
+  }
+  // Some global voxels were folded to known states, so the comparison is not over an empty map.
+  std::size_t known = 0;
+  const VoxelKey k0 = full->min_key();
+  for (int x = 0; x < 40; ++x)
+    for (int y = 0; y < 40; ++y)
+      for (int z = 0; z < 12; ++z) known += full->state(VoxelKey{k0.x + x, k0.y + y, k0.z + z}) != VoxelState::kUnknown;
+  EXPECT_GT(known, 500u);
+  EXPECT_GT(compared, 10000u);
+}
+
+TEST(GlobalMap, IncrementalFoldEqualsFullSweepWithTheWindowFixed) {
+  for (const double res : {0.1, 0.2, 0.3}) compare_incremental_with_full_sweep(res, false, 11);
+}
+
+TEST(GlobalMap, IncrementalFoldEqualsFullSweepAwayFromRolledEdges) {
+  for (const double res : {0.1, 0.2, 0.3}) compare_incremental_with_full_sweep(res, true, 12);
+}
+
+TEST(GlobalMap, IncrementalFoldTouchesOnlyChangedBlocks) {
+  LocalMapConfig lc;
+  lc.resolution = 0.1;
+  lc.max_range = 3.0;
+  auto local = std::make_unique<LocalMap<32, 32, 16>>(lc);
+  auto g = std::make_unique<SmallGlobal>(gcfg(0.0));
+  const Vec3 robot(0.05, 0.05, 0.05);
+  ASSERT_EQ(local->recenter(robot), MapStatus::kOk);
+  const irbl::map::AccumulateStats first = g->accumulate_changes(*local);  // after construction: everything
+  EXPECT_EQ(first.visited, g->accumulate(*local).visited);
+  EXPECT_EQ(g->accumulate_changes(*local).visited, 0u);  // nothing changed since
+  const std::vector<Vec3> one{robot + Vec3(0.5, 0.0, 0.0)};
+  ASSERT_EQ(local->insert_scan(robot, one).status, MapStatus::kOk);
+  const irbl::map::AccumulateStats st = g->accumulate_changes(*local);
+  EXPECT_GT(st.changed, 0u);
+  EXPECT_LE(st.visited, 8u * 8u);  // a short beam crosses a couple of 4^3 blocks of 2^3 voxels each
+  VoxelKey hit{};
+  ASSERT_TRUE(g->key_of_point(robot + Vec3(0.5, 0.0, 0.0), &hit));
+  EXPECT_EQ(g->state(hit), VoxelState::kOccupied);
 }
 
 TEST(GlobalMap, ResolutionMismatchAndPoolExhaustionAreTyped) {

@@ -124,9 +124,10 @@ MapStepReport RobotPipeline::step_map(std::int64_t now_ns, std::span<const estim
 
 map::PlanStatus RobotPipeline::step_plan(std::int64_t now_ns, const PoseEstimate& pose) {
   if (config_error_ || !cfg_.use_replanner) return map::PlanStatus::kBadInput;
-  // The global map takes the local map's content at the planner's rate (a full sweep of the local
-  // window: ~10 ms, too much for every scan). Same thread as step_map: no race.
-  (void)global_.accumulate(local_);
+  // The global map takes the local map's changes at the planner's rate (only the blocks whose
+  // voxels changed class since the last fold; a full sweep of the window costs ~10 ms). Same thread
+  // as step_map: no race.
+  (void)global_.accumulate_changes(local_);
   const map::ReplanOutcome out = replanner_.update(seconds(now_ns), pose.p, cfg_.goal, global_);
   if (out.replanned) {
     PathSnapshot& ps = paths_.write_slot();

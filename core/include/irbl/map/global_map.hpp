@@ -150,66 +150,116 @@ class GlobalMap {
   template <std::size_t LX, std::size_t LY, std::size_t LZ>
   [[nodiscard]] AccumulateStats accumulate(const LocalMap<LX, LY, LZ>& local) {
     AccumulateStats st;
-    if (!ok_ || local.status() != MapStatus::kOk) {
-      st.status = MapStatus::kBadConfig;
-      return st;
-    }
-    const double ratio_d = config_.resolution / local.resolution();
-    const double ratio_r = std::round(ratio_d);
-    if (!(ratio_r >= 1.0 && std::fabs(ratio_d - ratio_r) < 1e-9 * ratio_r && ratio_r <= 16.0)) {
-      st.status = MapStatus::kResolutionMismatch;
-      return st;
-    }
-    const auto r = static_cast<std::int32_t>(ratio_r);
-    const VoxelKey w = local.window_min();
-    const std::array<std::int32_t, 3> wmin{w.x, w.y, w.z};
-    const std::array<std::int32_t, 3> wn{static_cast<std::int32_t>(LX), static_cast<std::int32_t>(LY),
-                                         static_cast<std::int32_t>(LZ)};
+    Fold f;
+    if (!begin_fold(local, f, st)) return st;
     std::array<std::int32_t, 3> g0{};
     std::array<std::int32_t, 3> g1{};
     for (std::size_t a = 0; a < 3; ++a) {
-      g0[a] = detail::floor_div(wmin[a], r);
-      g1[a] = detail::floor_div(wmin[a] + wn[a] - 1, r);
+      g0[a] = detail::floor_div(f.wmin[a], f.r);
+      g1[a] = detail::floor_div(f.wmin[a] + f.wn[a] - 1, f.r);
     }
-    const QuantizedLogOdds& lo = local.log_odds_model();
-    for (std::int32_t gz = g0[2]; gz <= g1[2]; ++gz) {
-      for (std::int32_t gy = g0[1]; gy <= g1[1]; ++gy) {
-        for (std::int32_t gx = g0[0]; gx <= g1[0]; ++gx) {
-          const VoxelKey g{gx, gy, gz};
-          if (!contains(g)) continue;
-          ++st.visited;
-          bool any_occ = false;
-          bool any_free = false;
-          const std::int32_t cz0 = std::max(gz * r, wmin[2]), cz1 = std::min(gz * r + r, wmin[2] + wn[2]);
-          const std::int32_t cy0 = std::max(gy * r, wmin[1]), cy1 = std::min(gy * r + r, wmin[1] + wn[1]);
-          const std::int32_t cx0 = std::max(gx * r, wmin[0]), cx1 = std::min(gx * r + r, wmin[0] + wn[0]);
-          for (std::int32_t z = cz0; z < cz1 && !any_occ; ++z) {
-            for (std::int32_t y = cy0; y < cy1 && !any_occ; ++y) {
-              for (std::int32_t x = cx0; x < cx1; ++x) {
-                const std::int8_t v = local.value_at_index(local.index_of(VoxelKey{x, y, z}));
-                if (v == kUnknownLogOdds) continue;
-                if (v > lo.occupied_threshold) {
-                  any_occ = true;
-                  break;
-                }
-                any_free = true;
-              }
-            }
-          }
-          if (!any_occ && !any_free) continue;
-          const VoxelState ns = any_occ ? VoxelState::kOccupied : VoxelState::kFree;
-          if (state(g) == ns) continue;
-          ++st.changed;
-          const MapStatus s = set_state(g, ns);
-          if (s != MapStatus::kOk) st.status = s;
+    for (std::int32_t gz = g0[2]; gz <= g1[2]; ++gz)
+      for (std::int32_t gy = g0[1]; gy <= g1[1]; ++gy)
+        for (std::int32_t gx = g0[0]; gx <= g1[0]; ++gx) fold_voxel(local, f, VoxelKey{gx, gy, gz}, st);
+    return st;
+  }
+
+  /// The same fold, restricted to the global voxels over the local blocks whose voxels changed
+  /// class since the previous call (LocalMap::take_changed_blocks, which this resets): every other
+  /// global voxel of the window would fold to the state it already has. A fraction of the full
+  /// sweep's cost, since a scan changes few blocks (the planner group's main cost in the
+  /// simulator before). Equal to accumulate() while the window stays put (a test checks it); when
+  /// the window rolls, a global voxel that straddles its trailing edge keeps the state its
+  /// forgotten children gave it, where the full sweep re-judges it on the children still inside.
+  template <std::size_t LX, std::size_t LY, std::size_t LZ>
+  [[nodiscard]] AccumulateStats accumulate_changes(LocalMap<LX, LY, LZ>& local) {
+    AccumulateStats st;
+    Fold f;
+    if (!begin_fold(local, f, st)) return st;
+    constexpr std::size_t E = LocalMap<LX, LY, LZ>::block_edge();
+    local.take_changed_blocks([&](std::size_t bx, std::size_t by, std::size_t bz) {
+      // Per axis, the distinct global keys over the block's E slots (the ring may put keys from
+      // both ends of the window into one storage block).
+      std::array<std::array<std::int32_t, E>, 3> keys{};
+      std::array<std::size_t, 3> count{};
+      const std::array<std::size_t, 3> b{bx, by, bz};
+      for (int a = 0; a < 3; ++a) {
+        const auto ua = static_cast<std::size_t>(a);
+        for (std::size_t i = 0; i < E; ++i) {
+          const std::int32_t g = detail::floor_div(local.key_of_slot(a, b[ua] * E + i), f.r);
+          bool seen = false;
+          for (std::size_t j = 0; j < count[ua]; ++j) seen = seen || keys[ua][j] == g;
+          if (!seen) keys[ua][count[ua]++] = g;
         }
       }
-    }
+      for (std::size_t iz = 0; iz < count[2]; ++iz)
+        for (std::size_t iy = 0; iy < count[1]; ++iy)
+          for (std::size_t ix = 0; ix < count[0]; ++ix)
+            fold_voxel(local, f, VoxelKey{keys[0][ix], keys[1][iy], keys[2][iz]}, st);
+    });
     return st;
   }
 
  private:
   static constexpr std::int32_t kNoBlock = -1;
+
+  /// What a fold needs of the local map: resolution ratio r, window min and size.
+  struct Fold {
+    std::int32_t r = 1;
+    std::array<std::int32_t, 3> wmin{};
+    std::array<std::int32_t, 3> wn{};
+    std::int8_t occupied_threshold = 0;
+  };
+  template <typename Local>
+  bool begin_fold(const Local& local, Fold& f, AccumulateStats& st) const {
+    if (!ok_ || local.status() != MapStatus::kOk) {
+      st.status = MapStatus::kBadConfig;
+      return false;
+    }
+    const double ratio_d = config_.resolution / local.resolution();
+    const double ratio_r = std::round(ratio_d);
+    if (!(ratio_r >= 1.0 && std::fabs(ratio_d - ratio_r) < 1e-9 * ratio_r && ratio_r <= 16.0)) {
+      st.status = MapStatus::kResolutionMismatch;
+      return false;
+    }
+    f.r = static_cast<std::int32_t>(ratio_r);
+    const VoxelKey w = local.window_min();
+    f.wmin = {w.x, w.y, w.z};
+    for (int a = 0; a < 3; ++a) f.wn[static_cast<std::size_t>(a)] = static_cast<std::int32_t>(Local::dim(a));
+    f.occupied_threshold = local.log_odds_model().occupied_threshold;
+    return true;
+  }
+  /// Global voxel g from its children inside the local window (see accumulate()).
+  template <typename Local>
+  void fold_voxel(const Local& local, const Fold& f, const VoxelKey& g, AccumulateStats& st) {
+    if (!contains(g)) return;
+    ++st.visited;
+    bool any_occ = false;
+    bool any_free = false;
+    const std::int32_t r = f.r;
+    const std::int32_t cz0 = std::max(g.z * r, f.wmin[2]), cz1 = std::min(g.z * r + r, f.wmin[2] + f.wn[2]);
+    const std::int32_t cy0 = std::max(g.y * r, f.wmin[1]), cy1 = std::min(g.y * r + r, f.wmin[1] + f.wn[1]);
+    const std::int32_t cx0 = std::max(g.x * r, f.wmin[0]), cx1 = std::min(g.x * r + r, f.wmin[0] + f.wn[0]);
+    for (std::int32_t z = cz0; z < cz1 && !any_occ; ++z) {
+      for (std::int32_t y = cy0; y < cy1 && !any_occ; ++y) {
+        for (std::int32_t x = cx0; x < cx1; ++x) {
+          const std::int8_t v = local.value_at_index(local.index_of(VoxelKey{x, y, z}));
+          if (v == kUnknownLogOdds) continue;
+          if (v > f.occupied_threshold) {
+            any_occ = true;
+            break;
+          }
+          any_free = true;
+        }
+      }
+    }
+    if (!any_occ && !any_free) return;
+    const VoxelState ns = any_occ ? VoxelState::kOccupied : VoxelState::kFree;
+    if (state(g) == ns) return;
+    ++st.changed;
+    const MapStatus s = set_state(g, ns);
+    if (s != MapStatus::kOk) st.status = s;
+  }
   struct Block {
     std::array<std::uint8_t, kBlockVoxels> state{};
     std::array<std::uint8_t, kBlockVoxels> inflation{};

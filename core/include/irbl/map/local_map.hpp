@@ -54,8 +54,7 @@ struct ScanInsertStats {
 /// Result of an occupied-voxel query.
 struct QueryResult {
   MapStatus status = MapStatus::kOk;  ///< kTruncated: more than capacity (may be), nearest kept
-  /// Occupied voxels of the region seen; exact unless truncated (then a lower bound: blocks that
-  /// could only hold farther voxels are skipped).
+  /// Occupied voxels of the region (all of them, also when truncated).
   std::size_t found = 0;
 };
 
@@ -108,6 +107,7 @@ class LocalMap {
     std::fill(stamps_.begin(), stamps_.end(), std::uint8_t{0});
     std::fill(block_mask_.begin(), block_mask_.end(), std::uint64_t{0});
     std::fill(row_mask_.begin(), row_mask_.end(), std::uint64_t{0});
+    std::fill(changed_.begin(), changed_.end(), ~std::uint64_t{0});  // every block may have changed
     occupied_total_ = 0;
     scan_id_ = 0;
   }
@@ -245,6 +245,33 @@ class LocalMap {
   }
   [[nodiscard]] std::size_t occupied_count() const { return occupied_total_; }
 
+  // ---- change tracking, for the global map's incremental fold (GlobalMap::accumulate_changes) --
+  /// Summary blocks per axis (kEdge^3 storage slots each).
+  [[nodiscard]] static constexpr std::size_t blocks(int axis) { return axis == 0 ? kBX : (axis == 1 ? kBY : kBZ); }
+  [[nodiscard]] static constexpr std::size_t block_edge() { return kEdge; }
+  /// Calls f(bx, by, bz) for every storage block holding a voxel whose class (unknown, free,
+  /// occupied) changed since the last call (insertions, forgetting on recenter, clear), and
+  /// resets the set. A storage block's slots hold the window keys key_of_slot() gives.
+  template <typename F>
+  void take_changed_blocks(F&& f) {
+    for (std::size_t w = 0; w < changed_.size(); ++w) {
+      std::uint64_t bits = changed_[w];
+      changed_[w] = 0;
+      while (bits != 0) {
+        const std::size_t b = 64 * w + static_cast<std::size_t>(std::countr_zero(bits));
+        bits &= bits - 1;
+        if (b >= kBX * kBY * kBZ) break;
+        f(b % kBX, (b / kBX) % kBY, b / (kBX * kBY));
+      }
+    }
+  }
+  /// The window key stored in slot s of `axis` (inverse of the ring index).
+  [[nodiscard]] std::int32_t key_of_slot(int axis, std::size_t s) const {
+    const std::size_t n = dim(axis);
+    const std::int32_t m = min_[static_cast<std::size_t>(axis)];
+    return m + static_cast<std::int32_t>((s + n - slot(m, n)) % n);
+  }
+
   /// Storage slot of a key of the window (ring index); exposed for the global map's sweep.
   [[nodiscard]] std::size_t index_of(const VoxelKey& k) const {
     return slot(k.x, NX) + NX * (slot(k.y, NY) + NY * slot(k.z, NZ));
@@ -265,6 +292,16 @@ class LocalMap {
 
   static std::size_t slot(std::int32_t k, std::size_t n) {
     return static_cast<std::size_t>(detail::pos_mod(k, static_cast<std::int32_t>(n)));
+  }
+  static std::size_t block_of_index(std::size_t idx) {
+    const std::size_t sx = idx % NX;
+    const std::size_t sy = (idx / NX) % NY;
+    const std::size_t sz = idx / (NX * NY);
+    return sx / kEdge + kBX * (sy / kEdge + kBY * (sz / kEdge));
+  }
+  void mark_changed(std::size_t idx) {
+    const std::size_t b = block_of_index(idx);
+    changed_[b / 64] |= std::uint64_t{1} << (b % 64);
   }
   /// Flips the occupancy bit of slot idx in its block mask.
   void toggle_occupied(std::size_t idx) {
@@ -311,6 +348,7 @@ class LocalMap {
     values_[idx] = static_cast<std::int8_t>(nv);
     const bool was = old != kUnknownLogOdds && old > lo_.occupied_threshold;
     const bool now = nv > static_cast<int>(lo_.occupied_threshold);
+    if (old == kUnknownLogOdds || was != now) mark_changed(idx);
     if (was != now) {
       toggle_occupied(idx);
       if (now) {
@@ -323,6 +361,7 @@ class LocalMap {
 
   void forget(std::size_t idx) {
     const std::int8_t old = values_[idx];
+    if (old != kUnknownLogOdds) mark_changed(idx);
     if (old != kUnknownLogOdds && old > lo_.occupied_threshold) {
       toggle_occupied(idx);
       --occupied_total_;
@@ -382,6 +421,7 @@ class LocalMap {
     std::fill(values_.begin(), values_.end(), kUnknownLogOdds);
     std::fill(block_mask_.begin(), block_mask_.end(), std::uint64_t{0});
     std::fill(row_mask_.begin(), row_mask_.end(), std::uint64_t{0});
+    std::fill(changed_.begin(), changed_.end(), ~std::uint64_t{0});
     occupied_total_ = 0;
   }
 
@@ -589,6 +629,7 @@ class LocalMap {
   std::array<std::uint8_t, kVoxels> stamps_;
   std::array<std::uint64_t, kBX * kBY * kBZ> block_mask_;
   std::array<std::uint64_t, kRowWords * kBY * kBZ> row_mask_;
+  std::array<std::uint64_t, (kBX * kBY * kBZ + 63) / 64> changed_;  ///< see take_changed_blocks()
 };
 
 }  // namespace irbl::map
