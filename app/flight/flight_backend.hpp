@@ -49,6 +49,10 @@ class FlightBackend {
   /// controller and mixer and sends ESC commands. Null: the backend flies the position reference.
   virtual hal::ImuSource* imu() { return nullptr; }
   virtual hal::EscBus* esc() { return nullptr; }
+  /// Estimator-integrity faults of the odometry stream so far (NaN, impossible values, jumps):
+  /// each new one is a sensor fault for the failsafe (hover, then land). Malformed, late or
+  /// duplicate datagrams are counted drops, not faults; silence is the monitor's own timeout.
+  [[nodiscard]] virtual std::uint64_t odometry_integrity_faults() const { return 0; }
   virtual void command_reference(const pipeline::PositionReference& ref) { (void)ref; }
 
   virtual void start() = 0;
@@ -59,6 +63,8 @@ class FlightBackend {
   virtual bool silence_lidar() { return false; }
   /// Test hook: the ESCs stop reporting (a dead ESC bus). False if unsupported.
   virtual bool silence_esc() { return false; }
+  /// Test hook (SITL): report one odometry integrity fault, as a diverged estimator would.
+  virtual bool inject_odometry_fault() { return false; }
   /// Backend-specific figures for the timing report (truth, drops, parser counters, ...).
   virtual void report(nlohmann::json& rep) const { (void)rep; }
 };

@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
   CLI::App cli{"irbl-flight: the iRBL flight binary (RT executive + pipeline on a HAL backend)"};
   std::string hal_name = "sim", config_path, scenario = "forest", report_path, log_path, world_file;
   int robots = 1;
-  double duration = 20.0, stop_lidar_at = -1.0, stop_esc_at = -1.0;
+  double duration = 20.0, stop_lidar_at = -1.0, stop_esc_at = -1.0, odometry_fault_at = -1.0;
   std::uint64_t seed = 1;
   bool version = false;
   std::string vehicle = "quadrotor";
@@ -81,6 +81,8 @@ int main(int argc, char** argv) {
   cli.add_option("--log", log_path, "binary flight log (convert with irbl-logconv)");
   cli.add_option("--stop-lidar-at", stop_lidar_at, "sim: silence the LiDAR after this many seconds (failsafe test)");
   cli.add_option("--stop-esc-at", stop_esc_at, "sim: the ESCs stop reporting after this many seconds (failsafe test)");
+  cli.add_option("--odometry-fault-at", odometry_fault_at,
+                 "sim: the odometry reports an integrity fault (NaN/jump) after this many seconds (failsafe test)");
   // ---- issue 10: preflight self-test ----
   bool preflight = false;
   std::string preflight_only, sys_root;
@@ -239,7 +241,7 @@ int main(int argc, char** argv) {
   notifier.ready("flying: " + std::to_string(exec.group_count()) + " rate groups running");
   const auto t_start = std::chrono::steady_clock::now();
   const std::int64_t start_ns = clock.now_ns();
-  bool lidar_stopped = false, esc_stopped = false;
+  bool lidar_stopped = false, esc_stopped = false, odometry_faulted = false;
   while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() < duration &&
          !backend->finished()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -252,6 +254,15 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "irbl-flight: ESCs silenced (test)\n");
       } else {
         std::fprintf(stderr, "irbl-flight: --stop-esc-at: backend %s cannot silence its ESCs\n", backend->name());
+      }
+    }
+    if (!odometry_faulted && odometry_fault_at >= 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() >= odometry_fault_at) {
+      odometry_faulted = true;
+      if (backend->inject_odometry_fault()) {
+        std::fprintf(stderr, "irbl-flight: odometry integrity fault injected (test)\n");
+      } else {
+        std::fprintf(stderr, "irbl-flight: --odometry-fault-at: backend %s cannot inject one\n", backend->name());
       }
     }
     if (!lidar_stopped && stop_lidar_at >= 0 &&

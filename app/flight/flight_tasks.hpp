@@ -139,6 +139,7 @@ struct AttitudeTask final : hal::linux_backend::RtTask {
   bool armed = false;
   std::uint32_t seq = 0;
   std::uint64_t esc_rejected = 0;
+  std::uint64_t odom_faults_seen = 0;
   AttitudeTask(pipeline::RobotPipeline& p, FlightBackend& b, hal::OdometrySource& o, hal::linux_backend::RtExecutive& e,
                pipeline::FailsafeMonitor& f, FlightState& s, hal::LogSink* lg, std::int64_t esc_deadline)
       : pipe(p), backend(b), odom(o), exec(e), failsafe(f), fs(s), log(lg), esc_deadline_ns(esc_deadline) {}
@@ -157,6 +158,11 @@ struct AttitudeTask final : hal::linux_backend::RtTask {
     // A backend without an IMU or ESC link has none to lose: they count as alive.
     failsafe.on_sensor(pipeline::Sensor::kImu, imu ? imu->last_sample_ns() : now);
     failsafe.on_sensor(pipeline::Sensor::kEsc, esc ? oldest_esc_report(*esc) : now);
+    const std::uint64_t odom_faults = backend.odometry_integrity_faults();
+    if (odom_faults != odom_faults_seen) {
+      odom_faults_seen = odom_faults;
+      failsafe.on_sensor_fault(pipeline::Sensor::kOdometry, now);
+    }
     for (std::size_t g = 0; g < exec.group_count(); ++g) {
       failsafe.on_group_misses(g, exec.consecutive_misses(g), now);
     }

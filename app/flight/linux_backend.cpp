@@ -167,6 +167,9 @@ class LinuxBackend final : public FlightBackend {
   hal::OdometrySource& odometry(std::size_t reader) override { return fanout_.at(reader); }
   hal::ImuSource* imu() override { return receiver_.get(); }
   hal::EscBus* esc() override { return esc_.get(); }
+  [[nodiscard]] std::uint64_t odometry_integrity_faults() const override {
+    return integrity_.load(std::memory_order_acquire);
+  }
 
   void start() override {
     if (running_.exchange(true)) return;
@@ -178,6 +181,11 @@ class LinuxBackend final : public FlightBackend {
           for (auto& ch : fanout_) ch.publish(s);
         }
         if (odom_->fault() != hal::odometry_udp::OdometryFault::kNone) faults_.fetch_add(1, std::memory_order_relaxed);
+        using hal::odometry_udp::OdometryFault;
+        const auto& sc = odom_->stream();
+        integrity_.store(sc.count(OdometryFault::kNotFinite) + sc.count(OdometryFault::kBadValue) +
+                             sc.count(OdometryFault::kJump),
+                         std::memory_order_release);
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
       }
     });
@@ -201,6 +209,7 @@ class LinuxBackend final : public FlightBackend {
                   {"rejected_bus_down", es.rejected_bus_down}, {"status_received", es.status_received},
                   {"bus_off_events", es.bus_off_events}};
     rep["odometry_fault_polls"] = faults_.load();
+    rep["odometry_integrity_faults"] = integrity_.load();
     rep["goal"] = {mission_.goal.x(), mission_.goal.y(), mission_.goal.z()};
   }
 
@@ -217,6 +226,7 @@ class LinuxBackend final : public FlightBackend {
   std::thread odom_thread_;
   std::atomic<bool> running_{false};
   std::atomic<std::uint64_t> faults_{0};
+  std::atomic<std::uint64_t> integrity_{0};  ///< NaN + bad value + jump faults (the failsafe's)
 };
 
 }  // namespace

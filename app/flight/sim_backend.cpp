@@ -1,5 +1,6 @@
 #include "sim_backend.hpp"
 
+#include <atomic>
 #include <cmath>
 
 #include "irbl/hal/sim/world_generators.hpp"
@@ -50,6 +51,13 @@ class SimBackend final : public FlightBackend {
     sitl_->stop_lidar();
     return true;
   }
+  bool inject_odometry_fault() override {
+    odometry_faults_.fetch_add(1, std::memory_order_release);
+    return true;
+  }
+  [[nodiscard]] std::uint64_t odometry_integrity_faults() const override {
+    return odometry_faults_.load(std::memory_order_acquire);
+  }
   void report(nlohmann::json& rep) const override {
     const auto& truth = sitl_->truth();
     rep["final_position"] = {truth.p.x(), truth.p.y(), truth.p.z()};
@@ -74,6 +82,7 @@ class SimBackend final : public FlightBackend {
   hal::sim::World world_;  // SitlWorld keeps a reference: declared first, destroyed last
   FlightMission mission_;
   std::unique_ptr<SitlWorld> sitl_;
+  std::atomic<std::uint64_t> odometry_faults_{0};  ///< --odometry-fault-at (test hook)
 };
 
 }  // namespace

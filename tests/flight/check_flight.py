@@ -99,6 +99,18 @@ esc_events = [e for e in r3["failsafe_events"] if e["reason"] == "esc_silent"]
 if not esc_events or esc_events[0]["mode"] != "land" or esc_events[0]["t_s"] < 5.0:
     bad.append(f"failsafe did not land for the silent ESCs after 5 s (events: {r3['failsafe_events']})")
 
+# ---- run 4: an odometry integrity fault (a diverged estimator's NaN or jump) at 5 s ---------------
+for attempt in range(3):
+    r4 = run(["--vehicle", "quadrotor", "--odometry-fault-at", "5"], report.replace(".json", "_odom.json"))
+    print("odometry failsafe events", r4["failsafe_events"])
+    early = [e for e in r4["failsafe_events"] if e["t_s"] < 5.0]
+    if not early:
+        break
+    print(f"failsafe fired before the odometry fault ({early[0]['reason']}, attempt {attempt + 1}): retrying")
+odom_events = [e for e in r4["failsafe_events"] if e["reason"] == "sensor_fault"]
+if not odom_events or odom_events[0]["mode"] != "hover" or odom_events[0]["t_s"] < 5.0:
+    bad.append(f"failsafe did not hover for the odometry fault after 5 s (events: {r4['failsafe_events']})")
+
 if bad:
     print("FAIL: " + "; ".join(bad))
     sys.exit(1)

@@ -102,6 +102,68 @@ TEST(RobotPipeline, FliesThroughTrunksSafelyWithoutHeapAfterInit) {
   EXPECT_EQ(pipe->cell_failures(), 0u);
 }
 
+// Returns of a retro-reflective marker sphere (radius r, centre c) seen from `sensor`: the visible
+// cap, in the sensor frame (identity attitude), bright.
+void marker_scan(const Vec3& c, double r, const Vec3& sensor, std::int64_t now_ns,
+                 irbl::StaticVector<irbl::estimation::ScanPoint, irbl::cap::kMaxScanPoints>& out) {
+  out.clear();
+  for (int i = 0; i < 12; ++i) {
+    for (int j = 0; j < 24; ++j) {
+      const double el = -M_PI / 2 + M_PI * (i + 0.5) / 12.0;
+      const double az = 2.0 * M_PI * j / 24.0;
+      const Vec3 n(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      if (n.dot(sensor - c) <= 0.0) continue;  // far side
+      (void)out.push_back(irbl::estimation::ScanPoint{c + r * n - sensor, 230.0, now_ns});
+    }
+  }
+}
+
+// A tracked neighbour enters the cell with delta_j + min(k sigma, cap): larger than delta_j while
+// the track is young, shrinking as it converges, never above the cap; k = 0 is the bare delta_j.
+TEST(RobotPipeline, TrackedNeighbourRadiusCarriesItsUncertainty) {
+  const auto radius_after = [](double k_sigma, int scans) {
+    PipelineConfig cfg;
+    cfg.goal = Vec3(10.0, 0.0, 1.5);
+    cfg.cell.sample_spacing = 0.35;
+    cfg.neighbour_sigma_margin = k_sigma;
+    cfg.global_map.origin = Vec3(-30.0, -30.0, -1.0);
+    auto pipe = std::make_unique<RobotPipeline>(cfg, SensorMount{});
+    EXPECT_EQ(pipe->configure_error(), nullptr);
+    auto scan = std::make_unique<irbl::StaticVector<irbl::estimation::ScanPoint, irbl::cap::kMaxScanPoints>>();
+    PoseEstimate pose;
+    pose.p = Vec3(0.0, 0.0, 1.5);
+    const Vec3 neighbour(2.0, 0.5, 1.5);
+    for (int s = 0; s < scans; ++s) {
+      const std::int64_t now = static_cast<std::int64_t>(s) * 100'000'000;
+      pose.stamp_ns = now;
+      marker_scan(neighbour, 0.2, pose.p, now, *scan);
+      (void)pipe->step_map(now, scan->span(), pose);
+      (void)pipe->step_cell(now, pose);
+    }
+    EXPECT_EQ(pipe->last_neighbours().size(), 1u);
+    if (pipe->last_neighbours().empty()) return -1.0;
+    EXPECT_LT((pipe->last_neighbours()[0].position - neighbour).norm(), 0.1);
+    return pipe->last_neighbours()[0].radius;
+  };
+  const PipelineConfig defaults;
+  const double young = radius_after(defaults.neighbour_sigma_margin, 5);
+  const double settled = radius_after(defaults.neighbour_sigma_margin, 40);
+  EXPECT_GT(young, defaults.neighbour_radius);
+  EXPECT_LE(young, defaults.neighbour_radius + defaults.neighbour_margin_max + 1e-12);
+  EXPECT_GT(settled, defaults.neighbour_radius);
+  EXPECT_LT(settled, young);
+  EXPECT_DOUBLE_EQ(radius_after(0.0, 40), defaults.neighbour_radius);
+}
+
+TEST(RobotPipeline, BadNeighbourMarginIsAConfigError) {
+  PipelineConfig cfg;
+  cfg.neighbour_sigma_margin = -1.0;
+  EXPECT_NE(std::make_unique<RobotPipeline>(cfg, SensorMount{})->configure_error(), nullptr);
+  cfg.neighbour_sigma_margin = 2.0;
+  cfg.neighbour_margin_max = std::nan("");
+  EXPECT_NE(std::make_unique<RobotPipeline>(cfg, SensorMount{})->configure_error(), nullptr);
+}
+
 TEST(RobotPipeline, FailsafeHoldsThenDescends) {
   PipelineConfig cfg;
   cfg.goal = Vec3(20.0, 0.0, 2.0);

@@ -9,8 +9,9 @@ namespace irbl::cell {
 namespace {
 
 // Faces in grid-local form: n.(c + (x, y, z)) <= d  <=>  n_x x <= rhs0 - n_y y - n_z z.
+// A face relative to the region centre, solved for x along a grid row: n.x x <= rhs0 - n.y y - n.z z.
 struct LocalFace {
-  double nx, ny, nz, rhs0;
+  double inv_nx, ny, nz, rhs0;
 };
 
 // Inward margin so stored samples satisfy every constraint strictly (robust to rounding).
@@ -19,11 +20,23 @@ constexpr double kMargin = 1e-9;
 }  // namespace
 
 std::size_t CellSamples::scan(const CellRegion& region, double h, bool emit) {
-  std::array<LocalFace, kMaxCellFaces> faces{};
-  const std::size_t nf = region.faces.size();
-  for (std::size_t f = 0; f < nf; ++f) {
-    const geom::HalfSpace& hs = region.faces[f];
-    faces[f] = {hs.n.x(), hs.n.y(), hs.n.z(), hs.d - hs.n.dot(region.center) - kMargin};
+  // Faces sorted by the sign of n.x: each bounds a row from above (n.x > 0), from below (n.x < 0)
+  // or cuts it entirely (n.x ~ 0). Multiplying by 1/n.x instead of dividing: the rows' bounds are
+  // the scan's inner loop, run for every grid row of every coarsening pass.
+  std::array<LocalFace, kMaxCellFaces> upper{};
+  std::array<LocalFace, kMaxCellFaces> lower{};
+  std::array<LocalFace, kMaxCellFaces> level{};
+  std::size_t nu = 0, nl = 0, nz0 = 0;
+  for (const geom::HalfSpace& hs : region.faces) {
+    const double nx = hs.n.x();
+    const double rhs0 = hs.d - hs.n.dot(region.center) - kMargin;
+    if (nx > 1e-12) {
+      upper[nu++] = {1.0 / nx, hs.n.y(), hs.n.z(), rhs0};
+    } else if (nx < -1e-12) {
+      lower[nl++] = {1.0 / nx, hs.n.y(), hs.n.z(), rhs0};
+    } else {
+      level[nz0++] = {0.0, hs.n.y(), hs.n.z(), rhs0};
+    }
   }
   const double r = region.radius;
   const long kmax = static_cast<long>(std::floor(r / h));
@@ -42,16 +55,14 @@ std::size_t CellSamples::scan(const CellRegion& region, double h, bool emit) {
       const double half = std::sqrt(rest) - kMargin;
       double lo = -half;
       double hi = half;
-      for (std::size_t f = 0; f < nf && lo <= hi; ++f) {
-        const LocalFace& lf = faces[f];
-        const double rhs = lf.rhs0 - lf.ny * y - lf.nz * z;
-        if (lf.nx > 1e-12) {
-          hi = std::min(hi, rhs / lf.nx);
-        } else if (lf.nx < -1e-12) {
-          lo = std::max(lo, rhs / lf.nx);
-        } else if (rhs < 0.0) {
-          hi = lo - 1.0;  // the row misses this face's half-space entirely
-        }
+      bool cut = false;  // the row misses a level face's half-space entirely
+      for (std::size_t f = 0; f < nz0; ++f) cut = cut || level[f].rhs0 - level[f].ny * y - level[f].nz * z < 0.0;
+      if (cut) continue;
+      for (std::size_t f = 0; f < nu; ++f) {
+        hi = std::min(hi, (upper[f].rhs0 - upper[f].ny * y - upper[f].nz * z) * upper[f].inv_nx);
+      }
+      for (std::size_t f = 0; f < nl; ++f) {
+        lo = std::max(lo, (lower[f].rhs0 - lower[f].ny * y - lower[f].nz * z) * lower[f].inv_nx);
       }
       if (lo > hi) continue;
       const double ilo = std::ceil(lo / h);

@@ -51,12 +51,21 @@ Vec3 density_centroid(std::span<const Vec3> samples, const SampleDistances& dist
   }
   const double inv_beta = 1.0 / beta;
   const double r_min = dist.min();
-  for (std::size_t i = 0; i < n; ++i) {
-    const double w = std::exp((r_min - r[i]) * inv_beta);  // eq. (4), scaled by exp(r_min/beta)
-    sw += w;
-    sx += w * q[3 * i];
-    sy += w * q[3 * i + 1];
-    sz += w * q[3 * i + 2];
+  // Weights of eq. (4), scaled by exp(r_min/beta), a chunk at a time through Eigen's vectorised
+  // exp (the scalar libm exp was ~12 % of a simulated crossing); fixed-size buffer, no allocation.
+  constexpr std::size_t kChunk = 256;
+  Eigen::Array<double, kChunk, 1> w;
+  for (std::size_t i0 = 0; i0 < n; i0 += kChunk) {
+    const auto m = static_cast<Eigen::Index>(std::min(kChunk, n - i0));
+    const Eigen::Map<const Eigen::ArrayXd> rc(r + i0, m);
+    w.head(m) = ((r_min - rc) * inv_beta).exp();
+    const Eigen::Map<const Eigen::ArrayXd, 0, Eigen::InnerStride<3>> qx(q + 3 * i0, m);
+    const Eigen::Map<const Eigen::ArrayXd, 0, Eigen::InnerStride<3>> qy(q + 3 * i0 + 1, m);
+    const Eigen::Map<const Eigen::ArrayXd, 0, Eigen::InnerStride<3>> qz(q + 3 * i0 + 2, m);
+    sw += w.head(m).sum();
+    sx += (w.head(m) * qx).sum();
+    sy += (w.head(m) * qy).sum();
+    sz += (w.head(m) * qz).sum();
   }
   // sw >= 1: the nearest sample has weight exactly 1.
   return {sx / sw, sy / sw, sz / sw};

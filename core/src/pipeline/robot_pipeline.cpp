@@ -57,6 +57,9 @@ RobotPipeline::RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount
     config_error_ = "motor geometry invalid";
   } else if (attitude_.configure(cfg_.attitude_filter) != estimation::EstimatorStatus::kOk) {
     config_error_ = "attitude filter parameters invalid";
+  } else if (!(cfg_.neighbour_sigma_margin >= 0.0 && cfg_.neighbour_sigma_margin <= 10.0) ||
+             !(cfg_.neighbour_margin_max >= 0.0 && cfg_.neighbour_margin_max <= 2.0)) {
+    config_error_ = "neighbour margin invalid";
   }
   mount_.q.normalize();
   // Geofence of every cell: floor and ceiling (the ground is not in the obstacle map when the
@@ -162,7 +165,9 @@ cell::CellStatus RobotPipeline::step_cell(std::int64_t now_ns, const PoseEstimat
     const NeighbourSnapshot& ns = neighbours_.read();
     const double dt = seconds(now_ns - ns.stamp_ns);
     for (const estimation::NeighbourEstimate& e : ns.tracks) {
-      (void)cell_neighbours_.push_back(cell::NeighbourEstimate{e.position + e.velocity * dt, cfg_.neighbour_radius});
+      const double margin = std::min(cfg_.neighbour_margin_max, cfg_.neighbour_sigma_margin * e.position_sigma);
+      (void)cell_neighbours_.push_back(
+          cell::NeighbourEstimate{e.position + e.velocity * dt, cfg_.neighbour_radius + std::max(0.0, margin)});
     }
   }
 
