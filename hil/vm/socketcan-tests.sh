@@ -43,9 +43,12 @@ step "e2e: the same for 5 s with the I/O poll inline in the RT thread (--io inli
 check $? "400 Hz x 5 s inline I/O, every command accounted for"
 
 step "e2e: ip link set vcan0 down injected (fault raised, then recovered)"
+# Under TCG on a loaded host the injector's `ip` commands can take a second or more each: the run
+# lasts 8 s so the link is back (and the bus reopened) well before it ends (4 s once failed that way:
+# the link came up only after the run).
 ( sleep 1.5; ip link set vcan0 down; echo "   [injected: vcan0 down]"; sleep 0.5; ip link set vcan0 up; echo "   [vcan0 up]" ) &
 INJ=$!
-"$B/irbl-can-loadtest" --iface vcan0 --rate 400 --duration 4 --motors 4 --expect-fault --rt-priority 50 --report "$OUT/loadtest_link_down.json"
+"$B/irbl-can-loadtest" --iface vcan0 --rate 400 --duration 8 --motors 4 --expect-fault --rt-priority 50 --report "$OUT/loadtest_link_down.json"
 check $? "link down -> fault raised and recovered, commands accounted for"
 wait $INJ
 kill $SIM 2>/dev/null; wait $SIM 2>/dev/null
