@@ -86,7 +86,8 @@ int main(int argc, char** argv) {
   // ---- issue 10: preflight self-test ----
   bool preflight = false;
   std::string preflight_only, sys_root;
-  cli.add_flag("--preflight", preflight, "check this machine against --config, print a PASS/WARN/FAIL table; exit 1 on FAIL");
+  cli.add_flag("--preflight", preflight,
+               "check this machine against --config, print a PASS/WARN/FAIL table; exit 1 on FAIL");
   cli.add_option("--only", preflight_only, "preflight: comma-separated checks to run (default: all)");
   cli.add_option("--sys-root", sys_root, "preflight: read /sys from this prefix (tests with fake trees)");
   std::string replay_lidar, replay_trajectory;  // --hal replay (issue #8)
@@ -104,7 +105,8 @@ int main(int argc, char** argv) {
   int odom_port = 5600;
   bool no_lidar_setup = false;
   cli.add_option("--odom-bind", odom_bind, "linux: address the external odometry messages arrive on");
-  cli.add_option("--odom-port", odom_port, "linux: UDP port of the external odometry messages")->check(CLI::Range(1, 65535));
+  cli.add_option("--odom-port", odom_port, "linux: UDP port of the external odometry messages")
+      ->check(CLI::Range(1, 65535));
   cli.add_flag("--no-lidar-setup", no_lidar_setup, "linux: the MID-360 is already configured and streaming to us");
   CLI11_PARSE(cli, argc, argv);
   const std::string identity = app::build_info_text("irbl-flight");
@@ -314,8 +316,10 @@ int main(int argc, char** argv) {
   backend->report(rep);
   rep["log_records"] = logw.written();
   rep["log_dropped"] = logw.dropped();
-  rep["systemd"] = {{"notify", notifier.enabled()}, {"watchdog_us", notifier.watchdog_ns() / 1000},
-                    {"watchdog_feeds", notifier.feeds()}, {"watchdog_extended", notifier.extended()}};
+  rep["systemd"] = {{"notify", notifier.enabled()},
+                    {"watchdog_us", notifier.watchdog_ns() / 1000},
+                    {"watchdog_feeds", notifier.feeds()},
+                    {"watchdog_extended", notifier.extended()}};
   // Ordered: the build identity heads the report (issue 10), then the rest.
   nlohmann::ordered_json ordered;
   ordered["build"] = rep["build"];

@@ -183,9 +183,9 @@ class LinuxBackend final : public FlightBackend {
         if (odom_->fault() != hal::odometry_udp::OdometryFault::kNone) faults_.fetch_add(1, std::memory_order_relaxed);
         using hal::odometry_udp::OdometryFault;
         const auto& sc = odom_->stream();
-        integrity_.store(sc.count(OdometryFault::kNotFinite) + sc.count(OdometryFault::kBadValue) +
-                             sc.count(OdometryFault::kJump),
-                         std::memory_order_release);
+        integrity_.store(
+            sc.count(OdometryFault::kNotFinite) + sc.count(OdometryFault::kBadValue) + sc.count(OdometryFault::kJump),
+            std::memory_order_release);
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
       }
     });
@@ -198,15 +198,22 @@ class LinuxBackend final : public FlightBackend {
   void report(nlohmann::json& rep) const override {
     const auto& rc = receiver_->counters();
     const auto& pc = receiver_->decoder();
-    rep["lidar"] = {{"datagrams", rc.datagrams.load()},     {"foreign_sensor", rc.foreign_sensor.load()},
-                    {"truncated", rc.truncated.load()},     {"rejected", rc.rejected.load()},
-                    {"points", pc.points},                  {"bad_crc", pc.bad_crc},
-                    {"zero_crc", pc.zero_crc},              {"gaps", pc.gaps},
+    rep["lidar"] = {{"datagrams", rc.datagrams.load()},
+                    {"foreign_sensor", rc.foreign_sensor.load()},
+                    {"truncated", rc.truncated.load()},
+                    {"rejected", rc.rejected.load()},
+                    {"points", pc.points},
+                    {"bad_crc", pc.bad_crc},
+                    {"zero_crc", pc.zero_crc},
+                    {"gaps", pc.gaps},
                     {"imu_queue_full", rc.imu_queue_full.load()}};
     const hal::EscBusStats es = bus_->stats();
-    rep["esc"] = {{"accepted", es.accepted},          {"sent", es.sent},
-                  {"confirmed", es.confirmed},        {"dropped_stale", es.dropped_stale},
-                  {"rejected_bus_down", es.rejected_bus_down}, {"status_received", es.status_received},
+    rep["esc"] = {{"accepted", es.accepted},
+                  {"sent", es.sent},
+                  {"confirmed", es.confirmed},
+                  {"dropped_stale", es.dropped_stale},
+                  {"rejected_bus_down", es.rejected_bus_down},
+                  {"status_received", es.status_received},
                   {"bus_off_events", es.bus_off_events}};
     rep["odometry_fault_polls"] = faults_.load();
     rep["odometry_integrity_faults"] = integrity_.load();

@@ -9,8 +9,8 @@ namespace irbl::hal::livox {
 
 namespace {
 
-constexpr float kMm = 0.001f;                                  // A3: type 1/3 in mm
-constexpr float kCm = 0.01f;                                   // A3: type 2 in 10 mm
+constexpr float kMm = 0.001f;                                        // A3: type 1/3 in mm
+constexpr float kCm = 0.01f;                                         // A3: type 2 in 10 mm
 constexpr double kCentiDegToRad = 3.14159265358979323846 / 18000.0;  // A3: 0.01 deg
 
 // Per-point time offsets: i * time_interval * 100 ns / dot_num (A2).
@@ -38,12 +38,14 @@ void decode_cartesian(const std::uint8_t* d, const PacketHeader& h, Point* out, 
 
 void decode_cartesian_high(const std::uint8_t* d, const PacketHeader& h, Point* out) {
   static_assert(kCartesianHighSize == 14);
-  decode_cartesian<kCartesianHighSize>(d, h, out, [](const std::uint8_t* b) { return le::i32(b); }, kMm);
+  decode_cartesian<kCartesianHighSize>(
+      d, h, out, [](const std::uint8_t* b) { return le::i32(b); }, kMm);
 }
 
 void decode_cartesian_low(const std::uint8_t* d, const PacketHeader& h, Point* out) {
   static_assert(kCartesianLowSize == 8);
-  decode_cartesian<kCartesianLowSize>(d, h, out, [](const std::uint8_t* b) { return le::i16(b); }, kCm);
+  decode_cartesian<kCartesianLowSize>(
+      d, h, out, [](const std::uint8_t* b) { return le::i16(b); }, kCm);
 }
 
 // A3: theta is the zenith angle (from +z), phi the azimuth (from +x towards +y).
@@ -69,13 +71,20 @@ void decode_spherical(const std::uint8_t* d, const PacketHeader& h, Point* out) 
 
 const char* to_string(ParseStatus s) {
   switch (s) {
-    case ParseStatus::kOk: return "ok";
-    case ParseStatus::kBadLength: return "bad_length";
-    case ParseStatus::kBadVersion: return "bad_version";
-    case ParseStatus::kUnknownType: return "unknown_type";
-    case ParseStatus::kBadDotNum: return "bad_dot_num";
-    case ParseStatus::kBadCrc: return "bad_crc";
-    case ParseStatus::kOutOfOrder: return "out_of_order";
+    case ParseStatus::kOk:
+      return "ok";
+    case ParseStatus::kBadLength:
+      return "bad_length";
+    case ParseStatus::kBadVersion:
+      return "bad_version";
+    case ParseStatus::kUnknownType:
+      return "unknown_type";
+    case ParseStatus::kBadDotNum:
+      return "bad_dot_num";
+    case ParseStatus::kBadCrc:
+      return "bad_crc";
+    case ParseStatus::kOutOfOrder:
+      return "out_of_order";
   }
   return "unknown";
 }
@@ -134,9 +143,15 @@ ParseStatus parse_packet(std::span<const std::uint8_t> dg, CrcMode crc, ParsedPa
       }
       break;
     }
-    case DataType::kCartesianHigh: decode_cartesian_high(d, h, out.points.data()); break;
-    case DataType::kCartesianLow: decode_cartesian_low(d, h, out.points.data()); break;
-    case DataType::kSpherical: decode_spherical(d, h, out.points.data()); break;
+    case DataType::kCartesianHigh:
+      decode_cartesian_high(d, h, out.points.data());
+      break;
+    case DataType::kCartesianLow:
+      decode_cartesian_low(d, h, out.points.data());
+      break;
+    case DataType::kSpherical:
+      decode_spherical(d, h, out.points.data());
+      break;
   }
   if (!out.is_imu()) out.count = h.dot_num;
   return ParseStatus::kOk;
@@ -146,13 +161,26 @@ ParseStatus PacketDecoder::decode(std::span<const std::uint8_t> dg, ParsedPacket
   ++counters_.datagrams;
   const ParseStatus st = parse_packet(dg, crc_, out);
   switch (st) {
-    case ParseStatus::kOk: break;
-    case ParseStatus::kBadLength: ++counters_.bad_length; return st;
-    case ParseStatus::kBadVersion: ++counters_.bad_version; return st;
-    case ParseStatus::kUnknownType: ++counters_.unknown_type; return st;
-    case ParseStatus::kBadDotNum: ++counters_.bad_dot_num; return st;
-    case ParseStatus::kBadCrc: ++counters_.bad_crc; return st;
-    case ParseStatus::kOutOfOrder: ++counters_.out_of_order; return st;
+    case ParseStatus::kOk:
+      break;
+    case ParseStatus::kBadLength:
+      ++counters_.bad_length;
+      return st;
+    case ParseStatus::kBadVersion:
+      ++counters_.bad_version;
+      return st;
+    case ParseStatus::kUnknownType:
+      ++counters_.unknown_type;
+      return st;
+    case ParseStatus::kBadDotNum:
+      ++counters_.bad_dot_num;
+      return st;
+    case ParseStatus::kBadCrc:
+      ++counters_.bad_crc;
+      return st;
+    case ParseStatus::kOutOfOrder:
+      ++counters_.out_of_order;
+      return st;
   }
   // udp_cnt: +1 per packet, back to 0 at a frame start (A2). Forward jumps of less than half the
   // 16-bit range are gaps, the rest (including repeats) are stale or duplicated packets.

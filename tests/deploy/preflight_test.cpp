@@ -1,5 +1,7 @@
 // Preflight checks against fake sysfs trees (Environment::sys_root) and the Livox discovery
 // frames against the CRC check values of shared/specs/lidar-and-can-protocols.md A2b.
+#include "preflight/preflight.hpp"
+
 #include <gtest/gtest.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
@@ -11,7 +13,6 @@
 
 #include "flight_config.hpp"
 #include "preflight/livox_discovery.hpp"
-#include "preflight/preflight.hpp"
 
 namespace fs = std::filesystem;
 using namespace irbl::app;
@@ -22,8 +23,8 @@ namespace {
 const std::uint8_t kCheck[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
 
 TEST(LivoxDiscovery, CrcCheckValuesFromSpec) {
-  EXPECT_EQ(livox::crc16_ccitt_false(kCheck), 0x29B1);    // A2b CRC-16/CCITT-FALSE check
-  EXPECT_EQ(livox::crc32_ieee(kCheck), 0xCBF43926u);      // A2b CRC-32 check
+  EXPECT_EQ(livox::crc16_ccitt_false(kCheck), 0x29B1);  // A2b CRC-16/CCITT-FALSE check
+  EXPECT_EQ(livox::crc32_ieee(kCheck), 0xCBF43926u);    // A2b CRC-32 check
 }
 
 TEST(LivoxDiscovery, RequestLayout) {
@@ -95,7 +96,8 @@ struct FakeRoot {
     put("sys/devices/system/cpu/online", online);
     put("sys/devices/system/cpu/isolated", isolated);
     for (int c = 0; c < 4; ++c) {
-      if (!governor.empty()) put("sys/devices/system/cpu/cpu" + std::to_string(c) + "/cpufreq/scaling_governor", governor);
+      if (!governor.empty())
+        put("sys/devices/system/cpu/cpu" + std::to_string(c) + "/cpufreq/scaling_governor", governor);
     }
   }
   void link(const std::string& name, int type, const std::string& flags, const std::string& oper) const {
@@ -180,7 +182,8 @@ TEST(Preflight, LogDiskAgainstStatvfs) {
   FlightConfig c;
   c.deploy.log_dir = (r.root / "log").string();
   c.deploy.min_free_disk_mb = static_cast<int>(free_mb / 8);
-  EXPECT_EQ(row(check_system(c, r.env()), "log_disk").status, Status::kPass) << row(check_system(c, r.env()), "log_disk").detail;
+  EXPECT_EQ(row(check_system(c, r.env()), "log_disk").status, Status::kPass)
+      << row(check_system(c, r.env()), "log_disk").detail;
   c.deploy.min_free_disk_mb = static_cast<int>(free_mb / 2);
   EXPECT_EQ(row(check_system(c, r.env()), "log_disk").status, Status::kWarn);
   c.deploy.min_free_disk_mb = static_cast<int>(free_mb + 1024);

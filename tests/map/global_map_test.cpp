@@ -1,15 +1,15 @@
 // GlobalMap: inflation counts vs a brute-force distance check, accumulation from the local map vs
 // a brute-force downsampling, block pool exhaustion.
+#include "irbl/map/global_map.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
-
 #include <cmath>
 #include <memory>
 #include <random>
 #include <vector>
 
-#include "irbl/map/global_map.hpp"
 #include "irbl/map/local_map.hpp"
 
 namespace {
@@ -65,8 +65,8 @@ TEST(GlobalMap, InflationMatchesBruteForceUnderRandomEdits) {
     }
     ASSERT_EQ(g->state(keys[i]), truth[i]);
     ASSERT_EQ(static_cast<int>(g->inflation_count(keys[i])), count) << i;
-    const CellClass want = count > 0 ? CellClass::kBlocked
-                                     : (truth[i] == VoxelState::kFree ? CellClass::kFree : CellClass::kUnknown);
+    const CellClass want =
+        count > 0 ? CellClass::kBlocked : (truth[i] == VoxelState::kFree ? CellClass::kFree : CellClass::kUnknown);
     ASSERT_EQ(g->classify(keys[i]), want);
   }
   EXPECT_EQ(g->classify(VoxelKey{k0.x - 1, k0.y, k0.z}), CellClass::kOutside);
@@ -99,7 +99,8 @@ TEST(GlobalMap, AccumulatesTheLocalMapByDownsampling) {
           bool occ = false, fr = false;
           for (int c = 0; c < 8; ++c) {
             const VoxelKey lk{2 * gk.x + (c & 1), 2 * gk.y + ((c >> 1) & 1), 2 * gk.z + ((c >> 2) & 1)};
-            if (lk.x < w.x || lk.x >= w.x + 32 || lk.y < w.y || lk.y >= w.y + 32 || lk.z < w.z || lk.z >= w.z + 16) continue;
+            if (lk.x < w.x || lk.x >= w.x + 32 || lk.y < w.y || lk.y >= w.y + 32 || lk.z < w.z || lk.z >= w.z + 16)
+              continue;
             const VoxelState ls = local->state(lk);
             occ = occ || ls == VoxelState::kOccupied;
             fr = fr || ls == VoxelState::kFree;

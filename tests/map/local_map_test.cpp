@@ -1,5 +1,7 @@
 // LocalMap: beam updates vs exact segment-voxel intersection, rolling window vs a big fixed grid
 // fed the same scans, neighbour exclusion, log-odds clamping, queries vs brute force.
+#include "irbl/map/local_map.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,7 +11,6 @@
 #include <vector>
 
 #include "brute_force.hpp"
-#include "irbl/map/local_map.hpp"
 
 namespace {
 
@@ -95,7 +96,8 @@ TEST(LocalMap, LogOddsFollowTheClampedClosedForm) {
   for (int i = 0; i < 60; ++i) {
     const bool h = (rng() % 3) != 0;
     (void)m->insert_scan(o, h ? hit : pass);
-    expected = std::clamp((known ? expected : 0) + (h ? lo.hit : lo.miss), static_cast<int>(lo.min), static_cast<int>(lo.max));
+    expected =
+        std::clamp((known ? expected : 0) + (h ? lo.hit : lo.miss), static_cast<int>(lo.min), static_cast<int>(lo.max));
     known = true;
     ASSERT_EQ(static_cast<int>(m->log_odds(target)), expected) << i;
   }
@@ -249,7 +251,9 @@ TEST(LocalMap, BallAndBoxQueriesMatchBruteForce) {
     // Box.
     const Vec3 lo = c - Vec3(radius, 0.5 * radius, 0.3);
     const Vec3 hi = c + Vec3(0.7 * radius, radius, 0.2);
-    const auto in_box = [&](const Vec3& p) { return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all(); };
+    const auto in_box = [&](const Vec3& p) {
+      return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
+    };
     const std::vector<Vec3> allb = brute_occupied(*m, in_box);
     StaticVector<Vec3, 4096> box_out;
     const auto rb = m->query_occupied_box(lo, hi, box_out);

@@ -2,6 +2,8 @@
 // synthetic world of vertical cylinders seen by a simple surface-sampling "LiDAR". Oracles: the
 // analytic distance to the cylinders (safety), the goal (arrival), the allocation guard (zero heap
 // after init across thousands of rate-group cycles).
+#include "irbl/pipeline/robot_pipeline.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +12,6 @@
 
 #include "alloc_guard.hpp"
 #include "eigen_no_malloc.hpp"
-#include "irbl/pipeline/robot_pipeline.hpp"
 
 namespace {
 

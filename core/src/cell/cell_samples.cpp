@@ -8,8 +8,8 @@ namespace irbl::cell {
 
 namespace {
 
-// Faces in grid-local form: n.(c + (x, y, z)) <= d  <=>  n_x x <= rhs0 - n_y y - n_z z.
-// A face relative to the region centre, solved for x along a grid row: n.x x <= rhs0 - n.y y - n.z z.
+// A face relative to the region centre c, solved for x along a grid row:
+// n.(c + (x, y, z)) <= d  <=>  n_x x <= rhs0 - n_y y - n_z z.
 struct LocalFace {
   double inv_nx, ny, nz, rhs0;
 };

@@ -52,7 +52,7 @@ Vec3 density_centroid(std::span<const Vec3> samples, const SampleDistances& dist
   const double inv_beta = 1.0 / beta;
   const double r_min = dist.min();
   // Weights of eq. (4), scaled by exp(r_min/beta), a chunk at a time through Eigen's vectorised
-  // exp (the scalar libm exp was ~12 % of a simulated crossing); fixed-size buffer, no allocation.
+  // exp; fixed-size buffer, no allocation.
   constexpr std::size_t kChunk = 256;
   Eigen::Array<double, kChunk, 1> w;
   for (std::size_t i0 = 0; i0 < n; i0 += kChunk) {

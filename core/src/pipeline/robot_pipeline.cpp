@@ -107,7 +107,8 @@ MapStepReport RobotPipeline::step_map(std::int64_t now_ns, std::span<const estim
     tracker_.estimates(seconds(now_ns), &est);
     for (const estimation::NeighbourEstimate& e : est) (void)snap.tracks.push_back(e);
     for (const estimation::MarkerDetection& d : detections_) {
-      (void)exclude_.push_back(map::NeighbourSphere{d.position, cfg_.neighbour_radius + cfg_.neighbour_exclusion_margin});
+      (void)exclude_.push_back(
+          map::NeighbourSphere{d.position, cfg_.neighbour_radius + cfg_.neighbour_exclusion_margin});
     }
   }
   neighbours_.publish();

@@ -42,7 +42,8 @@ const std::vector<Vec3>& scan() {
 #ifdef IRBL_BENCH_WITH_OCTOMAP
 void BM_OctomapInsert(benchmark::State& state) {
   octomap::Pointcloud cloud;
-  for (const Vec3& p : scan()) cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+  for (const Vec3& p : scan())
+    cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
   octomap::OcTree tree(0.1);
   const octomap::point3d origin(static_cast<float>(kSensor.x()), static_cast<float>(kSensor.y()),
                                 static_cast<float>(kSensor.z()));
@@ -148,8 +149,19 @@ void run_astar(benchmark::State& state, bool free_known) {
 void BM_AStar(benchmark::State& state) { run_astar(state, true); }
 void BM_AStarMostlyUnknown(benchmark::State& state) { run_astar(state, false); }
 // Argument: heuristic weight x 100 (100 = optimal A*).
-BENCHMARK(BM_AStar)->Arg(100)->Arg(120)->Arg(150)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_AStarMostlyUnknown)->Arg(100)->Arg(150)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_AStar)
+    ->Arg(100)
+    ->Arg(120)
+    ->Arg(150)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_AStarMostlyUnknown)
+    ->Arg(100)
+    ->Arg(150)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 // Occupied voxel centres within R of the robot in a local map built from 5 forest scans. The
 // issue's figure is R = 10 m (over kMaxObstaclePoints: nearest-M selection); the pipeline asks for

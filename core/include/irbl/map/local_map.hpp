@@ -36,18 +36,18 @@ namespace irbl::map {
 
 struct LocalMapConfig {
   double resolution = cap::kLocalMapResolution;  ///< voxel edge [m]
-  double max_range = 20.0;  ///< beams are cut here; a return beyond it gives no hit [m]
-  double min_range = 0.0;   ///< returns closer than this are ignored (self hits) [m]
+  double max_range = 20.0;                       ///< beams are cut here; a return beyond it gives no hit [m]
+  double min_range = 0.0;                        ///< returns closer than this are ignored (self hits) [m]
   LogOddsParams log_odds{};
 };
 
 /// Counters of one insert_scan call.
 struct ScanInsertStats {
   MapStatus status = MapStatus::kOk;
-  std::uint32_t hits = 0;        ///< returns that updated a voxel as occupied
-  std::uint32_t beyond_range = 0;///< returns farther than max_range (free beam only)
-  std::uint32_t excluded = 0;    ///< returns inside a neighbour sphere (free beam only)
-  std::uint32_t rejected = 0;    ///< non-finite returns or closer than min_range (ignored)
+  std::uint32_t hits = 0;           ///< returns that updated a voxel as occupied
+  std::uint32_t beyond_range = 0;   ///< returns farther than max_range (free beam only)
+  std::uint32_t excluded = 0;       ///< returns inside a neighbour sphere (free beam only)
+  std::uint32_t rejected = 0;       ///< non-finite returns or closer than min_range (ignored)
   std::uint32_t voxel_updates = 0;  ///< log-odds updates applied (hits + misses)
 };
 
@@ -139,7 +139,7 @@ class LocalMap {
       if (shift >= n || shift <= -n) {
         clear_all_values();
       } else if (shift > 0) {
-        clear_slab(a, min_[ua], shift);            // keys [min, min + shift) leave
+        clear_slab(a, min_[ua], shift);  // keys [min, min + shift) leave
       } else {
         clear_slab(a, min_[ua] + n + shift, -shift);  // keys [max + 1 + shift, max] leave
       }
@@ -191,10 +191,17 @@ class LocalMap {
     for (const Vec3& p : points_world) {
       const Return r = classify(sensor_origin, p, exclude);
       switch (r.kind) {
-        case ReturnKind::kRejected: ++st.rejected; continue;
-        case ReturnKind::kBeyondRange: ++st.beyond_range; break;
-        case ReturnKind::kExcluded: ++st.excluded; break;
-        case ReturnKind::kHit: break;
+        case ReturnKind::kRejected:
+          ++st.rejected;
+          continue;
+        case ReturnKind::kBeyondRange:
+          ++st.beyond_range;
+          break;
+        case ReturnKind::kExcluded:
+          ++st.excluded;
+          break;
+        case ReturnKind::kHit:
+          break;
       }
       st.voxel_updates += cast_free(sensor_origin, r.end);
     }
@@ -375,8 +382,7 @@ class LocalMap {
     DdaWalker w;
     if (!w.init(o, end, config_.resolution)) return 0;
     const VoxelKey k0 = w.key();
-    std::array<std::int32_t, 3> s{static_cast<std::int32_t>(slot(k0.x, NX)),
-                                  static_cast<std::int32_t>(slot(k0.y, NY)),
+    std::array<std::int32_t, 3> s{static_cast<std::int32_t>(slot(k0.x, NX)), static_cast<std::int32_t>(slot(k0.y, NY)),
                                   static_cast<std::int32_t>(slot(k0.z, NZ))};
     // Steps left on each axis before the beam leaves the window.
     std::array<std::int32_t, 3> win{};
@@ -462,10 +468,12 @@ class LocalMap {
         std::max(static_cast<std::int32_t>(std::floor(lo.x() * inv_res_ - 0.5)) + 1, min_[0]),
         std::max(static_cast<std::int32_t>(std::floor(lo.y() * inv_res_ - 0.5)) + 1, min_[1]),
         std::max(static_cast<std::int32_t>(std::floor(lo.z() * inv_res_ - 0.5)) + 1, min_[2])};
-    const std::array<std::int32_t, 3> a1{
-        std::min(static_cast<std::int32_t>(std::floor(hi.x() * inv_res_ - 0.5)), min_[0] + static_cast<std::int32_t>(NX) - 1),
-        std::min(static_cast<std::int32_t>(std::floor(hi.y() * inv_res_ - 0.5)), min_[1] + static_cast<std::int32_t>(NY) - 1),
-        std::min(static_cast<std::int32_t>(std::floor(hi.z() * inv_res_ - 0.5)), min_[2] + static_cast<std::int32_t>(NZ) - 1)};
+    const std::array<std::int32_t, 3> a1{std::min(static_cast<std::int32_t>(std::floor(hi.x() * inv_res_ - 0.5)),
+                                                  min_[0] + static_cast<std::int32_t>(NX) - 1),
+                                         std::min(static_cast<std::int32_t>(std::floor(hi.y() * inv_res_ - 0.5)),
+                                                  min_[1] + static_cast<std::int32_t>(NY) - 1),
+                                         std::min(static_cast<std::int32_t>(std::floor(hi.z() * inv_res_ - 0.5)),
+                                                  min_[2] + static_cast<std::int32_t>(NZ) - 1)};
     QueryResult qr;
     if (a0[0] > a1[0] || a0[1] > a1[1] || a0[2] > a1[2]) return qr;
     constexpr auto E = static_cast<std::int32_t>(kEdge);
@@ -485,35 +493,54 @@ class LocalMap {
     for (std::int32_t b = b0[1]; b <= b1[1]; ++b) ty[static_cast<std::size_t>(b - b0[1])] = slot(b * E, NY) / kEdge;
     for (std::int32_t b = b0[2]; b <= b1[2]; ++b) tz[static_cast<std::size_t>(b - b0[2])] = slot(b * E, NZ) / kEdge;
 
-    // Calls f(centre, d2) for every occupied voxel centre of the region with d2 <= limit2 (r2 for
+    // Per-axis tables over the range's world blocks, shared by every block of the query: squared
+    // distance to ref of the block's kEdge voxel centres on that axis, which of them are in
+    // [a0, a1], and the block's nearest squared gap to ref (a block or row beyond limit2 is culled).
+    struct AxisBlock {
+      std::array<double, kEdge> d2{};
+      double gap2 = 0.0;
+      unsigned in_range = 0;
+    };
+    std::array<AxisBlock, kBX + 1> axis_x{};
+    std::array<AxisBlock, kBY + 1> axis_y{};
+    std::array<AxisBlock, kBZ + 1> axis_z{};
+    const auto fill_axis = [&](std::size_t ax, auto& table) {
+      const double rc = ref[static_cast<Eigen::Index>(ax)];
+      for (std::int32_t b = b0[ax]; b <= b1[ax]; ++b) {
+        AxisBlock& t = table[static_cast<std::size_t>(b - b0[ax])];
+        const double lo_edge = static_cast<double>(b) * block_len;
+        const double g = std::max({0.0, lo_edge - rc, rc - (lo_edge + block_len)});
+        t.gap2 = g * g;
+        for (std::int32_t i = 0; i < E; ++i) {
+          const std::int32_t k = b * E + i;
+          const double d = (static_cast<double>(k) + 0.5) * res - rc;
+          t.d2[static_cast<std::size_t>(i)] = d * d;
+          if (k >= a0[ax] && k <= a1[ax]) t.in_range |= 1U << i;
+        }
+      }
+    };
+    fill_axis(0, axis_x);
+    fill_axis(1, axis_y);
+    fill_axis(2, axis_z);
+
+    // Calls f(key, d2) for every occupied voxel of the region with d2 <= limit2 (r2 for
     // the ball, +inf for the box). Blocks are found from the set bits of each row's summary (ring
     // order: storage block sx is world block b0 + (sx - tx[0]) mod kBX), and culled when their
     // nearest point is beyond limit2.
     const std::int32_t span_x = b1[0] - b0[0];  // <= kBX: the first and last may share storage
     const auto for_each_occupied = [&](double limit2, auto&& f) {
       const auto visit = [&](std::int32_t bx, std::int32_t by, std::int32_t bz, std::uint64_t mask) {
-        const Vec3 bmin(static_cast<double>(bx) * block_len, static_cast<double>(by) * block_len,
-                        static_cast<double>(bz) * block_len);
-        const Vec3 bmax = bmin + Vec3::Constant(block_len);
-        if ((bmin - ref).cwiseMax(ref - bmax).cwiseMax(0.0).squaredNorm() > limit2) return;
+        const AxisBlock& X = axis_x[static_cast<std::size_t>(bx - b0[0])];
+        const AxisBlock& Y = axis_y[static_cast<std::size_t>(by - b0[1])];
+        const AxisBlock& Z = axis_z[static_cast<std::size_t>(bz - b0[2])];
+        if (X.gap2 + Y.gap2 + Z.gap2 > limit2) return;
         // Bit i + 4 j + 16 k is the voxel (bx*4 + i, by*4 + j, bz*4 + k) (the slot of a key within
         // an aligned block is its offset in the block). Keys outside [a0, a1] (outside the region
         // or the window) are masked off; distance^2 is a sum of three per-axis table entries.
-        const std::array<std::int32_t, 3> base{bx * E, by * E, bz * E};
-        std::array<std::array<double, kEdge>, 3> d2_axis{};
-        std::array<unsigned, 3> in_range{};  // per axis: bit i set when base + i is in [a0, a1]
-        for (std::size_t ax = 0; ax < 3; ++ax) {
-          for (std::int32_t i = 0; i < E; ++i) {
-            const std::int32_t k = base[ax] + i;
-            const double d = (static_cast<double>(k) + 0.5) * res - ref[static_cast<Eigen::Index>(ax)];
-            d2_axis[ax][static_cast<std::size_t>(i)] = d * d;
-            if (k >= a0[ax] && k <= a1[ax]) in_range[ax] |= 1U << i;
-          }
-        }
-        if ((in_range[0] & in_range[1] & in_range[2]) != 0xFU) {  // a block on the region's edge
+        if ((X.in_range & Y.in_range & Z.in_range) != 0xFU) {  // a block on the region's edge
           std::uint64_t keep = 0;
           for (unsigned bit = 0; bit < 64; ++bit) {
-            if (((in_range[0] >> (bit & 3U)) & (in_range[1] >> ((bit >> 2) & 3U)) & (in_range[2] >> (bit >> 4))) & 1U) {
+            if (((X.in_range >> (bit & 3U)) & (Y.in_range >> ((bit >> 2) & 3U)) & (Z.in_range >> (bit >> 4))) & 1U) {
               keep |= std::uint64_t{1} << bit;
             }
           }
@@ -522,16 +549,21 @@ class LocalMap {
         while (mask != 0) {
           const auto bit = static_cast<unsigned>(std::countr_zero(mask));
           mask &= mask - 1;
-          const double d2 = d2_axis[0][bit & 3U] + d2_axis[1][(bit >> 2) & 3U] + d2_axis[2][bit >> 4];
+          const double d2 = X.d2[bit & 3U] + Y.d2[(bit >> 2) & 3U] + Z.d2[bit >> 4];
           if (d2 > limit2) continue;
-          f(VoxelKey{base[0] + static_cast<std::int32_t>(bit & 3U), base[1] + static_cast<std::int32_t>((bit >> 2) & 3U),
-                     base[2] + static_cast<std::int32_t>(bit >> 4)},
+          f(VoxelKey{bx * E + static_cast<std::int32_t>(bit & 3U), by * E + static_cast<std::int32_t>((bit >> 2) & 3U),
+                     bz * E + static_cast<std::int32_t>(bit >> 4)},
             d2);
         }
       };
       for (std::int32_t bz = b0[2]; bz <= b1[2]; ++bz) {
         for (std::int32_t by = b0[1]; by <= b1[1]; ++by) {
-          const std::size_t row = ty[static_cast<std::size_t>(by - b0[1])] + kBY * tz[static_cast<std::size_t>(bz - b0[2])];
+          if (axis_y[static_cast<std::size_t>(by - b0[1])].gap2 + axis_z[static_cast<std::size_t>(bz - b0[2])].gap2 >
+              limit2) {
+            continue;  // the whole row is beyond the limit
+          }
+          const std::size_t row =
+              ty[static_cast<std::size_t>(by - b0[1])] + kBY * tz[static_cast<std::size_t>(bz - b0[2])];
           for (std::size_t w = 0; w < kRowWords; ++w) {
             std::uint64_t bits = row_mask_[row * kRowWords + w];
             while (bits != 0) {
@@ -552,9 +584,7 @@ class LocalMap {
     constexpr std::size_t kBins = 1024;
     const double max_d2 = r2 >= 0.0 ? r2 : 0.25 * (hi - lo).squaredNorm();
     const double bin_scale = max_d2 > 0.0 ? static_cast<double>(kBins) / max_d2 : 0.0;
-    const auto bin_of = [&](double d2) {
-      return std::min(kBins - 1, static_cast<std::size_t>(d2 * bin_scale));
-    };
+    const auto bin_of = [&](double d2) { return std::min(kBins - 1, static_cast<std::size_t>(d2 * bin_scale)); };
     std::array<std::uint32_t, kBins> hist{};
     const double limit2 = r2 >= 0.0 ? r2 : std::numeric_limits<double>::infinity();
     for_each_occupied(limit2, [&](const VoxelKey& k, double d2) {
@@ -568,7 +598,8 @@ class LocalMap {
     std::size_t boundary = 0;
     std::size_t below = 0;  // voxels of the bins nearer than the boundary bin (< M)
     while (below + hist[boundary] <= M) below += hist[boundary++];
-    // `out` is full (pass 1 filled it): its M slots are overwritten in place. Slots [below, M) hold the boundary bin's nearest, as a max-heap once they are full.
+    // `out` is full (pass 1 filled it): its M slots are overwritten in place. Slots [below, M) hold the boundary bin's
+    // nearest, as a max-heap once they are full.
     const std::size_t room = M - below;
     Vec3* heap = out.data() + below;
     std::size_t in_heap = 0;

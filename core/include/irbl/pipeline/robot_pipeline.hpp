@@ -82,24 +82,24 @@ struct PipelineConfig {
   estimation::MarkerDetectorConfig markers;
   estimation::TrackerConfig tracker;
   Vec3 goal = Vec3::Zero();
-  double goal_radius = 0.5;         ///< reaching the goal region (m): hold there
-  bool use_replanner = true;        ///< iRBL: A* moving waypoint; RBL baseline: wp = goal
-  bool external_neighbours = false; ///< neighbours given by the caller (sim --perfect-sensing)
-  double neighbour_radius = 0.2;    ///< delta_j assumed for detected robots (same team)
+  double goal_radius = 0.5;          ///< reaching the goal region (m): hold there
+  bool use_replanner = true;         ///< iRBL: A* moving waypoint; RBL baseline: wp = goal
+  bool external_neighbours = false;  ///< neighbours given by the caller (sim --perfect-sensing)
+  double neighbour_radius = 0.2;     ///< delta_j assumed for detected robots (same team)
   /// A detected neighbour enters the CWVD (eqs. 1-3) with delta_j + min(k sigma, cap), sigma the
   /// track's per-axis position 1-sigma: the cells' 2-delta separation assumes exact positions, and
   /// a marker track is off by a few cm (measured: robots of a 10-robot crossing came 17 mm inside
   /// 2 delta without it). 0 turns it off (the paper's cell, and --perfect-sensing).
   double neighbour_sigma_margin = 2.0;
-  double neighbour_margin_max = 0.2;  ///< m, cap of that inflation (a fresh track's sigma is large)
+  double neighbour_margin_max = 0.2;         ///< m, cap of that inflation (a fresh track's sigma is large)
   double neighbour_exclusion_margin = 0.15;  ///< returns this close to a neighbour are not obstacles
   /// Bound the horizontal norm of v, a, j (the paper's |a| limit), not each axis: the MPC's x/y
   /// limits are scaled along the direction to the target (MpcTracker::set_horizontal_direction).
   bool mpc_norm_bounds = true;
-  double landing_speed = 0.5;       ///< failsafe descent (m/s)
-  double ground_z = 0.0;            ///< failsafe landing height of the body centre (m)
-  double min_altitude = 0.8;        ///< geofence floor above ground_z (m): the cell never goes lower
-  double max_altitude = 5.0;        ///< geofence ceiling above ground_z (m); inside the local map's 6 m
+  double landing_speed = 0.5;  ///< failsafe descent (m/s)
+  double ground_z = 0.0;       ///< failsafe landing height of the body centre (m)
+  double min_altitude = 0.8;   ///< geofence floor above ground_z (m): the cell never goes lower
+  double max_altitude = 5.0;   ///< geofence ceiling above ground_z (m); inside the local map's 6 m
 };
 
 /// Pose estimate of this robot in the world frame (odometry).
