@@ -4,6 +4,7 @@
 //   irbl-flight --hal sim --scenario forest --robots 1 --duration 20 --timing-report FILE
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -243,37 +244,35 @@ int main(int argc, char** argv) {
   notifier.ready("flying: " + std::to_string(exec.group_count()) + " rate groups running");
   const auto t_start = std::chrono::steady_clock::now();
   const std::int64_t start_ns = clock.now_ns();
-  bool lidar_stopped = false, esc_stopped = false, odometry_faulted = false;
-  while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() < duration &&
-         !backend->finished()) {
+  // Failsafe-test fault injections (SITL): each fires once, at its time after the start.
+  struct Injection {
+    double at_s;
+    bool (FlightBackend::*inject)();
+    const char* done;
+    const char* option;
+    const char* cannot;
+    bool fired = false;
+  };
+  std::array<Injection, 3> injections{{
+      {stop_esc_at, &FlightBackend::silence_esc, "ESCs silenced", "--stop-esc-at", "silence its ESCs"},
+      {odometry_fault_at, &FlightBackend::inject_odometry_fault, "odometry integrity fault injected",
+       "--odometry-fault-at", "inject one"},
+      {stop_lidar_at, &FlightBackend::silence_lidar, "LiDAR stopped", "--stop-lidar-at", "silence its LiDAR"},
+  }};
+  const auto elapsed_s = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  };
+  while (elapsed_s() < duration && !backend->finished()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     notifier.tick(clock.now_ns(), fs.mode.load(std::memory_order_relaxed) == pipeline::VehicleMode::kNominal,
                   fs.heartbeat.load(std::memory_order_relaxed));
-    if (!esc_stopped && stop_esc_at >= 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() >= stop_esc_at) {
-      esc_stopped = true;
-      if (backend->silence_esc()) {
-        std::fprintf(stderr, "irbl-flight: ESCs silenced (test)\n");
+    for (Injection& inj : injections) {
+      if (inj.fired || inj.at_s < 0 || elapsed_s() < inj.at_s) continue;
+      inj.fired = true;
+      if ((backend.get()->*inj.inject)()) {
+        std::fprintf(stderr, "irbl-flight: %s (test)\n", inj.done);
       } else {
-        std::fprintf(stderr, "irbl-flight: --stop-esc-at: backend %s cannot silence its ESCs\n", backend->name());
-      }
-    }
-    if (!odometry_faulted && odometry_fault_at >= 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() >= odometry_fault_at) {
-      odometry_faulted = true;
-      if (backend->inject_odometry_fault()) {
-        std::fprintf(stderr, "irbl-flight: odometry integrity fault injected (test)\n");
-      } else {
-        std::fprintf(stderr, "irbl-flight: --odometry-fault-at: backend %s cannot inject one\n", backend->name());
-      }
-    }
-    if (!lidar_stopped && stop_lidar_at >= 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() >= stop_lidar_at) {
-      lidar_stopped = true;
-      if (backend->silence_lidar()) {
-        std::fprintf(stderr, "irbl-flight: LiDAR stopped (test)\n");
-      } else {
-        std::fprintf(stderr, "irbl-flight: --stop-lidar-at: backend %s cannot silence its LiDAR\n", backend->name());
+        std::fprintf(stderr, "irbl-flight: %s: backend %s cannot %s\n", inj.option, backend->name(), inj.cannot);
       }
     }
   }

@@ -99,31 +99,33 @@ if "lidar_silent" not in reasons:
 if r2["flight"]["min_height_m"] < -0.05:
     bad.append("the quadrotor went through the ground while landing")
 
+def fault_run(flag, suffix, what):
+    """A run with a fault injected at 5 s. A failsafe that fires before 5 s for another reason
+    (deadline misses on a loaded host) latches the vehicle into landing and hides the injected
+    fault's event: such a run says nothing, retry it (twice)."""
+    for attempt in range(3):
+        r = run(["--vehicle", "quadrotor", flag, "5"], report.replace(".json", suffix))
+        print(f"{what} failsafe events", r["failsafe_events"])
+        early = [e for e in r["failsafe_events"] if e["t_s"] < 5.0]
+        if not early:
+            break
+        print(f"failsafe fired before the {what} fault ({early[0]['reason']}, attempt {attempt + 1}): retrying")
+    return r
+
+
+def expect_event(r, reason, mode, what):
+    events = [e for e in r["failsafe_events"] if e["reason"] == reason]
+    if not events or events[0]["mode"] != mode or events[0]["t_s"] < 5.0:
+        bad.append(f"failsafe did not {mode} for the {what} after 5 s (events: {r['failsafe_events']})")
+
+
 # ---- run 3: ESC telemetry silenced at 5 s -----------------------------------------------------------
-# A failsafe that fires before 5 s for another reason (deadline misses on a loaded host) latches
-# the vehicle into landing and hides the ESC event: such a run says nothing, retry it (twice).
-for attempt in range(3):
-    r3 = run(["--vehicle", "quadrotor", "--stop-esc-at", "5"], report.replace(".json", "_esc.json"))
-    print("esc failsafe events", r3["failsafe_events"])
-    early = [e for e in r3["failsafe_events"] if e["t_s"] < 5.0]
-    if not early:
-        break
-    print(f"failsafe fired before the ESCs were silenced ({early[0]['reason']}, attempt {attempt + 1}): retrying")
-esc_events = [e for e in r3["failsafe_events"] if e["reason"] == "esc_silent"]
-if not esc_events or esc_events[0]["mode"] != "land" or esc_events[0]["t_s"] < 5.0:
-    bad.append(f"failsafe did not land for the silent ESCs after 5 s (events: {r3['failsafe_events']})")
+r3 = fault_run("--stop-esc-at", "_esc.json", "esc")
+expect_event(r3, "esc_silent", "land", "silent ESCs")
 
 # ---- run 4: an odometry integrity fault (a diverged estimator's NaN or jump) at 5 s ---------------
-for attempt in range(3):
-    r4 = run(["--vehicle", "quadrotor", "--odometry-fault-at", "5"], report.replace(".json", "_odom.json"))
-    print("odometry failsafe events", r4["failsafe_events"])
-    early = [e for e in r4["failsafe_events"] if e["t_s"] < 5.0]
-    if not early:
-        break
-    print(f"failsafe fired before the odometry fault ({early[0]['reason']}, attempt {attempt + 1}): retrying")
-odom_events = [e for e in r4["failsafe_events"] if e["reason"] == "sensor_fault"]
-if not odom_events or odom_events[0]["mode"] != "hover" or odom_events[0]["t_s"] < 5.0:
-    bad.append(f"failsafe did not hover for the odometry fault after 5 s (events: {r4['failsafe_events']})")
+r4 = fault_run("--odometry-fault-at", "_odom.json", "odometry")
+expect_event(r4, "sensor_fault", "hover", "odometry fault")
 
 if bad:
     print("FAIL: " + "; ".join(bad))

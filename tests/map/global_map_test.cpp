@@ -74,11 +74,16 @@ TEST(GlobalMap, InflationMatchesBruteForceUnderRandomEdits) {
   EXPECT_TRUE(g->blocked_at(Vec3(std::nan(""), 0.0, 0.0)));
 }
 
-TEST(GlobalMap, AccumulatesTheLocalMapByDownsampling) {
+// The 3.2 x 3.2 x 1.6 m local map at 0.1 m (3 m beams) the fold tests feed the global map with.
+std::unique_ptr<LocalMap<32, 32, 16>> small_local() {
   LocalMapConfig lc;
   lc.resolution = 0.1;
   lc.max_range = 3.0;
-  auto local = std::make_unique<LocalMap<32, 32, 16>>(lc);
+  return std::make_unique<LocalMap<32, 32, 16>>(lc);
+}
+
+TEST(GlobalMap, AccumulatesTheLocalMapByDownsampling) {
+  auto local = small_local();
   auto g = std::make_unique<SmallGlobal>(gcfg(0.0));
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -118,10 +123,7 @@ TEST(GlobalMap, AccumulatesTheLocalMapByDownsampling) {
 // fed the same local map. Window fixed: equal everywhere after every fold, for ratios 1, 2 and 3.
 // Window rolling: equal except in global slabs that straddled a trailing window edge (documented).
 void compare_incremental_with_full_sweep(double global_res, bool rolling, unsigned seed) {
-  LocalMapConfig lc;
-  lc.resolution = 0.1;
-  lc.max_range = 3.0;
-  auto local = std::make_unique<LocalMap<32, 32, 16>>(lc);
+  auto local = small_local();
   GlobalMapConfig gc = gcfg(0.0);
   gc.resolution = global_res;
   gc.origin = Vec3(-20.0 * global_res, -20.0 * global_res, -6.0 * global_res);  // centred on the window
@@ -183,10 +185,7 @@ TEST(GlobalMap, IncrementalFoldEqualsFullSweepAwayFromRolledEdges) {
 }
 
 TEST(GlobalMap, IncrementalFoldTouchesOnlyChangedBlocks) {
-  LocalMapConfig lc;
-  lc.resolution = 0.1;
-  lc.max_range = 3.0;
-  auto local = std::make_unique<LocalMap<32, 32, 16>>(lc);
+  auto local = small_local();
   auto g = std::make_unique<SmallGlobal>(gcfg(0.0));
   const Vec3 robot(0.05, 0.05, 0.05);
   ASSERT_EQ(local->recenter(robot), MapStatus::kOk);

@@ -218,6 +218,15 @@ std::vector<double> sorted_distances(const auto& pts, const Vec3& ref) {
   return d;
 }
 
+// A truncated query kept exactly the nearest K of `all` to `ref` (compared as sorted distances).
+template <std::size_t K>
+void expect_nearest_k(const StaticVector<Vec3, K>& got_points, const std::vector<Vec3>& all, const Vec3& ref) {
+  const std::vector<double> want = sorted_distances(all, ref);
+  const std::vector<double> got = sorted_distances(got_points, ref);
+  ASSERT_EQ(got.size(), K);
+  for (std::size_t i = 0; i < K; ++i) EXPECT_NEAR(got[i], want[i], 1e-12);
+}
+
 TEST(LocalMap, BallAndBoxQueriesMatchBruteForce) {
   auto m = std::make_unique<SmallMap>(cfg());
   std::mt19937 rng(9);
@@ -243,10 +252,7 @@ TEST(LocalMap, BallAndBoxQueriesMatchBruteForce) {
     const auto rs = m->query_occupied(c, radius, small_out);
     if (all.size() > 32) {
       EXPECT_EQ(rs.status, MapStatus::kTruncated);
-      const std::vector<double> want = sorted_distances(all, c);
-      const std::vector<double> got = sorted_distances(small_out, c);
-      ASSERT_EQ(got.size(), 32u);
-      for (std::size_t i = 0; i < 32; ++i) EXPECT_NEAR(got[i], want[i], 1e-12);
+      expect_nearest_k(small_out, all, c);
     }
     // Box.
     const Vec3 lo = c - Vec3(radius, 0.5 * radius, 0.3);
@@ -263,13 +269,7 @@ TEST(LocalMap, BallAndBoxQueriesMatchBruteForce) {
     StaticVector<Vec3, 32> small_box;
     const auto rbs = m->query_occupied_box(lo, hi, small_box);
     EXPECT_EQ(rbs.found, allb.size());
-    if (allb.size() > 32) {
-      const Vec3 mid = 0.5 * (lo + hi);
-      const std::vector<double> want = sorted_distances(allb, mid);
-      const std::vector<double> got = sorted_distances(small_box, mid);
-      ASSERT_EQ(got.size(), 32u);
-      for (std::size_t i = 0; i < 32; ++i) EXPECT_NEAR(got[i], want[i], 1e-12);
-    }
+    if (allb.size() > 32) expect_nearest_k(small_box, allb, 0.5 * (lo + hi));
   }
 }
 
@@ -298,10 +298,7 @@ TEST(LocalMap, WindowSizedQueriesOverWrappedRingMatchBruteForce) {
       ASSERT_EQ(rf.found, all.size());
       if (all.size() > 100) {
         EXPECT_EQ(rf.status, MapStatus::kTruncated);
-        const std::vector<double> want = sorted_distances(all, c);
-        const std::vector<double> got = sorted_distances(few, c);
-        ASSERT_EQ(got.size(), 100u);
-        for (std::size_t i = 0; i < 100; ++i) EXPECT_NEAR(got[i], want[i], 1e-12);
+        expect_nearest_k(few, all, c);
       }
     }
   }

@@ -253,8 +253,6 @@ class LocalMap {
   [[nodiscard]] std::size_t occupied_count() const { return occupied_total_; }
 
   // ---- change tracking, for the global map's incremental fold (GlobalMap::accumulate_changes) --
-  /// Summary blocks per axis (kEdge^3 storage slots each).
-  [[nodiscard]] static constexpr std::size_t blocks(int axis) { return axis == 0 ? kBX : (axis == 1 ? kBY : kBZ); }
   [[nodiscard]] static constexpr std::size_t block_edge() { return kEdge; }
   /// Calls f(bx, by, bz) for every storage block holding a voxel whose class (unknown, free,
   /// occupied) changed since the last call (insertions, forgetting on recenter, clear), and
