@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -71,6 +72,38 @@ TEST(Cell, FreeSpaceStepsTowardTheWaypoint) {
   EXPECT_LT((out.p_bar - in.waypoint).norm(), 1e-12);
   EXPECT_LT((out.desired_heading - (out.c_b - in.position).normalized()).norm(), 1e-12);
   expect_cell_safe(*cell, in, params, out);
+}
+
+TEST(Cell, CiriBackExtentBoundsCBehindTheRobot) {
+  // Open space behind the robot, a pair of points beside the way ahead: with the plain r_s box
+  // the MVIE may grow backward; with ciri_back_extent = 1 m no sample of B lies more than 1 m behind
+  // p against p_bar (analytic bound: the half-space n . q <= n . p + 1, n = -(p_bar - p)/|...|).
+  const Vec3 p(0, 0, 2);
+  CellInput in;
+  in.position = p;
+  in.heading = Vec3::UnitX();
+  in.waypoint = Vec3(10, 0, 2);
+  std::vector<Vec3> pts;
+  for (int k = -5; k <= 5; ++k) {
+    pts.emplace_back(0.9, 0.8, 2.0 + 0.1 * k);
+    pts.emplace_back(0.9, -0.8, 2.0 + 0.1 * k);
+  }
+  in.obstacle_points = pts;
+  double behind_limited = 0.0;
+  double behind_free = 0.0;
+  for (const double extent : {1.0, 5.0}) {
+    auto cell = std::make_unique<Cell>();
+    CellParams params = test_params();
+    params.ciri_back_extent = extent;
+    CellOutput out;
+    ASSERT_EQ(cell->step(in, params, out), CellStatus::kOk);
+    expect_cell_safe(*cell, in, params, out);
+    double behind = 0.0;
+    for (const Vec3& q : cell->samples()) behind = std::max(behind, p.x() - q.x());
+    (extent < params.r_s ? behind_limited : behind_free) = behind;
+  }
+  EXPECT_LE(behind_limited, 1.0 + 1e-9);
+  EXPECT_GT(behind_free, 1.5);  // without the bound C reaches well behind (the fault it fixes)
 }
 
 TEST(Cell, ForestAndNeighboursAreExcludedFromB) {

@@ -81,11 +81,19 @@ TEST(WaypointRule, MatchesClosedFormOverStepSequence) {
 
 TEST(WaypointRule, ResetOnlyInRotatedModeWhenDirectCentroidIsFarther) {
   const Vec3 p = Vec3::Zero();
-  WaypointRuleState s{Vec3(0, 3, 0), true};
-  EXPECT_TRUE(p_bar_reset_due(s, p, Vec3(0.5, 0, 0), Vec3(1.5, 0, 0)));
-  EXPECT_FALSE(p_bar_reset_due(s, p, Vec3(1.5, 0, 0), Vec3(0.5, 0, 0)));
+  const Vec3 rotated(0, 3, 0);  // R(pi/2 - eps) wp, |rotated - p| = 3
+  WaypointRuleState s{rotated, true};
+  EXPECT_TRUE(p_bar_reset_due(s, p, Vec3(0.5, 0, 0), Vec3(1.5, 0, 0), rotated, 0.1));
+  EXPECT_FALSE(p_bar_reset_due(s, p, Vec3(1.5, 0, 0), Vec3(0.5, 0, 0), rotated, 0.1));
+  // Eq. (7) also needs p_bar = R wp: 0.29 m off (within 10 % of 3 m) counts, 0.31 m does not.
+  s.p_bar = rotated + Vec3(0.29, 0, 0);
+  EXPECT_TRUE(p_bar_reset_due(s, p, Vec3(0.5, 0, 0), Vec3(1.5, 0, 0), rotated, 0.1));
+  s.p_bar = rotated + Vec3(0.0, -0.31, 0);
+  EXPECT_FALSE(p_bar_reset_due(s, p, Vec3(0.5, 0, 0), Vec3(1.5, 0, 0), rotated, 0.1));
+  EXPECT_TRUE(p_bar_reset_due(s, p, Vec3(0.5, 0, 0), Vec3(1.5, 0, 0), rotated, 1.0));
+  s.p_bar = rotated;
   s.rotated = false;
-  EXPECT_FALSE(p_bar_reset_due(s, p, Vec3(0.5, 0, 0), Vec3(1.5, 0, 0)));
+  EXPECT_FALSE(p_bar_reset_due(s, p, Vec3(0.5, 0, 0), Vec3(1.5, 0, 0), rotated, 0.1));
   EXPECT_TRUE(rotation_active(p, Vec3(0.5, 0, 0), Vec3(2, 0, 0), 1.0, 1.0));
   EXPECT_FALSE(rotation_active(p, Vec3(0.5, 0, 0), Vec3(1, 0, 0), 1.0, 1.0));
 }
@@ -200,6 +208,15 @@ TEST(CellParams, ValidateNamesTheBadField) {
   p.cell_rate_hz = INFINITY;
   EXPECT_EQ(p.validate().field, ParamField::kCellRateHz);
   EXPECT_STREQ(to_string(ParamField::kCellRateHz), "cell_rate_hz");
+  p = CellParams{};
+  p.ciri_back_extent = -0.5;
+  EXPECT_EQ(p.validate().field, ParamField::kCiriBackExtent);
+  EXPECT_EQ(p.validate().error, ParamError::kNegative);
+  p = CellParams{};
+  p.p_bar_reset_tolerance = 1.5;
+  EXPECT_EQ(p.validate().field, ParamField::kPBarResetTolerance);
+  EXPECT_EQ(p.validate().error, ParamError::kOutOfRange);
+  EXPECT_STREQ(to_string(ParamField::kPBarResetTolerance), "p_bar_reset_tolerance");
 }
 
 }  // namespace

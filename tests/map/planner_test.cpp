@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "irbl/map/altitude_band_map.hpp"
 #include "irbl/map/astar_planner.hpp"
 #include "irbl/map/global_map.hpp"
 #include "irbl/map/replanner.hpp"
@@ -61,8 +62,28 @@ RandomWorld fill_random(Grid& g, std::mt19937& rng, double p_occ, double p_free)
   return w;
 }
 
+/// No corner cutting, written out: for a move by (dx, dy, dz), each voxel reached by a non-empty
+/// subset of its axis steps is enterable.
+bool corner_free(const Grid& g, const VoxelKey& k, int dx, int dy, int dz) {
+  const int steps[3][3] = {{dx, 0, 0}, {0, dy, 0}, {0, 0, dz}};
+  for (int mask = 1; mask < 8; ++mask) {
+    VoxelKey q = k;
+    for (int a = 0; a < 3; ++a) {
+      if ((mask >> a & 1) == 0) continue;
+      q.x += steps[a][0];
+      q.y += steps[a][1];
+      q.z += steps[a][2];
+    }
+    if (q == k) continue;  // an axis with no step: the start voxel (exempt)
+    const CellClass c = g.classify(q);
+    if (c == CellClass::kOutside || c == CellClass::kBlocked) return false;
+  }
+  return true;
+}
+
 /// Dijkstra over the same move model (26-neighbour, length * factor for unknown targets, blocked
-/// and outside never entered, start exempt). Returns the cost to `goal` (inf if unreachable).
+/// and outside never entered, no corner cutting, start exempt). Returns the cost to `goal` (inf if
+/// unreachable).
 double dijkstra(const Grid& g, const VoxelKey& s, const VoxelKey& t, double unknown_factor) {
   const auto idx = [](const VoxelKey& k) { return static_cast<std::size_t>(k.x + kX * (k.y + kY * k.z)); };
   std::vector<double> dist(static_cast<std::size_t>(kX * kY * kZ), INFINITY);
@@ -83,6 +104,7 @@ double dijkstra(const Grid& g, const VoxelKey& s, const VoxelKey& t, double unkn
           const VoxelKey n{k.x + dx, k.y + dy, k.z + dz};
           const CellClass c = g.classify(n);
           if (c == CellClass::kOutside || c == CellClass::kBlocked) continue;
+          if (!corner_free(g, k, dx, dy, dz)) continue;
           const double step = 0.2 * std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz)) *
                               (c == CellClass::kUnknown ? unknown_factor : 1.0);
           if (d + step < dist[idx(n)]) {
@@ -268,6 +290,121 @@ TEST(Replanner, ReplansOnPeriodGoalMoveAndBlockage) {
   EXPECT_EQ(o.reason, irbl::map::ReplanReason::kPeriod);
   o = rp->update(1.8, Vec3(0.6, 2.1, 0.5), goal + Vec3(0.0, 1.0, 0.0), *g);
   EXPECT_EQ(o.reason, irbl::map::ReplanReason::kGoalMoved);
+}
+
+TEST(Replanner, AFreshPathIsNeverReadAsBlocked) {
+  // Random cluttered maps, the robot's start inside an inflated zone or not: the path A* returns
+  // must pass the replanner's own blocked check on the same map (no corner cutting).
+  std::mt19937 rng(21);
+  int checked = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    auto g = std::make_unique<Grid>(gcfg(0.3));
+    (void)fill_random(*g, rng, 0.03, 0.6);
+    auto rp = std::make_unique<irbl::map::Replanner<20000, 256>>(irbl::map::ReplanConfig{});
+    const Vec3 s(0.3, 0.3 + 0.1 * (trial % 10), 0.5);
+    const Vec3 t(4.5, 3.5 - 0.1 * (trial % 7), 0.7);
+    const auto o = rp->update(0.0, s, t, *g);
+    if (o.result.status != PlanStatus::kOk) continue;
+    ++checked;
+    EXPECT_FALSE(rp->path_blocked(s, *g)) << "trial " << trial;
+  }
+  EXPECT_GT(checked, 20);
+}
+
+TEST(Replanner, PeriodicReplanKeepsThePathUnlessClearlyShorter) {
+  // Free map with a pillar (all z) between start and goal: two mirror routes around it.
+  auto g = std::make_unique<Grid>(gcfg(0.2));
+  for (int x = 0; x < kX; ++x)
+    for (int y = 0; y < kY; ++y)
+      for (int z = 0; z < kZ; ++z) ASSERT_EQ(g->set_state(VoxelKey{x, y, z}, VoxelState::kFree), MapStatus::kOk);
+  for (int y = 8; y <= 11; ++y)
+    for (int z = 0; z < kZ; ++z) ASSERT_EQ(g->set_state(VoxelKey{12, y, z}, VoxelState::kOccupied), MapStatus::kOk);
+  irbl::map::ReplanConfig rc;
+  rc.period_s = 1.0;
+  rc.switch_gain = 0.15;
+  auto rp = std::make_unique<irbl::map::Replanner<20000, 256>>(rc);
+  const Vec3 goal(4.5, 2.0, 0.5);
+  ASSERT_EQ(rp->update(0.0, Vec3(0.3, 2.0, 0.5), goal, *g).result.status, PlanStatus::kOk);
+  const double side = rp->path()[1].y() - 2.0;  // which way around the pillar
+  ASSERT_GT(std::abs(side), 0.3);
+  const std::vector<Vec3> first(rp->path().begin(), rp->path().end());
+  // The robot drifts 0.1 m toward the other side: the other route becomes slightly shorter, which
+  // alone would flip the plan; the hysteresis keeps the first.
+  const Vec3 drifted(0.4, 2.0 - std::copysign(0.1, side), 0.5);
+  auto o = rp->update(1.1, drifted, goal, *g);
+  EXPECT_TRUE(o.replanned);
+  EXPECT_EQ(o.reason, irbl::map::ReplanReason::kPeriod);
+  EXPECT_TRUE(o.kept_previous);
+  ASSERT_EQ(rp->path().size(), first.size());
+  for (std::size_t i = 0; i < first.size(); ++i) EXPECT_EQ(rp->path()[i], first[i]);
+  // Far on the other side (the first route's remainder is now much longer): it switches.
+  const Vec3 across(1.6, 2.0 - std::copysign(1.0, side), 0.5);
+  o = rp->update(2.2, across, goal, *g);
+  EXPECT_FALSE(o.kept_previous);
+  EXPECT_LT((rp->path()[1].y() - 2.0) * side, 0.0);
+  // switch_gain = 0: every periodic replan takes the new path (the plain replanner).
+  rc.switch_gain = 0.0;
+  auto plain = std::make_unique<irbl::map::Replanner<20000, 256>>(rc);
+  (void)plain->update(0.0, Vec3(0.3, 2.0, 0.5), goal, *g);
+  EXPECT_FALSE(plain->update(1.1, drifted, goal, *g).kept_previous);
+}
+
+TEST(Replanner, StartInsideInflationMayLeaveButNotRunIntoTheObstacle) {
+  auto g = std::make_unique<Grid>(gcfg(0.5));
+  for (int x = 0; x < kX; ++x)
+    for (int y = 0; y < kY; ++y)
+      for (int z = 0; z < kZ; ++z) ASSERT_EQ(g->set_state(VoxelKey{x, y, z}, VoxelState::kFree), MapStatus::kOk);
+  ASSERT_EQ(g->set_state(VoxelKey{10, 10, 2}, VoxelState::kOccupied), MapStatus::kOk);  // centre (2.1, 2.1, 0.5)
+  const Vec3 a(2.1, 2.25, 0.5);  // 0.15 m from its centre: deep inside the 0.5 m inflation
+  // Leaving straight away (+y): the blocked run (its own voxel and the next) is exempt.
+  EXPECT_TRUE(irbl::map::segment_free_leaving(*g, a, Vec3(2.1, 3.5, 0.5), 0.5));
+  EXPECT_FALSE(irbl::map::segment_free(*g, a, Vec3(2.1, 3.5, 0.5), true));  // only its own voxel
+  // Through the occupied voxel (-y): blocked (the run is longer than the exempt length).
+  EXPECT_FALSE(irbl::map::segment_free_leaving(*g, a, Vec3(2.1, 0.9, 0.5), 0.5));
+  // Leaving, then entering another inflated zone: blocked.
+  ASSERT_EQ(g->set_state(VoxelKey{10, 17, 2}, VoxelState::kOccupied), MapStatus::kOk);  // y 3.5
+  EXPECT_FALSE(irbl::map::segment_free_leaving(*g, a, Vec3(2.1, 3.9, 0.5), 0.5));
+}
+
+TEST(AltitudeBand, PathsStayInsideTheBand) {
+  // A wall across the map up to z = 0.8 m: without the band, A* goes over it at z >= 0.9 m;
+  // with a 0-0.8 m band the wall cannot be passed (no path), and a gap below the band's ceiling
+  // is found instead when there is one.
+  auto g = std::make_unique<Grid>(gcfg(0.0));
+  for (int x = 0; x < kX; ++x)
+    for (int y = 0; y < kY; ++y)
+      for (int z = 0; z < kZ; ++z) ASSERT_EQ(g->set_state(VoxelKey{x, y, z}, VoxelState::kFree), MapStatus::kOk);
+  for (int y = 0; y < kY; ++y)
+    for (int z = 0; z <= 3; ++z) ASSERT_EQ(g->set_state(VoxelKey{12, y, z}, VoxelState::kOccupied), MapStatus::kOk);
+  auto planner = std::make_unique<Planner>();
+  StaticVector<Vec3, 1024> path;
+  const Vec3 s(0.5, 2.0, 0.3), t(4.5, 2.0, 0.3);
+  auto r = planner->plan(s, t, *g, PlannerConfig{}, path);
+  ASSERT_EQ(r.status, PlanStatus::kOk);
+  double top = 0.0;
+  for (const Vec3& v : path) top = std::max(top, v.z());
+  EXPECT_GT(top, 0.8);  // over the wall
+  const irbl::map::AltitudeBandMap<Grid> band(*g, 0.0, 0.8, s, t);
+  r = planner->plan(s, t, band, PlannerConfig{}, path);
+  EXPECT_EQ(r.status, PlanStatus::kNoPath);
+  for (const Vec3& v : path) EXPECT_LE(v.z(), 0.8);
+  // A gap in the wall at y = 3.0-3.2 m, z 0.2-0.4 m.
+  ASSERT_EQ(g->set_state(VoxelKey{12, 15, 1}, VoxelState::kFree), MapStatus::kOk);
+  r = planner->plan(s, t, band, PlannerConfig{}, path);
+  ASSERT_EQ(r.status, PlanStatus::kOk);
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    for (int k = 0; k <= 50; ++k) {
+      const Vec3 p = path[i] + (path[i + 1] - path[i]) * (k / 50.0);
+      EXPECT_LE(p.z(), 0.8 + 1e-9);
+    }
+  }
+  // A start below the band's floor still plans (its own layer is let in).
+  const irbl::map::AltitudeBandMap<Grid> high(*g, 0.5, 1.1, s, t);
+  r = planner->plan(s, t, high, PlannerConfig{}, path);
+  EXPECT_EQ(r.status, PlanStatus::kOk);
+  // An empty band (z_min > z_max) is no band.
+  const irbl::map::AltitudeBandMap<Grid> none(*g, 1.0, 0.0, s, t);
+  EXPECT_EQ(none.classify(VoxelKey{3, 3, 5}), g->classify(VoxelKey{3, 3, 5}));
 }
 
 }  // namespace

@@ -165,6 +165,16 @@ TEST(RobotPipeline, BadNeighbourMarginIsAConfigError) {
   EXPECT_NE(std::make_unique<RobotPipeline>(cfg, SensorMount{})->configure_error(), nullptr);
 }
 
+TEST(RobotPipeline, PlannerCeilingMarginMustLeaveABand) {
+  PipelineConfig cfg;
+  EXPECT_EQ(std::make_unique<RobotPipeline>(cfg, SensorMount{})->configure_error(), nullptr);
+  cfg.planner_ceiling_margin = cfg.max_altitude - cfg.min_altitude;  // no band left
+  EXPECT_STREQ(std::make_unique<RobotPipeline>(cfg, SensorMount{})->configure_error(),
+               "planner ceiling margin invalid");
+  cfg.planner_ceiling_margin = -0.1;
+  EXPECT_NE(std::make_unique<RobotPipeline>(cfg, SensorMount{})->configure_error(), nullptr);
+}
+
 TEST(RobotPipeline, FailsafeHoldsThenDescends) {
   PipelineConfig cfg;
   cfg.goal = Vec3(20.0, 0.0, 2.0);

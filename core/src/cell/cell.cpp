@@ -152,6 +152,16 @@ CellStatus Cell::build_obstacle_set(const CellInput& in, const CellParams& param
     const Vec3 half = Vec3::Constant(params.r_s);
     (void)bounds_.add_box(p - half, p + half);
     for (const geom::HalfSpace& g : geofence_) (void)bounds_.add(g);  // C inside the geofence too
+    // Direction: no more than ciri_back_extent behind p, against p_bar (see cell_params.hpp).
+    Vec3 ahead = wp_state_.p_bar - p;
+    if (params.planar()) ahead.z() = 0.0;
+    const double ahead_norm = ahead.norm();
+    if (ahead_norm > 1e-6 && params.ciri_back_extent < params.r_s) {
+      geom::HalfSpace back;
+      back.n = -ahead / ahead_norm;
+      back.d = back.n.dot(p) + params.ciri_back_extent;
+      (void)bounds_.add(back);  // capacity: 6 box + kMaxGeofenceFaces + 1 <= kMaxPolytopeFaces
+    }
     // Seeds (sec. III-A): {p, p} at start, then {p, proj_W(c_B) of the previous step}.
     Vec3 seed_b = p;
     if (seed_b_valid_ && (seed_b_ - p).norm() < params.r_s) seed_b = seed_b_;
@@ -282,7 +292,8 @@ CellStatus Cell::step(const CellInput& in, const CellParams& params, CellOutput&
       dist_wp_.compute(q, wp);
       const Vec3 c_b_bar = density_centroid(q, dist_wp_, beta);  // c_bar_B: p_bar = wp
       ++evals;
-      reset = p_bar_reset_due(wp_state_, p, c_b, c_b_bar);
+      const Vec3 rotated = rotated_waypoint(p, wp, params.rotation_offset, params.rotate_counter_clockwise);
+      reset = p_bar_reset_due(wp_state_, p, c_b, c_b_bar, rotated, params.p_bar_reset_tolerance);
     }
     if (reset) {
       wp_state_ = WaypointRuleState{wp, false};  // eq. (7), second line

@@ -70,7 +70,10 @@ ParamCheck CellParams::validate() const {
                ParamField::kObstacleSet, c) &&
       in_range(ciri_max_iterations >= 1 && ciri_max_iterations <= cap::kMaxCiriIterations,
                ParamField::kCiriMaxIterations, c) &&
-      non_negative(ciri_min_volume_gain, ParamField::kCiriMinVolumeGain, c);
+      non_negative(ciri_min_volume_gain, ParamField::kCiriMinVolumeGain, c) &&
+      non_negative(ciri_back_extent, ParamField::kCiriBackExtent, c) &&
+      non_negative(p_bar_reset_tolerance, ParamField::kPBarResetTolerance, c) &&
+      in_range(p_bar_reset_tolerance <= 1.0, ParamField::kPBarResetTolerance, c);
   (void)ok;
   return c;
 }
@@ -103,6 +106,10 @@ const char* to_string(ParamField f) {
       return "k_wp";
     case ParamField::kObstacleMargin:
       return "obstacle_margin";
+    case ParamField::kCiriBackExtent:
+      return "ciri_back_extent";
+    case ParamField::kPBarResetTolerance:
+      return "p_bar_reset_tolerance";
     case ParamField::kDelta:
       return "delta";
     case ParamField::kSampleSpacing:

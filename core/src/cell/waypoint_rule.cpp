@@ -17,8 +17,10 @@ bool rotation_active(const Vec3& p, const Vec3& c_b, const Vec3& c_s, double d3,
   return (c_b - p).norm() < d3 && (c_b - c_s).norm() > d4;
 }
 
-bool p_bar_reset_due(const WaypointRuleState& s, const Vec3& p, const Vec3& c_b, const Vec3& c_b_bar) {
-  return s.rotated && (p - c_b_bar).norm() > (p - c_b).norm();
+bool p_bar_reset_due(const WaypointRuleState& s, const Vec3& p, const Vec3& c_b, const Vec3& c_b_bar,
+                     const Vec3& rotated, double tolerance) {
+  const bool at_rotated = (s.p_bar - rotated).norm() <= tolerance * (rotated - p).norm();
+  return s.rotated && at_rotated && (p - c_b_bar).norm() > (p - c_b).norm();
 }
 
 void advance_p_bar(WaypointRuleState& s, const Vec3& p, const Vec3& wp, bool rotate, double rotation_offset,

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "irbl/map/altitude_band_map.hpp"
+
 namespace irbl::pipeline {
 namespace {
 
@@ -18,11 +20,17 @@ double yaw_of(const Eigen::Quaterniond& q) {
 
 map::GlobalMapConfig planner_map_config(const PipelineConfig& cfg) {
   map::GlobalMapConfig g = cfg.global_map;
-  // The planner keeps the robot centre delta away from every occupied voxel centre, plus half a
-  // voxel diagonal for the discretisation, up to the largest inflation the global map supports
-  // (cap::kMaxInflationOffsets). Beyond that the planner's path is less conservative than the
-  // robot; the cell (CIRI with delta) still keeps the robot clear.
-  const double wanted = std::max(g.inflation_radius, cfg.cell.delta + 0.5 * std::sqrt(3.0) * g.resolution);
+  // The planner keeps its path where the cell has room to follow: B's boundary is delta plus half a
+  // local voxel diagonal from every occupied voxel centre, and eq. (6) keeps c_B d_u inside it, so
+  // the path stays delta + margin + d_u from occupied voxel centres (0.587 m at delta 0.2), rounded
+  // up to whole voxels (0.6 m), up to the largest inflation the global map supports
+  // (cap::kMaxInflationOffsets); beyond that the planner is less conservative than the robot and
+  // the cell (CIRI with delta) still keeps it clear. Measured on Table 1 (12 runs, full FoV): 0.5 m
+  // reached the goal in 6, 0.587 in 9, 0.6 in 12; narrower passages the cell cannot pass made the
+  // robot hover in front of them until the time-out.
+  const double margin = std::max(cfg.cell.obstacle_margin, 0.5 * std::sqrt(3.0) * cfg.local_map.resolution);
+  const double room = cfg.cell.delta + margin + cfg.cell.d_u;
+  const double wanted = std::max(g.inflation_radius, std::ceil(room / g.resolution - 1e-9) * g.resolution);
   g.inflation_radius = std::min(wanted, kMaxPlannerInflationVoxels * g.resolution);
   return g;
 }
@@ -60,6 +68,9 @@ RobotPipeline::RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount
   } else if (!(cfg_.neighbour_sigma_margin >= 0.0 && cfg_.neighbour_sigma_margin <= 10.0) ||
              !(cfg_.neighbour_margin_max >= 0.0 && cfg_.neighbour_margin_max <= 2.0)) {
     config_error_ = "neighbour margin invalid";
+  } else if (!(cfg_.planner_ceiling_margin >= 0.0) ||
+             !(cfg_.planner_ceiling_margin < cfg_.max_altitude - cfg_.min_altitude)) {
+    config_error_ = "planner ceiling margin invalid";  // must leave the planner a band
   }
   mount_.q.normalize();
   // Geofence of every cell: floor and ceiling (the ground is not in the obstacle map when the
@@ -132,7 +143,11 @@ map::PlanStatus RobotPipeline::step_plan(std::int64_t now_ns, const PoseEstimate
   // voxels changed class since the last fold; a full sweep of the window costs ~10 ms). Same thread
   // as step_map: no race.
   (void)global_.accumulate_changes(local_);
-  const map::ReplanOutcome out = replanner_.update(seconds(now_ns), pose.p, cfg_.goal, global_);
+  // A* stays inside the geofence's altitude band (altitude_band_map.hpp).
+  const map::AltitudeBandMap<Global> banded(global_, cfg_.ground_z + cfg_.min_altitude,
+                                            cfg_.ground_z + cfg_.max_altitude - cfg_.planner_ceiling_margin, pose.p,
+                                            cfg_.goal);
+  const map::ReplanOutcome out = replanner_.update(seconds(now_ns), pose.p, cfg_.goal, banded);
   if (out.replanned) {
     PathSnapshot& ps = paths_.write_slot();
     ps.stamp_ns = now_ns;

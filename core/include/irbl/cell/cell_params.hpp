@@ -49,6 +49,8 @@ enum class ParamField : std::uint8_t {
   kCiriMaxIterations,
   kCiriMinVolumeGain,
   kObstacleMargin,
+  kCiriBackExtent,
+  kPBarResetTolerance,
 };
 
 enum class ParamError : std::uint8_t {
@@ -94,6 +96,18 @@ struct CellParams {
   ObstacleSetMethod obstacle_set = ObstacleSetMethod::kCiri;
   std::size_t ciri_max_iterations = 4;  ///< CIRI outer iterations (<= cap::kMaxCiriIterations)
   double ciri_min_volume_gain = 0.01;   ///< CIRI stops when the MVIE volume grows less than this
+  /// How far behind p, against the direction to p_bar, CIRI may inflate (m; >= r_s: no limit, the
+  /// plain box of half-size r_s). Measured in the Table 1 clutter: with the box alone the MVIE grows
+  /// into the open space the robot came from (its centre 2.3 m behind p), and FIRI's faces through
+  /// points beside the way ahead are then tangent to a large ellipsoid behind the robot, so their
+  /// normals point along the direction of travel and C ends 0.3 m ahead although the nearest point
+  /// is 0.9 m away: c_B stays at p and the next seed {p, proj_W(c_B)} is degenerate again. The
+  /// paper's seeds are there to give C its direction (sec. III-A); this bound keeps it.
+  double ciri_back_extent = 1.0;
+  /// Eq. (7)'s reset needs p_bar = R(pi/2 - varepsilon) wp; p_bar approaches it exponentially, so
+  /// "reached" is within this fraction of ||wp - p||. Without the wait the reset fired on the step
+  /// after every rotation (p_bar had moved k_wp dt = 5 % of the way), and rotate/reset alternated.
+  double p_bar_reset_tolerance = 0.1;
 
   [[nodiscard]] double dt() const { return 1.0 / cell_rate_hz; }
   [[nodiscard]] bool planar() const { return mode == CellMode::kRbl2D || fov.planar(); }

@@ -25,8 +25,10 @@ struct WaypointRuleState {
 /// First case of eq. (7): ||c_B - p|| < d3 and ||c_B - c_S|| > d4.
 [[nodiscard]] bool rotation_active(const Vec3& p, const Vec3& c_b, const Vec3& c_s, double d3, double d4);
 
-/// The reset of eq. (7): in rotated mode, the direct way has opened up again.
-[[nodiscard]] bool p_bar_reset_due(const WaypointRuleState& s, const Vec3& p, const Vec3& c_b, const Vec3& c_b_bar);
+/// The reset of eq. (7): ||p - c_bar_B|| > ||p - c_B|| and p_bar = R(pi/2 - varepsilon) wp, the
+/// latter read as ||p_bar - rotated|| <= tolerance ||rotated - p|| (`rotated` from rotated_waypoint).
+[[nodiscard]] bool p_bar_reset_due(const WaypointRuleState& s, const Vec3& p, const Vec3& c_b, const Vec3& c_b_bar,
+                                   const Vec3& rotated, double tolerance);
 
 /// One cell period of eq. (7)'s first line: p_bar <- target + (p_bar - target) exp(-k_wp dt),
 /// target = rotated waypoint when `rotate`, else wp. Sets state.rotated = rotate.

@@ -107,6 +107,33 @@ template <typename Map>
   return ok && free;
 }
 
+/// segment_free for a robot that may be inside an inflated zone: blocked voxels at the start of the
+/// segment are exempt while their centre is within `exempt_length` of `a` (the way out of the zone);
+/// any blocked voxel after the first free one, or farther than that, blocks. With exempt_length no
+/// more than the inflation radius, a segment that runs into the occupied voxel itself is never
+/// exempt: from inside the zone the occupied voxel's far side is more than a radius away.
+template <typename Map>
+[[nodiscard]] bool segment_free_leaving(const Map& map, const Vec3& a, const Vec3& b, double exempt_length) {
+  bool free = true;
+  bool leading = true;
+  const double res = map.resolution();
+  const bool ok = cast_ray(a, b, res, [&](const VoxelKey& k) {
+    const CellClass c = map.classify(k);
+    if (c == CellClass::kOutside) {
+      free = false;
+      return false;
+    }
+    if (c != CellClass::kBlocked) {
+      leading = false;
+      return true;
+    }
+    if (leading && (center_of(k, res) - a).norm() <= exempt_length) return true;
+    free = false;
+    return false;
+  });
+  return ok && free;
+}
+
 template <std::size_t MaxNodes = cap::kMaxPlannerNodes>
 class AStarPlanner {
   static_assert(MaxNodes >= 2 && MaxNodes < (1u << 30), "bad node pool size");
@@ -121,7 +148,8 @@ class AStarPlanner {
       for (std::int32_t dy = -1; dy <= 1; ++dy)
         for (std::int32_t dx = -1; dx <= 1; ++dx) {
           if (dx == 0 && dy == 0 && dz == 0) continue;
-          moves_[i] = Move{dx, dy, dz, std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz))};
+          const int axes = (dx != 0) + (dy != 0) + (dz != 0);
+          moves_[i] = Move{dx, dy, dz, std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz)), axes > 1};
           ++i;
         }
   }
@@ -189,6 +217,11 @@ class AStarPlanner {
         const VoxelKey kv{ku.x + m.dx, ku.y + m.dy, ku.z + m.dz};
         const CellClass c = map.classify(kv);
         if (c == CellClass::kOutside || c == CellClass::kBlocked) continue;
+        // No corner cutting: every voxel of the box a diagonal move spans must be enterable, so the
+        // DDA of the path segment it becomes (Replanner::path_blocked) finds it free. Without this a
+        // fresh path read as blocked at once and was replanned at every check (measured: most
+        // "blocked" replans in the clutter were 0.28/0.35 m diagonal steps).
+        if (m.diagonal && !box_enterable(map, ku, m)) continue;
         const double g = gu + m.len * step * (c == CellClass::kUnknown ? unknown_factor : 1.0);
         const std::size_t slot = probe(kv, &hit);
         if (!hit) {
@@ -249,7 +282,22 @@ class AStarPlanner {
   struct Move {
     std::int32_t dx, dy, dz;
     double len;
+    bool diagonal;  ///< more than one axis changes (checked against corner cutting)
   };
+  /// The voxels k + (a dx, b dy, c dz), a, b, c in {0, 1}, other than k and the target (classified
+  /// by the caller), are neither blocked nor outside.
+  template <typename Map>
+  static bool box_enterable(const Map& map, const VoxelKey& k, const Move& m) {
+    for (std::int32_t a = 0; a <= (m.dx != 0 ? 1 : 0); ++a)
+      for (std::int32_t b = 0; b <= (m.dy != 0 ? 1 : 0); ++b)
+        for (std::int32_t c = 0; c <= (m.dz != 0 ? 1 : 0); ++c) {
+          const VoxelKey q{k.x + a * m.dx, k.y + b * m.dy, k.z + c * m.dz};
+          if (q == k || (a * m.dx == m.dx && b * m.dy == m.dy && c * m.dz == m.dz)) continue;
+          const CellClass cl = map.classify(q);
+          if (cl == CellClass::kOutside || cl == CellClass::kBlocked) return false;
+        }
+    return true;
+  }
   static constexpr std::size_t table_size() {
     std::size_t n = 1;
     while (n < 2 * MaxNodes) n <<= 1;

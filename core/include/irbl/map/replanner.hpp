@@ -21,6 +21,18 @@ namespace irbl::map {
 struct ReplanConfig {
   double period_s = 1.0;             ///< fixed replanning period
   double goal_tolerance = 0.25;      ///< [m] goal moves larger than this trigger a replan
+  /// Hysteresis of a periodic replan: when the current path still reaches the goal unblocked, a new
+  /// one replaces it only if it is shorter than (1 - switch_gain) x the current path's remainder
+  /// (from the robot's projection, plus the distance to it). Without it, two routes of about equal
+  /// cost around an obstacle alternated at every replan (measured in the Table 1 clutter: the
+  /// waypoint jumped between them every 1-2 s and the robot flew back and forth for 100 s).
+  /// 0 turns it off.
+  double switch_gain = 0.15;
+  /// The robot often flies inside the planner's inflation (0.5 m) of a trunk: the blocked check lets
+  /// the path's first segment leave such a zone over this length (m) instead of only exempting the
+  /// robot's own voxel, which in the clutter made almost every replan a "blocked" one (120 in 60 s)
+  /// and the waypoint jump between routes. Keep it <= the global map's inflation radius.
+  double start_exempt_length = 0.5;
   PlannerConfig planner{};
 };
 
@@ -30,6 +42,7 @@ struct ReplanOutcome {
   bool replanned = false;
   ReplanReason reason = ReplanReason::kNone;
   PlanResult result{};  ///< of this call's plan (default when not replanned)
+  bool kept_previous = false;  ///< periodic replan found no path enough shorter: the old one stays
 };
 
 template <std::size_t MaxNodes = cap::kMaxPlannerNodes, std::size_t P = cap::kMaxPathPoints>
@@ -58,10 +71,23 @@ class Replanner {
       return out;
     }
     out.replanned = true;
+    // The current path's remainder, measured before planning (the check must see the same map).
+    const bool hysteresis = out.reason == ReplanReason::kPeriod && cfg_.switch_gain > 0.0 && last_.reached_goal &&
+                            path_.size() >= 2 && !path_blocked(position, map);
+    double remaining = 0.0;
+    if (hysteresis) {
+      const PathProjection proj = project_on_path(path_.span(), position);
+      remaining = proj.distance + path_length(path_.span()) - proj.arc;
+    }
     out.result = planner_.plan(position, goal, map, cfg_.planner, scratch_);
     last_plan_s_ = now_s;
     goal_ = goal;
     has_plan_ = true;
+    if (hysteresis && out.result.reached_goal && scratch_.size() >= 2 &&
+        path_length(scratch_.span()) > (1.0 - cfg_.switch_gain) * remaining) {
+      out.kept_previous = true;  // last_ keeps describing the path that is flown
+      return out;
+    }
     last_ = out.result;
     if (scratch_.size() >= 2 || path_.empty()) path_ = scratch_;
     return out;
@@ -73,7 +99,7 @@ class Replanner {
     if (path_.size() < 2) return false;
     const std::span<const Vec3> p = path_.span();
     const PathProjection proj = project_on_path(p, position);
-    if (!segment_free(map, proj.point, p[proj.segment + 1], true)) return true;
+    if (!segment_free_leaving(map, proj.point, p[proj.segment + 1], cfg_.start_exempt_length)) return true;
     for (std::size_t i = proj.segment + 1; i + 1 < p.size(); ++i) {
       if (!segment_free(map, p[i], p[i + 1], false)) return true;
     }

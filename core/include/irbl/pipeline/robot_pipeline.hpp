@@ -100,6 +100,10 @@ struct PipelineConfig {
   double ground_z = 0.0;       ///< failsafe landing height of the body centre (m)
   double min_altitude = 0.8;   ///< geofence floor above ground_z (m): the cell never goes lower
   double max_altitude = 5.0;   ///< geofence ceiling above ground_z (m); inside the local map's 6 m
+  /// A* stays this far below the ceiling (m): a path over a wall just under the ceiling leaves the
+  /// cell a slab too thin for d_u, and the robot hovered there (Table 1: with 0 the runs over 4.1 m
+  /// walls under the 5 m ceiling timed out; with 1 m, 12 of 12 reached the goal).
+  double planner_ceiling_margin = 1.0;
 };
 
 /// Pose estimate of this robot in the world frame (odometry).
