@@ -106,6 +106,26 @@ TEST(Cell, CiriBackExtentBoundsCBehindTheRobot) {
   EXPECT_GT(behind_free, 1.5);  // without the bound C reaches well behind (the fault it fixes)
 }
 
+TEST(Cell, ASeedBeyondTheNewBackBoundRestartsFromP) {
+  // RBL-2D sets p_bar = wp every step: turning wp around puts last step's proj_W(c_B), ahead of
+  // p, more than ciri_back_extent behind it. CIRI must then start from {p, p}, not fail.
+  auto cell = std::make_unique<Cell>();
+  CellParams params = test_params();
+  params.mode = CellMode::kRbl2D;
+  CellInput in;
+  in.position = Vec3(0, 0, 2);
+  in.heading = Vec3::UnitX();
+  in.waypoint = Vec3(10, 0, 2);
+  CellOutput out;
+  ASSERT_EQ(cell->step(in, params, out), CellStatus::kOk);
+  ASSERT_GT(out.proj_w.x(), params.ciri_back_extent);  // the premise: the seed is > 1 m ahead
+  in.waypoint = Vec3(-10, 0, 2);
+  in.heading = -Vec3::UnitX();
+  ASSERT_EQ(cell->step(in, params, out), CellStatus::kOk);
+  EXPECT_LT(out.c_b.x(), -0.5);  // toward the new waypoint
+  expect_cell_safe(*cell, in, params, out);
+}
+
 TEST(Cell, ForestAndNeighboursAreExcludedFromB) {
   for (const ObstacleSetMethod method : {ObstacleSetMethod::kCiri, ObstacleSetMethod::kSeparatingHalfSpaces}) {
     auto cell = std::make_unique<Cell>();

@@ -125,6 +125,29 @@ TEST(LocalMap, ReturnsInsideNeighboursAreNotHitsButClearTheBeam) {
   EXPECT_EQ(m->state(VoxelKey{0, 10, 0}), VoxelState::kOccupied);
 }
 
+TEST(LocalMap, FreeSpaceIsClearedOnlyWithinFreeRange) {
+  LocalMapConfig c = cfg();
+  c.free_range = 0.5;
+  auto m = std::make_unique<SmallMap>(c);
+  ASSERT_EQ(m->status(), MapStatus::kOk);
+  const Vec3 o(0.05, 0.05, 0.05);
+  const std::vector<Vec3> pts{Vec3(1.25, 0.05, 0.05)};  // a hit 1.2 m along +x
+  (void)m->insert_scan(o, pts);
+  // Brute force: voxel x (centre 0.1 x + 0.05) is a miss when its whole extent along the beam lies
+  // within 0.5 m of the sensor (the beam crosses x = 0..4: [0.0, 0.5)); beyond it stays unknown.
+  for (int x = 0; x < 12; ++x) {
+    const VoxelState want = x < 5 ? VoxelState::kFree : VoxelState::kUnknown;
+    EXPECT_EQ(m->state(VoxelKey{x, 0, 0}), want) << x;
+  }
+  EXPECT_EQ(m->state(VoxelKey{12, 0, 0}), VoxelState::kOccupied);  // the hit is still recorded
+  // free_range >= the beam: the whole beam, as before.
+  auto full = std::make_unique<SmallMap>(cfg());
+  (void)full->insert_scan(o, pts);
+  for (int x = 0; x < 12; ++x) EXPECT_EQ(full->state(VoxelKey{x, 0, 0}), VoxelState::kFree) << x;
+  c.free_range = 0.0;
+  EXPECT_EQ(std::make_unique<SmallMap>(c)->status(), MapStatus::kBadConfig);
+}
+
 TEST(LocalMap, RejectsBadInputSafely) {
   auto m = std::make_unique<SmallMap>(cfg());
   const std::vector<Vec3> pts{Vec3(std::nan(""), 0, 0), Vec3(0.5, 0.0, 0.0)};

@@ -166,6 +166,9 @@ CellStatus Cell::build_obstacle_set(const CellInput& in, const CellParams& param
     Vec3 seed_b = p;
     if (seed_b_valid_ && (seed_b_ - p).norm() < params.r_s) seed_b = seed_b_;
     if (params.planar()) seed_b.z() = p.z();
+    // The last proj_W(c_B) can lie beyond this step's bounds (p_bar turned since, e.g. eq. (7)'s
+    // reset): start again from {p, p} rather than fail.
+    if (!bounds_.contains(seed_b, 1e-9)) seed_b = p;
     geom::CiriParams cp;
     cp.robot_radius = params.delta + params.obstacle_margin;
     cp.max_iterations = params.ciri_max_iterations;

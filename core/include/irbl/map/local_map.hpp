@@ -11,6 +11,9 @@
 // there and give no hit. Within one scan each voxel is updated at most once and a hit wins over
 // a miss (a per-voxel scan stamp does the dedup without any set). Returns inside a known
 // neighbour robot are not hits, but their beam still clears free space up to the return.
+// Free space is cleared only within free_range of the sensor (OctoMap clears the whole beam): the
+// beam walk is most of the map's cost, and beyond the cell's ball free evidence only lowers the
+// planner's cost of a voxel from unknown (x1.2) to free.
 //
 // Each 4^3 block of storage keeps a 64-bit mask of its occupied voxels, so queries visit only
 // occupied voxels (and skip empty space a block at a time).
@@ -37,6 +40,7 @@ namespace irbl::map {
 struct LocalMapConfig {
   double resolution = cap::kLocalMapResolution;  ///< voxel edge [m]
   double max_range = 20.0;                       ///< beams are cut here; a return beyond it gives no hit [m]
+  double free_range = 20.0;                      ///< misses only this far along a beam [m] (>= max_range: all)
   double min_range = 0.0;                        ///< returns closer than this are ignored (self hits) [m]
   LogOddsParams log_odds{};
 };
@@ -88,6 +92,7 @@ class LocalMap {
   /// positive, log-odds params invalid) makes every operation return kBadConfig.
   explicit LocalMap(const LocalMapConfig& config = {}) : config_(config) {
     ok_ = std::isfinite(config.resolution) && config.resolution > 0.0 && config.max_range > 0.0 &&
+          config.free_range > 0.0 &&
           config.min_range >= 0.0 && quantize(config.log_odds, &lo_);
     inv_res_ = ok_ ? 1.0 / config.resolution : 1.0;
     clear();
@@ -203,7 +208,12 @@ class LocalMap {
         case ReturnKind::kHit:
           break;
       }
-      st.voxel_updates += cast_free(sensor_origin, r.end);
+      Vec3 end = r.end;  // the free part of the beam stops at free_range
+      const double len2 = (end - sensor_origin).squaredNorm();
+      if (len2 > config_.free_range * config_.free_range) {
+        end = sensor_origin + (end - sensor_origin) * (config_.free_range / std::sqrt(len2));
+      }
+      st.voxel_updates += cast_free(sensor_origin, end);
     }
     return st;
   }

@@ -61,6 +61,15 @@ inline map::ReplanConfig default_replan() {
 /// with the same d_min margin. But with 5 m the real-time quadrotor SITL in the forest once came
 /// within 0.11 m of a trunk (6 runs; 2 m: >= 0.46 m), so flight keeps 2 m until that is
 /// understood; irbl-sim --waypoint-lookahead 5 reproduces the faster tables.
+/// Local map for flight: free space cleared within r_s + 2 m of the sensor. Measured on the
+/// N = 10 crossing: the simulator ran 5.9x real time with whole beams, 7.7x with 7 m, same
+/// trajectories; Table 1 (12 iRBL runs) reached the goal in all 12 either way.
+inline map::LocalMapConfig default_local_map() {
+  map::LocalMapConfig m;
+  m.free_range = 7.0;
+  return m;
+}
+
 inline map::WaypointConfig default_waypoint() {
   map::WaypointConfig w;
   w.lookahead = 2.0;
@@ -75,7 +84,7 @@ struct PipelineConfig {
   control::Se3Params se3;
   control::MotorGeometry motors = control::MotorGeometry::quad_x(0.25, 12.0, 0.016);
   estimation::MahonyConfig attitude_filter;
-  map::LocalMapConfig local_map;
+  map::LocalMapConfig local_map = default_local_map();
   map::GlobalMapConfig global_map;
   map::ReplanConfig replan = default_replan();
   map::WaypointConfig waypoint = default_waypoint();  ///< keep r_s equal to cell.r_s
