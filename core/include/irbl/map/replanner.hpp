@@ -28,7 +28,7 @@ struct ReplanConfig {
   /// waypoint jumped between them every 1-2 s and the robot flew back and forth for 100 s).
   /// 0 turns it off.
   double switch_gain = 0.15;
-  /// The robot often flies inside the planner's inflation (0.5 m) of a trunk: the blocked check lets
+  /// The robot often flies inside the planner's inflation (0.6 m) of a trunk: the blocked check lets
   /// the path's first segment leave such a zone over this length (m) instead of only exempting the
   /// robot's own voxel, which in the clutter made almost every replan a "blocked" one (120 in 60 s)
   /// and the waypoint jump between routes. Keep it <= the global map's inflation radius.
