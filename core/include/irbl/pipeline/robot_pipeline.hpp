@@ -55,21 +55,21 @@ inline map::ReplanConfig default_replan() {
   return r;
 }
 
-/// Moving waypoint for flight. The waypoint is p-bar's target (eq. 7), so the look-ahead sets how
-/// far ahead c_B sits and hence the cruise speed: measured on the N = 10 crossing (full FoV,
-/// delta 0.2 m), 2 m gave v-bar 0.75 m/s, 3.5 m 1.2 m/s and 5 m (= r_s) 1.55 m/s (paper: 1.67)
-/// with the same d_min margin. But with 5 m the real-time quadrotor SITL in the forest once came
-/// within 0.11 m of a trunk (6 runs; 2 m: >= 0.46 m), so flight keeps 2 m until that is
-/// understood; irbl-sim --waypoint-lookahead 5 reproduces the faster tables.
 /// Local map for flight: free space cleared within r_s + 2 m of the sensor. Measured on the
-/// N = 10 crossing: the simulator ran 5.9x real time with whole beams, 7.7x with 7 m, same
-/// trajectories; Table 1 (12 iRBL runs) reached the goal in all 12 either way.
+/// N = 10 crossing: the simulator ran 5.9x real time with whole beams, 7.3-7.7x with 7 m,
+/// same trajectories; Table 1 (12 iRBL runs) reached the goal in all 12 either way.
 inline map::LocalMapConfig default_local_map() {
   map::LocalMapConfig m;
   m.free_range = 7.0;
   return m;
 }
 
+/// Moving waypoint for flight. The waypoint is p-bar's target (eq. 7), so the look-ahead sets how
+/// far ahead c_B sits and hence the cruise speed: measured on the N = 10 crossing (full FoV,
+/// delta 0.2 m), 2 m gave v-bar 0.75 m/s, 3.5 m 1.2 m/s and 5 m (= r_s) 1.55 m/s (paper: 1.67)
+/// with the same d_min margin. But with 5 m the real-time quadrotor SITL in the forest once came
+/// within 0.11 m of a trunk (6 runs; 2 m: >= 0.46 m), so flight keeps 2 m until that is
+/// understood; irbl-sim --waypoint-lookahead 5 reproduces the faster tables.
 inline map::WaypointConfig default_waypoint() {
   map::WaypointConfig w;
   w.lookahead = 2.0;
