@@ -9,8 +9,8 @@ irbl_add_test(test_cell_geometry
 irbl_add_test(test_cell_centroids_rules
   SOURCES centroid_test.cpp rules_test.cpp
   LIBS ${IRBL_CELL_TEST_LIBS} LABEL core)
-# Cell::step end to end (CIRI and the fallback C), failures, RBL-2D.
-irbl_add_test(test_cell_step SOURCES cell_test.cpp LIBS ${IRBL_CELL_TEST_LIBS} LABEL core)
+# Cell::step end to end (CIRI and the fallback C), failures and their hold/escape, RBL-2D.
+irbl_add_test(test_cell_step SOURCES cell_test.cpp obstacle_escape_test.cpp LIBS ${IRBL_CELL_TEST_LIBS} LABEL core)
 # 10,000 steps under the allocation guard and Eigen's no-malloc switch.
 irbl_add_test(test_cell_alloc SOURCES cell_alloc_test.cpp LIBS ${IRBL_CELL_TEST_LIBS} LABEL core)
 if(TARGET test_cell_alloc AND (IRBL_SANITIZE OR CMAKE_BUILD_TYPE STREQUAL "Debug" OR CMAKE_CROSSCOMPILING))

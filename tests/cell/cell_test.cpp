@@ -172,6 +172,72 @@ TEST(Cell, HoldsAndTurnsWhenTheCentroidIsBehind) {
   EXPECT_FALSE(out.diag.centroid_visible);
 }
 
+TEST(Cell, AHoldIsLatchedWhereItStartedUntilTheRobotAdvances) {
+  auto cell = std::make_unique<Cell>();
+  CellParams params = test_params();
+  params.fov = FieldOfView::full();
+  CellInput in;
+  in.position = Vec3::Zero();
+  in.heading = Vec3::UnitX();
+  in.waypoint = Vec3(-10, 0.5, 0);
+  CellOutput out;
+  ASSERT_EQ(cell->step(in, params, out), CellStatus::kOk);
+  ASSERT_FALSE(out.diag.advancing);
+  EXPECT_TRUE(out.diag.holding);
+  // The robot is still braking (or its estimate drifts): the hold point stays where it began.
+  const Vec3 start = in.position;
+  in.position = Vec3(0.2, 0.05, 0.0);
+  ASSERT_EQ(cell->step(in, params, out), CellStatus::kOk);
+  ASSERT_FALSE(out.diag.advancing);
+  EXPECT_LT((out.desired_position - start).norm(), 1e-15);
+  // An estimate jump beyond kHoldRelatchDistance: hold at the new p instead of flying back.
+  in.position = Vec3(kHoldRelatchDistance + 0.3, 0.0, 0.0);
+  ASSERT_EQ(cell->step(in, params, out), CellStatus::kOk);
+  ASSERT_FALSE(out.diag.advancing);
+  EXPECT_LT((out.desired_position - in.position).norm(), 1e-15);
+  // Turned toward c_B: advance (p^D = proj_W(c_B)) and drop the latch; the next hold starts afresh.
+  in.heading = -Vec3::UnitX();
+  ASSERT_EQ(cell->step(in, params, out), CellStatus::kOk);
+  ASSERT_TRUE(out.diag.advancing);
+  EXPECT_FALSE(out.diag.holding);
+  EXPECT_LT((out.desired_position - out.proj_w).norm(), 1e-15);
+  in.heading = Vec3::UnitX();
+  in.position += Vec3(-0.1, 0, 0);
+  ASSERT_EQ(cell->step(in, params, out), CellStatus::kOk);
+  ASSERT_FALSE(out.diag.advancing);
+  EXPECT_LT((out.desired_position - in.position).norm(), 1e-15);
+}
+
+TEST(Cell, SeedInObstacleEscapesAwayFromThePoint) {
+  auto cell = std::make_unique<Cell>();
+  CellParams params = test_params();
+  CellInput in;
+  in.position = Vec3(1, 1, 1);
+  in.heading = Vec3::UnitY();
+  in.waypoint = Vec3(5, 5, 1);
+  const Vec3 point[] = {in.position + Vec3(0.1, 0, 0)};
+  in.obstacle_points = point;
+  CellOutput out;
+  EXPECT_EQ(cell->step(in, params, out), CellStatus::kSeedInObstacle);
+  EXPECT_TRUE(out.diag.escaping);
+  // delta 0.2 + clearance 0.1 from the point, straight away from it: x = 1.1 - 0.3.
+  EXPECT_NEAR((out.desired_position - Vec3(0.8, 1, 1)).norm(), 0.0, 1e-12);
+  // A neighbour right behind, closer than 2 delta (its CWVD face already excludes p, and the way
+  // out goes further past it): hold instead.
+  const NeighbourEstimate behind[] = {{in.position - Vec3(0.3, 0, 0), 0.2}};
+  in.neighbours = behind;
+  EXPECT_EQ(cell->step(in, params, out), CellStatus::kSeedInObstacle);
+  EXPECT_FALSE(out.diag.escaping);
+  EXPECT_TRUE(out.diag.holding);
+  EXPECT_LT((out.desired_position - in.position).norm(), 1e-15);
+  // Escape off: hold.
+  in.neighbours = {};
+  params.escape_max_step = 0.0;
+  EXPECT_EQ(cell->step(in, params, out), CellStatus::kSeedInObstacle);
+  EXPECT_FALSE(out.diag.escaping);
+  EXPECT_LT((out.desired_position - in.position).norm(), 1e-15);
+}
+
 TEST(Cell, FailuresAreTypedWithHoldOutput) {
   auto cell = std::make_unique<Cell>();
   const CellParams params = test_params();
@@ -207,7 +273,9 @@ TEST(Cell, FailuresAreTypedWithHoldOutput) {
   in = good;
   in.neighbours = same;
   expect_hold(in, CellStatus::kNeighbourCoincident);
-  const Vec3 touching[] = {good.position + Vec3(0.1, 0, 0)};
+  // Inside an obstacle sphere with points on both sides: no way out, hold (the escape case is
+  // SeedInObstacleEscapesAwayFromThePoint).
+  const Vec3 touching[] = {good.position + Vec3(0.1, 0, 0), good.position - Vec3(0.1, 0, 0)};
   in = good;
   in.obstacle_points = touching;
   expect_hold(in, CellStatus::kSeedInObstacle);

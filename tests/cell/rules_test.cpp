@@ -217,6 +217,17 @@ TEST(CellParams, ValidateNamesTheBadField) {
   EXPECT_EQ(p.validate().field, ParamField::kPBarResetTolerance);
   EXPECT_EQ(p.validate().error, ParamError::kOutOfRange);
   EXPECT_STREQ(to_string(ParamField::kPBarResetTolerance), "p_bar_reset_tolerance");
+  p = CellParams{};
+  p.escape_clearance = NAN;
+  EXPECT_EQ(p.validate().field, ParamField::kEscapeClearance);
+  EXPECT_STREQ(to_string(ParamField::kEscapeClearance), "escape_clearance");
+  p = CellParams{};
+  p.escape_max_step = p.r_s + 1.0;
+  EXPECT_EQ(p.validate().field, ParamField::kEscapeMaxStep);
+  EXPECT_EQ(p.validate().error, ParamError::kOutOfRange);
+  p.escape_max_step = -0.1;
+  EXPECT_EQ(p.validate().error, ParamError::kNegative);
+  EXPECT_STREQ(to_string(ParamField::kEscapeMaxStep), "escape_max_step");
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "irbl/cell/beta_rule.hpp"
 #include "irbl/cell/cwvd.hpp"
 #include "irbl/cell/heading_rule.hpp"
+#include "irbl/cell/obstacle_escape.hpp"
 #include "irbl/cell/projection.hpp"
 
 namespace irbl::cell {
@@ -77,6 +78,15 @@ void Cell::reset() {
   seed_b_valid_ = false;
   wp_state_ = WaypointRuleState{};
   beta_ = 0.0;
+  hold_valid_ = false;
+}
+
+Vec3 Cell::hold_at(const Vec3& p) {
+  if (!hold_valid_ || (hold_point_ - p).norm() > kHoldRelatchDistance) {
+    hold_point_ = p;
+    hold_valid_ = true;
+  }
+  return hold_point_;
 }
 
 CellStatus Cell::fail(CellStatus s, const CellInput& in, CellOutput& out) {
@@ -86,7 +96,8 @@ CellStatus Cell::fail(CellStatus s, const CellInput& in, CellOutput& out) {
   out.c_b = p;
   out.c_s = p;
   out.proj_w = p;
-  out.desired_position = p;  // hold position
+  out.desired_position = hold_at(p);  // hold position (latched)
+  out.diag.holding = true;
   out.desired_heading = h;
   out.beta = beta_;
   out.beta_next = beta_;
@@ -95,6 +106,21 @@ CellStatus Cell::fail(CellStatus s, const CellInput& in, CellOutput& out) {
   out.diag.status = s;
   seed_b_valid_ = false;  // restart CIRI from {p, p}
   return s;
+}
+
+CellStatus Cell::fail_in_obstacle(const CellInput& in, const CellParams& params, CellOutput& out) {
+  (void)fail(CellStatus::kSeedInObstacle, in, out);
+  if (!(params.escape_max_step > 0.0)) return CellStatus::kSeedInObstacle;
+  // region_ holds A's faces and the geofence here (C failed before its faces were added).
+  const EscapeResult e = obstacle_escape(in.position, in.obstacle_points, params.delta + params.obstacle_margin,
+                                         params.escape_clearance, params.escape_max_step, params.planar(),
+                                         region_.faces.span());
+  if (!e.found) return CellStatus::kSeedInObstacle;
+  out.desired_position = e.target;
+  out.diag.escaping = true;
+  out.diag.holding = false;
+  hold_valid_ = false;  // the escape moves: a hold after it latches afresh
+  return CellStatus::kSeedInObstacle;
 }
 
 CellStatus Cell::build_region(const CellInput& in, const CellParams& params, CellOutput& out) {
@@ -160,7 +186,8 @@ CellStatus Cell::build_obstacle_set(const CellInput& in, const CellParams& param
       geom::HalfSpace back;
       back.n = -ahead / ahead_norm;
       back.d = back.n.dot(p) + params.ciri_back_extent;
-      (void)bounds_.add(back);  // capacity: 6 box + kMaxGeofenceFaces + 1 <= kMaxPolytopeFaces
+      static_assert(6 + kMaxGeofenceFaces + 1 <= cap::kMaxPolytopeFaces, "CIRI bounds: box, geofence, back cut");
+      (void)bounds_.add(back);
     }
     // Seeds (sec. III-A): {p, p} at start, then {p, proj_W(c_B) of the previous step}.
     Vec3 seed_b = p;
@@ -241,7 +268,9 @@ CellStatus Cell::step(const CellInput& in, const CellParams& params, CellOutput&
 
   // 1-2: B's constraints.
   if (const CellStatus s = build_region(in, params, out); s != CellStatus::kOk) return fail(s, in, out);
-  if (const CellStatus s = build_obstacle_set(in, params, out); s != CellStatus::kOk) return fail(s, in, out);
+  if (const CellStatus s = build_obstacle_set(in, params, out); s != CellStatus::kOk) {
+    return s == CellStatus::kSeedInObstacle ? fail_in_obstacle(in, params, out) : fail(s, in, out);
+  }
 
   // 3: samples, psi, centroids.
   switch (samples_.build(region_, params.sample_spacing, params.min_samples)) {
@@ -314,7 +343,21 @@ CellStatus Cell::step(const CellInput& in, const CellParams& params, CellOutput&
   out.c_s = c_s;
   out.proj_w = proj_w;
   out.desired_heading = hd.desired_heading;
-  out.desired_position = hd.desired_position;
+  if (hd.advance) {
+    out.desired_position = hd.desired_position;
+    hold_valid_ = false;
+  } else {
+    // eq. (10)'s "otherwise": hold (latched) and turn. A latch outside a face of B (cut off since)
+    // restarts at p, which B always holds. The planar cell keeps its plane z = p.z.
+    if (hold_valid_) {
+      for (const geom::HalfSpace& f : region_.faces) {
+        if (f.signed_distance(hold_point_) > 1e-9) hold_valid_ = false;
+      }
+    }
+    out.desired_position = hold_at(p);
+    if (planar) out.desired_position.z() = p.z();
+    out.diag.holding = true;
+  }
   out.beta = beta;
   out.p_bar = p_bar;
   out.beta_next = beta_;

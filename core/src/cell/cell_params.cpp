@@ -73,7 +73,10 @@ ParamCheck CellParams::validate() const {
       non_negative(ciri_min_volume_gain, ParamField::kCiriMinVolumeGain, c) &&
       non_negative(ciri_back_extent, ParamField::kCiriBackExtent, c) &&
       non_negative(p_bar_reset_tolerance, ParamField::kPBarResetTolerance, c) &&
-      in_range(p_bar_reset_tolerance <= 1.0, ParamField::kPBarResetTolerance, c);
+      in_range(p_bar_reset_tolerance <= 1.0, ParamField::kPBarResetTolerance, c) &&
+      non_negative(escape_clearance, ParamField::kEscapeClearance, c) &&
+      non_negative(escape_max_step, ParamField::kEscapeMaxStep, c) &&
+      in_range(escape_max_step <= r_s, ParamField::kEscapeMaxStep, c);
   (void)ok;
   return c;
 }
@@ -110,6 +113,10 @@ const char* to_string(ParamField f) {
       return "ciri_back_extent";
     case ParamField::kPBarResetTolerance:
       return "p_bar_reset_tolerance";
+    case ParamField::kEscapeClearance:
+      return "escape_clearance";
+    case ParamField::kEscapeMaxStep:
+      return "escape_max_step";
     case ParamField::kDelta:
       return "delta";
     case ParamField::kSampleSpacing:

@@ -18,6 +18,12 @@ double yaw_of(const Eigen::Quaterniond& q) {
   return std::atan2(x.y(), x.x());
 }
 
+// Obstacle points are voxel centres: the cell keeps delta from the surface they stand for, which
+// lies up to half a local voxel diagonal from the centre.
+double cell_obstacle_margin(const PipelineConfig& cfg) {
+  return std::max(cfg.cell.obstacle_margin, 0.5 * std::sqrt(3.0) * cfg.local_map.resolution);
+}
+
 map::GlobalMapConfig planner_map_config(const PipelineConfig& cfg) {
   map::GlobalMapConfig g = cfg.global_map;
   // The planner keeps its path where the cell has room to follow: B's boundary is delta plus half a
@@ -28,7 +34,7 @@ map::GlobalMapConfig planner_map_config(const PipelineConfig& cfg) {
   // the cell (CIRI with delta) still keeps it clear. Measured on Table 1 (12 runs, full FoV): 0.5 m
   // reached the goal in 6, 0.587 in 9, 0.6 in 12; narrower passages the cell cannot pass made the
   // robot hover in front of them until the time-out.
-  const double margin = std::max(cfg.cell.obstacle_margin, 0.5 * std::sqrt(3.0) * cfg.local_map.resolution);
+  const double margin = cell_obstacle_margin(cfg);
   const double room = cfg.cell.delta + margin + cfg.cell.d_u;
   const double wanted = std::max(g.inflation_radius, std::ceil(room / g.resolution - 1e-9) * g.resolution);
   g.inflation_radius = std::min(wanted, kMaxPlannerInflationVoxels * g.resolution);
@@ -45,8 +51,7 @@ RobotPipeline::RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount
       replanner_(cfg.replan),
       detector_(cfg.markers),
       tracker_(cfg.tracker) {
-  // Obstacle points are voxel centres: keep delta from the surface they stand for.
-  cfg_.cell.obstacle_margin = std::max(cfg_.cell.obstacle_margin, 0.5 * std::sqrt(3.0) * cfg_.local_map.resolution);
+  cfg_.cell.obstacle_margin = cell_obstacle_margin(cfg);
   if (!cfg_.cell.validate().ok()) {
     config_error_ = "cell parameters invalid";
   } else if (local_.status() != map::MapStatus::kOk) {

@@ -40,6 +40,12 @@ struct NeighbourEstimate {
 /// Faces of a geofence a cell can take (floor, ceiling, walls of the mission area).
 inline constexpr std::size_t kMaxGeofenceFaces = 6;
 
+/// A hold (p^D = p: a failure, or eq. (10)'s turn in place) is latched at the p of its first step
+/// and kept while it lasts: re-reading p every step makes the MPC target move with the robot, so
+/// it never brakes to a stop (measured: a robot at 1.45 m/s ran 0.45 m on, into a trunk's margin)
+/// and odometry drift walks it away. A latch farther than this from p (an estimate jump) is reset.
+inline constexpr double kHoldRelatchDistance = 1.0;
+
 struct CellInput {
   Vec3 position = Vec3::Zero();  ///< p_i
   Vec3 heading = Vec3::UnitX();  ///< h: heading (normalised here; must be non-zero)
@@ -88,6 +94,8 @@ struct CellDiagnostics {
   bool p_bar_rotated = false;     ///< p_bar's target is the rotated waypoint (eq. 7)
   bool p_bar_reset = false;       ///< eq. (7)'s reset fired this step
   bool seed_b_clipped = false;    ///< CIRI pulled the second seed back
+  bool escaping = false;          ///< kSeedInObstacle: p^D is the escape target (obstacle_escape.hpp)
+  bool holding = false;           ///< p^D is the latched hold point (failure or eq. 10's "otherwise")
 };
 
 struct CellOutput {
@@ -124,6 +132,8 @@ class Cell {
 
  private:
   CellStatus fail(CellStatus s, const CellInput& in, CellOutput& out);
+  CellStatus fail_in_obstacle(const CellInput& in, const CellParams& params, CellOutput& out);
+  Vec3 hold_at(const Vec3& p);
   CellStatus build_region(const CellInput& in, const CellParams& params, CellOutput& out);
   CellStatus build_obstacle_set(const CellInput& in, const CellParams& params, CellOutput& out);
 
@@ -134,6 +144,8 @@ class Cell {
   bool seed_b_valid_ = false;
   Vec3 last_position_ = Vec3::Zero();
   Vec3 last_heading_ = Vec3::UnitX();
+  Vec3 hold_point_ = Vec3::Zero();
+  bool hold_valid_ = false;
 
   CellRegion region_;
   CellSamples samples_;

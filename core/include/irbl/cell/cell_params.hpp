@@ -51,6 +51,8 @@ enum class ParamField : std::uint8_t {
   kObstacleMargin,
   kCiriBackExtent,
   kPBarResetTolerance,
+  kEscapeClearance,
+  kEscapeMaxStep,
 };
 
 enum class ParamError : std::uint8_t {
@@ -108,6 +110,11 @@ struct CellParams {
   /// "reached" is within this fraction of ||wp - p||. Without the wait the reset fired on the step
   /// after every rotation (p_bar had moved k_wp dt = 5 % of the way), and rotate/reset alternated.
   double p_bar_reset_tolerance = 0.1;
+  /// p within delta + margin of an obstacle point (no safe cell, kSeedInObstacle): p^D moves away
+  /// until every point is this much beyond delta + margin (obstacle_escape.hpp), instead of
+  /// holding inside the margin. The escape is at most escape_max_step long; 0 turns it off (hold).
+  double escape_clearance = 0.1;
+  double escape_max_step = 0.5;
 
   [[nodiscard]] double dt() const { return 1.0 / cell_rate_hz; }
   [[nodiscard]] bool planar() const { return mode == CellMode::kRbl2D || fov.planar(); }
