@@ -76,6 +76,26 @@ class DdaWalker {
   [[nodiscard]] std::uint32_t steps_left() const { return remaining_[0] + remaining_[1] + remaining_[2]; }
   [[nodiscard]] std::int32_t step(int axis) const { return step_[static_cast<std::size_t>(axis)]; }
 
+  /// The walk's state after init(), for a caller's own inner loop (LocalMap's free beam): per axis
+  /// the parameter of the next boundary, its increment and the steps allowed. An axis with no steps
+  /// has t_max = +inf, so the next axis is the first smallest t_max, as next_axis() picks it.
+  struct Raw {
+    std::array<double, 3> t_max;
+    std::array<double, 3> t_delta;
+    std::array<std::uint32_t, 3> remaining;
+  };
+  [[nodiscard]] Raw raw() const {
+    Raw r{t_max_, t_delta_, remaining_};
+    for (std::size_t a = 0; a < 3; ++a) {
+      if (r.remaining[a] == 0) r.t_max[a] = kInf;
+    }
+    return r;
+  }
+  /// Axis of raw()'s next step: the first smallest t_max (next_axis()'s tie rule).
+  [[nodiscard]] static int next_axis_of(const std::array<double, 3>& t) {
+    return t[0] <= t[1] ? (t[0] <= t[2] ? 0 : 2) : (t[1] <= t[2] ? 1 : 2);
+  }
+
  private:
   static constexpr double kInf = std::numeric_limits<double>::infinity();
   VoxelKey key_{};

@@ -108,8 +108,7 @@ class LocalMap {
 
   /// Forgets everything (all voxels unknown). The window does not move.
   void clear() {
-    std::fill(values_.begin(), values_.end(), kUnknownLogOdds);
-    std::fill(stamps_.begin(), stamps_.end(), std::uint8_t{0});
+    std::fill(cells_.begin(), cells_.end(), VoxelCell{kUnknownLogOdds, 0});
     std::fill(block_mask_.begin(), block_mask_.end(), std::uint64_t{0});
     std::fill(row_mask_.begin(), row_mask_.end(), std::uint64_t{0});
     std::fill(changed_.begin(), changed_.end(), ~std::uint64_t{0});  // every block may have changed
@@ -186,8 +185,8 @@ class LocalMap {
       VoxelKey k{};
       if (!key_of(p, inv_res_, &k) || !in_window(k)) continue;
       const std::size_t idx = index_of(k);
-      if (stamps_[idx] == scan_id_) continue;
-      stamps_[idx] = scan_id_;
+      if (cells_[idx].stamp == scan_id_) continue;
+      cells_[idx].stamp = scan_id_;
       apply(idx, lo_.hit);
       ++st.hits;
       ++st.voxel_updates;
@@ -252,7 +251,7 @@ class LocalMap {
 
   /// Raw log-odds of voxel k (kUnknownLogOdds outside the window or never observed).
   [[nodiscard]] std::int8_t log_odds(const VoxelKey& k) const {
-    return in_window(k) ? values_[index_of(k)] : kUnknownLogOdds;
+    return in_window(k) ? cells_[index_of(k)].value : kUnknownLogOdds;
   }
   [[nodiscard]] VoxelState state(const VoxelKey& k) const { return state_of(log_odds(k)); }
   [[nodiscard]] bool is_occupied(const VoxelKey& k) const { return state(k) == VoxelState::kOccupied; }
@@ -291,7 +290,7 @@ class LocalMap {
   [[nodiscard]] std::size_t index_of(const VoxelKey& k) const {
     return slot(k.x, NX) + NX * (slot(k.y, NY) + NY * slot(k.z, NZ));
   }
-  [[nodiscard]] std::int8_t value_at_index(std::size_t idx) const { return values_[idx]; }
+  [[nodiscard]] std::int8_t value_at_index(std::size_t idx) const { return cells_[idx].value; }
   [[nodiscard]] static constexpr std::size_t dim(int axis) { return axis == 0 ? NX : (axis == 1 ? NY : NZ); }
 
  private:
@@ -350,17 +349,17 @@ class LocalMap {
 
   void next_scan_id() {
     if (scan_id_ == 255) {
-      std::fill(stamps_.begin(), stamps_.end(), std::uint8_t{0});
+      for (VoxelCell& c : cells_) c.stamp = 0;
       scan_id_ = 0;
     }
     ++scan_id_;
   }
 
   void apply(std::size_t idx, std::int8_t delta) {
-    const std::int8_t old = values_[idx];
+    const std::int8_t old = cells_[idx].value;
     const int base = old == kUnknownLogOdds ? 0 : static_cast<int>(old);
     const int nv = std::clamp(base + static_cast<int>(delta), static_cast<int>(lo_.min), static_cast<int>(lo_.max));
-    values_[idx] = static_cast<std::int8_t>(nv);
+    cells_[idx].value = static_cast<std::int8_t>(nv);
     const bool was = old != kUnknownLogOdds && old > lo_.occupied_threshold;
     const bool now = nv > static_cast<int>(lo_.occupied_threshold);
     if (old == kUnknownLogOdds || was != now) mark_changed(idx);
@@ -375,13 +374,13 @@ class LocalMap {
   }
 
   void forget(std::size_t idx) {
-    const std::int8_t old = values_[idx];
+    const std::int8_t old = cells_[idx].value;
     if (old != kUnknownLogOdds) mark_changed(idx);
     if (old != kUnknownLogOdds && old > lo_.occupied_threshold) {
       toggle_occupied(idx);
       --occupied_total_;
     }
-    values_[idx] = kUnknownLogOdds;
+    cells_[idx].value = kUnknownLogOdds;
   }
 
   /// Misses along the beam from `o` (inside the window) to `end`, end voxel excluded; stops where
@@ -399,40 +398,75 @@ class LocalMap {
       const auto ua = static_cast<std::size_t>(a);
       win[ua] = w.step(a) >= 0 ? min_[ua] + static_cast<std::int32_t>(dim(a)) - 1 - kk[ua] : kk[ua] - min_[ua];
     }
-    constexpr std::array<std::ptrdiff_t, 3> kStride{1, static_cast<std::ptrdiff_t>(NX),
-                                                    static_cast<std::ptrdiff_t>(NX * NY)};
-    auto idx = static_cast<std::ptrdiff_t>(static_cast<std::size_t>(s[0]) +
-                                           NX * (static_cast<std::size_t>(s[1]) + NY * static_cast<std::size_t>(s[2])));
+    // The walk inlined on raw state with one scalar per axis (this loop is the simulator's hottest;
+    // per-axis arrays indexed by the step's axis kept it in memory): the same voxels in the same
+    // order as DdaWalker::next_axis()/advance(), ties to the first axis.
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    const DdaWalker::Raw r = w.raw();
+    double tx = r.t_max[0], ty = r.t_max[1], tz = r.t_max[2];
+    const double dtx = r.t_delta[0], dty = r.t_delta[1], dtz = r.t_delta[2];
+    std::uint32_t rx = r.remaining[0], ry = r.remaining[1], rz = r.remaining[2];
+    std::int32_t wx = win[0], wy = win[1], wz = win[2];
+    std::int32_t sx = s[0], sy = s[1], sz = s[2];
+    const std::int32_t stx = w.step(0), sty = w.step(1), stz = w.step(2);
+    constexpr auto kNX = static_cast<std::int32_t>(NX), kNY = static_cast<std::int32_t>(NY),
+                   kNZ = static_cast<std::int32_t>(NZ);
+    auto idx = static_cast<std::ptrdiff_t>(static_cast<std::size_t>(sx) +
+                                           NX * (static_cast<std::size_t>(sy) + NY * static_cast<std::size_t>(sz)));
     std::uint32_t updates = 0;
+    const std::uint8_t id = scan_id_;
     for (;;) {
-      const int a = w.next_axis();
-      if (a < 0) break;  // current voxel is the end voxel: not a miss
+      const double tmin = std::min(tx, std::min(ty, tz));
+      if (tmin == kInf) break;  // no step left: the current voxel is the end voxel, not a miss
       const auto uidx = static_cast<std::size_t>(idx);
-      if (stamps_[uidx] != scan_id_) {
-        stamps_[uidx] = scan_id_;
+      if (cells_[uidx].stamp != id) {
+        cells_[uidx].stamp = id;
         apply(uidx, lo_.miss);
         ++updates;
       }
-      const auto ua = static_cast<std::size_t>(a);
-      if (win[ua] == 0) break;  // the next voxel is outside the window
-      --win[ua];
-      const std::int32_t st = w.advance(a);
-      const auto n = static_cast<std::int32_t>(dim(a));
-      s[ua] += st;
-      idx += st * kStride[ua];
-      if (s[ua] == n) {
-        s[ua] = 0;
-        idx -= n * kStride[ua];
-      } else if (s[ua] < 0) {
-        s[ua] = n - 1;
-        idx += n * kStride[ua];
+      if (tx == tmin) {
+        if (wx-- == 0) break;  // the next voxel is outside the window
+        tx = --rx == 0 ? kInf : tx + dtx;
+        sx += stx;
+        idx += stx;
+        if (sx == kNX) {
+          sx = 0;
+          idx -= kNX;
+        } else if (sx < 0) {
+          sx = kNX - 1;
+          idx += kNX;
+        }
+      } else if (ty == tmin) {
+        if (wy-- == 0) break;
+        ty = --ry == 0 ? kInf : ty + dty;
+        sy += sty;
+        idx += sty * kNX;
+        if (sy == kNY) {
+          sy = 0;
+          idx -= kNY * kNX;
+        } else if (sy < 0) {
+          sy = kNY - 1;
+          idx += kNY * kNX;
+        }
+      } else {
+        if (wz-- == 0) break;
+        tz = --rz == 0 ? kInf : tz + dtz;
+        sz += stz;
+        idx += static_cast<std::ptrdiff_t>(stz) * kNX * kNY;
+        if (sz == kNZ) {
+          sz = 0;
+          idx -= static_cast<std::ptrdiff_t>(kNZ) * kNX * kNY;
+        } else if (sz < 0) {
+          sz = kNZ - 1;
+          idx += static_cast<std::ptrdiff_t>(kNZ) * kNX * kNY;
+        }
       }
     }
     return updates;
   }
 
   void clear_all_values() {
-    std::fill(values_.begin(), values_.end(), kUnknownLogOdds);
+    for (VoxelCell& c : cells_) c.value = kUnknownLogOdds;
     std::fill(block_mask_.begin(), block_mask_.end(), std::uint64_t{0});
     std::fill(row_mask_.begin(), row_mask_.end(), std::uint64_t{0});
     std::fill(changed_.begin(), changed_.end(), ~std::uint64_t{0});
@@ -664,8 +698,14 @@ class LocalMap {
   std::array<std::int32_t, 3> min_{};
   std::uint8_t scan_id_ = 0;
   std::size_t occupied_total_ = 0;
-  std::array<std::int8_t, kVoxels> values_;
-  std::array<std::uint8_t, kVoxels> stamps_;
+  /// Log-odds and the id of the last scan that updated the voxel, side by side: a beam step
+  /// reads both, so one cache line instead of two (the free-beam walk is memory bound: about 40 %
+  /// of the forest simulation's CPU).
+  struct VoxelCell {
+    std::int8_t value;
+    std::uint8_t stamp;
+  };
+  std::array<VoxelCell, kVoxels> cells_;
   std::array<std::uint64_t, kBX * kBY * kBZ> block_mask_;
   std::array<std::uint64_t, kRowWords * kBY * kBZ> row_mask_;
   std::array<std::uint64_t, (kBX * kBY * kBZ + 63) / 64> changed_;  ///< see take_changed_blocks()
