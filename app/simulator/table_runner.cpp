@@ -68,6 +68,8 @@ int run_table(const TableArgs& a) {
       if (std::isfinite(row.tau)) c << " --tau " << row.tau;
       c << " --max-time " << a.max_time << " --threads 1 --quiet --no-plot --deterministic";
       if (a.perfect_sensing) c << " --perfect-sensing";
+      // The rows of one delta and seed (every FoV, both methods) fly the same world: tune it once.
+      c << " --world-cache '" << a.out << "/runs/worlds'";
       c << " --out '" << j.dir << "'";
       j.cmd = c.str();
       jobs.push_back(j);
@@ -78,6 +80,7 @@ int run_table(const TableArgs& a) {
     return 0;
   }
   std::error_code ec;
+  fs::remove_all(a.out + "/runs/worlds", ec);  // never a world of an older build
   fs::create_directories(a.out + "/runs", ec);
   if (ec) {
     std::fprintf(stderr, "irbl-sim table: cannot create %s/runs: %s\n", a.out.c_str(), ec.message().c_str());

@@ -133,7 +133,9 @@ double intersect_ray(const Obstacle& ob, const Vec3& o, const Vec3& d, double t_
 double signed_distance(const Obstacle& ob, const Vec3& p) {
   switch (ob.kind) {
     case ObstacleKind::kCylinder: {
-      const double dr = std::hypot(p.x() - ob.p0.x(), p.y() - ob.p0.y()) - ob.radius;
+      // sqrt, not std::hypot: hypot's overflow care was a third of a table run's world generation.
+      const double ex = p.x() - ob.p0.x(), ey = p.y() - ob.p0.y();
+      const double dr = std::sqrt(ex * ex + ey * ey) - ob.radius;
       const double dz = std::max(ob.p0.z() - p.z(), p.z() - ob.p1.z());
       if (dr <= 0.0 && dz <= 0.0) return std::max(dr, dz);
       const double a = std::max(dr, 0.0);
@@ -364,8 +366,14 @@ double World::distance(const Vec3& p, double max_radius) const {
     auto visit = [&](long x, long y) {
       if (x < 0 || x >= nx_ || y < 0 || y >= ny_) return;
       const std::size_t k = static_cast<std::size_t>(y * nx_ + x);
-      for (std::uint32_t j = cell_start_[k]; j < cell_start_[k + 1]; ++j)
-        best = std::min(best, signed_distance(obstacles_[cell_items_[j]], p));
+      for (std::uint32_t j = cell_start_[k]; j < cell_start_[k + 1]; ++j) {
+        const std::uint32_t i = cell_items_[j];
+        // The x-y bounding circle bounds the distance from below: skip what cannot beat best.
+        const Bound& bd = bound_[i];
+        const double ex = p.x() - bd.cx, ey = p.y() - bd.cy, reach = best + bd.r;
+        if (best < kInf && reach > 0.0 && ex * ex + ey * ey >= reach * reach) continue;
+        best = std::min(best, signed_distance(obstacles_[i], p));
+      }
     };
     for (long y = std::max(y0, 0L); y <= std::min(y1, ny_ - 1); ++y) {
       if (y == y0 || y == y1) {

@@ -8,5 +8,8 @@ if(TARGET irbl-sim)
   add_test(NAME sim_e2e_crossing_4
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_run.py $<TARGET_FILE:irbl-sim>
             ${CMAKE_BINARY_DIR}/e2e/crossing4 0.2 --scenario crossing --robots 4 --seed 5 --max-time 80)
-  set_tests_properties(sim_e2e_head_on_swap sim_e2e_crossing_4 PROPERTIES LABELS e2e TIMEOUT 900)
+  add_test(NAME sim_e2e_world_cache
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_world_cache.py $<TARGET_FILE:irbl-sim>
+            ${CMAKE_BINARY_DIR}/e2e/world_cache)
+  set_tests_properties(sim_e2e_head_on_swap sim_e2e_crossing_4 sim_e2e_world_cache PROPERTIES LABELS e2e TIMEOUT 900)
 endif()
