@@ -139,7 +139,7 @@ std::string parse_table(const toml::table& root, FlightConfig& c) {
     Reader r(*t, "cell.", err);
     r.only({"d_u", "beta_d", "cwvd_epsilon", "rotation_offset", "rotate_counter_clockwise", "d1", "d2", "d3", "d4",
             "r_s", "k_beta", "k_wp", "delta", "obstacle_margin", "sample_spacing", "min_samples", "fov", "mode", "ciri_max_iterations",
-            "ciri_min_volume_gain", "ciri_back_extent", "p_bar_reset_tolerance", "escape_clearance", "escape_max_step"});
+            "ciri_min_volume_gain", "ciri_back_extent", "p_bar_reset_tolerance", "escape_clearance", "escape_max_step", "hold_brake_lead"});
     r.number("d_u", p.d_u);
     r.number("beta_d", p.beta_d);
     r.number("cwvd_epsilon", p.cwvd_epsilon);
@@ -162,6 +162,7 @@ std::string parse_table(const toml::table& root, FlightConfig& c) {
     r.number("p_bar_reset_tolerance", p.p_bar_reset_tolerance);
     r.number("escape_clearance", p.escape_clearance);
     r.number("escape_max_step", p.escape_max_step);
+    r.number("hold_brake_lead", p.hold_brake_lead);
     if (const toml::node* f = t->get("fov"); f && err.empty()) {
       if (auto s = f->value<std::string>()) {
         if (!fov_preset(*s, p.fov)) r.fail("fov", "must be lim, half, full, 2d or [fx, fz, fa] (got \"" + *s + "\")");

@@ -208,6 +208,42 @@ TEST(Cell, AHoldIsLatchedWhereItStartedUntilTheRobotAdvances) {
   EXPECT_LT((out.desired_position - in.position).norm(), 1e-15);
 }
 
+TEST(Cell, AHoldBegunWhileMovingStartsBackAlongTheVelocityInsideB) {
+  auto cell = std::make_unique<Cell>();
+  CellParams params = test_params();
+  params.fov = FieldOfView::full();
+  CellInput in;
+  in.position = Vec3(0, 0, 2);
+  in.heading = Vec3::UnitX();
+  in.waypoint = Vec3(-10, 0.5, 2);  // c_B behind: eq. (10) holds
+  in.velocity = Vec3(1.0, 0.2, 0.0);
+  CellOutput out;
+  ASSERT_EQ(cell->step(in, params, out), CellStatus::kOk);
+  ASSERT_FALSE(out.diag.advancing);
+  EXPECT_LT((out.desired_position - (in.position - params.hold_brake_lead * *in.velocity)).norm(), 1e-15);
+  // Latched: the next step (the robot braking on) keeps it.
+  const Vec3 held = out.desired_position;
+  in.position += Vec3(0.1, 0.02, 0.0);
+  ASSERT_EQ(cell->step(in, params, out), CellStatus::kOk);
+  EXPECT_LT((out.desired_position - held).norm(), 1e-15);
+
+  // The point back along the velocity is outside B (an obstacle point just behind): hold at p.
+  auto fresh = std::make_unique<Cell>();
+  in.position = Vec3(0, 0, 2);
+  const Vec3 behind[] = {Vec3(-0.4, -0.08, 2.0)};  // 0.3 s back is (-0.3, -0.06): within delta of it
+  in.obstacle_points = behind;
+  ASSERT_EQ(fresh->step(in, params, out), CellStatus::kOk);
+  ASSERT_FALSE(out.diag.advancing);
+  EXPECT_LT((out.desired_position - in.position).norm(), 1e-15);
+  expect_cell_safe(*fresh, in, params, out);
+  // And with the lead off, a hold is at p.
+  params.hold_brake_lead = 0.0;
+  in.obstacle_points = {};
+  auto off = std::make_unique<Cell>();
+  ASSERT_EQ(off->step(in, params, out), CellStatus::kOk);
+  EXPECT_LT((out.desired_position - in.position).norm(), 1e-15);
+}
+
 TEST(Cell, SeedInObstacleEscapesAwayFromThePoint) {
   auto cell = std::make_unique<Cell>();
   CellParams params = test_params();

@@ -228,6 +228,11 @@ TEST(CellParams, ValidateNamesTheBadField) {
   p.escape_max_step = -0.1;
   EXPECT_EQ(p.validate().error, ParamError::kNegative);
   EXPECT_STREQ(to_string(ParamField::kEscapeMaxStep), "escape_max_step");
+  p = CellParams{};
+  p.hold_brake_lead = 2.5;
+  EXPECT_EQ(p.validate().field, ParamField::kHoldBrakeLead);
+  EXPECT_EQ(p.validate().error, ParamError::kOutOfRange);
+  EXPECT_STREQ(to_string(ParamField::kHoldBrakeLead), "hold_brake_lead");
 }
 
 }  // namespace

@@ -76,7 +76,9 @@ ParamCheck CellParams::validate() const {
       in_range(p_bar_reset_tolerance <= 1.0, ParamField::kPBarResetTolerance, c) &&
       non_negative(escape_clearance, ParamField::kEscapeClearance, c) &&
       non_negative(escape_max_step, ParamField::kEscapeMaxStep, c) &&
-      in_range(escape_max_step <= r_s, ParamField::kEscapeMaxStep, c);
+      in_range(escape_max_step <= r_s, ParamField::kEscapeMaxStep, c) &&
+      non_negative(hold_brake_lead, ParamField::kHoldBrakeLead, c) &&
+      in_range(hold_brake_lead <= 2.0, ParamField::kHoldBrakeLead, c);
   (void)ok;
   return c;
 }
@@ -117,6 +119,8 @@ const char* to_string(ParamField f) {
       return "escape_clearance";
     case ParamField::kEscapeMaxStep:
       return "escape_max_step";
+    case ParamField::kHoldBrakeLead:
+      return "hold_brake_lead";
     case ParamField::kDelta:
       return "delta";
     case ParamField::kSampleSpacing:

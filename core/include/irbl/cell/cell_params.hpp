@@ -53,6 +53,7 @@ enum class ParamField : std::uint8_t {
   kPBarResetTolerance,
   kEscapeClearance,
   kEscapeMaxStep,
+  kHoldBrakeLead,
 };
 
 enum class ParamError : std::uint8_t {
@@ -115,6 +116,12 @@ struct CellParams {
   /// holding inside the margin. The escape is at most escape_max_step long; 0 turns it off (hold).
   double escape_clearance = 0.1;
   double escape_max_step = 0.5;
+  /// Eq. (10)'s hold (turn in place) that begins while moving is latched this long (s) back along
+  /// the velocity, if B holds that point, else at p. The MPC brakes softly toward a hold at p: in
+  /// the Table 4 forest (half, delta 1) a robot turning at 1.6 m/s overran it into 7.4 cm inside
+  /// delta of a trunk, and in the Table 2 crossing (full, delta 1) a robot at 1 m/s ran 0.45 m on
+  /// to 2.2 cm inside 2 delta of another; with 0.3 s both stay clear. 0: hold at p.
+  double hold_brake_lead = 0.3;
 
   [[nodiscard]] double dt() const { return 1.0 / cell_rate_hz; }
   [[nodiscard]] bool planar() const { return mode == CellMode::kRbl2D || fov.planar(); }
