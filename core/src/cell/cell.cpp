@@ -348,7 +348,8 @@ CellStatus Cell::step(const CellInput& in, const CellParams& params, CellOutput&
     hold_valid_ = false;
   } else {
     // eq. (10)'s "otherwise": hold (latched) and turn. A latch outside a face of B (cut off since)
-    // restarts at p, which B always holds. The planar cell keeps its plane z = p.z.
+    // restarts at p, which C always holds (A too, unless a neighbour is closer than Delta_ij). The
+    // planar cell keeps its plane z = p.z.
     if (hold_valid_) {
       for (const geom::HalfSpace& f : region_.faces) {
         if (f.signed_distance(hold_point_) > 1e-9) hold_valid_ = false;

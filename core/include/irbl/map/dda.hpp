@@ -91,10 +91,6 @@ class DdaWalker {
     }
     return r;
   }
-  /// Axis of raw()'s next step: the first smallest t_max (next_axis()'s tie rule).
-  [[nodiscard]] static int next_axis_of(const std::array<double, 3>& t) {
-    return t[0] <= t[1] ? (t[0] <= t[2] ? 0 : 2) : (t[1] <= t[2] ? 1 : 2);
-  }
 
  private:
   static constexpr double kInf = std::numeric_limits<double>::infinity();
