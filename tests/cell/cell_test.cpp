@@ -153,14 +153,25 @@ TEST(Cell, ForestAndNeighboursAreExcludedFromB) {
   }
 }
 
+CellParams full_fov_params() {
+  CellParams p = test_params();
+  p.fov = FieldOfView::full();
+  return p;
+}
+
+// Heading +x, waypoint 10 m behind: c_B is behind the robot, so eq. (10) holds.
+CellInput centroid_behind(const Vec3& p) {
+  CellInput in;
+  in.position = p;
+  in.heading = Vec3::UnitX();
+  in.waypoint = p + Vec3(-10, 0.5, 0);
+  return in;
+}
+
 TEST(Cell, HoldsAndTurnsWhenTheCentroidIsBehind) {
   auto cell = std::make_unique<Cell>();
-  CellParams params = test_params();
-  params.fov = FieldOfView::full();
-  CellInput in;
-  in.position = Vec3::Zero();
-  in.heading = Vec3::UnitX();
-  in.waypoint = Vec3(-10, 0.5, 0);
+  CellParams params = full_fov_params();
+  CellInput in = centroid_behind(Vec3::Zero());
   CellOutput out;
   ASSERT_EQ(cell->step(in, params, out), CellStatus::kOk);
   EXPECT_FALSE(out.diag.advancing);
@@ -174,12 +185,8 @@ TEST(Cell, HoldsAndTurnsWhenTheCentroidIsBehind) {
 
 TEST(Cell, AHoldIsLatchedWhereItStartedUntilTheRobotAdvances) {
   auto cell = std::make_unique<Cell>();
-  CellParams params = test_params();
-  params.fov = FieldOfView::full();
-  CellInput in;
-  in.position = Vec3::Zero();
-  in.heading = Vec3::UnitX();
-  in.waypoint = Vec3(-10, 0.5, 0);
+  CellParams params = full_fov_params();
+  CellInput in = centroid_behind(Vec3::Zero());
   CellOutput out;
   ASSERT_EQ(cell->step(in, params, out), CellStatus::kOk);
   ASSERT_FALSE(out.diag.advancing);
@@ -210,12 +217,8 @@ TEST(Cell, AHoldIsLatchedWhereItStartedUntilTheRobotAdvances) {
 
 TEST(Cell, AHoldBegunWhileMovingStartsBackAlongTheVelocityInsideB) {
   auto cell = std::make_unique<Cell>();
-  CellParams params = test_params();
-  params.fov = FieldOfView::full();
-  CellInput in;
-  in.position = Vec3(0, 0, 2);
-  in.heading = Vec3::UnitX();
-  in.waypoint = Vec3(-10, 0.5, 2);  // c_B behind: eq. (10) holds
+  CellParams params = full_fov_params();
+  CellInput in = centroid_behind(Vec3(0, 0, 2));
   in.velocity = Vec3(1.0, 0.2, 0.0);
   CellOutput out;
   ASSERT_EQ(cell->step(in, params, out), CellStatus::kOk);

@@ -350,20 +350,14 @@ CellStatus Cell::step(const CellInput& in, const CellParams& params, CellOutput&
     // eq. (10)'s "otherwise": hold (latched) and turn. A latch outside a face of B (cut off since)
     // restarts at p, which C always holds (A too, unless a neighbour is closer than Delta_ij). The
     // planar cell keeps its plane z = p.z.
-    if (hold_valid_) {
-      for (const geom::HalfSpace& f : region_.faces) {
-        if (f.signed_distance(hold_point_) > 1e-9) hold_valid_ = false;
-      }
-    }
+    if (hold_valid_ && !region_.within_faces(hold_point_, 1e-9)) hold_valid_ = false;
     if (!hold_valid_ && in.velocity.has_value() && params.hold_brake_lead > 0.0) {
       // A hold that begins while moving starts hold_brake_lead back along the velocity, on the way
       // just flown, if B still holds it (else at p): the tracker then brakes as if the hold had
       // begun that much earlier.
       Vec3 lead = p - params.hold_brake_lead * *in.velocity;
       if (planar) lead.z() = p.z();
-      bool inside = (lead - p).norm() < kHoldRelatchDistance;
-      for (const geom::HalfSpace& f : region_.faces) inside = inside && f.signed_distance(lead) <= 0.0;
-      if (inside) {
+      if ((lead - p).norm() < kHoldRelatchDistance && region_.within_faces(lead, 0.0)) {
         hold_point_ = lead;
         hold_valid_ = true;
       }

@@ -26,6 +26,10 @@ struct CellRegion {
   [[nodiscard]] bool contains(const Vec3& q, double tol = 1e-9) const {
     if ((q - center).norm() > radius + tol) return false;
     if (planar && std::fabs(q.z() - center.z()) > std::max(tol, 1e-12)) return false;
+    return within_faces(q, tol);
+  }
+  /// Inside every face (up to tol), S and the plane aside.
+  [[nodiscard]] bool within_faces(const Vec3& q, double tol = 1e-9) const {
     for (const geom::HalfSpace& h : faces) {
       if (h.signed_distance(q) > tol) return false;
     }
