@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <initializer_list>
+#include <numbers>
 #include <sstream>
 
 namespace irbl::app {
@@ -304,6 +305,24 @@ std::string validate_flight_config(const FlightConfig& c) {
   if (!(c.deploy.discovery_timeout_s > 0 && c.deploy.discovery_timeout_s <= 10)) return "deploy.discovery_timeout_s: must be in (0, 10]";
   if (!(c.deploy.can_listen_s > 0 && c.deploy.can_listen_s <= 10)) return "deploy.can_listen_s: must be in (0, 10]";
   return {};
+}
+
+pipeline::SensorMount sensor_mount(const LidarConfig& lidar) {
+  pipeline::SensorMount m;
+  m.q = Eigen::Quaterniond(Eigen::AngleAxisd(-lidar.pitch_deg * std::numbers::pi / 180.0, Vec3::UnitY()));
+  m.t = lidar.offset;
+  return m;
+}
+
+pipeline::PipelineConfig pipeline_config(const FlightConfig& fc, const Vec3& goal) {
+  pipeline::PipelineConfig pc;
+  pc.cell = fc.cell_params;
+  pc.goal = goal;
+  pc.neighbour_radius = fc.cell_params.delta;
+  estimation::size_for_marker(pc.markers, fc.cell_params.delta);
+  pc.waypoint.r_s = pc.cell.r_s;  // the waypoint never leaves the sensing ball
+  pc.waypoint.lookahead = std::min(pc.waypoint.lookahead, pc.cell.r_s);
+  return pc;
 }
 
 std::string parse_flight_config(const std::string& toml_text, FlightConfig& out) {

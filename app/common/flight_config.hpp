@@ -8,6 +8,7 @@
 #include "irbl/cell/cell_params.hpp"
 #include "irbl/geometry/types.hpp"
 #include "irbl/pipeline/failsafe_monitor.hpp"
+#include "irbl/pipeline/robot_pipeline.hpp"
 
 namespace irbl::app {
 
@@ -65,6 +66,13 @@ struct FlightConfig {
 std::string load_flight_config(const std::string& path, FlightConfig& out);
 /// Same from TOML text (tests, embedded defaults).
 std::string parse_flight_config(const std::string& toml_text, FlightConfig& out);
+/// The LiDAR's sensor-to-body transform (lidar.pitch_deg like f_a: positive tilts the sensor's
+/// forward axis up, i.e. a rotation of -pitch about body +y; then the offset):
+/// what the pipeline needs to put sensor-frame points into the world.
+pipeline::SensorMount sensor_mount(const LidarConfig& lidar);
+/// The pipeline's config for this flight: cell parameters, goal, and the neighbour model sized
+/// from the robot radius delta (CWVD radius, marker detector).
+pipeline::PipelineConfig pipeline_config(const FlightConfig& fc, const Vec3& goal);
 /// Semantic checks shared by both (rates, budgets vs periods, cell params).
 std::string validate_flight_config(const FlightConfig& cfg);
 

@@ -136,6 +136,8 @@ int main(int argc, char** argv) {
     so.seed = seed;
     so.delta = fc.cell_params.delta;
     so.quadrotor = vehicle == "quadrotor";
+    so.lidar_pitch_deg = fc.lidar.pitch_deg;
+    so.lidar_offset = fc.lidar.offset;
     backend = make_sim_backend(so, clock, err);
 #ifdef IRBL_FLIGHT_HAS_LINUX_DRIVERS
   } else if (hal_name == "linux") {
@@ -171,14 +173,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   const FlightMission mission = backend->mission();
-  pipeline::PipelineConfig pc;
-  pc.cell = fc.cell_params;
-  pc.goal = mission.goal;
+  pipeline::PipelineConfig pc = pipeline_config(fc, mission.goal);
   pc.external_neighbours = mission.external_neighbours;
   pc.global_map.origin = mission.global_map_origin;
-  pc.waypoint.r_s = pc.cell.r_s;  // the waypoint never leaves the sensing ball
-  pc.waypoint.lookahead = std::min(pc.waypoint.lookahead, pc.cell.r_s);
-  auto pipe = std::make_unique<pipeline::RobotPipeline>(pc, pipeline::SensorMount{});
+  auto pipe = std::make_unique<pipeline::RobotPipeline>(pc, sensor_mount(fc.lidar));
   if (const char* e = pipe->configure_error()) {
     std::fprintf(stderr, "irbl-flight: pipeline: %s\n", e);
     return 2;

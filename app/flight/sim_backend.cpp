@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <numbers>
 
 #include "irbl/hal/sim/world_generators.hpp"
 #include "sitl_world.hpp"
@@ -11,7 +12,7 @@ namespace {
 
 class SimBackend final : public FlightBackend {
  public:
-  SimBackend(hal::sim::World world, const hal::Clock& clock, std::uint64_t seed, bool quadrotor)
+  SimBackend(hal::sim::World world, const hal::Clock& clock, const SimBackendOptions& opt)
       : world_(std::move(world)) {
     const auto& task = world_.tasks().at(0);
     mission_.start = task.start;
@@ -25,9 +26,11 @@ class SimBackend final : public FlightBackend {
     const Vec3 d = task.goal - task.start;
     s0.q = Eigen::Quaterniond(Eigen::AngleAxisd(std::atan2(d.y(), d.x()), Vec3::UnitZ()));
     hal::sim::LidarConfig lc;
-    lc.seed = seed;
+    lc.seed = opt.seed;
+    lc.mount_pitch_rad = -opt.lidar_pitch_deg * std::numbers::pi / 180.0;  // the sim's pitch is nose-down
+    lc.mount_offset = opt.lidar_offset;
     sitl_ = std::make_unique<SitlWorld>(world_, clock, s0, lc,
-                                        quadrotor ? SitlVehicle::kQuadrotor : SitlVehicle::kReference, seed);
+                                        opt.quadrotor ? SitlVehicle::kQuadrotor : SitlVehicle::kReference, opt.seed);
   }
 
   [[nodiscard]] const char* name() const override { return "sim"; }
@@ -112,7 +115,7 @@ std::unique_ptr<FlightBackend> make_sim_backend(const SimBackendOptions& opt, co
     err = "world has no robot task";
     return nullptr;
   }
-  return std::make_unique<SimBackend>(std::move(world), clock, opt.seed, opt.quadrotor);
+  return std::make_unique<SimBackend>(std::move(world), clock, opt);
 }
 
 }  // namespace irbl::app

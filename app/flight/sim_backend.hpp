@@ -7,6 +7,7 @@
 #include <string>
 
 #include "flight_backend.hpp"
+#include "irbl/geometry/types.hpp"
 #include "irbl/hal/clock.hpp"
 
 namespace irbl::app {
@@ -17,6 +18,10 @@ struct SimBackendOptions {
   std::uint64_t seed = 1;           ///< world and LiDAR noise seed
   double delta = 0.4;               ///< robot radius the world is generated for (m)
   bool quadrotor = true;            ///< motor-level quadrotor (IMU + ESC bus); false: reference vehicle
+  /// The simulated LiDAR sits where the flight config says (lidar.pitch_deg, lidar.offset), so
+  /// the pipeline's sensor mount is the true one.
+  double lidar_pitch_deg = 0.0;     ///< like f_a: positive = forward axis up
+  Vec3 lidar_offset = Vec3::Zero();
 };
 
 /// Builds the SITL backend; null and `err` set on a bad scenario or world file.

@@ -96,8 +96,7 @@ int main(int argc, char** argv) {
       pc.goal = goal;
       pc.cell.delta = delta;
       pc.neighbour_radius = delta;
-      pc.markers.marker_radius = delta;
-      pc.markers.max_cluster_extent = std::max(pc.markers.max_cluster_extent, 2.0 * delta + 0.5);
+      estimation::size_for_marker(pc.markers, delta);
       pc.waypoint.r_s = pc.cell.r_s;
       const Vec3 mid = 0.5 * (first.position + goal);
       pc.global_map.origin = Vec3(mid.x() - 50.0, mid.y() - 50.0, first.position.z() - 3.0);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <thread>
 
 namespace irbl::simulator {
@@ -39,9 +40,8 @@ std::string MultiRobotSim::init(const hal::sim::World& world, const SimOptions& 
     pc.goal = tasks[i].goal;
     pc.external_neighbours = opt.perfect_sensing;
     pc.neighbour_radius = opt.delta;
-    pc.markers.marker_radius = opt.delta;
-    // A robot's marker sphere spans 2 delta: clusters up to that size (plus noise) are robots.
-    pc.markers.max_cluster_extent = std::max(pc.markers.max_cluster_extent, 2.0 * opt.delta + 0.5);
+    estimation::size_for_marker(pc.markers, opt.delta);
+    if (!std::isnan(opt.blind_coast_s)) pc.tracker.max_blind_coast_s = opt.blind_coast_s;
     pc.global_map.origin = Vec3(centre.x() - 50.0, centre.y() - 50.0, -1.0);
     pc.waypoint.r_s = pc.cell.r_s;
     pc.waypoint.lookahead = std::min(pc.waypoint.lookahead, pc.cell.r_s);
@@ -49,7 +49,11 @@ std::string MultiRobotSim::init(const hal::sim::World& world, const SimOptions& 
     if (!std::isnan(opt.mpc_velocity_weight)) {
       for (std::size_t c = 0; c < 3; ++c) pc.mpc.channel[c].weights.q_v = opt.mpc_velocity_weight;
     }
-    r.pipe = std::make_unique<pipeline::RobotPipeline>(pc, pipeline::SensorMount{});
+    // The same mount for the simulated sensor and for the pipeline's sensor-to-body transform.
+    const double mount_roll = opt.lidar_mount == LidarMount::kInverted ? std::numbers::pi : 0.0;
+    pipeline::SensorMount mount;
+    mount.q = Eigen::Quaterniond(Eigen::AngleAxisd(mount_roll, Vec3::UnitX()));
+    r.pipe = std::make_unique<pipeline::RobotPipeline>(pc, mount);
     if (const char* e = r.pipe->configure_error()) return std::string("robot ") + std::to_string(i) + ": " + e;
 
     VehicleState s0;
@@ -64,6 +68,7 @@ std::string MultiRobotSim::init(const hal::sim::World& world, const SimOptions& 
 
     hal::sim::LidarConfig lc;
     lc.points_per_second = opt.lidar_points_per_second;
+    lc.mount_roll_rad = mount_roll;
     lc.perfect = opt.perfect_sensing;
     lc.seed = opt.seed * 1000 + i;
     r.lidar = std::make_unique<hal::sim::LidarSim>(lc);

@@ -29,6 +29,11 @@ enum class Method : std::uint8_t { kIrbl, kRbl };
 /// kQuadrotor: rigid-body model + the pipeline's attitude group (SE(3), mixer); kReference: the
 /// vehicle flies the MPC reference exactly (kinematic; fast sweeps, ablations).
 enum class VehicleKind : std::uint8_t { kQuadrotor, kReference };
+/// How the MID-360 sits on the frame. kUpright: as it stands on a desk, -7..52 deg (blind below
+/// -7 deg: a robot 1 m lower is hidden within ~8 m). kInverted: hung upside down, -52..7 deg, the
+/// paper's platforms (sec. VI: "a Livox MID-360 with a field-of-view {180, 59, -20}", a window
+/// centred 20 deg down; blind above 7 deg).
+enum class LidarMount : std::uint8_t { kUpright, kInverted };
 
 struct SimOptions {
   Method method = Method::kIrbl;
@@ -37,6 +42,9 @@ struct SimOptions {
   std::uint64_t seed = 1;
   bool perfect_sensing = false;
   double lidar_points_per_second = 40000.0;
+  LidarMount lidar_mount = LidarMount::kUpright;
+  /// TrackerConfig::max_blind_coast_s (s; NaN: the core's default, off).
+  double blind_coast_s = std::numeric_limits<double>::quiet_NaN();
   double max_time_s = 150.0;    ///< a robot not at its goal by then has timed out
   int threads = 2;
   VehicleKind vehicle = VehicleKind::kQuadrotor;

@@ -59,6 +59,8 @@ struct RunArgs {
   bool perfect_sensing = false;
   double max_time = 150.0;
   double lidar_pps = 40000.0;
+  std::string lidar_mount = "upright";
+  double blind_coast = std::nan("");
   int threads = 2;
   double sample_spacing = 0.2;
   bool plot = true;
@@ -86,6 +88,12 @@ void add_run_options(CLI::App* c, RunArgs& a) {
   c->add_flag("--perfect-sensing", a.perfect_sensing, "ground-truth neighbours, odometry and LiDAR (ablation)");
   c->add_option("--max-time", a.max_time, "simulated time limit (s); robots not at the goal by then timed out");
   c->add_option("--lidar-pps", a.lidar_pps, "simulated LiDAR points per second per robot (MID-360: 200000)");
+  c->add_option("--lidar-mount", a.lidar_mount,
+                "upright (-7..52 deg, blind below) | inverted (-52..7 deg, the paper's platforms, blind above)")
+      ->check(CLI::IsMember({"upright", "inverted"}));
+  c->add_option("--blind-coast", a.blind_coast,
+                "hold a neighbour track lost outside the LiDAR's vertical window this long (s; default 1 = off)")
+      ->check(CLI::Range(1.0, 30.0));
   c->add_option("--threads", a.threads, "robots stepped in parallel (results do not depend on it)");
   c->add_option("--sample-spacing", a.sample_spacing, "cell sample spacing h (m)");
   c->add_flag("!--no-plot", a.plot, "do not render top.png");
@@ -141,6 +149,8 @@ int do_run(const RunArgs& a) {
   opt.perfect_sensing = a.perfect_sensing;
   opt.max_time_s = a.max_time;
   opt.lidar_points_per_second = a.lidar_pps;
+  opt.lidar_mount = a.lidar_mount == "inverted" ? simulator::LidarMount::kInverted : simulator::LidarMount::kUpright;
+  opt.blind_coast_s = a.blind_coast;
   opt.threads = a.threads;
   opt.cell_sample_spacing = a.sample_spacing;
   opt.progress = !a.quiet;

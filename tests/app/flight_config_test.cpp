@@ -1,6 +1,9 @@
 // Flight config: defaults are valid, every error names its key, presets map to the paper's FoVs.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 #include "flight_config.hpp"
 
 namespace {
@@ -46,6 +49,25 @@ goal = [10.0, -5.0, 2.0]
   EXPECT_EQ(c.esc.esc_index[0], 3);
   EXPECT_EQ(c.failsafe.lidar_silence_ns, 250'000'000);
   EXPECT_DOUBLE_EQ(c.goal.y(), -5.0);
+}
+
+TEST(FlightConfig, MountAndNeighbourModelReachThePipeline) {
+  FlightConfig c;
+  ASSERT_EQ(parse_flight_config("[cell]\ndelta = 1.0\n[lidar]\npitch_deg = -20\noffset = [0.1, 0.0, 0.05]\n", c), "");
+  // Analytic: the sensor's forward axis points 20 deg below the body's horizon, at the offset.
+  const irbl::pipeline::SensorMount m = irbl::app::sensor_mount(c.lidar);
+  const irbl::Vec3 fwd = m.q * irbl::Vec3::UnitX();
+  EXPECT_NEAR(fwd.z(), -std::sin(20.0 * std::numbers::pi / 180.0), 1e-12);
+  EXPECT_NEAR(fwd.x(), std::cos(20.0 * std::numbers::pi / 180.0), 1e-12);
+  EXPECT_NEAR((m.t - irbl::Vec3(0.1, 0.0, 0.05)).norm(), 0.0, 1e-12);
+  // The neighbour model follows delta: CWVD radius, marker bias and a cluster filter wide enough
+  // for any view of the 1 m marker sphere.
+  const irbl::pipeline::PipelineConfig pc = irbl::app::pipeline_config(c, irbl::Vec3(5.0, 0.0, 2.0));
+  EXPECT_DOUBLE_EQ(pc.neighbour_radius, 1.0);
+  EXPECT_DOUBLE_EQ(pc.markers.marker_radius, 1.0);
+  EXPECT_GE(pc.markers.max_cluster_extent, irbl::estimation::marker_sphere_extent(1.0));
+  EXPECT_DOUBLE_EQ(pc.goal.x(), 5.0);
+  EXPECT_LE(pc.waypoint.lookahead, pc.cell.r_s);
 }
 
 TEST(FlightConfig, ErrorsNameTheKey) {

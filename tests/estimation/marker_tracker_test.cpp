@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <numbers>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "alloc_guard.hpp"
@@ -124,6 +126,48 @@ TEST(MarkerDetector, BiasCorrectionRemovesTheVisibleSurfaceOffset) {
   }
 }
 
+TEST(MarkerDetector, SizedForItsMarkerKeepsEveryViewOfTheSphere) {
+  // Oracle: the brute-force bounding-box diagonal of dense returns of a sphere seen from close up
+  // along an axis, a face diagonal, a space diagonal and from above. Every view must fit
+  // marker_sphere_extent(r), and a detector sized with size_for_marker must report the robot.
+  std::mt19937 rng(5);
+  for (const double r : {0.2, 0.5, 1.0}) {
+    MarkerDetectorConfig cfg;
+    size_for_marker(cfg, r);
+    auto det = std::make_unique<MarkerDetector>(cfg);
+    const Vec3 c(0.0, 0.0, 2.0);
+    for (const Vec3& dir : {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(1, 1, 1), Vec3(0, 0, 1)}) {
+      for (const double D : {1.3 * r + 0.3, 2.6 * r, 8.0 * r}) {
+        const Vec3 o = c - D * dir.normalized();
+        const auto pts = sphere_returns(rng, o, c, r, 3000, 230.0);
+        Vec3 lo = pts[0].p, hi = pts[0].p;
+        for (const ScanPoint& q : pts) {
+          lo = lo.cwiseMin(q.p);
+          hi = hi.cwiseMax(q.p);
+        }
+        EXPECT_LE((hi - lo).norm(), marker_sphere_extent(r) + 1e-9) << "r " << r << " D " << D;
+        MarkerDetections out;
+        ASSERT_EQ(det->detect(pts, o, &out), DetectorStatus::kOk);
+        EXPECT_EQ(out.size(), 1u) << "r " << r << " D " << D << " dir " << dir.transpose();
+        EXPECT_EQ(det->rejected_wide(), 0u);
+      }
+    }
+  }
+  // The rule used before (extent <= 2r + 0.5) dropped a 1 m marker seen from 2.6 m along an axis,
+  // and says so in the counter: that neighbour went untracked (N = 10 crossing, delta = 1: 1 of 10
+  // robots at the goal; 10 of 10 with the sized filter).
+  MarkerDetectorConfig old_cfg;
+  old_cfg.marker_radius = 1.0;
+  old_cfg.max_cluster_extent = 2.0 * 1.0 + 0.5;
+  auto old_det = std::make_unique<MarkerDetector>(old_cfg);
+  const Vec3 o(-2.6, 0.0, 2.0);
+  const auto pts = sphere_returns(rng, o, Vec3(0.0, 0.0, 2.0), 1.0, 3000, 230.0);
+  MarkerDetections out;
+  ASSERT_EQ(old_det->detect(pts, o, &out), DetectorStatus::kOk);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(old_det->rejected_wide(), 1u);
+}
+
 TEST(MarkerDetector, RejectsSelfReturnsLargeReflectorsAndBadInput) {
   MarkerDetector det;
   MarkerDetections out;
@@ -131,6 +175,7 @@ TEST(MarkerDetector, RejectsSelfReturnsLargeReflectorsAndBadInput) {
   for (int k = 0; k < 40; ++k) pts.push_back({Vec3(5.0, -1.0 + 0.05 * k, 0.0), 250.0, 0});  // a 2 m reflective sign
   EXPECT_EQ(det.detect(pts, Vec3::Zero(), &out), DetectorStatus::kOk);
   EXPECT_TRUE(out.empty());
+  EXPECT_EQ(det.rejected_wide(), 1u);  // the sign is counted, the self return is not a cluster
   EXPECT_EQ(det.detect(pts, Vec3(NAN, 0, 0), &out), DetectorStatus::kBadInput);
   EXPECT_TRUE(out.empty());
 }
@@ -252,6 +297,98 @@ TEST(NeighbourTracker, LifeCycleFalsePositivesMissesAndCapacity) {
   for (int k = 0; k < 20; ++k) (void)many.push_back({Vec3(2.0 * k, 0, 0), Vec3::Zero(), 3, 0, 0});
   EXPECT_EQ(tr.update(22.0, many.span()), TrackerStatus::kOverCapacity);
   EXPECT_EQ(tr.tracks().size(), irbl::cap::kMaxNeighbours);
+}
+
+TEST(SensorCoverage, HidesASphereExactlyWhenItsConeLeavesTheWindow) {
+  // Oracle: the elevations of 720 directions on the boundary of the cone the sphere subtends
+  // (plus its axis): hidden when all lie below the window's bottom or all above its top.
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const double lo = -7.0 * std::numbers::pi / 180.0, hi = 52.0 * std::numbers::pi / 180.0;
+  int hidden = 0, checked = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    SensorCoverage cov;
+    cov.origin = Vec3(U(rng), U(rng), 2.0 + U(rng));
+    cov.q_ws = trial % 3 == 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi, Vec3::UnitX()))  // inverted
+                              : Eigen::Quaterniond(Eigen::AngleAxisd(U(rng), Vec3::UnitZ()));
+    cov.elevation_min_rad = lo;
+    cov.elevation_max_rad = hi;
+    const Vec3 c = cov.origin + 4.0 * Vec3(U(rng), U(rng), U(rng));
+    const double r = 0.2 + 0.3 * (U(rng) + 1.0);
+    const Vec3 d = cov.q_ws.conjugate() * (c - cov.origin);  // sensor frame
+    if (d.norm() <= r + 0.05) continue;
+    const Vec3 w = d.normalized();
+    const Vec3 u = w.unitOrthogonal(), v = w.cross(u);
+    const double a = std::asin(r / d.norm());
+    double emin = std::asin(w.z()), emax = emin;
+    for (int k = 0; k < 720; ++k) {
+      const double phi = 2.0 * std::numbers::pi * k / 720.0;
+      const Vec3 q = std::cos(a) * w + std::sin(a) * (std::cos(phi) * u + std::sin(phi) * v);
+      const double e = std::asin(std::clamp(q.z(), -1.0, 1.0));
+      emin = std::min(emin, e);
+      emax = std::max(emax, e);
+    }
+    if (std::abs(emax - lo) < 2e-3 || std::abs(emin - hi) < 2e-3) continue;  // on the edge: sampling too coarse
+    const bool brute = emax < lo || emin > hi;
+    EXPECT_EQ(cov.hides(c, r), brute) << "trial " << trial;
+    hidden += brute;
+    ++checked;
+  }
+  EXPECT_GT(checked, 500);
+  EXPECT_GT(hidden, 50);  // both outcomes exercised
+  EXPECT_FALSE(SensorCoverage{}.hides(Vec3(0, 0, -5), 0.5));  // default: sees everything
+}
+
+TEST(NeighbourTracker, ATrackLostToTheBlindRegionHoldsItsPositionLonger) {
+  // A MID-360 at 3 m sees -7..52 deg. A neighbour is tracked level with it, then sinks below
+  // -7 deg and its detections stop (the real sensor cannot see it): the track holds its last
+  // position (its velocity, fitted to partial views at the window's edge, is dropped) for
+  // max_blind_coast_s instead of max_coast_s when that is on. A neighbour lost inside the window
+  // dies as before.
+  TrackerConfig blind_on;
+  blind_on.max_blind_coast_s = 2.0;
+  SensorCoverage cov;
+  cov.origin = Vec3(0, 0, 3);
+  cov.elevation_min_rad = -7.0 * std::numbers::pi / 180.0;
+  cov.elevation_max_rad = 52.0 * std::numbers::pi / 180.0;
+  const double r = 0.5;
+  // (sinks, blind coasting on): the default config has it off, so a sunk track dies after 1 s too.
+  for (const auto& [sinks, on] : {std::pair{true, true}, std::pair{false, true}, std::pair{true, false}}) {
+    const TrackerConfig cfg = on ? blind_on : TrackerConfig{};
+    NeighbourTracker tr(cfg);
+    double t = 0.0;
+    Vec3 last = Vec3::Zero();
+    // 2 s level at 3 m range, then (when sinking) 1 s descending at 1.5 m/s.
+    for (; t < 3.0 - 1e-9; t += 0.1) {
+      last = Vec3(3.0, 0.0, 3.0 - (sinks && t > 2.0 ? 1.5 * (t - 2.0) : 0.0));
+      MarkerDetection d{};
+      d.position = last;
+      ASSERT_EQ(tr.update(t, std::span(&d, 1), cov, r), TrackerStatus::kOk);
+    }
+    ASSERT_EQ(tr.tracks().size(), 1u);
+    const bool hidden = cov.hides(last, r);
+    EXPECT_EQ(hidden, sinks);  // 1.35 m below at 3 m range: the sphere's top edge at -15.5 deg
+    NeighbourEstimates est;
+    const double t_lost = t - 0.1;
+    for (; t < t_lost + 6.0; t += 0.1) {
+      ASSERT_EQ(tr.update(t, {}, cov, r), TrackerStatus::kOk);
+      const double age = t - t_lost;
+      const bool held = sinks && on;
+      const double limit = held ? cfg.max_blind_coast_s : cfg.max_coast_s;
+      if (age < limit - 0.05) {
+        ASSERT_EQ(tr.tracks().size(), 1u) << "age " << age;
+        tr.estimates(t, &est);
+        ASSERT_EQ(est.size(), 1u);
+        if (held && age > 0.15) {
+          EXPECT_LT((est[0].position - last).norm(), 0.3) << "age " << age;  // held, not flown on at 1.5 m/s
+          EXPECT_EQ(est[0].velocity.norm(), 0.0);
+        }
+      } else if (age > limit + 0.05) {
+        EXPECT_TRUE(tr.tracks().empty()) << "age " << age;
+      }
+    }
+    EXPECT_TRUE(tr.tracks().empty());
+  }
 }
 
 TEST(Estimation, DetectAndTrackDoNotAllocate) {

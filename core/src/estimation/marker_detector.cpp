@@ -15,6 +15,7 @@ std::uint32_t MarkerDetector::find(std::uint32_t i) {
 
 DetectorStatus MarkerDetector::detect(std::span<const ScanPoint> points, const Vec3& sensor_origin, MarkerDetections* out) {
   out->clear();
+  rejected_wide_ = 0;
   if (!sensor_origin.allFinite() || !(cfg_.cluster_tolerance > 0.0) || !std::isfinite(cfg_.reflectivity_threshold))
     return DetectorStatus::kBadInput;
   DetectorStatus status = DetectorStatus::kOk;
@@ -101,7 +102,10 @@ DetectorStatus MarkerDetector::detect(std::span<const ScanPoint> points, const V
   for (std::size_t c = 0; c < clusters; ++c) {
     const Acc& a = acc_[c];
     if (a.n == 0 || a.n < cfg_.min_points) continue;
-    if ((a.hi - a.lo).norm() > cfg_.max_cluster_extent) continue;
+    if ((a.hi - a.lo).norm() > cfg_.max_cluster_extent) {
+      ++rejected_wide_;
+      continue;
+    }
     MarkerDetection d;
     d.points = a.n;
     d.centroid = a.sum / static_cast<double>(a.n);

@@ -20,7 +20,17 @@ void NeighbourTracker::predict(NeighbourTrack& tr, double t) const {
   tr.t = t;
 }
 
-TrackerStatus NeighbourTracker::update(double t_s, std::span<const MarkerDetection> detections) {
+bool SensorCoverage::hides(const Vec3& c, double r) const {
+  const Vec3 d = q_ws.conjugate() * (c - origin);
+  const double dist = d.norm();
+  if (!(dist > r) || !std::isfinite(dist)) return false;  // around the sensor: not "hidden"
+  const double elevation = std::asin(std::clamp(d.z() / dist, -1.0, 1.0));
+  const double half_angle = std::asin(r / dist);  // the sphere's angular radius
+  return elevation + half_angle < elevation_min_rad || elevation - half_angle > elevation_max_rad;
+}
+
+TrackerStatus NeighbourTracker::update(double t_s, std::span<const MarkerDetection> detections,
+                                       const SensorCoverage& coverage, double neighbour_radius) {
   if (!std::isfinite(t_s) || t_s < last_t_) return TrackerStatus::kBadInput;
   last_t_ = t_s;
   TrackerStatus status = TrackerStatus::kOk;
@@ -80,7 +90,11 @@ TrackerStatus NeighbourTracker::update(double t_s, std::span<const MarkerDetecti
     if (track_used[k]) continue;
     ++tr.misses;
     const bool drop_tentative = !tr.confirmed && tr.misses > cfg_.max_tentative_misses;
-    const bool drop_stale = t_s - tr.last_update > cfg_.max_coast_s;
+    const bool blind = cfg_.max_blind_coast_s > cfg_.max_coast_s && tr.confirmed && coverage.hides(tr.p, neighbour_radius);
+    // A track lost to the blind region holds its last position: its last detections saw only the
+    // part of the marker inside the window (biased toward it), so their velocity is not trusted.
+    if (blind) tr.v.setZero();
+    const bool drop_stale = t_s - tr.last_update > (blind ? cfg_.max_blind_coast_s : cfg_.max_coast_s);
     if (drop_tentative || drop_stale) (void)tracks_.swap_erase(k);
   }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "irbl/map/altitude_band_map.hpp"
 
@@ -73,6 +74,10 @@ RobotPipeline::RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount
   } else if (!(cfg_.neighbour_sigma_margin >= 0.0 && cfg_.neighbour_sigma_margin <= 10.0) ||
              !(cfg_.neighbour_margin_max >= 0.0 && cfg_.neighbour_margin_max <= 2.0)) {
     config_error_ = "neighbour margin invalid";
+  } else if (!(cfg_.sensor_elevation_min_deg >= -90.0 && cfg_.sensor_elevation_min_deg < cfg_.sensor_elevation_max_deg &&
+               cfg_.sensor_elevation_max_deg <= 90.0) ||
+             !(cfg_.tracker.max_blind_coast_s >= cfg_.tracker.max_coast_s && cfg_.tracker.max_blind_coast_s <= 30.0)) {
+    config_error_ = "sensor window or blind coast invalid";
   } else if (!(cfg_.planner_ceiling_margin >= 0.0) ||
              !(cfg_.planner_ceiling_margin < cfg_.max_altitude - cfg_.min_altitude)) {
     config_error_ = "planner ceiling margin invalid";  // must leave the planner a band
@@ -118,7 +123,13 @@ MapStepReport RobotPipeline::step_map(std::int64_t now_ns, std::span<const estim
   } else {
     rep.detector = detector_.detect(world_scan_.span(), origin, &detections_);
     rep.markers = static_cast<std::uint32_t>(detections_.size());
-    (void)tracker_.update(seconds(now_ns), detections_.span());
+    rep.markers_rejected_wide = detector_.rejected_wide();
+    estimation::SensorCoverage coverage;
+    coverage.origin = origin;
+    coverage.q_ws = q_ws;
+    coverage.elevation_min_rad = cfg_.sensor_elevation_min_deg * std::numbers::pi / 180.0;
+    coverage.elevation_max_rad = cfg_.sensor_elevation_max_deg * std::numbers::pi / 180.0;
+    (void)tracker_.update(seconds(now_ns), detections_.span(), coverage, cfg_.neighbour_radius);
     estimation::NeighbourEstimates est;
     tracker_.estimates(seconds(now_ns), &est);
     for (const estimation::NeighbourEstimate& e : est) (void)snap.tracks.push_back(e);

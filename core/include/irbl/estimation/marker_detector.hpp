@@ -16,7 +16,9 @@
 //    sight. Exact in expectation for any number of returns, so it also holds for 1-point clusters.
 // 5. at range the returns on one marker are sparse and may form several clusters: clusters whose
 //    corrected centres are within merge_gain * marker_radius are merged (point-weighted).
+#include <algorithm>
 #include <cstdint>
+#include <numbers>
 #include <span>
 
 #include "irbl/config/capacities.hpp"
@@ -39,6 +41,19 @@ struct MarkerDetectorConfig {
   /// seen as separate patches (sparse returns at range); two robot markers that close would touch.
   double merge_gain = 2.0;
 };
+
+/// The largest axis-aligned bounding-box diagonal of returns from any part of a sphere of radius
+/// r: each axis spans at most 2r, so 2 sqrt(3) r (the visible cap from close up along an axis spans
+/// 3 r, along a diagonal 3.13 r). A robot's cluster is never wider than this plus the range noise.
+constexpr double marker_sphere_extent(double r) { return 2.0 * std::numbers::sqrt3 * r; }
+
+/// Sizes a detector for markers of radius r: bias correction, and the extent filter raised to
+/// cover every view of the sphere (2r + 0.5, used before, rejected a 1 m marker seen from 2.6 m:
+/// that neighbour went untracked and its returns into the map as an obstacle).
+inline void size_for_marker(MarkerDetectorConfig& cfg, double r, double noise_allowance = 0.2) {
+  cfg.marker_radius = r;
+  cfg.max_cluster_extent = std::max(cfg.max_cluster_extent, marker_sphere_extent(r) + noise_allowance);
+}
 
 struct MarkerDetection {
   Vec3 position = Vec3::Zero();   ///< corrected centre estimate
@@ -75,11 +90,15 @@ class MarkerDetector {
   /// Detections in the frame of `points` (sensor_origin in the same frame). Non-finite points are
   /// skipped. Never allocates.
   [[nodiscard]] DetectorStatus detect(std::span<const ScanPoint> points, const Vec3& sensor_origin, MarkerDetections* out);
+  /// Bright clusters of the last detect() dropped as too wide for a marker (counted, not silent:
+  /// a robot's cluster landing here means max_cluster_extent is too small for its marker).
+  [[nodiscard]] std::uint32_t rejected_wide() const { return rejected_wide_; }
 
  private:
   std::uint32_t find(std::uint32_t i);
 
   MarkerDetectorConfig cfg_;
+  std::uint32_t rejected_wide_ = 0;
   // Work arrays sized at compile time (members: make the detector once at init).
   StaticVector<std::uint32_t, cap::kMaxMarkerPoints> bright_;  // indices into points
   std::uint32_t parent_[cap::kMaxMarkerPoints] = {};

@@ -12,6 +12,14 @@
 // after confirm_hits updates (none is born within birth_exclusion of a live track); tentative tracks die after max_tentative_misses consecutive misses,
 // any track when not updated for max_coast_s. A false positive thus needs confirm_hits
 // consistent returns to reach the cell; a missed frame only makes a track coast.
+// Blind coasting (off unless max_blind_coast_s > max_coast_s): a confirmed track whose sphere lies wholly outside the sensor's vertical window
+// (SensorCoverage; a MID-360 sees -7..52 deg, so a robot 1 m below is hidden within ~8 m) is
+// not evidence of absence: it holds its last position (velocity zeroed: the last detections saw
+// only the part of the marker inside the window, biased toward it) up to max_blind_coast_s, with
+// the covariance growing as usual (the cell widens its CWVD margin with sigma). A held track that
+// comes back into the window undetected is dropped by the max_coast_s rule. Seen in Table 4: a
+// robot's track of one below it drifted off at 0.6 m/s, died after 1 s, and it descended onto it.
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <span>
 
@@ -31,9 +39,24 @@ struct TrackerConfig {
   std::uint32_t confirm_hits = 3;
   std::uint32_t max_tentative_misses = 2;
   double max_coast_s = 1.0;       ///< s without an update before a track is dropped
+  /// Same, while the track is outside the sensor's window; <= max_coast_s turns blind coasting
+  /// off (the default: measured on Tables 3-4 it fixed one contact and cost goals, see README).
+  double max_blind_coast_s = 1.0;
   /// No track is born closer than this to an existing track (a second patch of a marker that is
   /// already tracked); robots closer than this would be in collision.
   double birth_exclusion = 0.5;   ///< m
+};
+
+/// What the sensor can see this frame, for the blind-coasting test: its origin and orientation
+/// (sensor to world) and its vertical window in the sensor frame. A default-made coverage sees
+/// everything (no blind region).
+struct SensorCoverage {
+  Vec3 origin = Vec3::Zero();
+  Eigen::Quaterniond q_ws = Eigen::Quaterniond::Identity();
+  double elevation_min_rad = -1e9;
+  double elevation_max_rad = 1e9;
+  /// True when a sphere (centre c, radius r, world frame) lies wholly above or below the window.
+  [[nodiscard]] bool hides(const Vec3& c, double r) const;
 };
 
 struct NeighbourTrack {
@@ -78,7 +101,8 @@ class NeighbourTracker {
   [[nodiscard]] const TrackerConfig& config() const { return cfg_; }
 
   /// One frame of detections taken at time t_s (seconds, non-decreasing). Never allocates.
-  [[nodiscard]] TrackerStatus update(double t_s, std::span<const MarkerDetection> detections);
+  [[nodiscard]] TrackerStatus update(double t_s, std::span<const MarkerDetection> detections,
+                                      const SensorCoverage& coverage = {}, double neighbour_radius = 0.0);
   /// Confirmed tracks extrapolated (constant velocity) to t_s; the tracks are not changed.
   void estimates(double t_s, NeighbourEstimates* out) const;
   [[nodiscard]] std::span<const NeighbourTrack> tracks() const { return tracks_.span(); }

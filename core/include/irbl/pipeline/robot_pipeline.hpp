@@ -102,6 +102,11 @@ struct PipelineConfig {
   double neighbour_sigma_margin = 2.0;
   double neighbour_margin_max = 0.2;         ///< m, cap of that inflation (a fresh track's sigma is large)
   double neighbour_exclusion_margin = 0.15;  ///< returns this close to a neighbour are not obstacles
+  /// The LiDAR's vertical window in its own frame (MID-360: -7..52 deg, shared/specs
+  /// lidar-and-can-protocols.md "FoV"). A track hidden outside it may coast longer
+  /// (TrackerConfig::max_blind_coast_s, off by default).
+  double sensor_elevation_min_deg = -7.0;
+  double sensor_elevation_max_deg = 52.0;
   /// Bound the horizontal norm of v, a, j (the paper's |a| limit), not each axis: the MPC's x/y
   /// limits are scaled along the direction to the target (MpcTracker::set_horizontal_direction).
   bool mpc_norm_bounds = true;
@@ -184,6 +189,7 @@ struct MapStepReport {
   std::uint32_t points_in = 0;
   std::uint32_t points_dropped = 0;  ///< over cap::kMaxScanPoints (counted, not processed)
   std::uint32_t markers = 0;
+  std::uint32_t markers_rejected_wide = 0;  ///< bright clusters too wide for a marker (not tracked)
 };
 
 class RobotPipeline {
