@@ -67,12 +67,12 @@ inline map::LocalMapConfig default_local_map() {
 /// Moving waypoint for flight. The waypoint is p-bar's target (eq. 7), so the look-ahead sets how
 /// far ahead c_B sits and hence the cruise speed: measured on the N = 10 crossing (full FoV,
 /// delta 0.2 m), 2 m gave v-bar 0.75 m/s, 3.5 m 1.2 m/s and 5 m (= r_s) 1.55 m/s (paper: 1.67)
-/// with the same d_min margin. But with 5 m the real-time quadrotor SITL in the forest once came
-/// within 0.11 m of a trunk (6 runs; 2 m: >= 0.46 m), so flight keeps 2 m until that is
-/// understood; irbl-sim --waypoint-lookahead 5 reproduces the faster tables.
+/// with the same d_min margin. With 5 m the real-time quadrotor SITL in the forest once came
+/// within 0.11 m of a trunk (session 3, 6 runs; 2 m: >= 0.46 m). 3.5 m, on Tables 1-4 with the
+/// session-5 holds: the same goals or more, 30-50 % shorter flights (README, "Moving waypoint").
 inline map::WaypointConfig default_waypoint() {
   map::WaypointConfig w;
-  w.lookahead = 2.0;
+  w.lookahead = 3.5;
   w.corner_lookahead = 0.0;  // off: with a 5 m look-ahead, capping at corners did worse in the forest demo
   w.r_s = 5.0;
   return w;
