@@ -318,8 +318,7 @@ pipeline::PipelineConfig pipeline_config(const FlightConfig& fc, const Vec3& goa
   pipeline::PipelineConfig pc;
   pc.cell = fc.cell_params;
   pc.goal = goal;
-  pc.neighbour_radius = fc.cell_params.delta;
-  estimation::size_for_marker(pc.markers, fc.cell_params.delta);
+  pipeline::set_robot_radius(pc, fc.cell_params.delta);
   pc.waypoint.r_s = pc.cell.r_s;  // the waypoint never leaves the sensing ball
   pc.waypoint.lookahead = std::min(pc.waypoint.lookahead, pc.cell.r_s);
   return pc;

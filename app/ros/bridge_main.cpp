@@ -94,9 +94,7 @@ int main(int argc, char** argv) {
       (void)queues->odometry.peek_oldest(&first);
       pipeline::PipelineConfig pc;
       pc.goal = goal;
-      pc.cell.delta = delta;
-      pc.neighbour_radius = delta;
-      estimation::size_for_marker(pc.markers, delta);
+      pipeline::set_robot_radius(pc, delta);
       pc.waypoint.r_s = pc.cell.r_s;
       const Vec3 mid = 0.5 * (first.position + goal);
       pc.global_map.origin = Vec3(mid.x() - 50.0, mid.y() - 50.0, first.position.z() - 3.0);

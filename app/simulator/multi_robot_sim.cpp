@@ -32,15 +32,13 @@ std::string MultiRobotSim::init(const hal::sim::World& world, const SimOptions& 
   for (std::size_t i = 0; i < tasks.size(); ++i) {
     RobotRecord r;
     pipeline::PipelineConfig pc;
-    pc.cell.delta = opt.delta;
+    pipeline::set_robot_radius(pc, opt.delta);
     pc.cell.fov = opt.fov;
     pc.cell.sample_spacing = opt.cell_sample_spacing;
     pc.cell.mode = opt.method == Method::kRbl ? cell::CellMode::kRbl2D : cell::CellMode::kIrbl3D;
     pc.use_replanner = opt.method == Method::kIrbl;
     pc.goal = tasks[i].goal;
     pc.external_neighbours = opt.perfect_sensing;
-    pc.neighbour_radius = opt.delta;
-    estimation::size_for_marker(pc.markers, opt.delta);
     if (!std::isnan(opt.blind_coast_s)) pc.tracker.max_blind_coast_s = opt.blind_coast_s;
     pc.global_map.origin = Vec3(centre.x() - 50.0, centre.y() - 50.0, -1.0);
     pc.waypoint.r_s = pc.cell.r_s;

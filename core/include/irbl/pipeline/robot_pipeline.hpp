@@ -120,6 +120,15 @@ struct PipelineConfig {
   double planner_ceiling_margin = 1.0;
 };
 
+/// Everything sized by the robot radius delta, which the whole team shares: the cell's delta, the
+/// radius assumed for every neighbour in the CWVD, and the marker detector (bias correction and a
+/// cluster filter wide enough for any view of the marker sphere).
+inline void set_robot_radius(PipelineConfig& pc, double delta) {
+  pc.cell.delta = delta;
+  pc.neighbour_radius = delta;
+  estimation::size_for_marker(pc.markers, delta);
+}
+
 /// Pose estimate of this robot in the world frame (odometry).
 struct PoseEstimate {
   std::int64_t stamp_ns = 0;
