@@ -1,6 +1,9 @@
 #include "irbl/hal/sim/traversability_mc.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <string>
 #include <numbers>
 
 #include "irbl/hal/sim/sim_rng.hpp"
@@ -21,6 +24,32 @@ double free_travel_distance(const World& world, const Vec3& p, const Vec3& u, do
   }
   return t;
 }
+
+namespace {
+
+// Distance along unit u from p (inside) to where the point leaves the region (box, and disc when set).
+double region_exit_distance(const TauConfig& cfg, const Vec3& p, const Vec3& u) {
+  double t = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    if (u[a] > 0.0) t = std::min(t, (cfg.region_hi[a] - p[a]) / u[a]);
+    if (u[a] < 0.0) t = std::min(t, (cfg.region_lo[a] - p[a]) / u[a]);
+  }
+  if (cfg.region_disc_radius > 0.0) {
+    // |q + s v| = R in x-y, q = p - centre: the positive root.
+    const Vec3 c = 0.5 * (cfg.region_lo + cfg.region_hi);
+    const double qx = p.x() - c.x(), qy = p.y() - c.y();
+    const double a = u.x() * u.x() + u.y() * u.y();
+    if (a > 0.0) {
+      const double b = qx * u.x() + qy * u.y();
+      const double cc = qx * qx + qy * qy - cfg.region_disc_radius * cfg.region_disc_radius;
+      const double disc = b * b - a * cc;
+      t = std::min(t, disc > 0.0 ? (-b + std::sqrt(disc)) / a : 0.0);
+    }
+  }
+  return std::max(t, 0.0);
+}
+
+}  // namespace
 
 TauResult estimate_traversability(const World& world, const TauConfig& cfg) {
   TauResult r;
@@ -56,13 +85,22 @@ TauResult estimate_traversability(const World& world, const TauConfig& cfg) {
       const double s = std::sqrt(std::max(0.0, 1.0 - z * z));
       u = Vec3(s * std::cos(a), s * std::sin(a), z);
     }
-    const double d = free_travel_distance(world, p, u, cfg.delta, cfg.cap, use_ground, cfg.contact_tol);
+    const double limit = cfg.censor_at_region_edge ? std::min(cfg.cap, region_exit_distance(cfg, p, u)) : cfg.cap;
+    const double d = free_travel_distance(world, p, u, cfg.delta, limit, use_ground, cfg.contact_tol);
+    if (d < limit) ++r.contacts;
     sum += d;
     sum2 += d * d;
     ++r.trials;
   }
   if (r.trials == 0) return r;
   const double n = static_cast<double>(r.trials);
+  r.ok = true;
+  if (cfg.censor_at_region_edge) {
+    const auto k = static_cast<double>(r.contacts);
+    r.tau = r.contacts > 0 ? sum / k : std::numeric_limits<double>::infinity();
+    r.std_error = r.contacts > 0 ? r.tau / std::sqrt(k) : std::numeric_limits<double>::infinity();
+    return r;
+  }
   r.tau = sum / n;
   const double var = std::max(0.0, sum2 / n - r.tau * r.tau);
   r.std_error = std::sqrt(var / n);
@@ -71,7 +109,7 @@ TauResult estimate_traversability(const World& world, const TauConfig& cfg) {
 }
 
 void record_tau(World* world, const TauConfig& cfg, const TauResult& r) {
-  world->tau.value = r.ok ? r.tau : std::numeric_limits<double>::quiet_NaN();
+  world->tau.value = r.ok && std::isfinite(r.tau) ? r.tau : std::numeric_limits<double>::quiet_NaN();
   world->tau.delta = cfg.delta;
   world->tau.trials = r.trials;
   world->tau.seed = cfg.seed;
@@ -79,7 +117,8 @@ void record_tau(World* world, const TauConfig& cfg, const TauResult& r) {
   world->tau.region_lo = cfg.region_lo;
   world->tau.region_hi = cfg.region_hi;
   world->tau.disc_radius = cfg.region_disc_radius;
-  world->tau.method = cfg.planar ? "hal-sim-montecarlo-planar" : "hal-sim-montecarlo-3d";
+  world->tau.method = std::string(cfg.planar ? "hal-sim-montecarlo-planar" : "hal-sim-montecarlo-3d") +
+                      (cfg.censor_at_region_edge ? "-censored" : "");
 }
 
 }  // namespace irbl::hal::sim

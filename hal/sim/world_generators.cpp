@@ -202,15 +202,23 @@ class Candidates {
   std::size_t attempts_ = 0;
 };
 
-void fill(World* w, Candidates& c, std::size_t m) {
+void fill(World* w, Candidates& c, const std::vector<std::size_t>& chosen) {
   w->clear_obstacles();
-  for (std::size_t k = 0; k < m; ++k) {
+  for (const std::size_t k : chosen) {
     if (c.exhausted(k)) break;
     const Element& e = c.get(k);
     for (int i = 0; i < e.count; ++i) w->add(e.parts[i]);
   }
   w->build_index(2.0);
 }
+
+std::vector<std::size_t> first(std::size_t m) {
+  std::vector<std::size_t> v(m);
+  for (std::size_t k = 0; k < m; ++k) v[k] = k;
+  return v;
+}
+
+constexpr std::size_t kMaxSwapTries = 150;  // tau evaluations of the last-element swap
 
 double default_tau(Scenario s) {
   switch (s) {
@@ -235,6 +243,7 @@ TauConfig tau_config_for(const GeneratorParams& p, std::uint64_t trials) {
   c.region_hi = f.hi;
   c.region_disc_radius = f.disc ? f.disc_r : 0.0;
   c.planar = true;
+  c.censor_at_region_edge = true;  // tau is the obstacle field's mean free path (traversability_mc.hpp)
   return c;
 }
 
@@ -251,19 +260,21 @@ World generate_world(const GeneratorParams& p, GeneratorInfo* info) {
   const double target = std::isnan(p.target_tau) ? default_tau(p.scenario) : p.target_tau;
 
   std::size_t m = 0;
+  std::vector<std::size_t> chosen;  // indices into the candidate sequence
   if (p.scenario != Scenario::kCrossing) {
     Candidates cand(p, f, w.tasks());
     const double per_area = f.area() / 100.0;
     if (!std::isnan(p.density)) {
-      m = static_cast<std::size_t>(std::llround(std::max(0.0, p.density) * per_area));
+      chosen = first(static_cast<std::size_t>(std::llround(std::max(0.0, p.density) * per_area)));
     } else {
       // Same Monte Carlo config as the recorded tau (common random numbers): the recorded value is
       // the one the bisection saw.
       const TauConfig tune = tau_config_for(p, p.final_trials);
-      auto tau_of = [&](std::size_t count) {
-        fill(&w, cand, count);
+      auto tau_of_list = [&](const std::vector<std::size_t>& list) {
+        fill(&w, cand, list);
         return estimate_traversability(w, tune).tau;
       };
+      auto tau_of = [&](std::size_t count) { return tau_of_list(first(count)); };
       // Bracket: grow the count until tau drops below the target.
       std::size_t lo = 0, hi = 16;
       double tau_hi = tau_of(hi);
@@ -286,9 +297,29 @@ World generate_world(const GeneratorParams& p, GeneratorInfo* info) {
       }
       const double t_lo = tau_of(lo);
       const double t_hi = tau_of(hi);
-      m = std::abs(t_lo - target) < std::abs(t_hi - target) ? lo : hi;
+      chosen = first(std::abs(t_lo - target) < std::abs(t_hi - target) ? lo : hi);
+      // One element can close the last wide gap of a small field (crossing-obstacles at delta = 1:
+      // 49 elements tau 2.68 m, 50 elements 1.76 m for a 2.21 m target). Then try the first `lo`
+      // elements plus one later candidate instead of the `hi`-th, and keep the closest.
+      const double tol = p.tau_tolerance * target;
+      double best_err = std::min(std::abs(t_lo - target), std::abs(t_hi - target));
+      if (best_err > tol && hi == lo + 1) {
+        std::vector<std::size_t> trial = first(lo);
+        trial.push_back(hi);
+        for (std::size_t k = hi + 1, tries = 0; tries < kMaxSwapTries && !cand.exhausted(k); ++k, ++tries) {
+          trial.back() = k;
+          const double err = std::abs(tau_of_list(trial) - target);
+          ++inf.iterations;
+          if (err < best_err) {
+            best_err = err;
+            chosen = trial;
+          }
+          if (err <= tol) break;
+        }
+      }
     }
-    fill(&w, cand, m);
+    fill(&w, cand, chosen);
+    m = chosen.size();
     inf.elements = m;
     inf.density = static_cast<double>(m) / per_area;
   } else {

@@ -34,9 +34,10 @@ GlobalMapConfig gcfg(double inflation) {
   return c;
 }
 
-TEST(GlobalMap, InflationMatchesBruteForceUnderRandomEdits) {
-  auto g = std::make_unique<SmallGlobal>(gcfg(0.45));
-  ASSERT_EQ(g->status(), MapStatus::kOk);
+// Returns the largest inflation count seen.
+int check_inflation_under_random_edits(double inflation, int edits) {
+  auto g = std::make_unique<SmallGlobal>(gcfg(inflation));
+  EXPECT_EQ(g->status(), MapStatus::kOk);
   const VoxelKey k0 = g->min_key();
   EXPECT_EQ(k0.x, -20);
   EXPECT_EQ(k0.z, -6);
@@ -46,32 +47,45 @@ TEST(GlobalMap, InflationMatchesBruteForceUnderRandomEdits) {
     for (int y = 0; y < 36; ++y)
       for (int z = 0; z < 12; ++z) keys.push_back(VoxelKey{k0.x + x, k0.y + y, k0.z + z});
   std::vector<VoxelState> truth(keys.size(), VoxelState::kUnknown);
-  for (int it = 0; it < 4000; ++it) {
+  for (int it = 0; it < edits; ++it) {
     const std::size_t i = rng() % keys.size();
     const auto s = static_cast<VoxelState>(rng() % 3);
-    ASSERT_EQ(g->set_state(keys[i], s), MapStatus::kOk);
+    EXPECT_EQ(g->set_state(keys[i], s), MapStatus::kOk);
     truth[i] = s;
   }
   std::vector<VoxelKey> occ;
   for (std::size_t i = 0; i < keys.size(); ++i)
     if (truth[i] == VoxelState::kOccupied) occ.push_back(keys[i]);
-  ASSERT_GT(occ.size(), 100u);
-  const double r = 0.45 / 0.2;
+  EXPECT_GT(occ.size(), 100u);
+  const double r = inflation / 0.2;
+  int largest = 0;
   for (std::size_t i = 0; i < keys.size(); ++i) {
     int count = 0;
     for (const VoxelKey& o : occ) {
       const double dx = o.x - keys[i].x, dy = o.y - keys[i].y, dz = o.z - keys[i].z;
       if (dx * dx + dy * dy + dz * dz <= r * r + 1e-9) ++count;
     }
-    ASSERT_EQ(g->state(keys[i]), truth[i]);
-    ASSERT_EQ(static_cast<int>(g->inflation_count(keys[i])), count) << i;
+    largest = std::max(largest, count);
+    EXPECT_EQ(g->state(keys[i]), truth[i]);
+    EXPECT_EQ(static_cast<int>(g->inflation_count(keys[i])), count) << i;
     const CellClass want =
         count > 0 ? CellClass::kBlocked : (truth[i] == VoxelState::kFree ? CellClass::kFree : CellClass::kUnknown);
-    ASSERT_EQ(g->classify(keys[i]), want);
+    EXPECT_EQ(g->classify(keys[i]), want);
+    if (::testing::Test::HasFailure()) return largest;
   }
   EXPECT_EQ(g->classify(VoxelKey{k0.x - 1, k0.y, k0.z}), CellClass::kOutside);
   EXPECT_TRUE(g->blocked_at(Vec3(100.0, 0.0, 0.0)));
   EXPECT_TRUE(g->blocked_at(Vec3(std::nan(""), 0.0, 0.0)));
+  return largest;
+}
+
+TEST(GlobalMap, InflationMatchesBruteForceUnderRandomEdits) { check_inflation_under_random_edits(0.45, 4000); }
+
+TEST(GlobalMap, WideInflationCountsBeyondEightBits) {
+  // 1.4 m (7 voxels, 1419 offsets): the planner's inflation at delta = 1 m. A voxel then has more
+  // than 255 occupied voxels within the radius (here about a quarter of all voxels are occupied),
+  // which an 8-bit count could not hold.
+  EXPECT_GT(check_inflation_under_random_edits(1.4, 30000), 255);
 }
 
 // The 3.2 x 3.2 x 1.6 m local map at 0.1 m (3 m beams) the fold tests feed the global map with.

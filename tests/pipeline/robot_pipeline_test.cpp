@@ -8,9 +8,11 @@
 
 #include <cmath>
 #include <memory>
+#include <tuple>
 #include <vector>
 
 #include "alloc_guard.hpp"
+#include "irbl/map/global_map.hpp"
 #include "eigen_no_malloc.hpp"
 
 namespace {
@@ -163,6 +165,41 @@ TEST(RobotPipeline, BadNeighbourMarginIsAConfigError) {
   cfg.neighbour_sigma_margin = 2.0;
   cfg.neighbour_margin_max = std::nan("");
   EXPECT_NE(std::make_unique<RobotPipeline>(cfg, SensorMount{})->configure_error(), nullptr);
+}
+
+TEST(RobotPipeline, PlannerInflationClosesGapsTheRobotCannotPass) {
+  // Two trunk columns whose surfaces are 1.9 m apart: a robot of radius 1 m cannot pass between
+  // them (it needs 2 m plus the cell's margins), so the planner must see the gap's middle blocked;
+  // 2.9 m apart the middle stays open at 0.2 m. Until the inflation count went 16-bit the planner's
+  // inflation was capped at 0.76 m and at delta = 1 m it routed robots into such gaps (Table 4:
+  // 0 of 5 at the goal, hovering in front of them).
+  for (const auto& [delta, gap, open] : {std::tuple{1.0, 1.9, false}, std::tuple{0.5, 1.7, false},
+                                         std::tuple{0.2, 2.9, true}, std::tuple{1.0, 2.9 + 0.6, true}}) {
+    PipelineConfig cfg;
+    irbl::pipeline::set_robot_radius(cfg, delta);
+    const auto p = std::make_unique<RobotPipeline>(cfg, SensorMount{});
+    ASSERT_EQ(p->configure_error(), nullptr);
+    const irbl::map::GlobalMapConfig g = p->global_map().config();
+    const double room = delta + std::max(cfg.cell.obstacle_margin, 0.5 * std::sqrt(3.0) * cfg.local_map.resolution) +
+                        cfg.cell.d_u;
+    EXPECT_GE(g.inflation_radius, room - 1e-9) << delta;
+    irbl::map::GlobalMapConfig small = g;
+    small.origin = Vec3(-4.0, -4.0, 0.0);
+    auto m = std::make_unique<irbl::map::GlobalMap<40, 40, 20, 200>>(small);
+    ASSERT_EQ(m->status(), irbl::map::MapStatus::kOk);
+    // Occupied voxels whose centres lie on the trunks' facing surfaces, x = -/+ gap / 2, z 0.3-3.5 m.
+    const double res = g.resolution;
+    for (double z = 0.5 * res; z < 3.5; z += res) {
+      for (double y = -1.0 + 0.5 * res; y < 1.0; y += res) {
+        for (double x : {-0.5 * gap - 0.5 * res, 0.5 * gap + 0.5 * res}) {
+          irbl::map::VoxelKey k{};
+          ASSERT_TRUE(m->key_of_point(Vec3(x, y, z), &k));
+          ASSERT_EQ(m->set_state(k, irbl::map::VoxelState::kOccupied), irbl::map::MapStatus::kOk);
+        }
+      }
+    }
+    EXPECT_EQ(m->blocked_at(Vec3(0.0, 0.0, 2.0)), !open) << "delta " << delta << " gap " << gap;
+  }
 }
 
 TEST(RobotPipeline, PlannerCeilingMarginMustLeaveABand) {

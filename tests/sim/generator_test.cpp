@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <tuple>
 
+#include "irbl/hal/sim/sim_rng.hpp"
 #include "irbl/hal/sim/traversability_mc.hpp"
 #include "irbl/hal/sim/world_generators.hpp"
 
@@ -48,6 +50,99 @@ TEST(Traversability, CorridorMatchesQuadrature) {
   const double want = sum / (ny * na);
   EXPECT_NEAR(r.tau, want, 4.0 * r.std_error + 1e-3) << "std error " << r.std_error;
   EXPECT_GT(r.rejected_starts, 0u);  // starts within delta of a wall are redrawn
+}
+
+namespace boolean_model {
+// Tall cylinders of radius r with centres uniform in the square |x|, |y| <= half: inside the square
+// (away from its edge by more than r + delta) the field is a Boolean model of intensity n, whose
+// free path from a random free point in a random horizontal direction is exactly exponential with
+// mean 1 / (2 n (r + delta)) (the linear contact distribution of a Boolean model).
+World cylinders(std::size_t m, double half, double r, std::uint64_t seed) {
+  World w;
+  w.set_ground(true, 0.0);
+  SimRng rng(seed);
+  for (std::size_t k = 0; k < m; ++k) {
+    const double x = rng.uniform(-half, half), y = rng.uniform(-half, half);
+    w.add(Obstacle::cylinder(x, y, 0.0, 5.0, r));
+  }
+  w.build_index(2.0);
+  return w;
+}
+TauConfig planar(double half_region, double delta, bool censor) {
+  TauConfig c;
+  c.delta = delta;
+  c.trials = 6000;
+  c.seed = 31;
+  c.cap = 20.0;
+  c.region_lo = Vec3(-half_region, -half_region, 1.5);
+  c.region_hi = Vec3(half_region, half_region, 2.5);
+  c.censor_at_region_edge = censor;
+  return c;
+}
+}  // namespace boolean_model
+
+TEST(Traversability, CensoredTauIsTheBooleanModelMeanFreePath) {
+  using namespace boolean_model;
+  // The oracle is an ensemble value, so the estimate is pooled over independent fields (one field's
+  // local density varies by 10-20 % over a region this size); the standard error is taken from the
+  // spread over fields.
+  const double r = 0.3, delta = 0.2, n = 0.2;
+  const double lambda = 1.0 / (2.0 * n * (r + delta));  // 5 m
+  constexpr int kFields = 24;
+  struct Pool {
+    double sum = 0.0, contacts = 0.0, mean = 0.0, m2 = 0.0;
+    int k = 0;
+    void add(const TauResult& t) {
+      sum += t.tau * static_cast<double>(t.contacts);  // sum of d over the field's trials
+      contacts += static_cast<double>(t.contacts);
+      ++k;
+      const double d = t.tau - mean;
+      mean += d / k;
+      m2 += d * (t.tau - mean);
+    }
+    double tau() const { return sum / contacts; }
+    double se() const { return std::sqrt(m2 / (k - 1) / k); }
+  };
+  Pool wide_big, wide_small, finite_c;
+  double finite_sample_mean = 0.0;
+  for (int f = 0; f < kFields; ++f) {
+    // Field wider than the region: intensity n everywhere the trials go.
+    const World wide = cylinders(static_cast<std::size_t>(n * 50.0 * 50.0), 25.0, r, 100 + f);
+    TauConfig big = planar(12.0, delta, true), small = planar(4.0, delta, true);
+    big.trials = small.trials = 1500;
+    big.seed = small.seed = 7 + f;
+    const TauResult tb = estimate_traversability(wide, big), ts = estimate_traversability(wide, small);
+    ASSERT_TRUE(tb.ok && ts.ok && tb.contacts > 0 && ts.contacts > 0);
+    wide_big.add(tb);
+    wide_small.add(ts);
+    // A finite field: obstacles only inside the 16 m region.
+    const World finite = cylinders(static_cast<std::size_t>(n * 16.0 * 16.0), 8.0, r, 500 + f);
+    TauConfig fc = planar(8.0, delta, true), fs = planar(8.0, delta, false);
+    fc.trials = fs.trials = 1500;
+    const TauResult tc = estimate_traversability(finite, fc), tsm = estimate_traversability(finite, fs);
+    ASSERT_TRUE(tc.ok && tsm.ok && tc.contacts > 0);
+    finite_c.add(tc);
+    finite_sample_mean += tsm.tau / kFields;
+  }
+  std::printf("lambda %.3f: wide field, 24 m region %.3f +- %.3f, 8 m region %.3f +- %.3f; finite 16 m field: censored %.3f "
+              "+- %.3f, sample mean %.3f\n",
+              lambda, wide_big.tau(), wide_big.se(), wide_small.tau(), wide_small.se(), finite_c.tau(), finite_c.se(),
+              finite_sample_mean);
+  EXPECT_NEAR(wide_big.tau(), lambda, 4.0 * wide_big.se());
+  // A small region censors most trials and still reads the same mean free path.
+  EXPECT_NEAR(wide_small.tau(), lambda, 4.0 * wide_small.se());
+  // Finite field: the discs missing just outside its edge thin it by a few per cent; the sample
+  // mean counts every ray that leaves the field at the 20 m cap and reads it as far more open.
+  EXPECT_NEAR(finite_c.tau(), lambda, 4.0 * finite_c.se() + 0.1 * lambda);
+  EXPECT_GT(finite_sample_mean, 1.4 * lambda);
+  // No obstacle: no contact, an unbounded mean free path.
+  World empty;
+  empty.set_ground(true, 0.0);
+  empty.build_index(2.0);
+  const TauResult e = estimate_traversability(empty, planar(8.0, delta, true));
+  EXPECT_TRUE(e.ok);
+  EXPECT_EQ(e.contacts, 0u);
+  EXPECT_TRUE(std::isinf(e.tau));
 }
 
 TEST(Traversability, FreeTravelMatchesInflatedCylinder) {
@@ -110,6 +205,25 @@ TEST(Generators, TauWithinToleranceOfTarget) {
     EXPECT_NEAR(r.tau, tau, tol) << to_string(s) << " elements " << info.elements;
     EXPECT_EQ(w.tau.delta, 0.2);
     EXPECT_GT(w.tau.trials, 0u);
+  }
+}
+
+TEST(Generators, LowTauTargetsForLargeRobotsAreReached) {
+  // The paper's rows for delta = 0.5 and 1 m (Tables 3 and 4). With the sample-mean tau the
+  // crossing-obstacles disc could not go below about 6.4 m whatever its density (rays leaving it
+  // counted 20 m), so the bisection filled the disc; the censored tau reaches each target.
+  for (const auto& [s, delta, tau] : {std::tuple{Scenario::kCrossingObstacles, 0.5, 4.60},
+                                      std::tuple{Scenario::kCrossingObstacles, 1.0, 2.21},
+                                      std::tuple{Scenario::kForest, 1.0, 4.17}}) {
+    GeneratorParams p = params(s, 1, tau);
+    p.delta = delta;
+    GeneratorInfo info;
+    const World w = generate_world(p, &info);
+    ASSERT_TRUE(info.ok);
+    EXPECT_NEAR(w.tau.value, tau, 0.1 * tau) << to_string(s) << " delta " << delta;
+    EXPECT_EQ(w.tau.method, "hal-sim-montecarlo-planar-censored");
+    std::printf("%s delta %.1f: target tau %.2f, recorded %.3f, %zu elements (%.1f /100 m^2)\n", to_string(s), delta, tau,
+                w.tau.value, info.elements, info.density);
   }
 }
 

@@ -81,11 +81,12 @@ CheckResult check_mlock() {
   munlockall();
   if (rl.rlim_cur == RLIM_INFINITY) return {"mlockall", Status::kPass, std::string("permitted (") + lim + ")"};
   if (root_in_init_userns()) return {"mlockall", Status::kPass, std::string("permitted (root: ") + lim + " does not apply)"};
-  // The flight binary locks all its memory at start (maps, arenas, stacks: tens of MB).
-  constexpr rlim_t kMinLock = 64u << 20;
+  // The flight binary locks all its memory at start: the pipeline alone is 80 MiB (global map
+  // 46 MiB with its 16-bit inflation counts, local map, planner), plus arenas and stacks.
+  constexpr rlim_t kMinLock = 128u << 20;
   if (rl.rlim_cur < kMinLock) {
     return {"mlockall", Status::kFail,
-            lim + " bytes is too small to lock the flight binary's memory (>= 64 MiB); the unit sets LimitMEMLOCK=infinity"};
+            lim + " bytes is too small to lock the flight binary's memory (>= 128 MiB); the unit sets LimitMEMLOCK=infinity"};
   }
   return {"mlockall", Status::kWarn, std::string("permitted but capped at ") + lim + " bytes; the unit sets LimitMEMLOCK=infinity"};
 }

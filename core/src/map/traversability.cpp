@@ -28,17 +28,20 @@ TraversabilityResult traversability(const TravelWorld& world, const Traversabili
       cfg.max_start_attempts == 0) {
     return r;
   }
-  if (cfg.region_is_boundary && !((hi - lo).minCoeff() > 2.0 * cfg.delta)) return r;
+  const bool censored = cfg.estimator == TauEstimator::kCensoredAtRegion;
+  const bool walls = cfg.region_is_boundary && !censored;
+  if (walls && !((hi - lo).minCoeff() > 2.0 * cfg.delta)) return r;
   Xoshiro256 rng(cfg.seed);
   // Welford mean / variance.
   double mean = 0.0;
   double m2 = 0.0;
+  double sum = 0.0;
   for (std::size_t l = 0; l < cfg.trials; ++l) {
     Vec3 p;
     bool found = false;
     for (std::size_t attempt = 0; attempt < cfg.max_start_attempts; ++attempt) {
       p = Vec3(rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()), rng.uniform(lo.z(), hi.z()));
-      const bool inside = !cfg.region_is_boundary ||
+      const bool inside = !walls ||
                           ((p - lo).minCoeff() >= cfg.delta && (hi - p).minCoeff() >= cfg.delta);
       if (inside && world.sphere_free(p, cfg.delta)) {
         found = true;
@@ -60,16 +63,27 @@ TraversabilityResult traversability(const TravelWorld& world, const Traversabili
       dir = Vec3(std::cos(phi), std::sin(phi), 0.0);
     }
     double cap = cfg.max_travel;
-    if (cfg.region_is_boundary) cap = std::min(cap, box_exit_distance(lo, hi, p, dir, cfg.delta));
-    double d = world.free_travel(p, dir, cfg.delta, cap);
-    d = std::clamp(std::isfinite(d) ? d : 0.0, 0.0, cap);
+    if (walls) cap = std::min(cap, box_exit_distance(lo, hi, p, dir, cfg.delta));
+    // Censored: the trial ends where the centre leaves the field, without a contact.
+    const double limit = censored ? std::min(cap, box_exit_distance(lo, hi, p, dir, 0.0)) : cap;
+    double d = world.free_travel(p, dir, cfg.delta, limit);
+    d = std::clamp(std::isfinite(d) ? d : 0.0, 0.0, limit);
     if (d >= cfg.max_travel) ++r.capped;
+    // A wall counts as a contact (the sample mean's reading of the region as the world's extent).
+    if (d < limit || (walls && limit < cfg.max_travel)) ++r.contacts;
+    sum += d;
     ++r.trials;
     const double delta_mean = d - mean;
     mean += delta_mean / static_cast<double>(r.trials);
     m2 += delta_mean * (d - mean);
   }
   r.status = TraversabilityStatus::kOk;
+  if (censored) {
+    const auto k = static_cast<double>(r.contacts);
+    r.tau = r.contacts > 0 ? sum / k : std::numeric_limits<double>::infinity();
+    r.std_error = r.contacts > 0 ? r.tau / std::sqrt(k) : std::numeric_limits<double>::infinity();
+    return r;
+  }
   r.tau = mean;
   r.std_error = r.trials > 1 ? std::sqrt(m2 / static_cast<double>(r.trials - 1) / static_cast<double>(r.trials)) : 0.0;
   return r;

@@ -52,15 +52,16 @@ inline constexpr std::size_t kMaxPathPoints = 1024;
 /// Edge (voxels) of the local map's occupied-count blocks, used to skip empty space in queries.
 /// Every local map dimension must be a multiple of it.
 inline constexpr std::size_t kLocalMapSummaryEdge = 4;
-/// Edge (voxels) of one global-map block (8^3 voxels, 1 KiB: state + inflation count).
+/// Edge (voxels) of one global-map block (8^3 voxels, 1.5 KiB: 8-bit state + 16-bit inflation count).
 inline constexpr std::size_t kGlobalMapBlockEdge = 8;
 /// Global-map block pool, allocated at init: by default every block of the mission area
-/// (ceil(500/8) * ceil(500/8) * ceil(60/8) = 31,752 blocks, 32 MiB). A smaller pool bounds memory
+/// (ceil(500/8) * ceil(500/8) * ceil(60/8) = 31,752 blocks, 48 MiB). A smaller pool bounds memory
 /// below the full area; blocks are taken on first write and refused (kPoolExhausted) when empty.
 inline constexpr std::size_t kGlobalMapMaxBlocks = 63 * 63 * 8;
-/// Voxel offsets within the global map's inflation radius (the inflation count is 8-bit, so at
-/// most 255: radius <= ~3.9 voxels, 0.78 m at 0.2 m).
-inline constexpr std::size_t kMaxInflationOffsets = 255;
+/// Voxel offsets within the global map's inflation radius: 1791 lattice points lie within 7.5
+/// voxels (1.5 m at 0.2 m), room for the planner's delta + margin + d_u at delta = 1 m (1.4 m).
+/// The inflation count is 16-bit, so it cannot overflow with this many offsets.
+inline constexpr std::size_t kMaxInflationOffsets = 1800;
 
 // --- control (issue: MPC, SE(3), mixer) ---------------------------------------------------------
 /// MPC prediction horizon N_t (eq. 9).

@@ -98,9 +98,9 @@ class GlobalMap {
     return b == nullptr ? VoxelState::kUnknown : static_cast<VoxelState>(b->state[voxel_in_block(k)]);
   }
   [[nodiscard]] bool is_occupied(const VoxelKey& k) const { return state(k) == VoxelState::kOccupied; }
-  [[nodiscard]] std::uint8_t inflation_count(const VoxelKey& k) const {
+  [[nodiscard]] std::uint16_t inflation_count(const VoxelKey& k) const {
     const Block* b = find(k);
-    return b == nullptr ? std::uint8_t{0} : b->inflation[voxel_in_block(k)];
+    return b == nullptr ? std::uint16_t{0} : b->inflation[voxel_in_block(k)];
   }
 
   /// The planner's view of a voxel (hot path of A*).
@@ -262,7 +262,7 @@ class GlobalMap {
   }
   struct Block {
     std::array<std::uint8_t, kBlockVoxels> state{};
-    std::array<std::uint8_t, kBlockVoxels> inflation{};
+    std::array<std::uint16_t, kBlockVoxels> inflation{};  // 16-bit: up to kMaxInflationOffsets contributors
   };
   struct Offset {
     std::int32_t dx, dy, dz;
@@ -272,6 +272,7 @@ class GlobalMap {
     const double rv = config_.inflation_radius * inv_res_;
     const auto n = static_cast<std::int32_t>(std::floor(rv));
     if (n > 8) return false;
+    static_assert(cap::kMaxInflationOffsets <= 65535, "the inflation count is 16-bit");
     for (std::int32_t dz = -n; dz <= n; ++dz)
       for (std::int32_t dy = -n; dy <= n; ++dy)
         for (std::int32_t dx = -n; dx <= n; ++dx) {
@@ -326,7 +327,7 @@ class GlobalMap {
       } else {
         Block* b = const_cast<Block*>(find(n));
         if (b == nullptr) continue;
-        std::uint8_t& c = b->inflation[voxel_in_block(n)];
+        std::uint16_t& c = b->inflation[voxel_in_block(n)];
         if (c > 0) --c;
       }
     }

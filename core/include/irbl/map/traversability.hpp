@@ -13,6 +13,14 @@
 //  - travel: world.free_travel(start, dir, delta, max_travel); with region_is_boundary the box
 //    walls are obstacles too (travel stops when the sphere touches them). Travel is capped at
 //    max_travel (open worlds have infinite rays): trials that hit the cap are counted.
+//  - estimator: kSampleMean is eq. (8) as written, (1/n) sum d_l. kCensoredAtRegion reads the
+//    region as the obstacle field of a larger forest: a trial also ends where the robot centre
+//    leaves the box (or at max_travel) and counts as censored, not as a contact, and
+//    tau = sum d_l / (number of trials that ended in contact), the maximum-likelihood mean of an
+//    exponential free path under right censoring. For obstacles placed at random (a Boolean model)
+//    the free path from a random free point is exactly exponential, so this is the field's mean free
+//    path, independent of the field's size; the sample mean instead counts every ray that leaves a
+//    finite field at max_travel and so reads a dense field as open near its edges.
 //  - random numbers: Xoshiro256 (random.hpp) from `seed`; the same seed gives the same tau on every
 //    platform.
 //
@@ -41,6 +49,7 @@ class TravelWorld {
 };
 
 enum class DirectionSampling : std::uint8_t { kSphere = 0, kHorizontal };
+enum class TauEstimator : std::uint8_t { kSampleMean = 0, kCensoredAtRegion };
 
 struct TraversabilityConfig {
   Vec3 region_min = Vec3::Zero();
@@ -49,7 +58,8 @@ struct TraversabilityConfig {
   std::size_t trials = 1000;   ///< n
   std::uint64_t seed = 1;
   double max_travel = 100.0;   ///< [m] cap on one trial's travel
-  bool region_is_boundary = true;  ///< box walls stop the robot (the world's extent)
+  bool region_is_boundary = true;  ///< box walls stop the robot (the world's extent); kSampleMean only
+  TauEstimator estimator = TauEstimator::kSampleMean;
   DirectionSampling directions = DirectionSampling::kSphere;
   std::size_t max_start_attempts = 10000;  ///< per trial
 };
@@ -62,11 +72,12 @@ enum class TraversabilityStatus : std::uint8_t {
 
 struct TraversabilityResult {
   TraversabilityStatus status = TraversabilityStatus::kBadInput;
-  double tau = 0.0;              ///< mean travel [m]
-  double std_error = 0.0;        ///< sample standard deviation / sqrt(n)
+  double tau = 0.0;              ///< mean travel [m]; +inf for kCensoredAtRegion with no contact
+  double std_error = 0.0;        ///< sample standard deviation / sqrt(n) (censored: tau / sqrt(contacts))
   std::size_t trials = 0;        ///< completed trials
   std::size_t rejected_starts = 0;
   std::size_t capped = 0;        ///< trials that reached max_travel
+  std::size_t contacts = 0;      ///< trials that ended touching an obstacle (or a wall)
 };
 
 [[nodiscard]] TraversabilityResult traversability(const TravelWorld& world, const TraversabilityConfig& cfg);

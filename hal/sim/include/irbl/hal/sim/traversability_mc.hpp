@@ -10,6 +10,12 @@
 //  - directions are horizontal (planar = true, the robots fly at roughly constant height) or
 //    uniform on the sphere (planar = false, then the ground also stops a trial);
 //  - a trial stops at `cap` metres (open space would otherwise count without bound);
+//  - censor_at_region_edge (the generators' choice): the region is the obstacle field, a trial also
+//    stops where the robot centre leaves it, and tau = sum d_l / (trials that ended in contact), the
+//    censored maximum-likelihood mean free path (see irbl/map/traversability.hpp, kCensoredAtRegion).
+//    Without it, rays leaving a finite field count `cap` metres each and a dense field reads as open:
+//    a forest tuned that way to tau = 4.17 m for delta = 1 m had a true mean free path near 1.7 m,
+//    below the percolation threshold of its inflated trunks, so no 2 m robot could cross it;
 //  - travel is sphere-traced on the exact distance field, stopping within `contact_tol` of contact.
 #include <cstdint>
 
@@ -29,6 +35,7 @@ struct TauConfig {
   double region_disc_radius = 0.0;
   bool planar = true;
   double contact_tol = 1e-3;
+  bool censor_at_region_edge = false;
 };
 
 struct TauResult {
@@ -36,7 +43,9 @@ struct TauResult {
   double std_error = 0.0;      ///< standard error of the mean (m)
   std::uint64_t trials = 0;    ///< trials counted
   std::uint64_t rejected_starts = 0;
+  std::uint64_t contacts = 0;  ///< trials that ended touching an obstacle (censored: the others left the field or hit cap)
   bool ok = false;             ///< false: no free start could be drawn
+  // Censored with no contact: tau and std_error are +inf (ok stays true).
 };
 
 /// Measures eq. (8) on an indexed world. Deterministic for a given config.

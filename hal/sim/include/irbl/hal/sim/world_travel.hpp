@@ -26,7 +26,8 @@ class WorldTravel final : public irbl::map::TravelWorld {
   bool ground_;
 };
 
-/// The map-module config equivalent to a TauConfig (box region, no walls, same cap).
+/// The map-module config equivalent to a TauConfig (box region, no walls, same cap, same estimator;
+/// the map module has no disc region).
 inline irbl::map::TraversabilityConfig to_map_config(const TauConfig& c) {
   irbl::map::TraversabilityConfig m;
   m.region_min = c.region_lo;
@@ -36,6 +37,7 @@ inline irbl::map::TraversabilityConfig to_map_config(const TauConfig& c) {
   m.seed = c.seed;
   m.max_travel = c.cap;
   m.region_is_boundary = false;
+  m.estimator = c.censor_at_region_edge ? irbl::map::TauEstimator::kCensoredAtRegion : irbl::map::TauEstimator::kSampleMean;
   m.directions = c.planar ? irbl::map::DirectionSampling::kHorizontal : irbl::map::DirectionSampling::kSphere;
   return m;
 }
