@@ -207,8 +207,13 @@ TEST(RobotPipeline, PlannerCeilingMarginMustLeaveABand) {
   EXPECT_EQ(std::make_unique<RobotPipeline>(cfg, SensorMount{})->configure_error(), nullptr);
   cfg.planner_ceiling_margin = cfg.max_altitude - cfg.min_altitude;  // no band left
   EXPECT_STREQ(std::make_unique<RobotPipeline>(cfg, SensorMount{})->configure_error(),
-               "planner ceiling margin invalid");
+               "planner altitude margins invalid");
   cfg.planner_ceiling_margin = -0.1;
+  EXPECT_NE(std::make_unique<RobotPipeline>(cfg, SensorMount{})->configure_error(), nullptr);
+  cfg.planner_ceiling_margin = 1.0;
+  cfg.planner_floor_margin = cfg.max_altitude - cfg.min_altitude - 1.0;  // with the ceiling's, no band left
+  EXPECT_NE(std::make_unique<RobotPipeline>(cfg, SensorMount{})->configure_error(), nullptr);
+  cfg.planner_floor_margin = std::nan("");
   EXPECT_NE(std::make_unique<RobotPipeline>(cfg, SensorMount{})->configure_error(), nullptr);
 }
 

@@ -80,9 +80,9 @@ RobotPipeline::RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount
                cfg_.sensor_elevation_max_deg <= 90.0) ||
              !(cfg_.tracker.max_blind_coast_s >= cfg_.tracker.max_coast_s && cfg_.tracker.max_blind_coast_s <= 30.0)) {
     config_error_ = "sensor window or blind coast invalid";
-  } else if (!(cfg_.planner_ceiling_margin >= 0.0) ||
-             !(cfg_.planner_ceiling_margin < cfg_.max_altitude - cfg_.min_altitude)) {
-    config_error_ = "planner ceiling margin invalid";  // must leave the planner a band
+  } else if (!(cfg_.planner_ceiling_margin >= 0.0) || !(cfg_.planner_floor_margin >= 0.0) ||
+             !(cfg_.planner_ceiling_margin + cfg_.planner_floor_margin < cfg_.max_altitude - cfg_.min_altitude)) {
+    config_error_ = "planner altitude margins invalid";  // the margins must leave the planner a band
   }
   mount_.q.normalize();
   // Geofence of every cell: floor and ceiling (the ground is not in the obstacle map when the
@@ -162,7 +162,7 @@ map::PlanStatus RobotPipeline::step_plan(std::int64_t now_ns, const PoseEstimate
   // as step_map: no race.
   (void)global_.accumulate_changes(local_);
   // A* stays inside the geofence's altitude band (altitude_band_map.hpp).
-  const map::AltitudeBandMap<Global> banded(global_, cfg_.ground_z + cfg_.min_altitude,
+  const map::AltitudeBandMap<Global> banded(global_, cfg_.ground_z + cfg_.min_altitude + cfg_.planner_floor_margin,
                                             cfg_.ground_z + cfg_.max_altitude - cfg_.planner_ceiling_margin, pose.p,
                                             cfg_.goal);
   const map::ReplanOutcome out = replanner_.update(seconds(now_ns), pose.p, cfg_.goal, banded);

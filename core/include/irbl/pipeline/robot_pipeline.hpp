@@ -118,6 +118,10 @@ struct PipelineConfig {
   /// cell a slab too thin for d_u, and the robot hovered there (Table 1: with 0 the runs over 4.1 m
   /// walls under the 5 m ceiling timed out; with 1 m, 12 of 12 reached the goal).
   double planner_ceiling_margin = 1.0;
+  /// A* stays this far above the floor (m), d_u by default: a path along the floor leaves c_B no
+  /// d_u of room below it. Table 1 (seed 3, tau 0.98): a path at 0.9 m under a branch held the robot
+  /// hovering 60 s above it with c_B at p.
+  double planner_floor_margin = 0.3;
 };
 
 /// Everything sized by the robot radius delta, which the whole team shares: the cell's delta, the
