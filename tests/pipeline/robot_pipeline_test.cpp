@@ -202,6 +202,40 @@ TEST(RobotPipeline, PlannerInflationClosesGapsTheRobotCannotPass) {
   }
 }
 
+// A slab across the way (x 3-3.4 m, |y| <= 6 m) from 1.65 m up to 4.5 m: the planner's inflation
+// (0.6 m at delta 0.2) leaves the voxel layer at 0.9 m free under it, 0.1 m above the 0.8 m floor,
+// where the cell has no d_u of room. Without the floor margin A* goes under; with it (0.3 m, the
+// default) the band starts at 1.1 m and the path stays above it (around the slab).
+double lowest_path_vertex(double floor_margin) {
+  PipelineConfig cfg;
+  cfg.goal = Vec3(8.0, 0.0, 2.0);
+  cfg.external_neighbours = true;
+  cfg.planner_floor_margin = floor_margin;
+  cfg.global_map.origin = Vec3(-10.0, -30.0, -1.0);
+  auto pipe = std::make_unique<RobotPipeline>(cfg, SensorMount{});
+  EXPECT_EQ(pipe->configure_error(), nullptr);
+  auto scan = std::make_unique<irbl::StaticVector<irbl::estimation::ScanPoint, irbl::cap::kMaxScanPoints>>();
+  PoseEstimate pose;
+  pose.p = Vec3(0.0, 0.0, 2.0);
+  const double h = 0.05;
+  for (double y = -6.0; y <= 6.0; y += h) {
+    for (double z = 1.65; z <= 4.5; z += h) (void)scan->push_back({Vec3(3.0, y, z) - pose.p, 10.0, 0});
+    for (double x = 3.0; x <= 3.4; x += h) (void)scan->push_back({Vec3(x, y, 1.65) - pose.p, 10.0, 0});
+  }
+  for (int k = 0; k < 5; ++k) (void)pipe->step_map(k * 100'000'000LL, scan->span(), pose);
+  (void)pipe->step_plan(500'000'000LL, pose);
+  const auto path = pipe->current_path();
+  EXPECT_GE(path.size(), 2u);
+  double lowest = 1e9;
+  for (std::size_t i = 1; i < path.size(); ++i) lowest = std::min(lowest, path[i].z());
+  return lowest;
+}
+
+TEST(RobotPipeline, PlannerKeepsItsFloorMargin) {
+  EXPECT_LT(lowest_path_vertex(0.0), 1.0) << "without the margin the path should dive under the slab";
+  EXPECT_GE(lowest_path_vertex(0.3), 1.1 - 1e-9);
+}
+
 TEST(RobotPipeline, PlannerCeilingMarginMustLeaveABand) {
   PipelineConfig cfg;
   EXPECT_EQ(std::make_unique<RobotPipeline>(cfg, SensorMount{})->configure_error(), nullptr);
