@@ -24,7 +24,11 @@ dev release clang aarch64 armhf: deps
 	cmake --build --preset $@ -j $(JOBS)
 
 # ---- demo ---------------------------------------------------------------------------------------
-demo: release
+# Only the simulator: the demo must take under 3 min with the build on a fresh 2-core machine
+# (irbl-sim alone builds in about 1.5 min without ccache; the whole release preset takes far longer).
+demo: deps
+	cmake --preset release >/dev/null
+	cmake --build --preset release -j $(JOBS) --target irbl-sim
 	@scripts/demo.sh
 
 # RViz screenshot of a replayed run (ROS 1, issue #11): build/demo-ros/rviz.png
