@@ -1,5 +1,5 @@
 # Thin entry points (PX4 style). Everything real lives in CMake presets and the scripts they call.
-#   make demo   install missing packages, build Release, run the default demo
+#   make demo   install missing packages, build the simulator (Release), run the default demo
 #   make test   install missing packages, build every preset once, run the whole test suite
 #   make bench  Release benchmarks, JSON into build/release/bench/
 JOBS ?= 2

@@ -35,8 +35,8 @@ map::GlobalMapConfig planner_map_config(const PipelineConfig& cfg) {
   // the cell (CIRI with delta) still keeps it clear. Measured on Table 1 (12 runs, full FoV): 0.5 m
   // reached the goal in 6, 0.587 in 9, 0.6 in 12; narrower passages the cell cannot pass made the
   // robot hover in front of them until the time-out. The cap was 0.76 m while the inflation count
-  // was 8-bit: at delta = 1 m (room 1.4 m) the Table 4 forest then had 0 of 5 robots at the goal,
-  // with 1.4 m 2-4 of 5 (and at delta = 0.5 m, room 1.0 m, 5 of 5 in every FoV).
+  // was 8-bit: at delta = 1 m (room 1.4 m) the Table 4 forest (seed 1) then had 0-1 of 5 robots at
+  // the goal per FoV, with 1.4 m 2-4 of 5 (and at delta = 0.5 m, room 1.0 m, 5 of 5 in every FoV).
   const double margin = cell_obstacle_margin(cfg);
   const double room = cfg.cell.delta + margin + cfg.cell.d_u;
   const double wanted = std::max(g.inflation_radius, std::ceil(room / g.resolution - 1e-9) * g.resolution);
