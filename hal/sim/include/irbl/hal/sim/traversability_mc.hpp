@@ -14,8 +14,8 @@
 //    stops where the robot centre leaves it, and tau = sum d_l / (trials that ended in contact), the
 //    censored maximum-likelihood mean free path (see irbl/map/traversability.hpp, kCensoredAtRegion).
 //    Without it, rays leaving a finite field count `cap` metres each and a dense field reads as open:
-//    a forest tuned that way to tau = 4.17 m for delta = 1 m had a true mean free path near 1.7 m,
-//    below the percolation threshold of its inflated trunks, so no 2 m robot could cross it;
+//    a forest tuned that way to tau = 4.17 m for delta = 1 m has a censored tau of 1.78 m, its
+//    inflated trunks past the percolation threshold, so no 2 m robot could cross it;
 //  - travel is sphere-traced on the exact distance field, stopping within `contact_tol` of contact.
 #include <cstdint>
 
