@@ -4,6 +4,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <numeric>
 #include <vector>
 
 #include "irbl/hal/sim/sim_rng.hpp"
@@ -214,7 +215,7 @@ void fill(World* w, Candidates& c, const std::vector<std::size_t>& chosen) {
 
 std::vector<std::size_t> first(std::size_t m) {
   std::vector<std::size_t> v(m);
-  for (std::size_t k = 0; k < m; ++k) v[k] = k;
+  std::iota(v.begin(), v.end(), std::size_t{0});
   return v;
 }
 
@@ -259,7 +260,6 @@ World generate_world(const GeneratorParams& p, GeneratorInfo* info) {
   const Field f = field_of(p);
   const double target = std::isnan(p.target_tau) ? default_tau(p.scenario) : p.target_tau;
 
-  std::size_t m = 0;
   std::vector<std::size_t> chosen;  // indices into the candidate sequence
   if (p.scenario != Scenario::kCrossing) {
     Candidates cand(p, f, w.tasks());
@@ -319,9 +319,8 @@ World generate_world(const GeneratorParams& p, GeneratorInfo* info) {
       }
     }
     fill(&w, cand, chosen);
-    m = chosen.size();
-    inf.elements = m;
-    inf.density = static_cast<double>(m) / per_area;
+    inf.elements = chosen.size();
+    inf.density = static_cast<double>(chosen.size()) / per_area;
   } else {
     w.build_index(2.0);
   }
