@@ -183,8 +183,13 @@ std::string parse_table(const toml::table& root, FlightConfig& c) {
   if (const toml::table* t = root["lidar"].as_table()) {
     LidarConfig& l = c.lidar;
     Reader r(*t, "lidar.", err);
-    r.only({"pitch_deg", "offset", "host_ip", "sensor_ip", "point_port", "imu_port", "control_port", "require_crc"});
+    r.only({"pitch_deg", "roll_deg", "window_min_deg", "window_max_deg", "cell_within_window", "offset", "host_ip",
+            "sensor_ip", "point_port", "imu_port", "control_port", "require_crc"});
     r.number("pitch_deg", l.pitch_deg);
+    r.number("roll_deg", l.roll_deg);
+    r.number("window_min_deg", l.window_min_deg);
+    r.number("window_max_deg", l.window_max_deg);
+    r.boolean("cell_within_window", l.cell_within_window);
     r.vec3("offset", l.offset);
     r.string("host_ip", l.host_ip);
     r.string("sensor_ip", l.sensor_ip);
@@ -294,6 +299,16 @@ std::string validate_flight_config(const FlightConfig& c) {
     if (port < 1 || port > 65535) return std::string("lidar.") + name + ": must be a UDP port in [1, 65535]";
   }
   if (!std::isfinite(c.lidar.pitch_deg) || std::abs(c.lidar.pitch_deg) > 90) return "lidar.pitch_deg: must be in [-90, 90]";
+  if (!std::isfinite(c.lidar.roll_deg) || std::abs(c.lidar.roll_deg) > 180) return "lidar.roll_deg: must be in [-180, 180]";
+  if (!std::isfinite(c.lidar.window_min_deg) || !std::isfinite(c.lidar.window_max_deg) ||
+      c.lidar.window_min_deg < -90 || c.lidar.window_max_deg > 90 || c.lidar.window_min_deg >= c.lidar.window_max_deg) {
+    return "lidar.window_min_deg/window_max_deg: must satisfy -90 <= min < max <= 90";
+  }
+  if (c.lidar.cell_within_window &&
+      !cell::SensorBand::from_mount(sensor_mount(c.lidar).q, c.lidar.window_min_deg, c.lidar.window_max_deg).valid()) {
+    return "lidar.cell_within_window: the mounted window sees no elevation at every azimuth (set it false or fix "
+           "pitch_deg/roll_deg)";
+  }
   if (!c.goal.allFinite()) return "mission.goal: must be finite";
   if (c.deploy.lidar_interface.empty() || c.deploy.lidar_interface.size() > 15) {
     return "deploy.lidar_interface: must be an interface name of 1 to 15 characters";
@@ -309,7 +324,8 @@ std::string validate_flight_config(const FlightConfig& c) {
 
 pipeline::SensorMount sensor_mount(const LidarConfig& lidar) {
   pipeline::SensorMount m;
-  m.q = Eigen::Quaterniond(Eigen::AngleAxisd(-lidar.pitch_deg * std::numbers::pi / 180.0, Vec3::UnitY()));
+  m.q = Eigen::Quaterniond(Eigen::AngleAxisd(-lidar.pitch_deg * std::numbers::pi / 180.0, Vec3::UnitY()) *
+                           Eigen::AngleAxisd(lidar.roll_deg * std::numbers::pi / 180.0, Vec3::UnitX()));
   m.t = lidar.offset;
   return m;
 }
@@ -317,6 +333,10 @@ pipeline::SensorMount sensor_mount(const LidarConfig& lidar) {
 pipeline::PipelineConfig pipeline_config(const FlightConfig& fc, const Vec3& goal) {
   pipeline::PipelineConfig pc;
   pc.cell = fc.cell_params;
+  // The pipeline turns the window by the mount into the cell's band (cell::SensorBand).
+  pc.sensor_elevation_min_deg = fc.lidar.window_min_deg;
+  pc.sensor_elevation_max_deg = fc.lidar.window_max_deg;
+  pc.cell_within_sensor_window = fc.lidar.cell_within_window;
   pc.goal = goal;
   pipeline::set_robot_radius(pc, fc.cell_params.delta);
   pc.waypoint.r_s = pc.cell.r_s;  // the waypoint never leaves the sensing ball

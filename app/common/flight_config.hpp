@@ -21,6 +21,12 @@ struct RateGroupSpec {
 
 struct LidarConfig {
   double pitch_deg = 0.0;               ///< sensor pitch in the body frame (f_a of the paper's FoV)
+  double roll_deg = 0.0;                ///< sensor roll about body +x (180: hung upside down)
+  /// The sensor's vertical window in its own frame (MID-360 user manual: -7..52 deg).
+  double window_min_deg = -7.0;
+  double window_max_deg = 52.0;
+  /// W stays inside the elevations this window sees at every azimuth (cell::SensorBand).
+  bool cell_within_window = true;
   Vec3 offset = Vec3(0.0, 0.0, 0.1);    ///< sensor origin in the body frame (m)
   std::string host_ip = "192.168.1.50";
   std::string sensor_ip = "192.168.1.12";
@@ -67,7 +73,8 @@ std::string load_flight_config(const std::string& path, FlightConfig& out);
 /// Same from TOML text (tests, embedded defaults).
 std::string parse_flight_config(const std::string& toml_text, FlightConfig& out);
 /// The LiDAR's sensor-to-body transform (lidar.pitch_deg like f_a: positive tilts the sensor's
-/// forward axis up, i.e. a rotation of -pitch about body +y; then the offset):
+/// forward axis up, i.e. a rotation of -pitch about body +y, applied after lidar.roll_deg about
+/// body +x; then the offset):
 /// what the pipeline needs to put sensor-frame points into the world.
 pipeline::SensorMount sensor_mount(const LidarConfig& lidar);
 /// The pipeline's config for this flight: cell parameters, goal, and the neighbour model sized

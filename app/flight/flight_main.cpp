@@ -137,6 +137,9 @@ int main(int argc, char** argv) {
     so.delta = fc.cell_params.delta;
     so.quadrotor = vehicle == "quadrotor";
     so.lidar_pitch_deg = fc.lidar.pitch_deg;
+    so.lidar_roll_deg = fc.lidar.roll_deg;
+    so.lidar_window_min_deg = fc.lidar.window_min_deg;
+    so.lidar_window_max_deg = fc.lidar.window_max_deg;
     so.lidar_offset = fc.lidar.offset;
     backend = make_sim_backend(so, clock, err);
 #ifdef IRBL_FLIGHT_HAS_LINUX_DRIVERS

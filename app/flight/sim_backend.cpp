@@ -28,6 +28,9 @@ class SimBackend final : public FlightBackend {
     hal::sim::LidarConfig lc;
     lc.seed = opt.seed;
     lc.mount_pitch_rad = -opt.lidar_pitch_deg * std::numbers::pi / 180.0;  // the sim's pitch is nose-down
+    lc.mount_roll_rad = opt.lidar_roll_deg * std::numbers::pi / 180.0;
+    lc.v_min_deg = opt.lidar_window_min_deg;
+    lc.v_max_deg = opt.lidar_window_max_deg;
     lc.mount_offset = opt.lidar_offset;
     sitl_ = std::make_unique<SitlWorld>(world_, clock, s0, lc,
                                         opt.quadrotor ? SitlVehicle::kQuadrotor : SitlVehicle::kReference, opt.seed);

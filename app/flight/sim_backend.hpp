@@ -18,9 +18,12 @@ struct SimBackendOptions {
   std::uint64_t seed = 1;           ///< world and LiDAR noise seed
   double delta = 0.4;               ///< robot radius the world is generated for (m)
   bool quadrotor = true;            ///< motor-level quadrotor (IMU + ESC bus); false: reference vehicle
-  /// The simulated LiDAR sits where the flight config says (lidar.pitch_deg, lidar.offset), so
-  /// the pipeline's sensor mount is the true one.
+  /// The simulated LiDAR sits where the flight config says (lidar.pitch_deg, roll_deg, offset,
+  /// window), so the pipeline's sensor mount is the true one.
   double lidar_pitch_deg = 0.0;     ///< like f_a: positive = forward axis up
+  double lidar_roll_deg = 0.0;      ///< about body +x (180: upside down)
+  double lidar_window_min_deg = -7.0;
+  double lidar_window_max_deg = 52.0;
   Vec3 lidar_offset = Vec3::Zero();
 };
 

@@ -167,6 +167,11 @@ std::string metrics_json(const RunInfo& info, const MetricsConfig& cfg, std::spa
   j["goal_radius"] = cfg.goal_radius;
   j["acc_limit"] = cfg.acc_limit;
   j["acc_tolerance"] = cfg.acc_tolerance;
+  j["sensing"] = {{"lidar_mount", info.lidar_mount},
+                  {"perfect", info.perfect_sensing},
+                  {"band_deg", std::isfinite(info.band_deg[0]) && std::isfinite(info.band_deg[1])
+                                   ? Json::array({info.band_deg[0], info.band_deg[1]})
+                                   : Json(nullptr)}};
   Json per = Json::array();
   for (const RobotMetrics& m : robots) {
     per.push_back({{"l", num(m.l)},

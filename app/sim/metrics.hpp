@@ -125,10 +125,16 @@ struct RunInfo {
   double wall_s = kNaN, sim_s = kNaN;
   /// false: wall_s and the speed-up are written as null, so equal seeds give equal files.
   bool include_wall_time = true;
+  /// How the robots sensed: "upright" / "inverted" LiDAR mount, ground truth, and the elevation band
+  /// W was kept in (cell::SensorBand; NaN: none).
+  std::string lidar_mount = "upright";
+  bool perfect_sensing = false;
+  std::array<double, 2> band_deg = {kNaN, kNaN};
 };
 
 /// metrics.json text: scenario, method, robots, fov, delta, tau, seed, wall_s, sim_s,
 /// realtime_factor (sim_s / wall_s), goal_radius, acc_limit, acc_tolerance,
+/// sensing: {lidar_mount, perfect, band_deg: [min, max] or null},
 /// per_robot: [{l, t, v_mean, v_max, d_min, d_obs_min, reached, acc_ok, safe, a_max,
 /// robot_collisions, obstacle_collisions}], summary: {l, t, v_mean, v_max, d_min, d_obs_min,
 /// sr: [acc, goal, safety], collisions, reached}. NaN and inf are written as null.

@@ -51,7 +51,12 @@ std::string MultiRobotSim::init(const hal::sim::World& world, const SimOptions& 
     const double mount_roll = opt.lidar_mount == LidarMount::kInverted ? std::numbers::pi : 0.0;
     pipeline::SensorMount mount;
     mount.q = Eigen::Quaterniond(Eigen::AngleAxisd(mount_roll, Vec3::UnitX()));
+    const hal::sim::LidarConfig window;  // the simulated MID-360's -7..52 deg, for the pipeline too
+    pc.sensor_elevation_min_deg = window.v_min_deg;
+    pc.sensor_elevation_max_deg = window.v_max_deg;
+    pc.cell_within_sensor_window = opt.sensor_band && !opt.perfect_sensing;
     r.pipe = std::make_unique<pipeline::RobotPipeline>(pc, mount);
+    band_ = r.pipe->config().cell.sensor_band;
     if (const char* e = r.pipe->configure_error()) return std::string("robot ") + std::to_string(i) + ": " + e;
 
     VehicleState s0;

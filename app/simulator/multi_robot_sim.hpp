@@ -43,6 +43,9 @@ struct SimOptions {
   bool perfect_sensing = false;
   double lidar_points_per_second = 40000.0;
   LidarMount lidar_mount = LidarMount::kUpright;
+  /// W stays inside the elevations the LiDAR sees (PipelineConfig::cell_within_sensor_window); off:
+  /// the FoV preset alone. Ground-truth sensing (perfect_sensing) sees everything and turns it off.
+  bool sensor_band = true;
   /// TrackerConfig::max_blind_coast_s (s; NaN: the core's default, off).
   double blind_coast_s = std::numeric_limits<double>::quiet_NaN();
   double max_time_s = 150.0;    ///< a robot not at its goal by then has timed out
@@ -78,6 +81,8 @@ class MultiRobotSim {
   /// Runs until every robot reached its goal (and held it 1 s) or max_time_s.
   void run(sim::MetricsRecorder& metrics);
   [[nodiscard]] double sim_time_s() const { return static_cast<double>(now_ns_) * 1e-9; }
+  /// The elevation band every robot's W is kept in (unlimited when off or with ground truth).
+  [[nodiscard]] cell::SensorBand sensor_band() const { return band_; }
   [[nodiscard]] const std::vector<RobotRecord>& robots() const { return robots_; }
   /// Optional: called after every window for each robot (nullptr = none). Not owned.
   void set_recorder(StepRecorder* recorder) { recorder_ = recorder; }
@@ -89,6 +94,7 @@ class MultiRobotSim {
   SimOptions opt_;
   std::vector<RobotRecord> robots_;
   std::int64_t now_ns_ = 0;
+  cell::SensorBand band_{};
   StepRecorder* recorder_ = nullptr;
   // Per-window true samples of each robot at every 400 Hz tick (for the metrics).
   std::vector<std::vector<sim::RobotSample>> window_samples_;

@@ -60,6 +60,7 @@ struct RunArgs {
   double max_time = 150.0;
   double lidar_pps = 40000.0;
   std::string lidar_mount = "upright";
+  bool sensor_band = true;
   double blind_coast = std::nan("");
   int threads = 2;
   double sample_spacing = 0.2;
@@ -91,6 +92,8 @@ void add_run_options(CLI::App* c, RunArgs& a) {
   c->add_option("--lidar-mount", a.lidar_mount,
                 "upright (-7..52 deg, blind below) | inverted (-52..7 deg, the paper's platforms, blind above)")
       ->check(CLI::IsMember({"upright", "inverted"}));
+  c->add_flag("!--no-sensor-band", a.sensor_band,
+              "let W reach elevations the LiDAR does not see (the FoV preset alone; ablation)");
   c->add_option("--blind-coast", a.blind_coast,
                 "hold a neighbour track lost outside the LiDAR's vertical window this long (s; default 1 = off)")
       ->check(CLI::Range(1.0, 30.0));
@@ -150,6 +153,7 @@ int do_run(const RunArgs& a) {
   opt.max_time_s = a.max_time;
   opt.lidar_points_per_second = a.lidar_pps;
   opt.lidar_mount = a.lidar_mount == "inverted" ? simulator::LidarMount::kInverted : simulator::LidarMount::kUpright;
+  opt.sensor_band = a.sensor_band;
   opt.blind_coast_s = a.blind_coast;
   opt.threads = a.threads;
   opt.cell_sample_spacing = a.sample_spacing;
@@ -246,6 +250,11 @@ int do_run(const RunArgs& a) {
   ri.wall_s = wall;
   ri.sim_s = sim.sim_time_s();
   ri.include_wall_time = !a.deterministic;
+  ri.lidar_mount = a.lidar_mount;
+  ri.perfect_sensing = a.perfect_sensing;
+  if (const cell::SensorBand b = sim.sensor_band(); !b.unlimited()) {
+    ri.band_deg = {b.elevation_min_deg, b.elevation_max_deg};
+  }
   const sim::RunSummary sum = rec.summary();
   if (!sim::write_text_file(a.out + "/metrics.json", sim::metrics_json(ri, mc, rec.robots(), sum), &err) ||
       !sim::write_text_file(a.out + "/trajectories.csv", sim::trajectories_csv(rec.rows()), &err)) {
@@ -286,6 +295,10 @@ int main(int argc, char** argv) {
   table->add_option("--max-time", table_args.max_time, "simulated time limit per run (s)");
   table->add_flag("--list", table_args.list, "print the run commands (for GNU parallel / Slurm) and exit");
   table->add_flag("--perfect-sensing", table_args.perfect_sensing, "ground-truth sensing in every run");
+  table->add_option("--lidar-mount", table_args.lidar_mount, "upright | inverted, for every run")
+      ->check(CLI::IsMember({"upright", "inverted"}));
+  table->add_flag("!--no-sensor-band", table_args.sensor_band,
+                  "let W reach elevations the LiDAR does not see, in every run (ablation)");
 
   std::string plot_dir = "build/sim/run";
   CLI::App* plot = cli.add_subcommand("plot", "render top.png of a run directory (matplotlib)");

@@ -68,6 +68,8 @@ int run_table(const TableArgs& a) {
       if (std::isfinite(row.tau)) c << " --tau " << row.tau;
       c << " --max-time " << a.max_time << " --threads 1 --quiet --no-plot --deterministic";
       if (a.perfect_sensing) c << " --perfect-sensing";
+      if (a.lidar_mount != "upright") c << " --lidar-mount " << a.lidar_mount;
+      if (!a.sensor_band) c << " --no-sensor-band";
       // The rows of one delta and seed (every FoV, both methods) fly the same world: tune it once.
       c << " --world-cache '" << a.out << "/runs/worlds'";
       c << " --out '" << j.dir << "'";

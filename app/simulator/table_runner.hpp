@@ -14,6 +14,8 @@ struct TableArgs {
   double max_time = 150.0;
   bool list = false;
   bool perfect_sensing = false;
+  std::string lidar_mount = "upright";  ///< passed to every run (--lidar-mount)
+  bool sensor_band = true;              ///< false: every run gets --no-sensor-band (ablation)
   std::string self;  ///< path of this executable (argv[0])
 };
 

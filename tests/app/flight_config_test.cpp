@@ -70,6 +70,38 @@ TEST(FlightConfig, MountAndNeighbourModelReachThePipeline) {
   EXPECT_LE(pc.waypoint.lookahead, pc.cell.r_s);
 }
 
+TEST(FlightConfig, TheLidarWindowBoundsTheCell) {
+  // The band the pipeline derives (cell::SensorBand::from_mount of the mount and the window),
+  // against the analytic one, within the 0.25 deg sampling of from_mount.
+  auto band = [](const FlightConfig& c) {
+    const irbl::pipeline::PipelineConfig pc = irbl::app::pipeline_config(c, irbl::Vec3(5.0, 0.0, 2.0));
+    EXPECT_TRUE(pc.cell_within_sensor_window);
+    return irbl::cell::SensorBand::from_mount(irbl::app::sensor_mount(c.lidar).q, pc.sensor_elevation_min_deg,
+                                              pc.sensor_elevation_max_deg);
+  };
+  // Default: the upright MID-360, -7..52 deg.
+  FlightConfig up;
+  ASSERT_EQ(parse_flight_config("", up), "");
+  EXPECT_NEAR(band(up).elevation_min_deg, -7.0, 0.25);
+  EXPECT_NEAR(band(up).elevation_max_deg, 52.0, 0.25);
+  // Hung upside down (the paper's platforms): e -> -e, so -52..7 deg.
+  FlightConfig inv;
+  ASSERT_EQ(parse_flight_config("[lidar]\nroll_deg = 180\n", inv), "");
+  const irbl::Vec3 up_axis = irbl::app::sensor_mount(inv.lidar).q * irbl::Vec3::UnitZ();
+  EXPECT_NEAR(up_axis.z(), -1.0, 1e-12);
+  EXPECT_NEAR(band(inv).elevation_min_deg, -52.0, 0.25);
+  EXPECT_NEAR(band(inv).elevation_max_deg, 7.0, 0.25);
+  // Another sensor's window passes through.
+  FlightConfig other;
+  ASSERT_EQ(parse_flight_config("[lidar]\nwindow_min_deg = -15\nwindow_max_deg = 15\n", other), "");
+  EXPECT_NEAR(band(other).elevation_min_deg, -15.0, 0.25);
+  EXPECT_NEAR(band(other).elevation_max_deg, 15.0, 0.25);
+  // Off: the FoV preset alone.
+  FlightConfig off;
+  ASSERT_EQ(parse_flight_config("[lidar]\ncell_within_window = false\n", off), "");
+  EXPECT_FALSE(irbl::app::pipeline_config(off, irbl::Vec3(5.0, 0.0, 2.0)).cell_within_sensor_window);
+}
+
 TEST(FlightConfig, ErrorsNameTheKey) {
   struct Case {
     const char* text;
@@ -84,6 +116,9 @@ TEST(FlightConfig, ErrorsNameTheKey) {
       {"[rates.map]\nrate_hz = \"fast\"\n", "rates.map.rate_hz"},
       {"[esc]\nmotor_count = 12\n", "esc.motor_count"},
       {"[lidar]\npoint_port = 70000\n", "lidar.point_port"},
+      {"[lidar]\nroll_deg = 200\n", "lidar.roll_deg"},
+      {"[lidar]\nwindow_min_deg = 10\nwindow_max_deg = 5\n", "lidar.window_min_deg"},
+      {"[lidar]\npitch_deg = 20\nwindow_max_deg = 10\n", "lidar.cell_within_window"},
       {"[failsafe]\nmax_consecutive_misses = 0\n", "failsafe.max_consecutive_misses"},
       {"[mission]\ngoal = [1, 2, nan]\n", "mission.goal"},
       {"[bogus]\nx = 1\n", "bogus: unknown key"},

@@ -153,6 +153,49 @@ TEST(Cell, ForestAndNeighboursAreExcludedFromB) {
   }
 }
 
+// Elevation of q seen from p (deg).
+double elevation_deg(const Vec3& p, const Vec3& q) {
+  const Vec3 v = q - p;
+  return std::atan2(v.z(), std::hypot(v.x(), v.y())) * 180.0 / M_PI;
+}
+
+TEST(Cell, SensorBandKeepsWAboveTheBlindCone) {
+  // Full FoV, the waypoint 40 deg below the horizon ahead (where the upright MID-360 is blind).
+  // Without coverage proj_W(c_B) and p^D go down toward it; with the -7..52 deg band every target
+  // stays at or above -7 deg, and the robot still advances toward the waypoint horizontally.
+  const Vec3 p(0, 0, 5);
+  CellInput in;
+  in.position = p;
+  in.heading = Vec3::UnitX();
+  in.waypoint = p + 10.0 * Vec3(std::cos(40.0 * M_PI / 180.0), 0.0, -std::sin(40.0 * M_PI / 180.0));
+  CellParams params = test_params();
+  params.fov = FieldOfView::full();
+  CellOutput free_out;
+  ASSERT_EQ(std::make_unique<Cell>()->step(in, params, free_out), CellStatus::kOk);
+  EXPECT_LT(elevation_deg(p, free_out.proj_w), -20.0);
+  params.sensor_band = SensorBand{-7.0, 52.0};
+  ASSERT_TRUE(params.validate().ok());
+  auto cell = std::make_unique<Cell>();
+  CellOutput out;
+  ASSERT_EQ(cell->step(in, params, out), CellStatus::kOk);
+  EXPECT_GE(elevation_deg(p, out.proj_w), -7.0 - 1e-6);
+  EXPECT_GE(elevation_deg(p, out.desired_position), -7.0 - 1e-6);
+  EXPECT_GT(out.proj_w.x(), p.x() + 0.5);
+  expect_cell_safe(*cell, in, params, out);
+  // proj_W(c_B) is in W and no farther from c_B than the nearest sample of W (brute force over
+  // B's samples in the band and the preset; the projection refines from that sample toward c_B).
+  const FovFrame w(p, in.heading, params.fov, params.sensor_band);
+  double best = 1e300;
+  for (const Vec3& q : cell->samples()) {
+    if (w.contains(q)) best = std::min(best, (q - out.c_b).norm());
+  }
+  EXPECT_TRUE(w.contains(out.proj_w));
+  EXPECT_LE((out.proj_w - out.c_b).norm(), best + 1e-9);
+  // A band the preset cannot meet is refused by validate().
+  params.sensor_band = SensorBand{10.0, 5.0};
+  EXPECT_EQ(params.validate().field, ParamField::kSensorBand);
+}
+
 CellParams full_fov_params() {
   CellParams p = test_params();
   p.fov = FieldOfView::full();

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "irbl/cell/field_of_view.hpp"
+#include "irbl/cell/sensor_band.hpp"
 
 namespace {
 
@@ -69,6 +70,81 @@ TEST(FieldOfView, FrameFollowsHeadingYawAndOrigin) {
   EXPECT_TRUE(g.contains(dir(29, 0)));
   EXPECT_FALSE(g.contains(dir(31, 0)));
   EXPECT_NEAR(FieldOfView::lim().cos_half_horizontal(), 0.0, 1e-15);
+}
+
+// ---- sensor coverage (sensor_band.hpp) ----------------------------------------------------
+
+using irbl::cell::SensorBand;
+
+Eigen::Quaterniond roll(double deg) { return Eigen::Quaterniond(Eigen::AngleAxisd(deg * M_PI / 180.0, Vec3::UnitX())); }
+Eigen::Quaterniond pitch(double deg) { return Eigen::Quaterniond(Eigen::AngleAxisd(deg * M_PI / 180.0, Vec3::UnitY())); }
+
+TEST(SensorBand, FromMountMatchesTheAnalyticBands) {
+  // 0.25 deg elevation grid, rounded inward: each band within one step inside the analytic one.
+  auto expect_band = [](const SensorBand& c, double lo, double hi) {
+    EXPECT_GE(c.elevation_min_deg, lo - 1e-9);
+    EXPECT_LE(c.elevation_min_deg, lo + 0.25 + 1e-9);
+    EXPECT_LE(c.elevation_max_deg, hi + 1e-9);
+    EXPECT_GE(c.elevation_max_deg, hi - 0.25 - 1e-9);
+    EXPECT_TRUE(c.valid());
+  };
+  // MID-360 window -7..52 deg. Upright: the window itself; the yaw of the mount does not matter.
+  expect_band(SensorBand::from_mount(Eigen::Quaterniond::Identity(), -7.0, 52.0), -7.0, 52.0);
+  expect_band(SensorBand::from_mount(Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Vec3::UnitZ())), -7.0, 52.0), -7.0,
+              52.0);
+  // Inverted (roll 180 deg): elevation e maps to -e.
+  expect_band(SensorBand::from_mount(roll(180.0), -7.0, 52.0), -52.0, 7.0);
+  // Pitched by t: at the azimuths along the pitch axis' normal the window is shifted by +-t, so only
+  // [-7 + t, 52 - t] is seen all round (sin e' = sin e cos t +- cos e sin t at azimuth 0 / 180).
+  expect_band(SensorBand::from_mount(pitch(10.0), -7.0, 52.0), -7.0 + 10.0, 52.0 - 10.0);
+  expect_band(SensorBand::from_mount(pitch(-20.0), -7.0, 52.0), -7.0 + 20.0, 52.0 - 20.0);
+}
+
+TEST(SensorBand, EmptyOrBadWindowsAreInvalid) {
+  // A -7..10 deg window pitched 20 deg would need [13, -10]: nothing is seen at every azimuth (the
+  // zenith and the nadir are at +-70 deg in the sensor frame, outside the window too).
+  EXPECT_FALSE(SensorBand::from_mount(pitch(20.0), -7.0, 10.0).valid());
+  // Pitched 40 deg, the MID-360 window misses the horizon band ([33, 12] is empty) but the zenith is
+  // at 50 deg in the sensor frame: the cap above 180 - 40 - 52 = 88 deg is seen all round.
+  const SensorBand cap = SensorBand::from_mount(pitch(40.0), -7.0, 52.0);
+  EXPECT_TRUE(cap.valid());
+  EXPECT_NEAR(cap.elevation_min_deg, 88.0, 0.25 + 1e-9);
+  EXPECT_DOUBLE_EQ(cap.elevation_max_deg, 90.0);
+  EXPECT_FALSE(SensorBand::from_mount(Eigen::Quaterniond::Identity(), 10.0, 5.0).valid());
+  EXPECT_FALSE(SensorBand::from_mount(Eigen::Quaterniond::Identity(), std::nan(""), 5.0).valid());
+  EXPECT_TRUE(SensorBand{}.unlimited());
+  EXPECT_FALSE((SensorBand{-7.0, 52.0}.unlimited()));
+  EXPECT_FALSE((SensorBand{-7.0, 91.0}.valid()));
+}
+
+TEST(FieldOfView, CoverageNarrowsTheElevationOfEveryPreset) {
+  const SensorBand upright{-7.0, 52.0};
+  // full {180, 360, 0} within -7..52: the front half-space above -7 deg.
+  const FovFrame full(Vec3::Zero(), Vec3::UnitX(), FieldOfView::full(), upright);
+  EXPECT_TRUE(full.contains(dir(0, -6)));
+  EXPECT_TRUE(full.contains(dir(80, 51)));
+  EXPECT_FALSE(full.contains(dir(0, -8)));
+  EXPECT_FALSE(full.contains(dir(-60, -45)));  // where the Table 2 neighbour was hidden
+  EXPECT_FALSE(full.contains(dir(0, 53)));
+  EXPECT_FALSE(full.contains(dir(120, 0)));  // the preset's azimuth limit still holds
+  // lim {180, 59, -20} = -49.5..9.5 within the inverted window -52..7: -49.5..7.
+  const FovFrame lim(Vec3::Zero(), Vec3::UnitX(), FieldOfView::lim(), SensorBand{-52.0, 7.0});
+  EXPECT_TRUE(lim.contains(dir(0, -49)));
+  EXPECT_TRUE(lim.contains(dir(0, 6.9)));
+  EXPECT_FALSE(lim.contains(dir(0, 8)));
+  EXPECT_FALSE(lim.contains(dir(0, -50)));
+  // half {180, 180, -90} = -90..0 within the upright window: -7..0.
+  const FovFrame half(Vec3::Zero(), Vec3::UnitX(), FieldOfView::half(), upright);
+  EXPECT_TRUE(half.contains(dir(30, -3)));
+  EXPECT_FALSE(half.contains(dir(30, -10)));
+  EXPECT_FALSE(half.contains(dir(30, 1)));
+  // Disjoint bands leave the robot's own position only.
+  const FovFrame none(Vec3(1, 2, 3), Vec3::UnitX(), FieldOfView::lim(), SensorBand{20.0, 52.0});
+  EXPECT_TRUE(none.contains(Vec3(1, 2, 3)));
+  for (double el = -90; el <= 90; el += 5) EXPECT_FALSE(none.contains(Vec3(1, 2, 3) + dir(0, el)));
+  // A planar FoV (the 2D cell) has no elevation, so the coverage does not apply.
+  const FovFrame planar(Vec3::Zero(), Vec3::UnitX(), FieldOfView::planar_2d(), upright);
+  EXPECT_TRUE(planar.contains(dir(0, -30)));
 }
 
 }  // namespace

@@ -167,6 +167,28 @@ TEST(RobotPipeline, BadNeighbourMarginIsAConfigError) {
   EXPECT_NE(std::make_unique<RobotPipeline>(cfg, SensorMount{})->configure_error(), nullptr);
 }
 
+TEST(RobotPipeline, TheCellsBandIsTheSensorWindowTurnedByTheMount) {
+  // Analytic bands of a 360-degree window [a, b]: upright [a, b], hung upside down [-b, -a], and
+  // none at all when switched off; within the 0.25 deg grid of SensorBand::from_mount.
+  PipelineConfig cfg;
+  auto band = [&](const SensorMount& m) { return std::make_unique<RobotPipeline>(cfg, m)->config().cell.sensor_band; };
+  EXPECT_NEAR(band(SensorMount{}).elevation_min_deg, -7.0, 0.25);
+  EXPECT_NEAR(band(SensorMount{}).elevation_max_deg, 52.0, 0.25);
+  SensorMount inverted;
+  inverted.q = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Vec3::UnitX()));
+  EXPECT_NEAR(band(inverted).elevation_min_deg, -52.0, 0.25);
+  EXPECT_NEAR(band(inverted).elevation_max_deg, 7.0, 0.25);
+  cfg.cell_within_sensor_window = false;
+  EXPECT_TRUE(band(inverted).unlimited());
+  // A window that sees no elevation all round (-7..10 deg pitched 20 deg) cannot bound the cell.
+  cfg.cell_within_sensor_window = true;
+  cfg.sensor_elevation_max_deg = 10.0;
+  SensorMount pitched;
+  pitched.q = Eigen::Quaterniond(Eigen::AngleAxisd(20.0 * M_PI / 180.0, Vec3::UnitY()));
+  EXPECT_NE(std::make_unique<RobotPipeline>(cfg, pitched)->configure_error(), nullptr);
+  EXPECT_EQ(std::make_unique<RobotPipeline>(cfg, SensorMount{})->configure_error(), nullptr);
+}
+
 TEST(RobotPipeline, PlannerInflationClosesGapsTheRobotCannotPass) {
   // Two trunk columns whose surfaces are 1.9 m apart: a robot of radius 1 m cannot pass between
   // them (it needs 2 m plus the cell's margins), so the planner must see the gap's middle blocked;

@@ -131,6 +131,11 @@ TEST(Metrics, JsonAndCsvWriters) {
   EXPECT_EQ(j["per_robot"][0]["v_max"], 5.0);
   EXPECT_TRUE(j["per_robot"][0]["d_obs_min"].is_null());  // no world: +inf -> null
   EXPECT_EQ(j["summary"]["sr"], nlohmann::json::parse("[1.0, 1.0, 1.0]"));
+  EXPECT_EQ(j["sensing"]["lidar_mount"], "upright");
+  EXPECT_TRUE(j["sensing"]["band_deg"].is_null());
+  info.band_deg = {-6.75, 52.0};
+  EXPECT_EQ(nlohmann::json::parse(metrics_json(info, rec.config(), rec.robots(), rec.summary()))["sensing"]["band_deg"],
+            nlohmann::json::parse("[-6.75, 52.0]"));
   info.include_wall_time = false;
   EXPECT_TRUE(nlohmann::json::parse(metrics_json(info, rec.config(), rec.robots(), rec.summary()))["wall_s"].is_null());
   EXPECT_EQ(trajectories_csv(rec.rows()),

@@ -29,6 +29,11 @@ def main():
         bad.append(f"{s['collisions']} collisions")
     if m["robots"] > 1 and (s["d_min"] is None or s["d_min"] < 2 * delta):
         bad.append(f"d_min {s['d_min']} < 2 delta = {2 * delta}")
+    # The cell was kept inside what the (upright) MID-360 sees: -7..52 deg, to the 0.25 deg grid.
+    cov = m["sensing"]["band_deg"]
+    if m["sensing"]["lidar_mount"] == "upright" and not m["sensing"]["perfect"]:
+        if cov is None or abs(cov[0] + 7.0) > 0.25 or abs(cov[1] - 52.0) > 0.25:
+            bad.append(f"sensor band {cov}, expected the MID-360's -7..52 deg")
     if twin:
         m2 = run(sim, out + "_twin", args + ["--delta", str(delta)])
         if not filecmp.cmp(out + "/metrics.json", out + "_twin/metrics.json", shallow=False):

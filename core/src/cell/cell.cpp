@@ -309,7 +309,7 @@ CellStatus Cell::step(const CellInput& in, const CellParams& params, CellOutput&
 
   // 4: proj_W(c_B) and the MPC targets (eqs. 9-10).
   const FieldOfView fov = params.effective_fov();
-  const FovFrame frame(p, h, fov);
+  const FovFrame frame(p, h, fov, params.sensor_band);
   const ProjectionResult proj = project_to_visible(q, c_b, frame);
   const Vec3 proj_w = proj.found ? proj.point : p;  // p is in W by definition (step i)
   const HeadingDecision hd = heading_rule(p, h, c_b, proj_w, fov.cos_half_horizontal());

@@ -78,7 +78,8 @@ ParamCheck CellParams::validate() const {
       non_negative(escape_max_step, ParamField::kEscapeMaxStep, c) &&
       in_range(escape_max_step <= r_s, ParamField::kEscapeMaxStep, c) &&
       non_negative(hold_brake_lead, ParamField::kHoldBrakeLead, c) &&
-      in_range(hold_brake_lead <= 2.0, ParamField::kHoldBrakeLead, c);
+      in_range(hold_brake_lead <= 2.0, ParamField::kHoldBrakeLead, c) &&
+      in_range(sensor_band.unlimited() || sensor_band.valid(), ParamField::kSensorBand, c);
   (void)ok;
   return c;
 }
@@ -121,6 +122,8 @@ const char* to_string(ParamField f) {
       return "escape_max_step";
     case ParamField::kHoldBrakeLead:
       return "hold_brake_lead";
+    case ParamField::kSensorBand:
+      return "sensor_band";
     case ParamField::kDelta:
       return "delta";
     case ParamField::kSampleSpacing:

@@ -8,16 +8,23 @@ namespace {
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 }
 
-FovFrame::FovFrame(const Vec3& origin, const Vec3& heading, const FieldOfView& fov) : origin_(origin) {
+FovFrame::FovFrame(const Vec3& origin, const Vec3& heading, const FieldOfView& fov, const SensorBand& coverage)
+    : origin_(origin) {
   const Vec3 horizontal(heading.x(), heading.y(), 0.0);
   const double len = horizontal.norm();
   x_ = (len > 1e-9 && std::isfinite(len)) ? Vec3(horizontal / len) : Vec3(Vec3::UnitX());
   y_ = Vec3(-x_.y(), x_.x(), 0.0);  // z × x with z = +z
   azimuth_unlimited_ = !(fov.fx_deg < 360.0);
   cos_half_azimuth_ = std::cos(0.5 * std::clamp(fov.fx_deg, 0.0, 360.0) * kDegToRad);
-  elevation_unlimited_ = !(fov.fz_deg < 360.0) || fov.planar();
-  const double lo = std::clamp(fov.fa_deg - 0.5 * fov.fz_deg, -90.0, 90.0);
-  const double hi = std::clamp(fov.fa_deg + 0.5 * fov.fz_deg, -90.0, 90.0);
+  const bool preset_unlimited = !(fov.fz_deg < 360.0);
+  double lo = preset_unlimited ? -90.0 : std::clamp(fov.fa_deg - 0.5 * fov.fz_deg, -90.0, 90.0);
+  double hi = preset_unlimited ? 90.0 : std::clamp(fov.fa_deg + 0.5 * fov.fz_deg, -90.0, 90.0);
+  if (!coverage.unlimited()) {
+    // W = B ∩ FoV ∩ coverage: both bands on the same (world) elevation. Disjoint bands leave only p.
+    lo = std::max(lo, std::clamp(coverage.elevation_min_deg, -90.0, 90.0));
+    hi = std::min(hi, std::clamp(coverage.elevation_max_deg, -90.0, 90.0));
+  }
+  elevation_unlimited_ = fov.planar() || (preset_unlimited && coverage.unlimited());
   sin_elevation_lo_ = std::sin(lo * kDegToRad);
   sin_elevation_hi_ = std::sin(hi * kDegToRad);
 }

@@ -55,7 +55,13 @@ RobotPipeline::RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount
       detector_(cfg.markers),
       tracker_(cfg.tracker) {
   cfg_.cell.obstacle_margin = cell_obstacle_margin(cfg);
-  if (!cfg_.cell.validate().ok()) {
+  if (cfg_.cell_within_sensor_window) {
+    cfg_.cell.sensor_band =
+        cell::SensorBand::from_mount(mount.q, cfg_.sensor_elevation_min_deg, cfg_.sensor_elevation_max_deg);
+  }
+  if (cfg_.cell_within_sensor_window && !cfg_.cell.sensor_band.valid()) {
+    config_error_ = "sensor window sees no elevation at every azimuth (cell_within_sensor_window)";
+  } else if (!cfg_.cell.validate().ok()) {
     config_error_ = "cell parameters invalid";
   } else if (local_.status() != map::MapStatus::kOk) {
     config_error_ = "local map configuration invalid";

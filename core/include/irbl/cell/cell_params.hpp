@@ -54,6 +54,7 @@ enum class ParamField : std::uint8_t {
   kEscapeClearance,
   kEscapeMaxStep,
   kHoldBrakeLead,
+  kSensorBand,
 };
 
 enum class ParamError : std::uint8_t {
@@ -95,6 +96,10 @@ struct CellParams {
   std::size_t beta_search_iterations = 14;  ///< golden-section iterations on log(beta): bracket x 0.618^14
                                             ///< (~2 % in beta over the default bracket); 18 centroid passes
   FieldOfView fov = FieldOfView::half();    ///< used in kIrbl3D; kRbl2D forces FieldOfView::planar_2d()
+  /// Elevations the robot's own sensor sees (sensor_band.hpp): W also stays inside this band.
+  /// Default: unlimited (the FoV preset alone). The simulator and the flight binary set it from the
+  /// LiDAR's window and mount.
+  SensorBand sensor_band{};
   CellMode mode = CellMode::kIrbl3D;
   ObstacleSetMethod obstacle_set = ObstacleSetMethod::kCiri;
   std::size_t ciri_max_iterations = 4;  ///< CIRI outer iterations (<= cap::kMaxCiriIterations)

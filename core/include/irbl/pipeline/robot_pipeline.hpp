@@ -107,6 +107,10 @@ struct PipelineConfig {
   /// (TrackerConfig::max_blind_coast_s, off by default).
   double sensor_elevation_min_deg = -7.0;
   double sensor_elevation_max_deg = 52.0;
+  /// W stays inside the elevations this window, turned by the mount, sees at every azimuth
+  /// (cell::SensorBand, computed at construction into cell.sensor_band): the cell never moves where
+  /// the sensor cannot look. false: the FoV preset alone (the paper's idealised sensing).
+  bool cell_within_sensor_window = true;
   /// Bound the horizontal norm of v, a, j (the paper's |a| limit), not each axis: the MPC's x/y
   /// limits are scaled along the direction to the target (MpcTracker::set_horizontal_direction).
   bool mpc_norm_bounds = true;
