@@ -125,7 +125,7 @@ bool fov_preset(const std::string& s, cell::FieldOfView& f) {
 std::string parse_table(const toml::table& root, FlightConfig& c) {
   std::string err;
   Reader top(root, "", err);
-  top.only({"rates", "cell", "lidar", "esc", "failsafe", "mission", "deploy"});
+  top.only({"rates", "cell", "lidar", "map", "esc", "failsafe", "mission", "deploy"});
   if (const toml::table* rates = root["rates"].as_table()) {
     Reader(*rates, "rates.", err).only({"attitude", "position", "cell", "map", "planner"});
   }
@@ -237,6 +237,11 @@ std::string parse_table(const toml::table& root, FlightConfig& c) {
     r.ms("hover_before_land_ms", f.hover_before_land_ns);
     r.ms("land_duration_ms", f.land_duration_ns);
   }
+  if (const toml::table* t = root["map"].as_table()) {
+    Reader r(*t, "map.", err);
+    r.only({"early_stop_free_beams"});
+    r.boolean("early_stop_free_beams", c.map_early_stop_free_beams);
+  }
   if (const toml::table* t = root["mission"].as_table()) {
     Reader r(*t, "mission.", err);
     r.only({"goal"});
@@ -337,6 +342,7 @@ pipeline::PipelineConfig pipeline_config(const FlightConfig& fc, const Vec3& goa
   pc.sensor_elevation_min_deg = fc.lidar.window_min_deg;
   pc.sensor_elevation_max_deg = fc.lidar.window_max_deg;
   pc.cell_within_sensor_window = fc.lidar.cell_within_window;
+  pc.local_map.early_stop_free_beams = fc.map_early_stop_free_beams;
   pc.goal = goal;
   pipeline::set_robot_radius(pc, fc.cell_params.delta);
   pc.waypoint.r_s = pc.cell.r_s;  // the waypoint never leaves the sensing ball

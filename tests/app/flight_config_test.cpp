@@ -96,6 +96,11 @@ TEST(FlightConfig, TheLidarWindowBoundsTheCell) {
   ASSERT_EQ(parse_flight_config("[lidar]\nwindow_min_deg = -15\nwindow_max_deg = 15\n", other), "");
   EXPECT_NEAR(band(other).elevation_min_deg, -15.0, 0.25);
   EXPECT_NEAR(band(other).elevation_max_deg, 15.0, 0.25);
+  // The map's early-stopping free beams reach the pipeline's local map (off by default).
+  EXPECT_FALSE(irbl::app::pipeline_config(up, irbl::Vec3(5.0, 0.0, 2.0)).local_map.early_stop_free_beams);
+  FlightConfig fast;
+  ASSERT_EQ(parse_flight_config("[map]\nearly_stop_free_beams = true\n", fast), "");
+  EXPECT_TRUE(irbl::app::pipeline_config(fast, irbl::Vec3(5.0, 0.0, 2.0)).local_map.early_stop_free_beams);
   // Off: the FoV preset alone.
   FlightConfig off;
   ASSERT_EQ(parse_flight_config("[lidar]\ncell_within_window = false\n", off), "");
@@ -117,6 +122,7 @@ TEST(FlightConfig, ErrorsNameTheKey) {
       {"[esc]\nmotor_count = 12\n", "esc.motor_count"},
       {"[lidar]\npoint_port = 70000\n", "lidar.point_port"},
       {"[lidar]\nroll_deg = 200\n", "lidar.roll_deg"},
+      {"[map]\nearly_stop = true\n", "map.early_stop: unknown key"},
       {"[lidar]\nwindow_min_deg = 10\nwindow_max_deg = 5\n", "lidar.window_min_deg"},
       {"[lidar]\npitch_deg = 20\nwindow_max_deg = 10\n", "lidar.cell_within_window"},
       {"[failsafe]\nmax_consecutive_misses = 0\n", "failsafe.max_consecutive_misses"},

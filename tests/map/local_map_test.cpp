@@ -210,6 +210,94 @@ TEST(LocalMap, RollingWindowMatchesAFixedBigGrid) {
   }
 }
 
+TEST(LocalMap, EarlyStoppingBeamsAloneAreExact) {
+  // One beam per scan: nothing was cleared before it, so the backward walk covers the whole beam;
+  // oracle: the exact segment-voxel set (as in SingleBeamMarksExactlyTheCrossedVoxels), also for
+  // beams that leave the window (the walk then starts at the last voxel inside).
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> u(-1.2, 1.2);
+  LocalMapConfig c = cfg();
+  c.early_stop_free_beams = true;
+  auto m = std::make_unique<SmallMap>(c);
+  for (int trial = 0; trial < 60; ++trial) {
+    m->clear();
+    const Vec3 o(u(rng) * 0.5, u(rng) * 0.5, u(rng) * 0.2);
+    const Vec3 p = o + Vec3(u(rng) * 2.0, u(rng) * 2.0, u(rng));
+    const std::vector<Vec3> pts{p};
+    ASSERT_EQ(m->insert_scan(o, pts).status, MapStatus::kOk);
+    std::set<bf::KeyTuple> expect_free = bf::segment_voxels(o, p, 0.1);
+    const bf::KeyTuple end = bf::floor_key(p, 0.1);
+    expect_free.erase(end);
+    for_each_window_key(*m, [&](const VoxelKey& k) {
+      const VoxelState s = m->state(k);
+      if (bf::tup(k) == end) {
+        EXPECT_EQ(s, VoxelState::kOccupied);
+      } else if (expect_free.count(bf::tup(k))) {
+        EXPECT_EQ(s, VoxelState::kFree) << "trial " << trial;
+      } else {
+        EXPECT_EQ(s, VoxelState::kUnknown) << "trial " << trial;
+      }
+    });
+  }
+}
+
+TEST(LocalMap, EarlyStoppingBeamsClearASubsetOfTheExactMap) {
+  // Dense scans from one origin into an exact map and an early-stopping one. Oracle: the exact map.
+  // The first scan gives the same occupied voxels (hits do not depend on the free walk); every scan,
+  // the early map knows only voxels the exact map knows, and holds every voxel occupied that the
+  // exact map does (it clears less). Over scans whose beams differ the skipped voxels get cleared by
+  // later beams: 1 scan leaves 80 % of the exact free voxels free, 12 scans 97 %.
+  LocalMapConfig exact_cfg = cfg(3.0);
+  LocalMapConfig early_cfg = exact_cfg;
+  early_cfg.early_stop_free_beams = true;
+  using Map = LocalMap<64, 64, 32>;
+  auto exact = std::make_unique<Map>(exact_cfg);
+  auto early = std::make_unique<Map>(early_cfg);
+  const Vec3 o(0.05, -0.03, 0.02);
+  std::mt19937 rng(21);
+  std::uint64_t exact_updates = 0, early_updates = 0;
+  for (int scan = 0; scan < 12; ++scan) {
+    const std::vector<Vec3> pts = random_scan(rng, o, 3000);
+    const auto se = exact->insert_scan(o, pts);
+    const auto sl = early->insert_scan(o, pts);
+    ASSERT_EQ(se.hits, sl.hits);
+    exact_updates += se.voxel_updates;
+    early_updates += sl.voxel_updates;
+    std::size_t free_exact = 0, free_early = 0, kept_longer = 0;
+    for_each_window_key(*exact, [&](const VoxelKey& k) {
+      const VoxelState a = exact->state(k);
+      const VoxelState b = early->state(k);
+      // Hits are the same; the early map clears stale hits of earlier scans less, so it keeps
+      // every voxel the exact map holds occupied (first scan: exactly the same ones).
+      if (a == VoxelState::kOccupied) {
+        ASSERT_EQ(b, VoxelState::kOccupied) << "scan " << scan;
+      }
+      if (scan == 0) {
+        ASSERT_EQ(a == VoxelState::kOccupied, b == VoxelState::kOccupied);
+      }
+      if (b == VoxelState::kOccupied && a != VoxelState::kOccupied) ++kept_longer;
+      if (b != VoxelState::kUnknown) {
+        ASSERT_NE(a, VoxelState::kUnknown) << "scan " << scan;
+      }
+      if (a == VoxelState::kFree) ++free_exact;
+      if (b == VoxelState::kFree) ++free_early;
+    });
+    ASSERT_GT(free_exact, 0u);
+    // The price: stale hits of earlier scans stay longer. These random scans hit new voxels every
+    // time, so it is large here (measured: up to 1786 of 6547 occupied voxels, 27 %, from scan 3 on).
+    EXPECT_LT(static_cast<double>(kept_longer), 0.35 * static_cast<double>(early->occupied_count()));
+    const double ratio = static_cast<double>(free_early) / static_cast<double>(free_exact);
+    if (scan == 0) {
+      EXPECT_GT(ratio, 0.75);  // measured 0.796
+    }
+    if (scan == 11) {
+      EXPECT_GT(ratio, 0.95);  // measured 0.969
+    }
+    EXPECT_LE(ratio, 1.0);
+  }
+  EXPECT_LT(early_updates, exact_updates);  // the point of it: fewer voxel visits
+}
+
 TEST(LocalMap, VoxelsThatLeaveTheWindowAreForgotten) {
   auto m = std::make_unique<SmallMap>(cfg());
   const std::vector<Vec3> pts{Vec3(1.0, 0.05, 0.05)};

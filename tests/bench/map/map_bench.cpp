@@ -70,10 +70,11 @@ BENCHMARK(BM_OctomapInsert)->Unit(benchmark::kMillisecond)->Iterations(2);
 // are cut where they leave the 20 x 20 x 6 m window (OctoMap's tree is unbounded);
 // BM_LocalMapInsertWide uses a 40 x 40 x 8 m window so that nearly every beam runs its full length.
 template <typename Map>
-void run_local_insert(benchmark::State& state) {
+void run_local_insert(benchmark::State& state, bool early_stop = false) {
   LocalMapConfig c;
   c.resolution = 0.1;
   c.max_range = kMaxRange;
+  c.early_stop_free_beams = early_stop;
   auto map = std::make_unique<Map>(c);
   (void)map->recenter(kSensor);
   const std::span<const Vec3> pts(scan().data(), scan().size());
@@ -100,8 +101,14 @@ void run_local_insert(benchmark::State& state) {
 }
 void BM_LocalMapInsert(benchmark::State& state) { run_local_insert<LocalMap<>>(state); }
 void BM_LocalMapInsertWide(benchmark::State& state) { run_local_insert<LocalMap<400, 400, 80>>(state); }
+// The same scan with LocalMapConfig::early_stop_free_beams (the pipeline's setting): each free beam
+// walks back from its end only until it meets a voxel an earlier beam cleared.
+void BM_LocalMapInsertEarlyStop(benchmark::State& state) { run_local_insert<LocalMap<>>(state, true); }
+void BM_LocalMapInsertWideEarlyStop(benchmark::State& state) { run_local_insert<LocalMap<400, 400, 80>>(state, true); }
 BENCHMARK(BM_LocalMapInsert)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LocalMapInsertWide)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LocalMapInsertEarlyStop)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LocalMapInsertWideEarlyStop)->Unit(benchmark::kMillisecond);
 
 // Global map of a 40 x 40 x 8 m forest at 0.2 m (trunks occupied, everything else observed free,
 // or only the trunks known), inflation 0.5 m; full replan corner to corner.

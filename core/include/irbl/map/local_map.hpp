@@ -42,6 +42,16 @@ struct LocalMapConfig {
   double max_range = 20.0;                       ///< beams are cut here; a return beyond it gives no hit [m]
   double free_range = 20.0;                      ///< misses only this far along a beam [m] (>= max_range: all)
   double min_range = 0.0;                        ///< returns closer than this are ignored (self hits) [m]
+  /// Walk each free beam from its end back toward the sensor and stop at the first voxel an earlier
+  /// beam of the same scan already cleared (Fast-Planner's SDFMap::raycastProcess does this). Near
+  /// the sensor the beams of one frame overlap, so most of every walk is skipped; a voxel that only
+  /// this beam would have reached past such a stop is not cleared this frame (a nearby beam of a
+  /// later frame clears it), so a stale hit can stay occupied longer. Measured (bench_map): a
+  /// 20,000-point forest frame (the MID-360 at 10 Hz) inserts in 9.5 ms instead of 25.5 ms, with
+  /// 359k instead of 576k voxel updates; in the simulator's 4,000-point frames the beams overlap
+  /// less and a forest run gained 4 %. false (default): every beam is walked whole (OctoMap's
+  /// semantics).
+  bool early_stop_free_beams = false;
   LogOddsParams log_odds{};
 };
 
@@ -185,8 +195,8 @@ class LocalMap {
       VoxelKey k{};
       if (!key_of(p, inv_res_, &k) || !in_window(k)) continue;
       const std::size_t idx = index_of(k);
-      if (cells_[idx].stamp == scan_id_) continue;
-      cells_[idx].stamp = scan_id_;
+      if (updated_this_scan(cells_[idx].stamp)) continue;
+      cells_[idx].stamp = scan_id_;  // hit stamp: the scan's even id
       apply(idx, lo_.hit);
       ++st.hits;
       ++st.voxel_updates;
@@ -212,7 +222,7 @@ class LocalMap {
       if (len2 > config_.free_range * config_.free_range) {
         end = sensor_origin + (end - sensor_origin) * (config_.free_range / std::sqrt(len2));
       }
-      st.voxel_updates += cast_free(sensor_origin, end);
+      st.voxel_updates += config_.early_stop_free_beams ? cast_free_back(sensor_origin, end) : cast_free(sensor_origin, end);
     }
     return st;
   }
@@ -347,13 +357,16 @@ class LocalMap {
     return {ReturnKind::kHit, p};
   }
 
+  // Stamps: a scan's hits get its even id, its misses id + 1 (the early-stopping beam stops only at
+  // a miss: a hit voxel of another beam does not mean the way to the sensor was cleared).
   void next_scan_id() {
-    if (scan_id_ == 255) {
+    if (scan_id_ >= 252) {
       for (VoxelCell& c : cells_) c.stamp = 0;
       scan_id_ = 0;
     }
-    ++scan_id_;
+    scan_id_ = static_cast<std::uint8_t>(scan_id_ + 2);
   }
+  [[nodiscard]] bool updated_this_scan(std::uint8_t stamp) const { return (stamp | 1u) == (scan_id_ | 1u); }
 
   void apply(std::size_t idx, std::int8_t delta) {
     const std::int8_t old = cells_[idx].value;
@@ -414,12 +427,12 @@ class LocalMap {
     auto idx = static_cast<std::ptrdiff_t>(static_cast<std::size_t>(sx) +
                                            NX * (static_cast<std::size_t>(sy) + NY * static_cast<std::size_t>(sz)));
     std::uint32_t updates = 0;
-    const std::uint8_t id = scan_id_;
+    const std::uint8_t id = static_cast<std::uint8_t>(scan_id_ | 1u);  // miss stamp
     for (;;) {
       const double tmin = std::min(tx, std::min(ty, tz));
       if (tmin == kInf) break;  // no step left: the current voxel is the end voxel, not a miss
       const auto uidx = static_cast<std::size_t>(idx);
-      if (cells_[uidx].stamp != id) {
+      if ((cells_[uidx].stamp | 1u) != id) {
         cells_[uidx].stamp = id;
         apply(uidx, lo_.miss);
         ++updates;
@@ -450,6 +463,104 @@ class LocalMap {
         }
       } else {
         if (wz-- == 0) break;
+        tz = --rz == 0 ? kInf : tz + dtz;
+        sz += stz;
+        idx += static_cast<std::ptrdiff_t>(stz) * kNX * kNY;
+        if (sz == kNZ) {
+          sz = 0;
+          idx -= static_cast<std::ptrdiff_t>(kNZ) * kNX * kNY;
+        } else if (sz < 0) {
+          sz = kNZ - 1;
+          idx += static_cast<std::ptrdiff_t>(kNZ) * kNX * kNY;
+        }
+      }
+    }
+    return updates;
+  }
+
+  /// The same beam walked from `end` back to the sensor voxel (included), stopping at the first voxel
+  /// already missed in this scan (LocalMapConfig::early_stop_free_beams). As in cast_free the end
+  /// voxel is not a miss; a beam that leaves the window starts at its last voxel inside, which is.
+  std::uint32_t cast_free_back(const Vec3& o, const Vec3& end) {
+    // Clip the segment to the window's box (o is inside): the walk then never leaves it.
+    const Vec3 d = end - o;
+    double t_exit = 1.0;
+    for (int a = 0; a < 3; ++a) {
+      const auto ua = static_cast<std::size_t>(a);
+      if (d[a] == 0.0) continue;
+      const double lo = static_cast<double>(min_[ua]) * config_.resolution;
+      const double hi = static_cast<double>(min_[ua] + static_cast<std::int32_t>(dim(a))) * config_.resolution;
+      t_exit = std::min(t_exit, ((d[a] > 0.0 ? hi : lo) - o[a]) / d[a]);
+    }
+    Vec3 start = end;
+    bool skip_first = true;
+    if (t_exit < 1.0) {
+      skip_first = false;
+      VoxelKey k{};
+      double t = t_exit;
+      for (int i = 0; i < 4; ++i) {  // step inside past rounding at the box face
+        t = std::max(0.0, t - config_.resolution * 1e-3 * static_cast<double>(1 << (2 * i)) / std::max(d.norm(), 1e-12));
+        start = o + t * d;
+        if (key_of(start, inv_res_, &k) && in_window(k)) break;
+      }
+      if (!key_of(start, inv_res_, &k) || !in_window(k)) return 0;
+    }
+    DdaWalker w;
+    if (!w.init(start, o, config_.resolution)) return 0;
+    const VoxelKey k0 = w.key();
+    std::int32_t sx = static_cast<std::int32_t>(slot(k0.x, NX)), sy = static_cast<std::int32_t>(slot(k0.y, NY)),
+                 sz = static_cast<std::int32_t>(slot(k0.z, NZ));
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    const DdaWalker::Raw r = w.raw();
+    double tx = r.t_max[0], ty = r.t_max[1], tz = r.t_max[2];
+    const double dtx = r.t_delta[0], dty = r.t_delta[1], dtz = r.t_delta[2];
+    std::uint32_t rx = r.remaining[0], ry = r.remaining[1], rz = r.remaining[2];
+    const std::int32_t stx = w.step(0), sty = w.step(1), stz = w.step(2);
+    constexpr auto kNX = static_cast<std::int32_t>(NX), kNY = static_cast<std::int32_t>(NY),
+                   kNZ = static_cast<std::int32_t>(NZ);
+    auto idx = static_cast<std::ptrdiff_t>(static_cast<std::size_t>(sx) +
+                                           NX * (static_cast<std::size_t>(sy) + NY * static_cast<std::size_t>(sz)));
+    std::uint32_t updates = 0;
+    const std::uint8_t miss_id = static_cast<std::uint8_t>(scan_id_ | 1u);
+    const std::uint8_t hit_id = scan_id_;
+    bool first = true;
+    for (;;) {
+      const auto uidx = static_cast<std::size_t>(idx);
+      if (!(first && skip_first)) {
+        const std::uint8_t st = cells_[uidx].stamp;
+        if (st == miss_id) break;  // an earlier beam cleared this voxel and, near enough, the rest
+        if (st != hit_id) {
+          cells_[uidx].stamp = miss_id;
+          apply(uidx, lo_.miss);
+          ++updates;
+        }
+      }
+      first = false;
+      const double tmin = std::min(tx, std::min(ty, tz));
+      if (tmin == kInf) break;  // the sensor's voxel was the last
+      if (tx == tmin) {
+        tx = --rx == 0 ? kInf : tx + dtx;
+        sx += stx;
+        idx += stx;
+        if (sx == kNX) {
+          sx = 0;
+          idx -= kNX;
+        } else if (sx < 0) {
+          sx = kNX - 1;
+          idx += kNX;
+        }
+      } else if (ty == tmin) {
+        ty = --ry == 0 ? kInf : ty + dty;
+        sy += sty;
+        idx += sty * kNX;
+        if (sy == kNY) {
+          sy = 0;
+          idx -= kNY * kNX;
+        } else if (sy < 0) {
+          sy = kNY - 1;
+          idx += kNY * kNX;
+        }
+      } else {
         tz = --rz == 0 ? kInf : tz + dtz;
         sz += stz;
         idx += static_cast<std::ptrdiff_t>(stz) * kNX * kNY;
