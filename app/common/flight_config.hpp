@@ -61,7 +61,7 @@ struct FlightConfig {
   RateGroupSpec planner{2, 200000, 0, -1};  ///< runs in the map thread (both touch the global map)
   cell::CellParams cell_params;
   LidarConfig lidar;
-  /// map.early_stop_free_beams (map::LocalMapConfig): a 20,000-point MID-360 frame inserts 2.7x
+  /// map.early_stop_free_beams (map::LocalMapConfig): a 20,000-point MID-360 frame inserts 2.9x
   /// faster (BM_LocalMapInsertEarlyStop), at the price of stale hits cleared later. Off by default.
   bool map_early_stop_free_beams = false;
   EscConfig esc;

@@ -161,7 +161,7 @@ double elevation_deg(const Vec3& p, const Vec3& q) {
 
 TEST(Cell, SensorBandKeepsWAboveTheBlindCone) {
   // Full FoV, the waypoint 40 deg below the horizon ahead (where the upright MID-360 is blind).
-  // Without coverage proj_W(c_B) and p^D go down toward it; with the -7..52 deg band every target
+  // Without the band proj_W(c_B) and p^D go down toward it; with the -7..52 deg band every target
   // stays at or above -7 deg, and the robot still advances toward the waypoint horizontally.
   const Vec3 p(0, 0, 5);
   CellInput in;

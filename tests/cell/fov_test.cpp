@@ -72,7 +72,7 @@ TEST(FieldOfView, FrameFollowsHeadingYawAndOrigin) {
   EXPECT_NEAR(FieldOfView::lim().cos_half_horizontal(), 0.0, 1e-15);
 }
 
-// ---- sensor coverage (sensor_band.hpp) ----------------------------------------------------
+// ---- sensor band (sensor_band.hpp) --------------------------------------------------------
 
 using irbl::cell::SensorBand;
 
@@ -117,7 +117,7 @@ TEST(SensorBand, EmptyOrBadWindowsAreInvalid) {
   EXPECT_FALSE((SensorBand{-7.0, 91.0}.valid()));
 }
 
-TEST(FieldOfView, CoverageNarrowsTheElevationOfEveryPreset) {
+TEST(FieldOfView, SensorBandNarrowsTheElevationOfEveryPreset) {
   const SensorBand upright{-7.0, 52.0};
   // full {180, 360, 0} within -7..52: the front half-space above -7 deg.
   const FovFrame full(Vec3::Zero(), Vec3::UnitX(), FieldOfView::full(), upright);
@@ -142,7 +142,7 @@ TEST(FieldOfView, CoverageNarrowsTheElevationOfEveryPreset) {
   const FovFrame none(Vec3(1, 2, 3), Vec3::UnitX(), FieldOfView::lim(), SensorBand{20.0, 52.0});
   EXPECT_TRUE(none.contains(Vec3(1, 2, 3)));
   for (double el = -90; el <= 90; el += 5) EXPECT_FALSE(none.contains(Vec3(1, 2, 3) + dir(0, el)));
-  // A planar FoV (the 2D cell) has no elevation, so the coverage does not apply.
+  // A planar FoV (the 2D cell) has no elevation, so the band does not apply.
   const FovFrame planar(Vec3::Zero(), Vec3::UnitX(), FieldOfView::planar_2d(), upright);
   EXPECT_TRUE(planar.contains(dir(0, -30)));
 }

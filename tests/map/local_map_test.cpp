@@ -41,15 +41,16 @@ void for_each_window_key(const M& m, auto&& f) {
       for (int x = 0; x < static_cast<int>(M::kCellsX); ++x) f(VoxelKey{w.x + x, w.y + y, w.z + z});
 }
 
-TEST(LocalMap, SingleBeamMarksExactlyTheCrossedVoxels) {
-  std::mt19937 rng(3);
+// One beam per scan into a cleared map; oracle: the exact segment-voxel set (some end points leave
+// the 3.2 x 3.2 x 1.6 m window).
+void expect_single_beams_exact(const LocalMapConfig& c, unsigned seed) {
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.2, 1.2);
-  auto m = std::make_unique<SmallMap>(cfg());
+  auto m = std::make_unique<SmallMap>(c);
   ASSERT_EQ(m->status(), MapStatus::kOk);
   for (int trial = 0; trial < 60; ++trial) {
     m->clear();
     const Vec3 o(u(rng) * 0.5, u(rng) * 0.5, u(rng) * 0.2);
-    // Some end points leave the 3.2 x 3.2 x 1.6 m window.
     const Vec3 p = o + Vec3(u(rng) * 2.0, u(rng) * 2.0, u(rng));
     const std::vector<Vec3> pts{p};
     const auto st = m->insert_scan(o, pts);
@@ -69,6 +70,8 @@ TEST(LocalMap, SingleBeamMarksExactlyTheCrossedVoxels) {
     });
   }
 }
+
+TEST(LocalMap, SingleBeamMarksExactlyTheCrossedVoxels) { expect_single_beams_exact(cfg(), 3); }
 
 TEST(LocalMap, MaxRangeBeamGivesNoHitAndStopsAtRange) {
   auto m = std::make_unique<SmallMap>(cfg(1.0));
@@ -211,34 +214,11 @@ TEST(LocalMap, RollingWindowMatchesAFixedBigGrid) {
 }
 
 TEST(LocalMap, EarlyStoppingBeamsAloneAreExact) {
-  // One beam per scan: nothing was cleared before it, so the backward walk covers the whole beam;
-  // oracle: the exact segment-voxel set (as in SingleBeamMarksExactlyTheCrossedVoxels), also for
-  // beams that leave the window (the walk then starts at the last voxel inside).
-  std::mt19937 rng(13);
-  std::uniform_real_distribution<double> u(-1.2, 1.2);
+  // One beam per scan: nothing was cleared before it, so the backward walk covers the whole beam,
+  // also for beams that leave the window (the walk then starts at the last voxel inside).
   LocalMapConfig c = cfg();
   c.early_stop_free_beams = true;
-  auto m = std::make_unique<SmallMap>(c);
-  for (int trial = 0; trial < 60; ++trial) {
-    m->clear();
-    const Vec3 o(u(rng) * 0.5, u(rng) * 0.5, u(rng) * 0.2);
-    const Vec3 p = o + Vec3(u(rng) * 2.0, u(rng) * 2.0, u(rng));
-    const std::vector<Vec3> pts{p};
-    ASSERT_EQ(m->insert_scan(o, pts).status, MapStatus::kOk);
-    std::set<bf::KeyTuple> expect_free = bf::segment_voxels(o, p, 0.1);
-    const bf::KeyTuple end = bf::floor_key(p, 0.1);
-    expect_free.erase(end);
-    for_each_window_key(*m, [&](const VoxelKey& k) {
-      const VoxelState s = m->state(k);
-      if (bf::tup(k) == end) {
-        EXPECT_EQ(s, VoxelState::kOccupied);
-      } else if (expect_free.count(bf::tup(k))) {
-        EXPECT_EQ(s, VoxelState::kFree) << "trial " << trial;
-      } else {
-        EXPECT_EQ(s, VoxelState::kUnknown) << "trial " << trial;
-      }
-    });
-  }
+  expect_single_beams_exact(c, 13);
 }
 
 TEST(LocalMap, EarlyStoppingBeamsClearASubsetOfTheExactMap) {

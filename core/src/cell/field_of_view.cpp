@@ -8,7 +8,7 @@ namespace {
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 }
 
-FovFrame::FovFrame(const Vec3& origin, const Vec3& heading, const FieldOfView& fov, const SensorBand& coverage)
+FovFrame::FovFrame(const Vec3& origin, const Vec3& heading, const FieldOfView& fov, const SensorBand& band)
     : origin_(origin) {
   const Vec3 horizontal(heading.x(), heading.y(), 0.0);
   const double len = horizontal.norm();
@@ -19,12 +19,12 @@ FovFrame::FovFrame(const Vec3& origin, const Vec3& heading, const FieldOfView& f
   const bool preset_unlimited = !(fov.fz_deg < 360.0);
   double lo = preset_unlimited ? -90.0 : std::clamp(fov.fa_deg - 0.5 * fov.fz_deg, -90.0, 90.0);
   double hi = preset_unlimited ? 90.0 : std::clamp(fov.fa_deg + 0.5 * fov.fz_deg, -90.0, 90.0);
-  if (!coverage.unlimited()) {
-    // W = B ∩ FoV ∩ coverage: both bands on the same (world) elevation. Disjoint bands leave only p.
-    lo = std::max(lo, std::clamp(coverage.elevation_min_deg, -90.0, 90.0));
-    hi = std::min(hi, std::clamp(coverage.elevation_max_deg, -90.0, 90.0));
+  if (!band.unlimited()) {
+    // W = B ∩ FoV ∩ band: both bands on the same (world) elevation. Disjoint bands leave only p.
+    lo = std::max(lo, std::clamp(band.elevation_min_deg, -90.0, 90.0));
+    hi = std::min(hi, std::clamp(band.elevation_max_deg, -90.0, 90.0));
   }
-  elevation_unlimited_ = fov.planar() || (preset_unlimited && coverage.unlimited());
+  elevation_unlimited_ = fov.planar() || (preset_unlimited && band.unlimited());
   sin_elevation_lo_ = std::sin(lo * kDegToRad);
   sin_elevation_hi_ = std::sin(hi * kDegToRad);
 }

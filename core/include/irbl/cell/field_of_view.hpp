@@ -44,9 +44,9 @@ struct FieldOfView {
 class FovFrame {
  public:
   /// `heading` need not be unit nor horizontal; its horizontal part sets the yaw. When that part is
-  /// ~0 the frame falls back to world +x (callers pass a sane heading; see Cell). `coverage` further
+  /// ~0 the frame falls back to world +x (callers pass a sane heading; see Cell). `band` further
   /// limits the elevation to what the sensor sees (sensor_band.hpp); a planar FoV ignores it.
-  FovFrame(const Vec3& origin, const Vec3& heading, const FieldOfView& fov, const SensorBand& coverage = {});
+  FovFrame(const Vec3& origin, const Vec3& heading, const FieldOfView& fov, const SensorBand& band = {});
 
   [[nodiscard]] bool contains(const Vec3& q) const;
   [[nodiscard]] const Vec3& x_axis() const { return x_; }

@@ -47,7 +47,7 @@ struct LocalMapConfig {
   /// the sensor the beams of one frame overlap, so most of every walk is skipped; a voxel that only
   /// this beam would have reached past such a stop is not cleared this frame (a nearby beam of a
   /// later frame clears it), so a stale hit can stay occupied longer. Measured (bench_map): a
-  /// 20,000-point forest frame (the MID-360 at 10 Hz) inserts in 9.5 ms instead of 25.5 ms, with
+  /// 20,000-point forest frame (the MID-360 at 10 Hz) inserts in 5.6 ms instead of 16.3 ms, with
   /// 359k instead of 576k voxel updates; in the simulator's 4,000-point frames the beams overlap
   /// less and a forest run gained 4 %. false (default): every beam is walked whole (OctoMap's
   /// semantics).
@@ -396,6 +396,20 @@ class LocalMap {
     cells_[idx].value = kUnknownLogOdds;
   }
 
+  /// One DDA step of a beam walk on one axis of the ring storage: slot s moves by st, wrapping at n,
+  /// and the storage index by st * stride (the axis' stride in cells_).
+  static void ring_step(std::int32_t& s, std::ptrdiff_t& idx, std::int32_t st, std::int32_t n, std::ptrdiff_t stride) {
+    s += st;
+    idx += st * stride;
+    if (s == n) {
+      s = 0;
+      idx -= n * stride;
+    } else if (s < 0) {
+      s = n - 1;
+      idx += n * stride;
+    }
+  }
+
   /// Misses along the beam from `o` (inside the window) to `end`, end voxel excluded; stops where
   /// the beam leaves the window. Returns the number of voxels updated.
   std::uint32_t cast_free(const Vec3& o, const Vec3& end) {
@@ -440,39 +454,15 @@ class LocalMap {
       if (tx == tmin) {
         if (wx-- == 0) break;  // the next voxel is outside the window
         tx = --rx == 0 ? kInf : tx + dtx;
-        sx += stx;
-        idx += stx;
-        if (sx == kNX) {
-          sx = 0;
-          idx -= kNX;
-        } else if (sx < 0) {
-          sx = kNX - 1;
-          idx += kNX;
-        }
+        ring_step(sx, idx, stx, kNX, 1);
       } else if (ty == tmin) {
         if (wy-- == 0) break;
         ty = --ry == 0 ? kInf : ty + dty;
-        sy += sty;
-        idx += sty * kNX;
-        if (sy == kNY) {
-          sy = 0;
-          idx -= kNY * kNX;
-        } else if (sy < 0) {
-          sy = kNY - 1;
-          idx += kNY * kNX;
-        }
+        ring_step(sy, idx, sty, kNY, kNX);
       } else {
         if (wz-- == 0) break;
         tz = --rz == 0 ? kInf : tz + dtz;
-        sz += stz;
-        idx += static_cast<std::ptrdiff_t>(stz) * kNX * kNY;
-        if (sz == kNZ) {
-          sz = 0;
-          idx -= static_cast<std::ptrdiff_t>(kNZ) * kNX * kNY;
-        } else if (sz < 0) {
-          sz = kNZ - 1;
-          idx += static_cast<std::ptrdiff_t>(kNZ) * kNX * kNY;
-        }
+        ring_step(sz, idx, stz, kNZ, static_cast<std::ptrdiff_t>(kNX) * kNY);
       }
     }
     return updates;
@@ -540,37 +530,13 @@ class LocalMap {
       if (tmin == kInf) break;  // the sensor's voxel was the last
       if (tx == tmin) {
         tx = --rx == 0 ? kInf : tx + dtx;
-        sx += stx;
-        idx += stx;
-        if (sx == kNX) {
-          sx = 0;
-          idx -= kNX;
-        } else if (sx < 0) {
-          sx = kNX - 1;
-          idx += kNX;
-        }
+        ring_step(sx, idx, stx, kNX, 1);
       } else if (ty == tmin) {
         ty = --ry == 0 ? kInf : ty + dty;
-        sy += sty;
-        idx += sty * kNX;
-        if (sy == kNY) {
-          sy = 0;
-          idx -= kNY * kNX;
-        } else if (sy < 0) {
-          sy = kNY - 1;
-          idx += kNY * kNX;
-        }
+        ring_step(sy, idx, sty, kNY, kNX);
       } else {
         tz = --rz == 0 ? kInf : tz + dtz;
-        sz += stz;
-        idx += static_cast<std::ptrdiff_t>(stz) * kNX * kNY;
-        if (sz == kNZ) {
-          sz = 0;
-          idx -= static_cast<std::ptrdiff_t>(kNZ) * kNX * kNY;
-        } else if (sz < 0) {
-          sz = kNZ - 1;
-          idx += static_cast<std::ptrdiff_t>(kNZ) * kNX * kNY;
-        }
+        ring_step(sz, idx, stz, kNZ, static_cast<std::ptrdiff_t>(kNX) * kNY);
       }
     }
     return updates;
