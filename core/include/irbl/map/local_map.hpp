@@ -438,8 +438,7 @@ class LocalMap {
     const std::int32_t stx = w.step(0), sty = w.step(1), stz = w.step(2);
     constexpr auto kNX = static_cast<std::int32_t>(NX), kNY = static_cast<std::int32_t>(NY),
                    kNZ = static_cast<std::int32_t>(NZ);
-    auto idx = static_cast<std::ptrdiff_t>(static_cast<std::size_t>(sx) +
-                                           NX * (static_cast<std::size_t>(sy) + NY * static_cast<std::size_t>(sz)));
+    auto idx = static_cast<std::ptrdiff_t>(index_of(k0));
     std::uint32_t updates = 0;
     const std::uint8_t id = static_cast<std::uint8_t>(scan_id_ | 1u);  // miss stamp
     for (;;) {
@@ -508,8 +507,7 @@ class LocalMap {
     const std::int32_t stx = w.step(0), sty = w.step(1), stz = w.step(2);
     constexpr auto kNX = static_cast<std::int32_t>(NX), kNY = static_cast<std::int32_t>(NY),
                    kNZ = static_cast<std::int32_t>(NZ);
-    auto idx = static_cast<std::ptrdiff_t>(static_cast<std::size_t>(sx) +
-                                           NX * (static_cast<std::size_t>(sy) + NY * static_cast<std::size_t>(sz)));
+    auto idx = static_cast<std::ptrdiff_t>(index_of(k0));
     std::uint32_t updates = 0;
     const std::uint8_t miss_id = static_cast<std::uint8_t>(scan_id_ | 1u);
     const std::uint8_t hit_id = scan_id_;
