@@ -184,6 +184,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "irbl-flight: pipeline: %s\n", e);
     return 2;
   }
+  pipe->commit_memory();  // every page written before the RT groups start, mlockall() or not
 
   hal::linux_backend::FileLogWriter logw;
   hal::LogSink* log_map = nullptr;

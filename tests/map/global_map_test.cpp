@@ -6,7 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 #include <memory>
+#include <new>
 #include <random>
 #include <vector>
 
@@ -240,6 +243,43 @@ TEST(GlobalMap, ResolutionMismatchAndPoolExhaustionAreTyped) {
   auto gb = std::make_unique<SmallGlobal>(bad);
   EXPECT_EQ(gb->status(), MapStatus::kBadConfig);
   EXPECT_EQ(gb->set_state(k0, VoxelState::kFree), MapStatus::kBadConfig);
+}
+
+// The block pool is left uninitialised at construction and a block is zeroed when taken. A map
+// built on memory full of garbage, with clear() and re-use, must read exactly like a map whose
+// pool was committed (zeroed) up front.
+TEST(GlobalMap, BlocksTakenFromAnUninitialisedPoolReadAsFresh) {
+  auto raw = std::make_unique<std::byte[]>(sizeof(SmallGlobal) + alignof(SmallGlobal));
+  void* at = raw.get();
+  std::size_t space = sizeof(SmallGlobal) + alignof(SmallGlobal);
+  ASSERT_NE(std::align(alignof(SmallGlobal), sizeof(SmallGlobal), at, space), nullptr);
+  std::memset(at, 0xA5, sizeof(SmallGlobal));
+  SmallGlobal* dirty = ::new (at) SmallGlobal(gcfg(0.5));
+  auto clean = std::make_unique<SmallGlobal>(gcfg(0.5));
+  clean->commit_pool();
+  std::mt19937 rng(11);
+  const VoxelKey k0 = clean->min_key();
+  for (int round = 0; round < 2; ++round) {
+    for (int e = 0; e < 300; ++e) {
+      const VoxelKey k{k0.x + static_cast<int>(rng() % 40), k0.y + static_cast<int>(rng() % 36),
+                       k0.z + static_cast<int>(rng() % 12)};
+      const VoxelState s = rng() % 3 == 0 ? VoxelState::kFree : VoxelState::kOccupied;
+      ASSERT_EQ(dirty->set_state(k, s), clean->set_state(k, s));
+    }
+    ASSERT_EQ(dirty->blocks_used(), clean->blocks_used());
+    ASSERT_GT(dirty->blocks_used(), 0u);
+    for (int x = 0; x < 40; ++x)
+      for (int y = 0; y < 36; ++y)
+        for (int z = 0; z < 12; ++z) {
+          const VoxelKey k{k0.x + x, k0.y + y, k0.z + z};
+          ASSERT_EQ(dirty->state(k), clean->state(k));
+          ASSERT_EQ(dirty->inflation_count(k), clean->inflation_count(k));
+          ASSERT_EQ(dirty->classify(k), clean->classify(k));
+        }
+    dirty->clear();  // the second round re-takes blocks that hold the first round's values
+    clean->clear();
+  }
+  dirty->~SmallGlobal();
 }
 
 }  // namespace

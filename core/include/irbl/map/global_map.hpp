@@ -3,8 +3,11 @@
 //
 // Extent NX x NY x NZ voxels (default 0.2 m, 100 x 100 x 12 m) from a configured min corner, on the
 // world-anchored lattice. Storage is a dense directory of 8^3-voxel blocks pointing into a fixed
-// pool allocated (and zeroed, so the pages are committed) at construction; a block is taken from
-// the pool on its first write. Reads of a block never written are "unknown, not inflated".
+// pool that is part of the object; a block is taken from the pool (and zeroed, 1.5 KiB) on its
+// first write. Reads of a block never written are "unknown, not inflated". Construction does not
+// touch the pool, so its pages are not committed until used (a simulator with 10 maps of 48 MiB
+// would otherwise spend 2 s per run zeroing them); on the robot, mlockall() at the executive's start
+// commits them (or commit_pool() does, at init) so that taking a block never page-faults.
 //
 // Each voxel stores its state (unknown / free / occupied) and an inflation count: the number of
 // occupied voxels whose centre lies within inflation_radius of its centre. The planner treats a
@@ -19,6 +22,8 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <new>
+#include <type_traits>
 
 #include "irbl/config/capacities.hpp"
 #include "irbl/map/local_map.hpp"
@@ -64,7 +69,6 @@ class GlobalMap {
     inv_res_ = ok_ ? 1.0 / config.resolution : 1.0;
     ok_ = ok_ && key_of(config.origin + Vec3::Constant(0.5 * config.resolution), inv_res_, &min_key_);
     if (ok_) ok_ = build_offsets();
-    for (Block& b : pool_) b = Block{};
     clear();
   }
   GlobalMap(const GlobalMap&) = delete;
@@ -79,12 +83,18 @@ class GlobalMap {
   [[nodiscard]] std::size_t pool_refusals() const { return refusals_; }
   [[nodiscard]] std::size_t inflation_offsets() const { return offsets_.size(); }
 
-  /// Everything unknown again; every block returns to the pool.
+  /// Everything unknown again; every block returns to the pool (and is zeroed when taken again).
   void clear() {
     std::fill(directory_.begin(), directory_.end(), kNoBlock);
-    for (std::size_t i = 0; i < used_; ++i) pool_[i] = Block{};
     used_ = 0;
     refusals_ = 0;
+  }
+
+  /// Writes every page of the block pool (init only), for a process that cannot mlockall(): after it,
+  /// taking a block writes only memory that is already resident.
+  void commit_pool() {
+    for (std::size_t i = used_; i < MaxBlocks; ++i)
+      ::new (static_cast<void*>(pool_bytes_.data() + i * sizeof(Block))) Block{};
   }
 
   [[nodiscard]] bool key_of_point(const Vec3& p, VoxelKey* k) const { return key_of(p, inv_res_, k); }
@@ -108,7 +118,7 @@ class GlobalMap {
     if (!contains(k)) return CellClass::kOutside;
     const std::int32_t bi = directory_[block_index(k)];
     if (bi == kNoBlock) return CellClass::kUnknown;
-    const Block& b = pool_[static_cast<std::size_t>(bi)];
+    const Block& b = block(bi);
     const std::size_t v = voxel_in_block(k);
     if (b.inflation[v] != 0) return CellClass::kBlocked;
     return b.state[v] == static_cast<std::uint8_t>(VoxelState::kFree) ? CellClass::kFree : CellClass::kUnknown;
@@ -298,7 +308,7 @@ class GlobalMap {
   [[nodiscard]] const Block* find(const VoxelKey& k) const {
     if (!contains(k)) return nullptr;
     const std::int32_t bi = directory_[block_index(k)];
-    return bi == kNoBlock ? nullptr : &pool_[static_cast<std::size_t>(bi)];
+    return bi == kNoBlock ? nullptr : &block(bi);
   }
   Block* find_or_take(const VoxelKey& k) {
     std::int32_t& bi = directory_[block_index(k)];
@@ -307,9 +317,19 @@ class GlobalMap {
         ++refusals_;
         return nullptr;
       }
-      bi = static_cast<std::int32_t>(used_++);
+      bi = static_cast<std::int32_t>(used_);
+      ::new (static_cast<void*>(pool_bytes_.data() + used_ * sizeof(Block))) Block{};  // zeroed on take
+      ++used_;
     }
-    return &pool_[static_cast<std::size_t>(bi)];
+    return &block(bi);
+  }
+  // Blocks [0, used_) of the pool hold live Block objects (placement-new on take).
+  [[nodiscard]] Block& block(std::int32_t bi) {
+    return *std::launder(reinterpret_cast<Block*>(pool_bytes_.data() + static_cast<std::size_t>(bi) * sizeof(Block)));
+  }
+  [[nodiscard]] const Block& block(std::int32_t bi) const {
+    return *std::launder(
+        reinterpret_cast<const Block*>(pool_bytes_.data() + static_cast<std::size_t>(bi) * sizeof(Block)));
   }
 
   MapStatus inflate(const VoxelKey& k, int sign) {
@@ -342,7 +362,10 @@ class GlobalMap {
   std::size_t used_ = 0;
   std::size_t refusals_ = 0;
   std::array<std::int32_t, kBX * kBY * kBZ> directory_;
-  std::array<Block, MaxBlocks> pool_;
+  // Raw storage, deliberately left uninitialised (see the header comment); Block is trivially
+  // destructible, so nothing has to run when the map goes.
+  static_assert(std::is_trivially_destructible_v<Block>);
+  alignas(Block) std::array<std::byte, MaxBlocks * sizeof(Block)> pool_bytes_;
 };
 
 }  // namespace irbl::map
