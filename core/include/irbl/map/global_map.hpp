@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <new>
 #include <type_traits>
+#include <utility>
 
 #include "irbl/config/capacities.hpp"
 #include "irbl/map/local_map.hpp"
@@ -93,8 +94,7 @@ class GlobalMap {
   /// Writes every page of the block pool (init only), for a process that cannot mlockall(): after it,
   /// taking a block writes only memory that is already resident.
   void commit_pool() {
-    for (std::size_t i = used_; i < MaxBlocks; ++i)
-      ::new (static_cast<void*>(pool_bytes_.data() + i * sizeof(Block))) Block{};
+    for (std::size_t i = used_; i < MaxBlocks; ++i) ::new (block_storage(i)) Block{};
   }
 
   [[nodiscard]] bool key_of_point(const Vec3& p, VoxelKey* k) const { return key_of(p, inv_res_, k); }
@@ -318,19 +318,17 @@ class GlobalMap {
         return nullptr;
       }
       bi = static_cast<std::int32_t>(used_);
-      ::new (static_cast<void*>(pool_bytes_.data() + used_ * sizeof(Block))) Block{};  // zeroed on take
-      ++used_;
+      return ::new (block_storage(used_++)) Block{};  // zeroed on take
     }
     return &block(bi);
   }
   // Blocks [0, used_) of the pool hold live Block objects (placement-new on take).
-  [[nodiscard]] Block& block(std::int32_t bi) {
-    return *std::launder(reinterpret_cast<Block*>(pool_bytes_.data() + static_cast<std::size_t>(bi) * sizeof(Block)));
-  }
+  [[nodiscard]] void* block_storage(std::size_t i) { return pool_bytes_.data() + i * sizeof(Block); }
   [[nodiscard]] const Block& block(std::int32_t bi) const {
     return *std::launder(
         reinterpret_cast<const Block*>(pool_bytes_.data() + static_cast<std::size_t>(bi) * sizeof(Block)));
   }
+  [[nodiscard]] Block& block(std::int32_t bi) { return const_cast<Block&>(std::as_const(*this).block(bi)); }
 
   MapStatus inflate(const VoxelKey& k, int sign) {
     MapStatus st = MapStatus::kOk;
