@@ -140,7 +140,9 @@ std::string parse_table(const toml::table& root, FlightConfig& c) {
     Reader r(*t, "cell.", err);
     r.only({"d_u", "beta_d", "cwvd_epsilon", "rotation_offset", "rotate_counter_clockwise", "d1", "d2", "d3", "d4",
             "r_s", "k_beta", "k_wp", "delta", "obstacle_margin", "sample_spacing", "min_samples", "fov", "mode", "ciri_max_iterations",
-            "ciri_min_volume_gain", "ciri_back_extent", "p_bar_reset_tolerance", "escape_clearance", "escape_max_step", "hold_brake_lead"});
+            "ciri_min_volume_gain", "ciri_back_extent", "p_bar_reset_tolerance", "escape_clearance", "escape_max_step", "hold_brake_lead",
+            "neighbour_escape_reach", "blind_neighbour_lead_s", "blind_neighbour_lead_max",
+            "blind_neighbour_margin_deg"});
     r.number("d_u", p.d_u);
     r.number("beta_d", p.beta_d);
     r.number("cwvd_epsilon", p.cwvd_epsilon);
@@ -164,6 +166,10 @@ std::string parse_table(const toml::table& root, FlightConfig& c) {
     r.number("escape_clearance", p.escape_clearance);
     r.number("escape_max_step", p.escape_max_step);
     r.number("hold_brake_lead", p.hold_brake_lead);
+    r.number("neighbour_escape_reach", p.neighbour_escape_reach);
+    r.number("blind_neighbour_lead_s", c.blind_neighbour_lead_s);
+    r.number("blind_neighbour_lead_max", c.blind_neighbour_lead_max);
+    r.number("blind_neighbour_margin_deg", c.blind_neighbour_margin_deg);
     if (const toml::node* f = t->get("fov"); f && err.empty()) {
       if (auto s = f->value<std::string>()) {
         if (!fov_preset(*s, p.fov)) r.fail("fov", "must be lim, half, full, 2d or [fx, fz, fa] (got \"" + *s + "\")");
@@ -343,6 +349,9 @@ pipeline::PipelineConfig pipeline_config(const FlightConfig& fc, const Vec3& goa
   pc.sensor_elevation_max_deg = fc.lidar.window_max_deg;
   pc.cell_within_sensor_window = fc.lidar.cell_within_window;
   pc.local_map.early_stop_free_beams = fc.map_early_stop_free_beams;
+  pc.blind_neighbour_lead_s = fc.blind_neighbour_lead_s;
+  pc.blind_neighbour_lead_max = fc.blind_neighbour_lead_max;
+  pc.blind_neighbour_margin_deg = fc.blind_neighbour_margin_deg;
   pc.goal = goal;
   pipeline::set_robot_radius(pc, fc.cell_params.delta);
   pc.waypoint.r_s = pc.cell.r_s;  // the waypoint never leaves the sensing ball

@@ -64,6 +64,11 @@ struct FlightConfig {
   /// map.early_stop_free_beams (map::LocalMapConfig): a 20,000-point MID-360 frame inserts 2.9x
   /// faster (BM_LocalMapInsertEarlyStop), at the price of stale hits cleared later. Off by default.
   bool map_early_stop_free_beams = false;
+  /// cell.blind_neighbour_lead_s / _max (pipeline::PipelineConfig): the separation we take alone
+  /// from a neighbour whose sensor band does not hold us.
+  double blind_neighbour_lead_s = pipeline::kBlindNeighbourLeadS;
+  double blind_neighbour_lead_max = pipeline::kBlindNeighbourLeadMax;
+  double blind_neighbour_margin_deg = pipeline::kBlindNeighbourMarginDeg;
   EscConfig esc;
   pipeline::FailsafeConfig failsafe;
   Vec3 goal = Vec3(0.0, 0.0, 1.5);

@@ -70,6 +70,24 @@ TEST(FlightConfig, MountAndNeighbourModelReachThePipeline) {
   EXPECT_LE(pc.waypoint.lookahead, pc.cell.r_s);
 }
 
+TEST(FlightConfig, BlindNeighbourKeysReachThePipeline) {
+  FlightConfig c;
+  ASSERT_EQ(parse_flight_config("[cell]\nneighbour_escape_reach = 0.8\nblind_neighbour_lead_s = 0.5\n"
+                                "blind_neighbour_lead_max = 1.5\nblind_neighbour_margin_deg = 4\n",
+                                c),
+            "");
+  const irbl::pipeline::PipelineConfig pc = irbl::app::pipeline_config(c, irbl::Vec3(5.0, 0.0, 2.0));
+  EXPECT_DOUBLE_EQ(pc.cell.neighbour_escape_reach, 0.8);
+  EXPECT_DOUBLE_EQ(pc.blind_neighbour_lead_s, 0.5);
+  EXPECT_DOUBLE_EQ(pc.blind_neighbour_lead_max, 1.5);
+  EXPECT_DOUBLE_EQ(pc.blind_neighbour_margin_deg, 4.0);
+  // Defaults pass through unchanged.
+  FlightConfig d;
+  const irbl::pipeline::PipelineConfig pd = irbl::app::pipeline_config(d, irbl::Vec3::Zero());
+  EXPECT_DOUBLE_EQ(pd.blind_neighbour_lead_s, irbl::pipeline::PipelineConfig{}.blind_neighbour_lead_s);
+  EXPECT_DOUBLE_EQ(pd.cell.neighbour_escape_reach, irbl::cell::CellParams{}.neighbour_escape_reach);
+}
+
 TEST(FlightConfig, TheLidarWindowBoundsTheCell) {
   // The band the pipeline derives (cell::SensorBand::from_mount of the mount and the window),
   // against the analytic one, within the 0.25 deg sampling of from_mount.

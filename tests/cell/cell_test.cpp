@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -378,6 +379,113 @@ TEST(Cell, FailuresAreTypedWithHoldOutput) {
   EXPECT_LT((o.desired_position - good.position).norm(), 1e-15);
   // A valid step afterwards works again.
   EXPECT_EQ(cell->step(good, params, o), CellStatus::kOk);
+}
+
+// Eq. (10) says hold (c_B behind), but a neighbour that cannot see us is closer than Delta_ij,
+// so p is outside A: holding would leave the whole separation to a robot that does not know we are
+// there. p^D is B's sample nearest p instead (brute force over the samples), which the CWVD faces
+// recomputed from the raw positions accept. A neighbour that sees us yields too: the paper's hold.
+TEST(Cell, AHoldWithABlindNeighbourInsideDeltaBacksIntoB) {
+  auto cell = std::make_unique<Cell>();
+  const CellParams params = full_fov_params();
+  CellInput in = centroid_behind(Vec3(0, 0, 2));
+  const NeighbourEstimate near[] = {{in.position + Vec3(0.3, 0.05, 0.0), 0.2}};  // Delta = 0.4
+  in.neighbours = near;
+  const std::uint8_t sees_us[] = {0};
+  in.neighbour_blind = sees_us;
+  CellOutput out;
+  ASSERT_EQ(cell->step(in, params, out), CellStatus::kNeighbourTooClose);
+  EXPECT_FALSE(out.diag.retreating);
+  EXPECT_TRUE(out.diag.holding);
+  EXPECT_LT((out.desired_position - in.position).norm(), 1e-15);
+  const std::uint8_t blind[] = {1};
+  in.neighbour_blind = blind;
+  cell = std::make_unique<Cell>();
+  ASSERT_EQ(cell->step(in, params, out), CellStatus::kNeighbourTooClose);
+  ASSERT_FALSE(out.diag.advancing);
+  EXPECT_TRUE(out.diag.retreating);
+  EXPECT_FALSE(out.diag.holding);
+  double nearest = INFINITY;
+  for (const Vec3& q : cell->samples()) nearest = std::min(nearest, (q - in.position).norm());
+  EXPECT_NEAR((out.desired_position - in.position).norm(), nearest, 1e-12);
+  EXPECT_GT(nearest, 0.0);
+  EXPECT_GT((out.desired_position - near[0].position).norm(), (in.position - near[0].position).norm());
+  expect_cell_safe(*cell, in, params, out);
+  // The same hold with the neighbour beyond 2 Delta: p is in B, the hold stays at p.
+  const NeighbourEstimate far[] = {{in.position + Vec3(1.5, 0.05, 0.0), 0.2}};
+  in.neighbours = far;
+  auto fresh = std::make_unique<Cell>();
+  ASSERT_EQ(fresh->step(in, params, out), CellStatus::kOk);
+  EXPECT_FALSE(out.diag.retreating);
+  EXPECT_TRUE(out.diag.holding);
+  EXPECT_LT((out.desired_position - in.position).norm(), 1e-15);
+}
+
+// A robot on its floor (geofence z >= 1.4) with a neighbour 1.3 m above, in whose blind cone it is:
+// A's face leaves nothing of S above the floor, so B is empty. Instead of holding under the
+// neighbour, p^D is the point of
+// S ∩ C above the floor, within neighbour_escape_reach, farthest outside Delta_ij: checked against
+// a brute-force search over a 2 cm grid of the same set.
+TEST(Cell, AnEmptyCellUnderABlindNeighbourEscapesSideways) {
+  auto cell = std::make_unique<Cell>();
+  CellParams params = full_fov_params();
+  params.delta = 1.0;
+  CellInput in;
+  in.position = Vec3(0, 0, 1.5);
+  in.heading = Vec3::UnitX();
+  in.waypoint = Vec3(10, 0, 1.5);
+  irbl::geom::HalfSpace floor;
+  floor.n = Vec3(0, 0, -1);
+  floor.d = -1.4;  // z >= 1.4
+  const irbl::geom::HalfSpace fence[] = {floor};
+  in.geofence = fence;
+  const NeighbourEstimate above[] = {{in.position + Vec3(0.3, 0.0, 1.3), 1.0}};  // Delta = 2 m
+  in.neighbours = above;
+  const auto clearance = [&](const Vec3& q) { return (q - above[0].position).norm() - 2.0; };
+  CellOutput out;
+  // It sees us (no flag): it yields as well, and the empty cell holds as every failure.
+  ASSERT_EQ(cell->step(in, params, out), CellStatus::kEmptyCell);
+  EXPECT_FALSE(out.diag.neighbour_escape);
+  EXPECT_LT((out.desired_position - in.position).norm(), 1e-15);
+  // It cannot: escape.
+  const std::uint8_t blind[] = {1};
+  in.neighbour_blind = blind;
+  cell = std::make_unique<Cell>();
+  ASSERT_EQ(cell->step(in, params, out), CellStatus::kEmptyCell);
+  ASSERT_TRUE(out.diag.neighbour_escape);
+  EXPECT_FALSE(out.diag.holding);
+  const Vec3 t = out.desired_position;
+  EXPECT_GE(t.z(), 1.4 - 1e-9);
+  EXPECT_LE((t - in.position).norm(), params.neighbour_escape_reach + 1e-9);
+  EXPECT_LT(t.x(), in.position.x());  // away from the neighbour, which is ahead in x
+  double best = -INFINITY;
+  const double reach = params.neighbour_escape_reach;
+  for (double x = -reach; x <= reach; x += 0.02)
+    for (double y = -reach; y <= reach; y += 0.02)
+      for (double z = -0.1; z <= reach; z += 0.02) {
+        const Vec3 q = in.position + Vec3(x, y, z);
+        if (q.z() < 1.4 || (q - in.position).norm() > reach) continue;
+        best = std::max(best, clearance(q));
+      }
+  EXPECT_GT(clearance(t), clearance(in.position) + 0.5);
+  EXPECT_GT(clearance(t), best - 0.3);  // the cell's samples are 0.3 m apart or finer
+  EXPECT_LE(clearance(t), best + 0.03);
+
+  // Escape off: the empty cell holds at p, as every failure.
+  params.neighbour_escape_reach = 0.0;
+  auto off = std::make_unique<Cell>();
+  ASSERT_EQ(off->step(in, params, out), CellStatus::kEmptyCell);
+  EXPECT_FALSE(out.diag.neighbour_escape);
+  EXPECT_TRUE(out.diag.holding);
+  EXPECT_LT((out.desired_position - in.position).norm(), 1e-15);
+  // Flags that do not match the neighbours: invalid input.
+  const std::uint8_t two[] = {1, 0};
+  in.neighbour_blind = two;
+  EXPECT_EQ(off->step(in, params, out), CellStatus::kInvalidInput);
+  // Out of range: a typed parameter error.
+  params.neighbour_escape_reach = params.r_s + 1.0;
+  EXPECT_EQ(params.validate().field, ParamField::kNeighbourEscapeReach);
+  EXPECT_STREQ(to_string(ParamField::kNeighbourEscapeReach), "neighbour_escape_reach");
 }
 
 TEST(Cell, TooManyNeighboursKeepsTheNearest) {

@@ -100,6 +100,31 @@ TEST(SensorBand, FromMountMatchesTheAnalyticBands) {
   expect_band(SensorBand::from_mount(pitch(-20.0), -7.0, 52.0), -7.0 + 20.0, 52.0 - 20.0);
 }
 
+// Which neighbours see us (the pipeline's blind-neighbour lead): elevation of `to` from `from`
+// against the band, on the analytic tan(e) = dz / horizontal distance.
+TEST(SensorBand, SeesExactlyTheElevationsInsideTheBand) {
+  const SensorBand upright{-7.0, 52.0};
+  const Vec3 from(1, 2, 3);
+  auto at = [&](double elevation_deg, double range) {
+    const double e = elevation_deg * M_PI / 180.0;
+    return Vec3(from + range * Vec3(std::cos(e) * std::cos(0.4), std::cos(e) * std::sin(0.4), std::sin(e)));
+  };
+  EXPECT_TRUE(upright.sees(from, at(0.0, 5.0)));
+  EXPECT_TRUE(upright.sees(from, at(-6.9, 5.0)));
+  EXPECT_FALSE(upright.sees(from, at(-7.1, 5.0)));
+  EXPECT_TRUE(upright.sees(from, at(51.9, 2.0)));
+  EXPECT_FALSE(upright.sees(from, at(52.1, 2.0)));
+  // A robot 1.5 m below and 3 m away (elevation -26.6 deg) is unseen; 15 m away (-5.7 deg) is seen.
+  EXPECT_FALSE(upright.sees(from, from + Vec3(3.0, 0.0, -1.5)));
+  EXPECT_TRUE(upright.sees(from, from + Vec3(15.0, 0.0, -1.5)));
+  // Straight above or below: outside; the same point: seen (no direction).
+  EXPECT_FALSE(upright.sees(from, from + Vec3(0, 0, 1)));
+  EXPECT_FALSE(upright.sees(from, from - Vec3(0, 0, 1)));
+  EXPECT_TRUE(upright.sees(from, from));
+  // No band: everything.
+  EXPECT_TRUE(SensorBand{}.sees(from, from - Vec3(0, 0, 1)));
+}
+
 TEST(SensorBand, EmptyOrBadWindowsAreInvalid) {
   // A -7..10 deg window pitched 20 deg would need [13, -10]: nothing is seen at every azimuth (the
   // zenith and the nadir are at +-70 deg in the sensor frame, outside the window too).

@@ -158,6 +158,53 @@ TEST(RobotPipeline, TrackedNeighbourRadiusCarriesItsUncertainty) {
   EXPECT_DOUBLE_EQ(radius_after(0.0, 40), defaults.neighbour_radius);
 }
 
+// A neighbour whose sensor band cannot hold us (we are 1.5 m below it, 2 m away: -34 deg from it,
+// below the MID-360's -7 by more than blind_neighbour_margin_deg) does not keep its half of the separation, so its radius grows by
+// blind_neighbour_lead_s x its speed (capped); one at our height sees us and keeps the bare radius.
+TEST(RobotPipeline, ANeighbourThatCannotSeeUsGrowsByItsLead) {
+  const auto radius = [](double lead_s, double lead_max, double dz) {
+    PipelineConfig cfg;
+    cfg.goal = Vec3(10.0, 0.0, 1.5);
+    cfg.cell.sample_spacing = 0.35;
+    cfg.blind_neighbour_lead_s = lead_s;
+    cfg.blind_neighbour_lead_max = lead_max;
+    cfg.global_map.origin = Vec3(-30.0, -30.0, -1.0);
+    auto pipe = std::make_unique<RobotPipeline>(cfg, SensorMount{});
+    EXPECT_EQ(pipe->configure_error(), nullptr);
+    auto scan = std::make_unique<irbl::StaticVector<irbl::estimation::ScanPoint, irbl::cap::kMaxScanPoints>>();
+    PoseEstimate pose;
+    pose.p = Vec3(0.0, 0.0, 1.5);
+    const Vec3 start(2.0, -2.0, 1.5 + dz);
+    const Vec3 velocity(0.0, 1.0, 0.0);
+    for (int s = 0; s < 40; ++s) {
+      const std::int64_t now = static_cast<std::int64_t>(s) * 100'000'000;
+      pose.stamp_ns = now;
+      marker_scan(start + velocity * (0.1 * s), 0.2, pose.p, now, *scan);
+      (void)pipe->step_map(now, scan->span(), pose);
+      (void)pipe->step_cell(now, pose);
+    }
+    EXPECT_EQ(pipe->last_neighbours().size(), 1u);
+    return pipe->last_neighbours().empty() ? -1.0 : pipe->last_neighbours()[0].radius;
+  };
+  const double bare = radius(0.0, 2.0, 1.5);
+  EXPECT_NEAR(radius(1.0, 2.0, 1.5) - bare, 1.0, 0.1);   // the track's speed, ~1 m/s
+  EXPECT_NEAR(radius(2.0, 2.0, 1.5) - bare, 2.0, 0.2);
+  EXPECT_DOUBLE_EQ(radius(2.0, 0.5, 1.5) - bare, 0.5);   // capped
+  EXPECT_DOUBLE_EQ(radius(1.0, 2.0, 0.0), radius(0.0, 2.0, 0.0));  // it sees us: no lead
+  // 0.35 m above, ~2.2 m away: we are ~9 deg below it, outside its -7 deg but inside the 10 deg
+  // margin that a track's height error needs: counted as seeing us.
+  EXPECT_DOUBLE_EQ(radius(1.0, 2.0, 0.35), radius(0.0, 2.0, 0.35));
+  PipelineConfig bad;
+  bad.blind_neighbour_lead_s = -1.0;
+  EXPECT_NE(std::make_unique<RobotPipeline>(bad, SensorMount{})->configure_error(), nullptr);
+  bad.blind_neighbour_lead_s = 1.0;
+  bad.blind_neighbour_lead_max = std::nan("");
+  EXPECT_NE(std::make_unique<RobotPipeline>(bad, SensorMount{})->configure_error(), nullptr);
+  bad.blind_neighbour_lead_max = 2.0;
+  bad.blind_neighbour_margin_deg = -1.0;
+  EXPECT_NE(std::make_unique<RobotPipeline>(bad, SensorMount{})->configure_error(), nullptr);
+}
+
 TEST(RobotPipeline, BadNeighbourMarginIsAConfigError) {
   PipelineConfig cfg;
   cfg.neighbour_sigma_margin = -1.0;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "irbl/cell/ball_centroid.hpp"
 #include "irbl/cell/beta_rule.hpp"
@@ -25,6 +26,7 @@ bool finite_input(const CellInput& in) {
   for (const NeighbourEstimate& nb : in.neighbours) {
     if (!nb.position.allFinite() || !std::isfinite(nb.radius) || nb.radius < 0.0) return false;
   }
+  if (!in.neighbour_blind.empty() && in.neighbour_blind.size() != in.neighbours.size()) return false;
   for (const geom::HalfSpace& g : in.geofence) {
     if (!g.n.allFinite() || !std::isfinite(g.d) || std::abs(g.n.norm() - 1.0) > 1e-6) return false;
   }
@@ -123,6 +125,51 @@ CellStatus Cell::fail_in_obstacle(const CellInput& in, const CellParams& params,
   return CellStatus::kSeedInObstacle;
 }
 
+CellStatus Cell::fail_empty(const CellInput& in, const CellParams& params, CellOutput& out) {
+  (void)fail(CellStatus::kEmptyCell, in, out);
+  const std::size_t n_cwvd = out.diag.cwvd_faces;  // region_: A's faces first, then geofence and C
+  // Between robots that see each other the paper's hold stands: each yields its half (eqs. 1-3),
+  // and a crowd that jumps out of its cells at once runs into itself (RBL, Table 2, delta 1).
+  if (n_cwvd == 0 || !blind_present_ || !(params.neighbour_escape_reach > 0.0)) return CellStatus::kEmptyCell;
+  const Vec3 p = in.position;
+  // Clearance of q from the neighbours: how far outside the nearest one's Delta_ij it is.
+  const auto clearance = [&](const Vec3& q) {
+    double c = std::numeric_limits<double>::infinity();
+    for (const NeighbourEstimate& nb : in.neighbours) {
+      c = std::min(c, (q - nb.position).norm() - (params.delta + nb.radius));
+    }
+    return c;
+  };
+  escape_region_.center = region_.center;
+  escape_region_.radius = std::min(region_.radius, params.neighbour_escape_reach);
+  escape_region_.planar = region_.planar;
+  escape_region_.faces.clear();
+  for (std::size_t i = n_cwvd; i < region_.faces.size(); ++i) (void)escape_region_.faces.push_back(region_.faces[i]);
+  if (samples_.build(escape_region_, params.sample_spacing, params.min_samples) != SampleStatus::kOk) {
+    return CellStatus::kEmptyCell;
+  }
+  const std::span<const Vec3> q = samples_.points();
+  double best_c = clearance(p);
+  double best_d2 = 0.0;
+  Vec3 best = p;
+  for (const Vec3& s : q) {
+    const double c = clearance(s);
+    const double d2 = (s - p).squaredNorm();
+    if (c > best_c + 1e-9 || (c > best_c - 1e-9 && d2 < best_d2)) {
+      best_c = c;
+      best_d2 = d2;
+      best = s;
+    }
+  }
+  if (best_d2 == 0.0) return CellStatus::kEmptyCell;  // nothing better than p: hold
+  out.desired_position = best;
+  if (region_.planar) out.desired_position.z() = p.z();
+  out.diag.neighbour_escape = true;
+  out.diag.holding = false;
+  hold_valid_ = false;
+  return CellStatus::kEmptyCell;
+}
+
 CellStatus Cell::build_region(const CellInput& in, const CellParams& params, CellOutput& out) {
   region_.center = in.position;
   region_.radius = params.r_s;
@@ -147,13 +194,18 @@ CellStatus Cell::build_region(const CellInput& in, const CellParams& params, Cel
   }
   if (in.neighbours.size() > cap::kMaxNeighbours) note(out.diag.status, CellStatus::kNeighboursTruncated);
 
+  blind_inside_delta_ = false;
+  blind_present_ = false;
   for (std::size_t k = 0; k < n_chosen; ++k) {
     const NeighbourEstimate& nb = in.neighbours[chosen[k]];
+    const bool blind = !in.neighbour_blind.empty() && in.neighbour_blind[chosen[k]] != 0;
     geom::HalfSpace h;
     const CwvdStatus s = cwvd_halfspace(in.position, params.delta, nb.position, nb.radius, params.cwvd_epsilon, &h);
     if (s == CwvdStatus::kCoincident) return CellStatus::kNeighbourCoincident;
     if (s == CwvdStatus::kInvalidInput) return CellStatus::kInvalidInput;
     if (s == CwvdStatus::kInsideDelta) note(out.diag.status, CellStatus::kNeighbourTooClose);
+    blind_present_ = blind_present_ || blind;
+    blind_inside_delta_ = blind_inside_delta_ || (blind && s == CwvdStatus::kInsideDelta);
     (void)region_.faces.push_back(h);  // capacity: kMaxNeighbours CWVD + kMaxPolytopeFaces C faces
   }
   out.diag.cwvd_faces = static_cast<std::uint32_t>(n_chosen);
@@ -277,7 +329,7 @@ CellStatus Cell::step(const CellInput& in, const CellParams& params, CellOutput&
     case SampleStatus::kOk:
       break;
     case SampleStatus::kEmpty:
-      return fail(CellStatus::kEmptyCell, in, out);
+      return fail_empty(in, params, out);
     case SampleStatus::kInvalidInput:
       return fail(CellStatus::kInvalidInput, in, out);
   }
@@ -346,6 +398,24 @@ CellStatus Cell::step(const CellInput& in, const CellParams& params, CellOutput&
   if (hd.advance) {
     out.desired_position = hd.desired_position;
     hold_valid_ = false;
+  } else if (blind_inside_delta_ && !region_.within_faces(p, 1e-9)) {
+    // eq. (10)'s hold, but a neighbour that cannot see us is closer than Delta_ij, so A cuts p off.
+    // Holding would leave the whole separation to a robot that does not know we are there; back
+    // into B instead, to its sample nearest p, while turning as eq. (10) asks. Not in the paper:
+    // its robots always see each other.
+    std::size_t best = 0;
+    double best_d2 = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      const double d2 = (q[i] - p).squaredNorm();
+      if (d2 < best_d2) {
+        best_d2 = d2;
+        best = i;
+      }
+    }
+    out.desired_position = q[best];
+    if (planar) out.desired_position.z() = p.z();
+    hold_valid_ = false;
+    out.diag.retreating = true;
   } else {
     // eq. (10)'s "otherwise": hold (latched) and turn. A latch outside a face of B (cut off since)
     // restarts at p, which C always holds (A too, unless a neighbour is closer than Delta_ij). The

@@ -17,6 +17,15 @@ bool SensorBand::valid() const {
          elevation_max_deg <= 90.0 && elevation_min_deg < elevation_max_deg;
 }
 
+bool SensorBand::sees(const Vec3& from, const Vec3& to) const {
+  if (unlimited()) return true;
+  const Vec3 r = to - from;
+  const double horizontal = r.head<2>().norm();
+  if (horizontal == 0.0 && r.z() == 0.0) return true;
+  const double elevation_deg = std::atan2(r.z(), horizontal) * (180.0 / std::numbers::pi);
+  return elevation_deg >= elevation_min_deg && elevation_deg <= elevation_max_deg;
+}
+
 SensorBand SensorBand::from_mount(const Eigen::Quaterniond& mount, double v_min_deg, double v_max_deg) {
   SensorBand out{0.0, 0.0};
   if (!mount.coeffs().allFinite() || !std::isfinite(v_min_deg) || !std::isfinite(v_max_deg) || v_min_deg >= v_max_deg) {

@@ -59,6 +59,16 @@ RobotPipeline::RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount
     cfg_.cell.sensor_band =
         cell::SensorBand::from_mount(mount.q, cfg_.sensor_elevation_min_deg, cfg_.sensor_elevation_max_deg);
   }
+  {
+    // What a neighbour with our sensor and mount sees all round, widened by the margin (whether
+    // our own cell keeps to the window or not: it is about the neighbour's sensor).
+    const cell::SensorBand b =
+        cell::SensorBand::from_mount(mount.q, cfg_.sensor_elevation_min_deg, cfg_.sensor_elevation_max_deg);
+    const double m = std::max(0.0, cfg_.blind_neighbour_margin_deg);
+    blind_test_band_ = b.valid() ? cell::SensorBand{std::max(-90.0, b.elevation_min_deg - m),
+                                                    std::min(90.0, b.elevation_max_deg + m)}
+                                 : cell::SensorBand{};
+  }
   if (cfg_.cell_within_sensor_window && !cfg_.cell.sensor_band.valid()) {
     config_error_ = "sensor window sees no elevation at every azimuth (cell_within_sensor_window)";
   } else if (!cfg_.cell.validate().ok()) {
@@ -80,7 +90,10 @@ RobotPipeline::RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount
   } else if (attitude_.configure(cfg_.attitude_filter) != estimation::EstimatorStatus::kOk) {
     config_error_ = "attitude filter parameters invalid";
   } else if (!(cfg_.neighbour_sigma_margin >= 0.0 && cfg_.neighbour_sigma_margin <= 10.0) ||
-             !(cfg_.neighbour_margin_max >= 0.0 && cfg_.neighbour_margin_max <= 2.0)) {
+             !(cfg_.neighbour_margin_max >= 0.0 && cfg_.neighbour_margin_max <= 2.0) ||
+             !(cfg_.blind_neighbour_lead_s >= 0.0 && cfg_.blind_neighbour_lead_s <= 10.0) ||
+             !(cfg_.blind_neighbour_lead_max >= 0.0 && cfg_.blind_neighbour_lead_max <= 10.0) ||
+             !(cfg_.blind_neighbour_margin_deg >= 0.0 && cfg_.blind_neighbour_margin_deg <= 90.0)) {
     config_error_ = "neighbour margin invalid";
   } else if (!(cfg_.sensor_elevation_min_deg >= -90.0 && cfg_.sensor_elevation_min_deg < cfg_.sensor_elevation_max_deg &&
                cfg_.sensor_elevation_max_deg <= 90.0) ||
@@ -199,6 +212,7 @@ cell::CellStatus RobotPipeline::step_cell(std::int64_t now_ns, const PoseEstimat
 
   // Neighbour estimates at this time (tracks extrapolated with their constant-velocity model).
   cell_neighbours_.clear();
+  cell_neighbour_blind_.clear();  // empty with external neighbours: all see each other
   if (cfg_.external_neighbours) {
     for (const cell::NeighbourEstimate& e : external) (void)cell_neighbours_.push_back(e);
   } else {
@@ -206,8 +220,14 @@ cell::CellStatus RobotPipeline::step_cell(std::int64_t now_ns, const PoseEstimat
     const double dt = seconds(now_ns - ns.stamp_ns);
     for (const estimation::NeighbourEstimate& e : ns.tracks) {
       const double margin = std::min(cfg_.neighbour_margin_max, cfg_.neighbour_sigma_margin * e.position_sigma);
+      const Vec3 pj = e.position + e.velocity * dt;
+      // The neighbour carries the same sensor as we do (one team): it sees us iff our band would.
+      const bool blind = !blind_test_band_.sees(pj, pose.p);
+      const double lead =
+          blind ? std::min(cfg_.blind_neighbour_lead_max, cfg_.blind_neighbour_lead_s * e.velocity.norm()) : 0.0;
       (void)cell_neighbours_.push_back(
-          cell::NeighbourEstimate{e.position + e.velocity * dt, cfg_.neighbour_radius + std::max(0.0, margin)});
+          cell::NeighbourEstimate{pj, cfg_.neighbour_radius + std::max(0.0, margin) + lead});
+      (void)cell_neighbour_blind_.push_back(blind ? std::uint8_t{1} : std::uint8_t{0});
     }
   }
 
@@ -232,6 +252,7 @@ cell::CellStatus RobotPipeline::step_cell(std::int64_t now_ns, const PoseEstimat
   in.heading = Vec3(std::cos(yaw), std::sin(yaw), 0.0);
   in.velocity = pose.v;
   in.neighbours = cell_neighbours_.span();
+  in.neighbour_blind = cell_neighbour_blind_.span();
   in.obstacle_points = obstacles_.read().points.span();
   in.waypoint = wp;
   in.geofence = geofence_.span();

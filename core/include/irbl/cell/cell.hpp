@@ -51,6 +51,11 @@ struct CellInput {
   Vec3 heading = Vec3::UnitX();  ///< h: heading (normalised here; must be non-zero)
   std::optional<Vec3> velocity;  ///< optional; only checked for finiteness (the rules do not use it)
   std::span<const NeighbourEstimate> neighbours;
+  /// Parallel to `neighbours` (or empty: every neighbour sees us): non-zero = that neighbour cannot
+  /// see us (we are outside its sensor band), so it does not keep its half of the separation. Only
+  /// then does a hold back out of its Delta_ij, or an empty cell escape (CellParams::
+  /// neighbour_escape_reach); between robots that see each other both yield, as eqs. (1-3) assume.
+  std::span<const std::uint8_t> neighbour_blind;
   std::span<const Vec3> obstacle_points;  ///< robots removed, at most cap::kMaxObstaclePoints
   std::span<const geom::HalfSpace> geofence;  ///< extra faces B must respect (floor, ceiling); a face the
                                              ///< robot is already outside is moved to pass through p
@@ -95,7 +100,13 @@ struct CellDiagnostics {
   bool p_bar_reset = false;       ///< eq. (7)'s reset fired this step
   bool seed_b_clipped = false;    ///< CIRI pulled the second seed back
   bool escaping = false;          ///< kSeedInObstacle: p^D is the escape target (obstacle_escape.hpp)
+  /// kEmptyCell with a neighbour that cannot see us: p^D is CellParams::neighbour_escape_reach's
+  /// escape point.
+  bool neighbour_escape = false;
   bool holding = false;           ///< p^D is the latched hold point (failure or eq. 10's "otherwise")
+  /// eq. (10) said hold, but a neighbour that cannot see us is closer than Delta_ij (p outside A):
+  /// p^D is the sample of B nearest p instead, so the robot backs out whatever its heading.
+  bool retreating = false;
 };
 
 struct CellOutput {
@@ -133,6 +144,7 @@ class Cell {
  private:
   CellStatus fail(CellStatus s, const CellInput& in, CellOutput& out);
   CellStatus fail_in_obstacle(const CellInput& in, const CellParams& params, CellOutput& out);
+  CellStatus fail_empty(const CellInput& in, const CellParams& params, CellOutput& out);
   Vec3 hold_at(const Vec3& p);
   CellStatus build_region(const CellInput& in, const CellParams& params, CellOutput& out);
   CellStatus build_obstacle_set(const CellInput& in, const CellParams& params, CellOutput& out);
@@ -146,8 +158,11 @@ class Cell {
   Vec3 last_heading_ = Vec3::UnitX();
   Vec3 hold_point_ = Vec3::Zero();
   bool hold_valid_ = false;
+  bool blind_inside_delta_ = false;  // build_region: a neighbour that cannot see us is within Delta_ij
+  bool blind_present_ = false;       // build_region: one of the neighbours used cannot see us
 
   CellRegion region_;
+  CellRegion escape_region_;  // B without A, for fail_empty()
   CellSamples samples_;
   SampleDistances dist_;     // to p_bar
   SampleDistances dist_wp_;  // to wp (c_bar_B of eq. 7's reset)

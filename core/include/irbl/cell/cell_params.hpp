@@ -54,6 +54,7 @@ enum class ParamField : std::uint8_t {
   kEscapeClearance,
   kEscapeMaxStep,
   kHoldBrakeLead,
+  kNeighbourEscapeReach,
   kSensorBand,
 };
 
@@ -127,6 +128,12 @@ struct CellParams {
   /// delta of a trunk, and in the Table 2 crossing (full, delta 1) a robot at 1 m/s ran 0.45 m on
   /// to 2.2 cm inside 2 delta of another; with 0.3 s both stay clear. 0: hold at p.
   double hold_brake_lead = 0.3;
+  /// B empty with a neighbour that cannot see us (CellInput::neighbour_blind; A's half-spaces leave
+  /// nothing of S ∩ C inside the geofence, e.g. a neighbour above a robot at its floor, in whose
+  /// blind cone the robot is): instead of holding, p^D is the point of
+  /// S ∩ C within this reach of p that is farthest outside every neighbour's Delta_ij (ties: the
+  /// nearest to p). 0 turns it off (hold).
+  double neighbour_escape_reach = 1.5;
 
   [[nodiscard]] double dt() const { return 1.0 / cell_rate_hz; }
   [[nodiscard]] bool planar() const { return mode == CellMode::kRbl2D || fov.planar(); }

@@ -29,6 +29,9 @@ struct SensorBand {
   [[nodiscard]] bool unlimited() const { return !(elevation_min_deg > -90.0) && !(elevation_max_deg < 90.0); }
   /// Finite, inside [-90, 90], and min < max.
   [[nodiscard]] bool valid() const;
+  /// Whether a robot at `from` with this band sees `to`: its elevation from `from` is inside the
+  /// band (closed). An unlimited band sees everything, and so does a robot at `to` itself.
+  [[nodiscard]] bool sees(const Vec3& from, const Vec3& to) const;
 
   /// The band covered at every azimuth by a 360-degree sensor whose window is [v_min_deg, v_max_deg]
   /// in its own frame, mounted with rotation `mount` (sensor to body) on a level body. Sampled on a

@@ -9,7 +9,7 @@
 // Scan insertion follows OctoMap's insertPointCloud: for each return, the voxels of the beam from
 // the sensor (3D DDA) are misses and the end voxel is a hit; beams longer than max_range are cut
 // there and give no hit. Within one scan each voxel is updated at most once and a hit wins over
-// a miss (a per-voxel scan stamp does the dedup without any set). Returns inside a known
+// a miss (a per-scan bit per voxel does the dedup). Returns inside a known
 // neighbour robot are not hits, but their beam still clears free space up to the return.
 // Free space is cleared only within free_range of the sensor (OctoMap clears the whole beam): the
 // beam walk is most of the map's cost, and beyond the cell's ball free evidence only lowers the
@@ -17,8 +17,8 @@
 //
 // Each 4^3 block of storage keeps a 64-bit mask of its occupied voxels, so queries visit only
 // occupied voxels (and skip empty space a block at a time).
-// The object is large (2 bytes per voxel: 4.8 MB at the default 200 x 200 x 60): create it once at
-// init (std::make_unique, static storage or an InitArena) and never copy it.
+// The object is large (1 byte per voxel plus two per-scan bit sets: 3 MB at the default
+// 200 x 200 x 60): create it once at init (std::make_unique, static storage or an InitArena) and never copy it.
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -47,7 +47,7 @@ struct LocalMapConfig {
   /// the sensor the beams of one frame overlap, so most of every walk is skipped; a voxel that only
   /// this beam would have reached past such a stop is not cleared this frame (a nearby beam of a
   /// later frame clears it), so a stale hit can stay occupied longer. Measured (bench_map): a
-  /// 20,000-point forest frame (the MID-360 at 10 Hz) inserts in 5.6 ms instead of 16.3 ms, with
+  /// 20,000-point forest frame (the MID-360 at 10 Hz) inserts in 4.5 ms instead of 13.6 ms, with
   /// 359k instead of 576k voxel updates; in the simulator's 4,000-point frames the beams overlap
   /// less and a forest run gained 4 %. false (default): every beam is walked whole (OctoMap's
   /// semantics).
@@ -118,12 +118,13 @@ class LocalMap {
 
   /// Forgets everything (all voxels unknown). The window does not move.
   void clear() {
-    std::fill(cells_.begin(), cells_.end(), VoxelCell{kUnknownLogOdds, 0});
+    std::fill(values_.begin(), values_.end(), kUnknownLogOdds);
+    std::fill(touched_.begin(), touched_.end(), std::uint64_t{0});
+    std::fill(missed_.begin(), missed_.end(), std::uint64_t{0});
     std::fill(block_mask_.begin(), block_mask_.end(), std::uint64_t{0});
     std::fill(row_mask_.begin(), row_mask_.end(), std::uint64_t{0});
     std::fill(changed_.begin(), changed_.end(), ~std::uint64_t{0});  // every block may have changed
     occupied_total_ = 0;
-    scan_id_ = 0;
   }
 
   /// Forgets one voxel (unknown again); no-op outside the window.
@@ -195,8 +196,7 @@ class LocalMap {
       VoxelKey k{};
       if (!key_of(p, inv_res_, &k) || !in_window(k)) continue;
       const std::size_t idx = index_of(k);
-      if (updated_this_scan(cells_[idx].stamp)) continue;
-      cells_[idx].stamp = scan_id_;  // hit stamp: the scan's even id
+      if (test_and_set(touched_, idx)) continue;
       apply(idx, lo_.hit);
       ++st.hits;
       ++st.voxel_updates;
@@ -261,7 +261,7 @@ class LocalMap {
 
   /// Raw log-odds of voxel k (kUnknownLogOdds outside the window or never observed).
   [[nodiscard]] std::int8_t log_odds(const VoxelKey& k) const {
-    return in_window(k) ? cells_[index_of(k)].value : kUnknownLogOdds;
+    return in_window(k) ? values_[index_of(k)] : kUnknownLogOdds;
   }
   [[nodiscard]] VoxelState state(const VoxelKey& k) const { return state_of(log_odds(k)); }
   [[nodiscard]] bool is_occupied(const VoxelKey& k) const { return state(k) == VoxelState::kOccupied; }
@@ -300,7 +300,7 @@ class LocalMap {
   [[nodiscard]] std::size_t index_of(const VoxelKey& k) const {
     return slot(k.x, NX) + NX * (slot(k.y, NY) + NY * slot(k.z, NZ));
   }
-  [[nodiscard]] std::int8_t value_at_index(std::size_t idx) const { return cells_[idx].value; }
+  [[nodiscard]] std::int8_t value_at_index(std::size_t idx) const { return values_[idx]; }
   [[nodiscard]] static constexpr std::size_t dim(int axis) { return axis == 0 ? NX : (axis == 1 ? NY : NZ); }
 
  private:
@@ -357,22 +357,30 @@ class LocalMap {
     return {ReturnKind::kHit, p};
   }
 
-  // Stamps: a scan's hits get its even id, its misses id + 1 (the early-stopping beam stops only at
-  // a miss: a hit voxel of another beam does not mean the way to the sensor was cleared).
+  // Per-scan bit sets: touched_ = updated by this scan (hit or miss), missed_ = cleared by a beam
+  // of this scan (kept only for the early-stopping walk, which stops only at a miss: a hit voxel of
+  // another beam does not mean the way to the sensor was cleared).
   void next_scan_id() {
-    if (scan_id_ >= 252) {
-      for (VoxelCell& c : cells_) c.stamp = 0;
-      scan_id_ = 0;
-    }
-    scan_id_ = static_cast<std::uint8_t>(scan_id_ + 2);
+    std::fill(touched_.begin(), touched_.end(), std::uint64_t{0});
+    if (config_.early_stop_free_beams) std::fill(missed_.begin(), missed_.end(), std::uint64_t{0});
   }
-  [[nodiscard]] bool updated_this_scan(std::uint8_t stamp) const { return (stamp | 1u) == (scan_id_ | 1u); }
+  /// Sets bit idx of `bits` and says whether it was set already.
+  static bool test_and_set(std::array<std::uint64_t, (kVoxels + 63) / 64>& bits, std::size_t idx) {
+    std::uint64_t& w = bits[idx >> 6];
+    const std::uint64_t b = std::uint64_t{1} << (idx & 63);
+    const bool was = (w & b) != 0;
+    w |= b;
+    return was;
+  }
+  static bool is_set(const std::array<std::uint64_t, (kVoxels + 63) / 64>& bits, std::size_t idx) {
+    return (bits[idx >> 6] & (std::uint64_t{1} << (idx & 63))) != 0;
+  }
 
   void apply(std::size_t idx, std::int8_t delta) {
-    const std::int8_t old = cells_[idx].value;
+    const std::int8_t old = values_[idx];
     const int base = old == kUnknownLogOdds ? 0 : static_cast<int>(old);
     const int nv = std::clamp(base + static_cast<int>(delta), static_cast<int>(lo_.min), static_cast<int>(lo_.max));
-    cells_[idx].value = static_cast<std::int8_t>(nv);
+    values_[idx] = static_cast<std::int8_t>(nv);
     const bool was = old != kUnknownLogOdds && old > lo_.occupied_threshold;
     const bool now = nv > static_cast<int>(lo_.occupied_threshold);
     if (old == kUnknownLogOdds || was != now) mark_changed(idx);
@@ -386,18 +394,33 @@ class LocalMap {
     }
   }
 
+  /// apply()'s bookkeeping for a voxel whose value went from `old` to `nv` and whose class changed.
+  void class_changed(std::size_t idx, std::int8_t old, int nv) {
+    mark_changed(idx);
+    const bool was = old != kUnknownLogOdds && old > lo_.occupied_threshold;
+    const bool now = nv > static_cast<int>(lo_.occupied_threshold);
+    if (was != now) {
+      toggle_occupied(idx);
+      if (now) {
+        ++occupied_total_;
+      } else {
+        --occupied_total_;
+      }
+    }
+  }
+
   void forget(std::size_t idx) {
-    const std::int8_t old = cells_[idx].value;
+    const std::int8_t old = values_[idx];
     if (old != kUnknownLogOdds) mark_changed(idx);
     if (old != kUnknownLogOdds && old > lo_.occupied_threshold) {
       toggle_occupied(idx);
       --occupied_total_;
     }
-    cells_[idx].value = kUnknownLogOdds;
+    values_[idx] = kUnknownLogOdds;
   }
 
   /// One DDA step of a beam walk on one axis of the ring storage: slot s moves by st, wrapping at n,
-  /// and the storage index by st * stride (the axis' stride in cells_).
+  /// and the storage index by st * stride (the axis' stride in values_).
   static void ring_step(std::int32_t& s, std::ptrdiff_t& idx, std::int32_t st, std::int32_t n, std::ptrdiff_t stride) {
     s += st;
     idx += st * stride;
@@ -440,15 +463,24 @@ class LocalMap {
                    kNZ = static_cast<std::int32_t>(NZ);
     auto idx = static_cast<std::ptrdiff_t>(index_of(k0));
     std::uint32_t updates = 0;
-    const std::uint8_t id = static_cast<std::uint8_t>(scan_id_ | 1u);  // miss stamp
+    // A miss only lowers a value (quantize() makes lo_.miss negative), so only the lower clamp acts.
+    const int miss = lo_.miss;
+    const int lo_min = lo_.min;
+    const int thr = lo_.occupied_threshold;
     for (;;) {
       const double tmin = std::min(tx, std::min(ty, tz));
       if (tmin == kInf) break;  // no step left: the current voxel is the end voxel, not a miss
       const auto uidx = static_cast<std::size_t>(idx);
-      if ((cells_[uidx].stamp | 1u) != id) {
-        cells_[uidx].stamp = id;
-        apply(uidx, lo_.miss);
+      // Branch-free on the stamp: the voxel loads miss the cache, and a branch on them that
+      // mispredicts serialises the misses; with a select the walk runs ahead of them. Only a class
+      // change (first observation, occupied -> free) takes the bookkeeping branch.
+      if (!test_and_set(touched_, uidx)) {
+        const std::int8_t old = values_[uidx];
+        const int base = old == kUnknownLogOdds ? 0 : static_cast<int>(old);
+        const int nv = std::max(base + miss, lo_min);
+        values_[uidx] = static_cast<std::int8_t>(nv);
         ++updates;
+        if (old == kUnknownLogOdds || (old > thr) != (nv > thr)) class_changed(uidx, old, nv);
       }
       if (tx == tmin) {
         if (wx-- == 0) break;  // the next voxel is outside the window
@@ -509,16 +541,13 @@ class LocalMap {
                    kNZ = static_cast<std::int32_t>(NZ);
     auto idx = static_cast<std::ptrdiff_t>(index_of(k0));
     std::uint32_t updates = 0;
-    const std::uint8_t miss_id = static_cast<std::uint8_t>(scan_id_ | 1u);
-    const std::uint8_t hit_id = scan_id_;
     bool first = true;
     for (;;) {
       const auto uidx = static_cast<std::size_t>(idx);
       if (!(first && skip_first)) {
-        const std::uint8_t st = cells_[uidx].stamp;
-        if (st == miss_id) break;  // an earlier beam cleared this voxel and, near enough, the rest
-        if (st != hit_id) {
-          cells_[uidx].stamp = miss_id;
+        if (is_set(missed_, uidx)) break;  // an earlier beam cleared this voxel and, near enough, the rest
+        if (!test_and_set(touched_, uidx)) {  // a hit of this scan is neither cleared nor a stop
+          (void)test_and_set(missed_, uidx);
           apply(uidx, lo_.miss);
           ++updates;
         }
@@ -541,7 +570,7 @@ class LocalMap {
   }
 
   void clear_all_values() {
-    for (VoxelCell& c : cells_) c.value = kUnknownLogOdds;
+    std::fill(values_.begin(), values_.end(), kUnknownLogOdds);
     std::fill(block_mask_.begin(), block_mask_.end(), std::uint64_t{0});
     std::fill(row_mask_.begin(), row_mask_.end(), std::uint64_t{0});
     std::fill(changed_.begin(), changed_.end(), ~std::uint64_t{0});
@@ -771,16 +800,13 @@ class LocalMap {
   bool ok_ = false;
   bool min_key_set_ = false;
   std::array<std::int32_t, 3> min_{};
-  std::uint8_t scan_id_ = 0;
   std::size_t occupied_total_ = 0;
-  /// Log-odds and the id of the last scan that updated the voxel, side by side: a beam step
-  /// reads both, so one cache line instead of two (the free-beam walk is memory bound: about 40 %
-  /// of the forest simulation's CPU).
-  struct VoxelCell {
-    std::int8_t value;
-    std::uint8_t stamp;
-  };
-  std::array<VoxelCell, kVoxels> cells_;
+  /// Log-odds per voxel (1 byte: the free-beam walk is memory bound, about 40 % of the forest
+  /// simulation's CPU), and the scan's bit sets (300 KB each), which a beam step that revisits a
+  /// voxel reads instead of the 2.4 MB value array.
+  std::array<std::int8_t, kVoxels> values_;
+  std::array<std::uint64_t, (kVoxels + 63) / 64> touched_;
+  std::array<std::uint64_t, (kVoxels + 63) / 64> missed_;
   std::array<std::uint64_t, kBX * kBY * kBZ> block_mask_;
   std::array<std::uint64_t, kRowWords * kBY * kBZ> row_mask_;
   std::array<std::uint64_t, (kBX * kBY * kBZ + 63) / 64> changed_;  ///< see take_changed_blocks()

@@ -78,6 +78,11 @@ inline map::WaypointConfig default_waypoint() {
   return w;
 }
 
+/// Defaults of PipelineConfig's blind-neighbour model (named: the flight config starts from them).
+inline constexpr double kBlindNeighbourLeadS = 1.0;
+inline constexpr double kBlindNeighbourLeadMax = 2.0;
+inline constexpr double kBlindNeighbourMarginDeg = 10.0;
+
 struct PipelineConfig {
   cell::CellParams cell;
   control::MpcConfig mpc;
@@ -102,6 +107,19 @@ struct PipelineConfig {
   double neighbour_sigma_margin = 2.0;
   double neighbour_margin_max = 0.2;         ///< m, cap of that inflation (a fresh track's sigma is large)
   double neighbour_exclusion_margin = 0.15;  ///< returns this close to a neighbour are not obstacles
+  /// A neighbour that cannot see us (we are outside its sensor band: cell.sensor_band, the same on
+  /// every robot of the team) does not keep its half of the separation (eqs. 1-3 assume it does), so
+  /// we take it all: its radius grows by this lead times its speed, capped at
+  /// blind_neighbour_lead_max, and the cell backs out of a hold or an empty cell with it
+  /// (CellInput::neighbour_blind). Measured (Table 2, full FoV, delta 1, seeds 1-10): robot contact
+  /// (d_min < 2 delta) in 5 runs without any of it, 2 with the lead alone, none with all three
+  /// (d_min 2.26 m, t 35.1 s as before). 0 turns the lead off.
+  double blind_neighbour_lead_s = kBlindNeighbourLeadS;
+  double blind_neighbour_lead_max = kBlindNeighbourLeadMax;  ///< m
+  /// A neighbour counts as blind to us only this far outside its band: a track's height is off by
+  /// up to a few dm at close range, and robots at one height (RBL-2D, Table 2) read as 6-7 deg
+  /// apart; flagged as blind they left their cells to escape each other (one contact in 2 runs).
+  double blind_neighbour_margin_deg = kBlindNeighbourMarginDeg;
   /// The LiDAR's vertical window in its own frame (MID-360: -7..52 deg, shared/specs
   /// lidar-and-can-protocols.md "FoV"). A track hidden outside it may coast longer
   /// (TrackerConfig::max_blind_coast_s, off by default).
@@ -290,6 +308,8 @@ class RobotPipeline {
   cell::Cell cell_;
   cell::CellOutput cell_out_;
   NeighbourList cell_neighbours_;
+  cell::SensorBand blind_test_band_;  ///< a neighbour sees us iff we are inside it (blind_neighbour_margin_deg)
+  StaticVector<std::uint8_t, cap::kMaxNeighbours> cell_neighbour_blind_;  ///< parallel: 1 = it cannot see us
   StaticVector<geom::HalfSpace, 2> geofence_;
   Vec3 waypoint_ = Vec3::Zero();
   bool goal_reached_ = false;
