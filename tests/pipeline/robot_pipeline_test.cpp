@@ -162,8 +162,9 @@ TEST(RobotPipeline, TrackedNeighbourRadiusCarriesItsUncertainty) {
 // below the MID-360's -7 by more than blind_neighbour_margin_deg) does not keep its half of the separation, so its radius grows by
 // blind_neighbour_lead_s x its speed (capped); one at our height sees us and keeps the bare radius.
 TEST(RobotPipeline, ANeighbourThatCannotSeeUsGrowsByItsLead) {
-  const auto radius = [](double lead_s, double lead_max, double dz) {
+  const auto radius = [](double lead_s, double lead_max, double dz, bool rbl2d = false) {
     PipelineConfig cfg;
+    if (rbl2d) cfg.cell.mode = irbl::cell::CellMode::kRbl2D;
     cfg.goal = Vec3(10.0, 0.0, 1.5);
     cfg.cell.sample_spacing = 0.35;
     cfg.blind_neighbour_lead_s = lead_s;
@@ -194,6 +195,8 @@ TEST(RobotPipeline, ANeighbourThatCannotSeeUsGrowsByItsLead) {
   // 0.35 m above, ~2.2 m away: we are ~9 deg below it, outside its -7 deg but inside the 10 deg
   // margin that a track's height error needs: counted as seeing us.
   EXPECT_DOUBLE_EQ(radius(1.0, 2.0, 0.35), radius(0.0, 2.0, 0.35));
+  // The RBL-2D baseline keeps the paper's cell: no lead (its robots share one height).
+  EXPECT_DOUBLE_EQ(radius(1.0, 2.0, 1.5, true), radius(0.0, 2.0, 1.5, true));
   PipelineConfig bad;
   bad.blind_neighbour_lead_s = -1.0;
   EXPECT_NE(std::make_unique<RobotPipeline>(bad, SensorMount{})->configure_error(), nullptr);

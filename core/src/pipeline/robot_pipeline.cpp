@@ -218,11 +218,15 @@ cell::CellStatus RobotPipeline::step_cell(std::int64_t now_ns, const PoseEstimat
   } else {
     const NeighbourSnapshot& ns = neighbours_.read();
     const double dt = seconds(now_ns - ns.stamp_ns);
+    const bool planar = cfg_.cell.planar();
     for (const estimation::NeighbourEstimate& e : ns.tracks) {
       const double margin = std::min(cfg_.neighbour_margin_max, cfg_.neighbour_sigma_margin * e.position_sigma);
       const Vec3 pj = e.position + e.velocity * dt;
       // The neighbour carries the same sensor as we do (one team): it sees us iff our band would.
-      const bool blind = !blind_test_band_.sees(pj, pose.p);
+      // The planar RBL-2D baseline keeps the paper's cell: its robots share one height, and a
+      // track's height error in a crowd (up to 0.5 m at the edge of a view) flagged level
+      // neighbours as blind (Table 2 RBL-2D, 10 seeds: 2 contacts, none before).
+      const bool blind = !planar && !blind_test_band_.sees(pj, pose.p);
       const double lead =
           blind ? std::min(cfg_.blind_neighbour_lead_max, cfg_.blind_neighbour_lead_s * e.velocity.norm()) : 0.0;
       (void)cell_neighbours_.push_back(
