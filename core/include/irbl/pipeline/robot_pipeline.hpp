@@ -107,8 +107,9 @@ struct PipelineConfig {
   double neighbour_sigma_margin = 2.0;
   double neighbour_margin_max = 0.2;         ///< m, cap of that inflation (a fresh track's sigma is large)
   double neighbour_exclusion_margin = 0.15;  ///< returns this close to a neighbour are not obstacles
-  /// A neighbour that cannot see us (we are outside its sensor band: cell.sensor_band, the same on
-  /// every robot of the team) does not keep its half of the separation (eqs. 1-3 assume it does), so
+  /// A neighbour that cannot see us (we are outside what its sensor sees all round: the sensor
+  /// window turned by the mount, the same on every robot of the team, whether or not the cell keeps
+  /// to it) does not keep its half of the separation (eqs. 1-3 assume it does), so
   /// we take it all: its radius grows by this lead times its speed, capped at
   /// blind_neighbour_lead_max, and the cell backs out of a hold or an empty cell with it
   /// (CellInput::neighbour_blind). Measured (Table 2, full FoV, delta 1, seeds 1-10): robot contact
@@ -119,6 +120,7 @@ struct PipelineConfig {
   /// A neighbour counts as blind to us only this far outside its band: a track's height is off by
   /// up to a few dm at close range, and robots at one height (RBL-2D, Table 2) read as 6-7 deg
   /// apart; flagged as blind they left their cells to escape each other (one contact in 2 runs).
+  /// The planar RBL-2D baseline flags no neighbour at all (the paper's cell).
   double blind_neighbour_margin_deg = kBlindNeighbourMarginDeg;
   /// The LiDAR's vertical window in its own frame (MID-360: -7..52 deg, shared/specs
   /// lidar-and-can-protocols.md "FoV"). A track hidden outside it may coast longer
