@@ -423,9 +423,8 @@ TEST(Cell, AHoldWithABlindNeighbourInsideDeltaBacksIntoB) {
 
 // A robot on its floor (geofence z >= 1.4) with a neighbour 1.3 m above, in whose blind cone it is:
 // A's face leaves nothing of S above the floor, so B is empty. Instead of holding under the
-// neighbour, p^D is the point of
-// S ∩ C above the floor, within neighbour_escape_reach, farthest outside Delta_ij: checked against
-// a brute-force search over a 2 cm grid of the same set.
+// neighbour, p^D is the point of S ∩ C above the floor, within neighbour_escape_reach, farthest
+// outside Delta_ij: checked against a brute-force search over a 2 cm grid of the same set.
 TEST(Cell, AnEmptyCellUnderABlindNeighbourEscapesSideways) {
   auto cell = std::make_unique<Cell>();
   CellParams params = full_fov_params();

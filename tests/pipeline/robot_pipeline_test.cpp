@@ -121,32 +121,40 @@ void marker_scan(const Vec3& c, double r, const Vec3& sensor, std::int64_t now_n
   }
 }
 
+// `scans` 10 Hz frames of a robot at (0, 0, 1.5) seeing a marker sphere that moves from `start` at
+// `velocity`: the neighbour its cell got on the last step (radius -1 when it got none).
+irbl::cell::NeighbourEstimate track_marker(PipelineConfig cfg, const Vec3& start, const Vec3& velocity, int scans) {
+  cfg.goal = Vec3(10.0, 0.0, 1.5);
+  cfg.cell.sample_spacing = 0.35;
+  cfg.global_map.origin = Vec3(-30.0, -30.0, -1.0);
+  auto pipe = std::make_unique<RobotPipeline>(cfg, SensorMount{});
+  EXPECT_EQ(pipe->configure_error(), nullptr);
+  auto scan = std::make_unique<irbl::StaticVector<irbl::estimation::ScanPoint, irbl::cap::kMaxScanPoints>>();
+  PoseEstimate pose;
+  pose.p = Vec3(0.0, 0.0, 1.5);
+  for (int s = 0; s < scans; ++s) {
+    const std::int64_t now = static_cast<std::int64_t>(s) * 100'000'000;
+    pose.stamp_ns = now;
+    marker_scan(start + velocity * (0.1 * s), 0.2, pose.p, now, *scan);
+    (void)pipe->step_map(now, scan->span(), pose);
+    (void)pipe->step_cell(now, pose);
+  }
+  EXPECT_EQ(pipe->last_neighbours().size(), 1u);
+  return pipe->last_neighbours().empty() ? irbl::cell::NeighbourEstimate{Vec3::Zero(), -1.0}
+                                         : pipe->last_neighbours()[0];
+}
+
 // A tracked neighbour enters the cell with delta_j + min(k sigma, cap): larger than delta_j while
 // the track is young, shrinking as it converges, never above the cap; k = 0 is the bare delta_j.
 TEST(RobotPipeline, TrackedNeighbourRadiusCarriesItsUncertainty) {
   const auto radius_after = [](double k_sigma, int scans) {
     PipelineConfig cfg;
-    cfg.goal = Vec3(10.0, 0.0, 1.5);
-    cfg.cell.sample_spacing = 0.35;
     cfg.neighbour_sigma_margin = k_sigma;
-    cfg.global_map.origin = Vec3(-30.0, -30.0, -1.0);
-    auto pipe = std::make_unique<RobotPipeline>(cfg, SensorMount{});
-    EXPECT_EQ(pipe->configure_error(), nullptr);
-    auto scan = std::make_unique<irbl::StaticVector<irbl::estimation::ScanPoint, irbl::cap::kMaxScanPoints>>();
-    PoseEstimate pose;
-    pose.p = Vec3(0.0, 0.0, 1.5);
     const Vec3 neighbour(2.0, 0.5, 1.5);
-    for (int s = 0; s < scans; ++s) {
-      const std::int64_t now = static_cast<std::int64_t>(s) * 100'000'000;
-      pose.stamp_ns = now;
-      marker_scan(neighbour, 0.2, pose.p, now, *scan);
-      (void)pipe->step_map(now, scan->span(), pose);
-      (void)pipe->step_cell(now, pose);
-    }
-    EXPECT_EQ(pipe->last_neighbours().size(), 1u);
-    if (pipe->last_neighbours().empty()) return -1.0;
-    EXPECT_LT((pipe->last_neighbours()[0].position - neighbour).norm(), 0.1);
-    return pipe->last_neighbours()[0].radius;
+    const irbl::cell::NeighbourEstimate nb = track_marker(cfg, neighbour, Vec3::Zero(), scans);
+    if (nb.radius < 0.0) return -1.0;
+    EXPECT_LT((nb.position - neighbour).norm(), 0.1);
+    return nb.radius;
   };
   const PipelineConfig defaults;
   const double young = radius_after(defaults.neighbour_sigma_margin, 5);
@@ -159,33 +167,16 @@ TEST(RobotPipeline, TrackedNeighbourRadiusCarriesItsUncertainty) {
 }
 
 // A neighbour whose sensor band cannot hold us (we are 1.5 m below it, 2 m away: -34 deg from it,
-// below the MID-360's -7 by more than blind_neighbour_margin_deg) does not keep its half of the separation, so its radius grows by
-// blind_neighbour_lead_s x its speed (capped); one at our height sees us and keeps the bare radius.
+// below the MID-360's -7 by more than blind_neighbour_margin_deg) does not keep its half of the
+// separation, so its radius grows by blind_neighbour_lead_s x its speed (capped); one at our
+// height sees us and keeps the bare radius.
 TEST(RobotPipeline, ANeighbourThatCannotSeeUsGrowsByItsLead) {
   const auto radius = [](double lead_s, double lead_max, double dz, bool rbl2d = false) {
     PipelineConfig cfg;
     if (rbl2d) cfg.cell.mode = irbl::cell::CellMode::kRbl2D;
-    cfg.goal = Vec3(10.0, 0.0, 1.5);
-    cfg.cell.sample_spacing = 0.35;
     cfg.blind_neighbour_lead_s = lead_s;
     cfg.blind_neighbour_lead_max = lead_max;
-    cfg.global_map.origin = Vec3(-30.0, -30.0, -1.0);
-    auto pipe = std::make_unique<RobotPipeline>(cfg, SensorMount{});
-    EXPECT_EQ(pipe->configure_error(), nullptr);
-    auto scan = std::make_unique<irbl::StaticVector<irbl::estimation::ScanPoint, irbl::cap::kMaxScanPoints>>();
-    PoseEstimate pose;
-    pose.p = Vec3(0.0, 0.0, 1.5);
-    const Vec3 start(2.0, -2.0, 1.5 + dz);
-    const Vec3 velocity(0.0, 1.0, 0.0);
-    for (int s = 0; s < 40; ++s) {
-      const std::int64_t now = static_cast<std::int64_t>(s) * 100'000'000;
-      pose.stamp_ns = now;
-      marker_scan(start + velocity * (0.1 * s), 0.2, pose.p, now, *scan);
-      (void)pipe->step_map(now, scan->span(), pose);
-      (void)pipe->step_cell(now, pose);
-    }
-    EXPECT_EQ(pipe->last_neighbours().size(), 1u);
-    return pipe->last_neighbours().empty() ? -1.0 : pipe->last_neighbours()[0].radius;
+    return track_marker(cfg, Vec3(2.0, -2.0, 1.5 + dz), Vec3(0.0, 1.0, 0.0), 40).radius;
   };
   const double bare = radius(0.0, 2.0, 1.5);
   EXPECT_NEAR(radius(1.0, 2.0, 1.5) - bare, 1.0, 0.1);   // the track's speed, ~1 m/s

@@ -55,20 +55,16 @@ RobotPipeline::RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount
       detector_(cfg.markers),
       tracker_(cfg.tracker) {
   cfg_.cell.obstacle_margin = cell_obstacle_margin(cfg);
-  if (cfg_.cell_within_sensor_window) {
-    cfg_.cell.sensor_band =
-        cell::SensorBand::from_mount(mount.q, cfg_.sensor_elevation_min_deg, cfg_.sensor_elevation_max_deg);
-  }
-  {
-    // What a neighbour with our sensor and mount sees all round, widened by the margin (whether
-    // our own cell keeps to the window or not: it is about the neighbour's sensor).
-    const cell::SensorBand b =
-        cell::SensorBand::from_mount(mount.q, cfg_.sensor_elevation_min_deg, cfg_.sensor_elevation_max_deg);
-    const double m = std::max(0.0, cfg_.blind_neighbour_margin_deg);
-    blind_test_band_ = b.valid() ? cell::SensorBand{std::max(-90.0, b.elevation_min_deg - m),
-                                                    std::min(90.0, b.elevation_max_deg + m)}
-                                 : cell::SensorBand{};
-  }
+  // What the sensor sees all round. The cell keeps to it (cell_within_sensor_window); a neighbour
+  // with the same sensor and mount sees us iff we are inside it, widened by the margin (whether or
+  // not our own cell keeps to the window: it is about the neighbour's sensor).
+  const cell::SensorBand seen =
+      cell::SensorBand::from_mount(mount.q, cfg_.sensor_elevation_min_deg, cfg_.sensor_elevation_max_deg);
+  if (cfg_.cell_within_sensor_window) cfg_.cell.sensor_band = seen;
+  const double m = std::max(0.0, cfg_.blind_neighbour_margin_deg);
+  blind_test_band_ = seen.valid() ? cell::SensorBand{std::max(-90.0, seen.elevation_min_deg - m),
+                                                     std::min(90.0, seen.elevation_max_deg + m)}
+                                  : cell::SensorBand{};
   if (cfg_.cell_within_sensor_window && !cfg_.cell.sensor_band.valid()) {
     config_error_ = "sensor window sees no elevation at every azimuth (cell_within_sensor_window)";
   } else if (!cfg_.cell.validate().ok()) {

@@ -130,9 +130,9 @@ struct CellParams {
   double hold_brake_lead = 0.3;
   /// B empty with a neighbour that cannot see us (CellInput::neighbour_blind; A's half-spaces leave
   /// nothing of S ∩ C inside the geofence, e.g. a neighbour above a robot at its floor, in whose
-  /// blind cone the robot is): instead of holding, p^D is the point of
-  /// S ∩ C within this reach of p that is farthest outside every neighbour's Delta_ij (ties: the
-  /// nearest to p). 0 turns it off (hold).
+  /// blind cone the robot is): instead of holding, p^D is the point of S ∩ C within this reach of
+  /// p that is farthest outside every neighbour's Delta_ij (ties: the nearest to p). 0 turns it
+  /// off (hold).
   double neighbour_escape_reach = 1.5;
 
   [[nodiscard]] double dt() const { return 1.0 / cell_rate_hz; }

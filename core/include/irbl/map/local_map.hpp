@@ -381,20 +381,12 @@ class LocalMap {
     const int base = old == kUnknownLogOdds ? 0 : static_cast<int>(old);
     const int nv = std::clamp(base + static_cast<int>(delta), static_cast<int>(lo_.min), static_cast<int>(lo_.max));
     values_[idx] = static_cast<std::int8_t>(nv);
-    const bool was = old != kUnknownLogOdds && old > lo_.occupied_threshold;
-    const bool now = nv > static_cast<int>(lo_.occupied_threshold);
-    if (old == kUnknownLogOdds || was != now) mark_changed(idx);
-    if (was != now) {
-      toggle_occupied(idx);
-      if (now) {
-        ++occupied_total_;
-      } else {
-        --occupied_total_;
-      }
-    }
+    const int thr = lo_.occupied_threshold;
+    if (old == kUnknownLogOdds || (old > thr) != (nv > thr)) class_changed(idx, old, nv);
   }
 
-  /// apply()'s bookkeeping for a voxel whose value went from `old` to `nv` and whose class changed.
+  /// The bookkeeping for a voxel whose value went from `old` to `nv` and whose class changed
+  /// (apply(), and cast_free's inlined miss).
   void class_changed(std::size_t idx, std::int8_t old, int nv) {
     mark_changed(idx);
     const bool was = old != kUnknownLogOdds && old > lo_.occupied_threshold;
