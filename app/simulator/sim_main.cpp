@@ -1,7 +1,7 @@
 // irbl-sim: the multi-UAV simulator and the paper's experiments.
 //   irbl-sim run   --scenario S --robots N --fov F --delta D --method M --seed S [--tau T]
 //                  [--world FILE] --out DIR
-//   irbl-sim table --paper K --repeats R --jobs J --out DIR [--list]
+//   irbl-sim table --paper {K|K..L|K,L} --repeats R --jobs J --out DIR [--list]
 //   irbl-sim plot  --out DIR
 //   irbl-sim demo  [--out DIR]
 #include <CLI/CLI.hpp>
@@ -288,7 +288,14 @@ int main(int argc, char** argv) {
 
   simulator::TableArgs table_args;
   CLI::App* table = cli.add_subcommand("table", "reproduce a table of the paper's section V");
-  table->add_option("--paper", table_args.paper, "table number 1..4")->required()->check(CLI::Range(1, 4));
+  std::string table_list;
+  table->add_option("--paper", table_list, "table number 1..4, or several in one pool: 1..4 or 1,3")
+      ->required()
+      ->check([](const std::string& s) {
+        std::vector<int> v;
+        std::string err;
+        return simulator::parse_table_list(s, &v, &err) ? std::string() : err;
+      });
   table->add_option("--repeats", table_args.repeats, "runs per table cell (each its own seed)");
   table->add_option("--jobs", table_args.jobs, "runs in parallel (independent processes)");
   table->add_option("--out", table_args.out, "output directory");
@@ -319,6 +326,13 @@ int main(int argc, char** argv) {
     return 0;
   }
   table_args.self = argv[0];
+  if (*table) {
+    std::string err;
+    if (!simulator::parse_table_list(table_list, &table_args.papers, &err)) {
+      std::fprintf(stderr, "irbl-sim table: --paper %s\n", err.c_str());
+      return 2;
+    }
+  }
   if (*run) return do_run(run_args);
   if (*table) return simulator::run_table(table_args);
   if (*plot) return render_plot(plot_dir) == 0 ? 0 : 1;

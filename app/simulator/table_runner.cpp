@@ -1,5 +1,6 @@
 #include "table_runner.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +20,7 @@ namespace irbl::simulator {
 namespace {
 
 struct Job {
+  const PaperTable* table = nullptr;
   std::size_t row = 0;
   int repeat = 0;
   std::string dir;
@@ -46,67 +48,27 @@ struct Agg {
   int tau_n = 0;
 };
 
-}  // namespace
+std::string run_command(const TableArgs& a, const PaperTable& table, const PaperRow& row, int k,
+                        const std::string& dir) {
+  std::ostringstream c;
+  c << "'" << a.self << "' run --scenario " << table.scenario << " --robots " << table.robots << " --fov " << row.fov
+    << " --delta " << row.delta << " --method " << row.method << " --seed " << (k + 1);
+  if (std::isfinite(row.tau)) c << " --tau " << row.tau;
+  c << " --max-time " << a.max_time << " --threads 1 --quiet --no-plot --deterministic";
+  if (a.perfect_sensing) c << " --perfect-sensing";
+  if (a.lidar_mount != "upright") c << " --lidar-mount " << a.lidar_mount;
+  if (!a.sensor_band) c << " --no-sensor-band";
+  // The rows of one delta and seed (every FoV, both methods) fly the same world: tune it once.
+  c << " --world-cache '" << a.out << "/runs/worlds'";
+  c << " --out '" << dir << "'";
+  return c.str();
+}
 
-int run_table(const TableArgs& a) {
-  const PaperTable* table = paper_table(a.paper);
-  if (!table) {
-    std::fprintf(stderr, "irbl-sim table: no table %d (1..4)\n", a.paper);
-    return 2;
-  }
-  std::vector<Job> jobs;
-  for (std::size_t r = 0; r < table->rows.size(); ++r) {
-    const PaperRow& row = table->rows[r];
-    for (int k = 0; k < a.repeats; ++k) {
-      Job j;
-      j.row = r;
-      j.repeat = k;
-      j.dir = a.out + "/runs/t" + std::to_string(a.paper) + "_r" + std::to_string(r) + "_k" + std::to_string(k);
-      std::ostringstream c;
-      c << "'" << a.self << "' run --scenario " << table->scenario << " --robots " << table->robots << " --fov "
-        << row.fov << " --delta " << row.delta << " --method " << row.method << " --seed " << (k + 1);
-      if (std::isfinite(row.tau)) c << " --tau " << row.tau;
-      c << " --max-time " << a.max_time << " --threads 1 --quiet --no-plot --deterministic";
-      if (a.perfect_sensing) c << " --perfect-sensing";
-      if (a.lidar_mount != "upright") c << " --lidar-mount " << a.lidar_mount;
-      if (!a.sensor_band) c << " --no-sensor-band";
-      // The rows of one delta and seed (every FoV, both methods) fly the same world: tune it once.
-      c << " --world-cache '" << a.out << "/runs/worlds'";
-      c << " --out '" << j.dir << "'";
-      j.cmd = c.str();
-      jobs.push_back(j);
-    }
-  }
-  if (a.list) {
-    for (const Job& j : jobs) std::printf("%s\n", j.cmd.c_str());
-    return 0;
-  }
-  std::error_code ec;
-  fs::remove_all(a.out + "/runs/worlds", ec);  // never a world of an older build
-  fs::create_directories(a.out + "/runs", ec);
-  if (ec) {
-    std::fprintf(stderr, "irbl-sim table: cannot create %s/runs: %s\n", a.out.c_str(), ec.message().c_str());
-    return 1;
-  }
-  std::atomic<std::size_t> next{0};
-  std::atomic<int> failed{0};
-  std::mutex io;
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, a.jobs); ++t) {
-    pool.emplace_back([&] {
-      for (std::size_t i = next++; i < jobs.size(); i = next++) {
-        const int rc = std::system((jobs[i].cmd + " 2> '" + jobs[i].dir + ".log'").c_str());
-        std::lock_guard<std::mutex> lk(io);
-        std::fprintf(stderr, "table %d: run %zu/%zu %s%s\n", a.paper, i + 1, jobs.size(), jobs[i].dir.c_str(),
-                     rc == 0 ? "" : " FAILED");
-        if (rc != 0) ++failed;
-      }
-    });
-  }
-  for (auto& th : pool) th.join();
-
-  std::vector<Agg> agg(table->rows.size());
+/// Reads the runs of one table and writes DIR/tableK.md and .csv; the markdown also goes to stdout.
+void write_table(const TableArgs& a, const PaperTable& table, const std::vector<Job>& jobs, bool some_failed) {
+  std::vector<Agg> agg(table.rows.size());
   for (const Job& j : jobs) {
+    if (j.table != &table) continue;
     std::ifstream in(j.dir + "/metrics.json");
     if (!in) continue;
     nlohmann::json m = nlohmann::json::parse(in, nullptr, false);
@@ -120,7 +82,7 @@ int run_table(const TableArgs& a) {
     }
     for (int i = 0; i < 3; ++i) g.sr[i] += s["sr"][static_cast<std::size_t>(i)].get<double>();
     g.collisions += s.value("collisions", 0ull);
-    const double d = a.paper == 1 ? num(s, "d_obs_min") : num(s, "d_min");
+    const double d = table.number == 1 ? num(s, "d_obs_min") : num(s, "d_min");
     if (std::isfinite(d)) {
       g.sum_d += d;
       ++g.n_d;
@@ -134,16 +96,16 @@ int run_table(const TableArgs& a) {
   }
 
   std::ostringstream md, csv;
-  const char* dname = a.paper == 1 ? "d^o_min" : "d_min";
-  md << "# Table " << table->number << ": " << table->title << "\n\n"
+  const char* dname = table.number == 1 ? "d^o_min" : "d_min";
+  md << "# Table " << table.number << ": " << table.title << "\n\n"
      << "Each cell: ours / paper. " << a.repeats << " run(s) per row (seeds 1.." << a.repeats
      << "); l, t, v_mean are means over the runs where every robot reached its goal (radius 0.5 m); SR = "
         "[no acceleration-limit violation | reached goal | d^o_min >= delta] over robot-runs.\n\n";
   md << "| method | FoV | delta (m) | tau target (m) | tau ours (m) | l (m) | t (s) | v_mean (m/s) | " << dname
      << " (m) | SR | collisions |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   csv << "method,fov,delta,tau_target,tau_ours,l,l_paper,t,t_paper,v_mean,v_mean_paper," << "d,d_paper,sr_acc,sr_goal,sr_safe,sr_paper,runs,collisions\n";
-  for (std::size_t r = 0; r < table->rows.size(); ++r) {
-    const PaperRow& p = table->rows[r];
+  for (std::size_t r = 0; r < table.rows.size(); ++r) {
+    const PaperRow& p = table.rows[r];
     const Agg& g = agg[r];
     const double n = g.n_reached_runs ? g.n_reached_runs : std::nan("");
     const double l = g.sum_l / n, t = g.sum_t / n, v = g.sum_v / n;
@@ -161,12 +123,139 @@ int run_table(const TableArgs& a) {
         << "," << fmt(d, 3) << "," << fmt(p.d_min, 3) << "," << fmt(sr0, 2) << "," << fmt(sr1, 2) << ","
         << fmt(sr2, 2) << "," << p.sr << "," << g.runs << "," << g.collisions << "\n";
   }
-  const std::string base = a.out + "/table" + std::to_string(a.paper);
+  const std::string base = a.out + "/table" + std::to_string(table.number);
   std::ofstream(base + ".md") << md.str();
   std::ofstream(base + ".csv") << csv.str();
   std::printf("%s\nwritten: %s.md, %s.csv%s\n", md.str().c_str(), base.c_str(), base.c_str(),
-              failed ? " (some runs failed: see their .log)" : "");
-  return failed ? 1 : 0;
+              some_failed ? " (some runs failed: see their .log)" : "");
+}
+
+}  // namespace
+
+bool parse_table_list(const std::string& text, std::vector<int>* out, std::string* err) {
+  const auto fail = [&](const std::string& why) {
+    *err = "'" + text + "': " + why + " (want K, K..L or K,L,... with K in 1..4)";
+    return false;
+  };
+  const auto number = [](const std::string& s, int* v) {
+    if (s.size() != 1 || s[0] < '1' || s[0] > '4') return false;
+    *v = s[0] - '0';
+    return true;
+  };
+  std::vector<int> got;
+  if (const auto dots = text.find(".."); dots != std::string::npos) {
+    int lo = 0, hi = 0;
+    if (!number(text.substr(0, dots), &lo) || !number(text.substr(dots + 2), &hi)) return fail("bad range");
+    if (lo > hi) return fail("empty range");
+    for (int k = lo; k <= hi; ++k) got.push_back(k);
+  } else {
+    std::size_t from = 0;
+    for (;;) {
+      const std::size_t comma = text.find(',', from);
+      int k = 0;
+      if (!number(text.substr(from, comma == std::string::npos ? std::string::npos : comma - from), &k)) {
+        return fail("bad table number");
+      }
+      for (const int g : got) {
+        if (g == k) return fail("table " + std::to_string(k) + " twice");
+      }
+      got.push_back(k);
+      if (comma == std::string::npos) break;
+      from = comma + 1;
+    }
+  }
+  *out = got;
+  return true;
+}
+
+double estimated_run_cost(const PaperTable& table, const PaperRow& row, double max_time) {
+  // CPU per robot and simulated second, relative to the crossing with obstacles (session 10
+  // profiles: a forest robot costs 1.7x, its LiDAR walks more canopy and A* expands ~40x more).
+  double per_robot = 1.0;
+  if (table.scenario == "forest") per_robot = 1.7;
+  if (table.scenario == "crossing") per_robot = 0.8;
+  // Simulated time: session 10's row means grew with delta (crossing 33-44 s, forest 43-142 s), and
+  // the RBL-2D baseline among obstacles mostly deadlocks until the time limit.
+  double sim = 35.0 + 45.0 * row.delta;
+  if (table.scenario != "crossing") sim += 25.0;
+  if (row.method == "rbl" && table.scenario != "crossing" && (row.delta >= 0.5 || table.robots == 1)) sim = max_time;
+  // Plus the start (maps and planner tables per robot, about 3 simulated seconds' worth).
+  return static_cast<double>(table.robots) * per_robot * (std::min(sim, max_time) + 3.0);
+}
+
+std::vector<std::size_t> longest_first(std::span<const double> costs) {
+  std::vector<std::size_t> order(costs.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return costs[x] > costs[y]; });
+  return order;
+}
+
+int run_table(const TableArgs& a) {
+  std::vector<const PaperTable*> tables;
+  for (const int k : a.papers) {
+    const PaperTable* t = paper_table(k);
+    if (!t) {
+      std::fprintf(stderr, "irbl-sim table: no table %d (1..4)\n", k);
+      return 2;
+    }
+    tables.push_back(t);
+  }
+  std::vector<Job> jobs;
+  std::vector<double> costs;
+  for (const PaperTable* table : tables) {
+    for (std::size_t r = 0; r < table->rows.size(); ++r) {
+      for (int k = 0; k < a.repeats; ++k) {
+        Job j;
+        j.table = table;
+        j.row = r;
+        j.repeat = k;
+        j.dir = a.out + "/runs/t" + std::to_string(table->number) + "_r" + std::to_string(r) + "_k" + std::to_string(k);
+        j.cmd = run_command(a, *table, table->rows[r], k, j.dir);
+        jobs.push_back(j);
+        costs.push_back(estimated_run_cost(*table, table->rows[r], a.max_time));
+      }
+    }
+  }
+  if (a.list) {
+    for (const Job& j : jobs) std::printf("%s\n", j.cmd.c_str());
+    return 0;
+  }
+  std::error_code ec;
+  fs::remove_all(a.out + "/runs/worlds", ec);  // never a world of an older build
+  fs::create_directories(a.out + "/runs", ec);
+  if (ec) {
+    std::fprintf(stderr, "irbl-sim table: cannot create %s/runs: %s\n", a.out.c_str(), ec.message().c_str());
+    return 1;
+  }
+  // One pool for every table, longest runs first: the last runs are short, so no worker idles
+  // behind a long one at a table's end (10-repeat tables 1-4 in one call: see the README).
+  const std::vector<std::size_t> order = longest_first(costs);
+  std::atomic<std::size_t> next{0};
+  std::mutex io;
+  std::vector<char> failed(jobs.size(), 0);
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, a.jobs); ++t) {
+    pool.emplace_back([&] {
+      for (std::size_t n = next++; n < order.size(); n = next++) {
+        const Job& j = jobs[order[n]];
+        const int rc = std::system((j.cmd + " 2> '" + j.dir + ".log'").c_str());
+        std::lock_guard<std::mutex> lk(io);
+        std::fprintf(stderr, "table %d: run %zu/%zu %s%s\n", j.table->number, n + 1, jobs.size(), j.dir.c_str(),
+                     rc == 0 ? "" : " FAILED");
+        if (rc != 0) failed[order[n]] = 1;
+      }
+    });
+  }
+  for (auto& th : pool) th.join();
+
+  bool any_failed = false;
+  for (const PaperTable* table : tables) {
+    bool table_failed = false;
+    for (std::size_t i = 0; i < jobs.size(); ++i) table_failed |= jobs[i].table == table && failed[i] != 0;
+    write_table(a, *table, jobs, table_failed);
+    any_failed |= table_failed;
+  }
+  return any_failed ? 1 : 0;
 }
 
 std::string summary_table_from_metrics(const std::string& text) {

@@ -1,13 +1,19 @@
 #pragma once
-// `irbl-sim table`: runs the paper's setting for one table as independent `irbl-sim run`
+// `irbl-sim table`: runs the paper's setting for one or more tables as independent `irbl-sim run`
 // processes (one per cell and repeat, each with its own seed), then writes tableK.md / tableK.csv
 // with our values beside the paper's.
+#include <cstddef>
+#include <span>
 #include <string>
+#include <vector>
 
 namespace irbl::simulator {
 
+struct PaperTable;
+struct PaperRow;
+
 struct TableArgs {
-  int paper = 1;
+  std::vector<int> papers{1};  ///< tables to run (parse_table_list), all in one pool of jobs
   int repeats = 1;
   int jobs = 2;
   std::string out = "build/tables";
@@ -19,6 +25,22 @@ struct TableArgs {
   std::string self;  ///< path of this executable (argv[0])
 };
 
+/// Parses `--paper`: "K", "K..L" or "K,L,..." with table numbers 1..4, each at most once. On
+/// failure returns false and says why in *err (out untouched).
+bool parse_table_list(const std::string& text, std::vector<int>* out, std::string* err);
+
+/// Relative CPU cost of one run of `row` in `table`, for ordering the pool: robots x a per-robot
+/// weight of the scenario x the simulated time the row tends to need (larger delta and the RBL-2D
+/// baseline's deadlocks run longer, up to max_time). Only the order matters (session 10's runs).
+double estimated_run_cost(const PaperTable& table, const PaperRow& row, double max_time);
+
+/// The order a pool of workers should start jobs in: costs descending, equal costs in input order
+/// (Graham's longest-processing-time-first list scheduling: on m workers its makespan is at most
+/// 4/3 - 1/(3m) times the optimum, so a long run never starts last and runs alone).
+std::vector<std::size_t> longest_first(std::span<const double> costs);
+
+/// Runs every table of args.papers through one pool of args.jobs workers, longest runs first, then
+/// writes each DIR/tableK.md and .csv. `--list` prints the run commands instead, table by table.
 int run_table(const TableArgs& args);
 /// A small text table of one metrics.json (for `irbl-sim demo`).
 std::string summary_table_from_metrics(const std::string& metrics_json);

@@ -6,6 +6,9 @@ irbl_add_test(test_sim_sensors SOURCES lidar_test.cpp odometry_test.cpp neighbou
 if(TARGET irbl_sim_metrics)
   irbl_add_test(test_sim_metrics SOURCES metrics_test.cpp LIBS irbl_sim_metrics nlohmann_json::nlohmann_json LABEL unit)
 endif()
+if(TARGET irbl_simulator)
+  irbl_add_test(test_sim_table_runner SOURCES table_runner_test.cpp LIBS irbl_simulator LABEL unit)
+endif()
 
 # The plot script renders a generated world with preview trajectories into a non-empty PNG.
 # Debian's python3 (with python3-matplotlib), not a pyenv/venv one that may lack matplotlib.
