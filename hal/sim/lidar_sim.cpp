@@ -15,11 +15,21 @@ constexpr double kA2 = 1.0 / (kPlastic * kPlastic);
 
 inline double frac(double x) { return x - std::floor(x); }
 
-// Nearest t in (t_min, t_max] where the unit ray o + t d enters sphere (c, r); kNoHit otherwise.
-inline double ray_sphere(const Vec3& o, const Vec3& d, const Vec3& c, double r, double t_min, double t_max) {
+// A sphere seen from the frame's origin o: oc = o - c and cc = |oc|^2 - r^2 do not depend on the ray.
+struct SphereFromOrigin {
+  Vec3 oc;
+  double cc;
+};
+inline SphereFromOrigin sphere_from(const Vec3& o, const Vec3& c, double r) {
   const Vec3 oc = o - c;
+  return {oc, oc.squaredNorm() - r * r};
+}
+
+// Nearest t in (t_min, t_max] where the unit ray o + t d enters the sphere; kNoHit otherwise.
+inline double ray_sphere(const SphereFromOrigin& sp, const Vec3& d, double t_min, double t_max) {
+  const Vec3& oc = sp.oc;
   const double b = oc.dot(d);
-  const double cc = oc.squaredNorm() - r * r;
+  const double cc = sp.cc;
   const double disc = b * b - cc;
   if (disc < 0.0) return kNoHit;
   const double s = std::sqrt(disc);
@@ -80,6 +90,10 @@ LidarStatus LidarSim::scan(const World& world, const Vec3& body_position, const 
   const Mat3 R = q.toRotationMatrix();
   const double dt_ns = cfg_.points_per_second > 0.0 ? 1e9 / cfg_.points_per_second : 0.0;
   const bool noisy = !cfg_.perfect;
+  // The other robots' spheres from this frame's origin, once per frame instead of once per ray.
+  std::array<SphereFromOrigin, kMaxOtherRobots> spheres;
+  const std::size_t n_others = std::min(others.size(), kMaxOtherRobots);
+  for (std::size_t j = 0; j < n_others; ++j) spheres[j] = sphere_from(o, others[j].centre, others[j].radius);
 
   for (std::size_t k = 0; k < rays_per_frame_; ++k) {
     const Vec3 ds = pattern_direction(n_++);
@@ -88,7 +102,8 @@ LidarStatus LidarSim::scan(const World& world, const Vec3& body_position, const 
     RayHit hit = world.raycast(o, dw, cfg_.max_range, 0.0);
     std::int32_t source = hit.obstacle;
     for (std::size_t j = 0; j < others.size(); ++j) {
-      const double t = ray_sphere(o, dw, others[j].centre, others[j].radius, 0.0, std::min(hit.t, cfg_.max_range));
+      const SphereFromOrigin sp = j < n_others ? spheres[j] : sphere_from(o, others[j].centre, others[j].radius);
+      const double t = ray_sphere(sp, dw, 0.0, std::min(hit.t, cfg_.max_range));
       if (t < hit.t) {
         hit.t = t;
         hit.reflectivity = others[j].reflectivity;

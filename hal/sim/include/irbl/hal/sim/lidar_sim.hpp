@@ -109,6 +109,7 @@ class LidarSim {
   std::uint64_t n_ = 0;
   SimRng rng_;
   static constexpr std::size_t kNormalTable = 1u << 12;  // standard normals, drawn once (32 KiB)
+  static constexpr std::size_t kMaxOtherRobots = 64;     // spheres prepared per frame; more are per ray
   std::array<double, kNormalTable> normals_{};
 };
 
