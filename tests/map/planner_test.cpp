@@ -189,6 +189,42 @@ TEST(AStar, CostEqualsDijkstraOnRandomGrids) {
   EXPECT_GT(unreachable, 0);
 }
 
+TEST(AStar, SearchTableChunksAreInitialisedOnFirstProbe) {
+  // A planner whose table is initialised chunk by chunk on first probe plans exactly as one whose
+  // whole table was written at init (commit_table), and touches only the chunks it probed.
+  std::mt19937 rng(33);
+  auto lazy = std::make_unique<Planner>();
+  auto committed = std::make_unique<Planner>();
+  EXPECT_EQ(lazy->chunks_ready(), 0u);
+  committed->commit_table();
+  EXPECT_EQ(committed->chunks_ready(), Planner::table_chunks());
+  std::size_t after_first = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    auto g = std::make_unique<Grid>(gcfg(trial % 2 == 0 ? 0.0 : 0.2));
+    (void)fill_random(*g, rng, trial % 3 == 0 ? 0.3 : 0.08, 0.2);
+    std::uniform_int_distribution<int> ux(0, kX - 1), uy(0, kY - 1), uz(0, kZ - 1);
+    const VoxelKey s{ux(rng), uy(rng), uz(rng)};
+    const VoxelKey t{ux(rng), uy(rng), uz(rng)};
+    PlannerConfig pc;
+    pc.shorten = trial % 2 == 0;
+    StaticVector<Vec3, 1024> pa, pb;
+    const auto ra = lazy->plan(centre(s), centre(t), *g, pc, pa);
+    const auto rb = committed->plan(centre(s), centre(t), *g, pc, pb);
+    ASSERT_EQ(ra.status, rb.status) << trial;
+    ASSERT_EQ(ra.expansions, rb.expansions) << trial;
+    ASSERT_EQ(ra.cost, rb.cost) << trial;
+    ASSERT_EQ(pa.size(), pb.size()) << trial;
+    for (std::size_t i = 0; i < pa.size(); ++i) ASSERT_EQ(pa[i], pb[i]) << trial << " point " << i;
+    if (trial == 0) after_first = lazy->chunks_ready();
+  }
+  // A 24 x 20 x 6 grid has 2,880 voxels: its searches probe a small part of the 65,536-slot table.
+  EXPECT_GT(after_first, 0u);
+  EXPECT_GE(lazy->chunks_ready(), after_first);
+  EXPECT_LT(lazy->chunks_ready(), Planner::table_chunks());
+  lazy->commit_table();
+  EXPECT_EQ(lazy->chunks_ready(), Planner::table_chunks());
+}
+
 TEST(AStar, PathsNeverEnterInflatedVoxels) {
   std::mt19937 rng(8);
   auto planner = std::make_unique<Planner>();

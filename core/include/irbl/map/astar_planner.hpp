@@ -24,10 +24,12 @@
 // Map requirements: resolution(), key_of_point(const Vec3&, VoxelKey*), classify(const VoxelKey&).
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <new>
 #include <numbers>
 
 #include "irbl/config/capacities.hpp"
@@ -141,8 +143,10 @@ class AStarPlanner {
  public:
   static constexpr std::size_t kMaxNodes = MaxNodes;
 
+  /// The search table (16 MiB at the default pool) is not written here: a 4 KiB chunk of it is
+  /// initialised when a search first probes into it, so a planner that explores little never
+  /// touches most of it (the simulator builds ten per run). commit_table() writes it all at init.
   AStarPlanner() {
-    for (auto& e : table_) e = Entry{};
     std::size_t i = 0;
     for (std::int32_t dz = -1; dz <= 1; ++dz)
       for (std::int32_t dy = -1; dy <= 1; ++dy)
@@ -155,6 +159,19 @@ class AStarPlanner {
   }
   AStarPlanner(const AStarPlanner&) = delete;
   AStarPlanner& operator=(const AStarPlanner&) = delete;
+
+  /// Initialises every chunk of the search table (init only), for a process that must not take a
+  /// first-touch page fault in its rate groups: searches then write only resident memory.
+  void commit_table() {
+    for (std::size_t c = 0; c < kChunks; ++c) ensure_chunk(c * kChunk);
+  }
+  /// Chunks of the search table initialised so far (of table_chunks()).
+  [[nodiscard]] std::size_t chunks_ready() const {
+    std::size_t n = 0;
+    for (const std::uint64_t w : chunk_ready_) n += static_cast<std::size_t>(std::popcount(w));
+    return n;
+  }
+  [[nodiscard]] static constexpr std::size_t table_chunks() { return kChunks; }
 
   /// Plans from `start` to `goal` on `map`; writes the path (see header comment) into `path`.
   template <typename Map, std::size_t P>
@@ -198,7 +215,7 @@ class AStarPlanner {
       if (res.expansions >= budget) break;
       const std::int32_t u = heap_pop();
       const Node& nu = nodes_[static_cast<std::size_t>(u)];
-      Entry& eu = table_[nu.slot];
+      Entry& eu = entry(nu.slot);
       eu.closed = true;
       ++res.expansions;
       const VoxelKey ku = nu.key;
@@ -233,7 +250,7 @@ class AStarPlanner {
           heap_push(v, g + h_of(kv), g);
           continue;
         }
-        Entry& ev = table_[slot];
+        Entry& ev = entry(slot);
         if (ev.closed || g >= ev.g) continue;
         ev.g = g;
         nodes_[static_cast<std::size_t>(ev.node)].parent = u;
@@ -243,7 +260,7 @@ class AStarPlanner {
 
     const std::int32_t end = found >= 0 ? found : best;
     res.reached_goal = found >= 0;
-    res.cost = table_[nodes_[static_cast<std::size_t>(end)].slot].g;
+    res.cost = entry(nodes_[static_cast<std::size_t>(end)].slot).g;
     if (res.reached_goal) {
       res.status = PlanStatus::kOk;
     } else if (goal_blocked) {
@@ -304,12 +321,37 @@ class AStarPlanner {
     return n;
   }
   static constexpr std::size_t kTable = table_size();
+  // Lazily initialised chunks of the table: 128 entries (4 KiB, a page) each.
+  static constexpr std::size_t kChunk = 128;
+  static_assert(kTable % kChunk == 0, "the table is a whole number of chunks");
+  static constexpr std::size_t kChunks = kTable / kChunk;
+  /// Entry i, whose chunk is initialised (ensure_chunk or a probe that reached it).
+  [[nodiscard]] Entry& entry(std::size_t i) {
+    return *std::launder(reinterpret_cast<Entry*>(table_bytes_.data() + i * sizeof(Entry)));
+  }
+  [[nodiscard]] const Entry& entry(std::size_t i) const {
+    return *std::launder(reinterpret_cast<const Entry*>(table_bytes_.data() + i * sizeof(Entry)));
+  }
+  /// Initialises (generation 0: stale for every search) the chunk holding entry i, once.
+  void ensure_chunk(std::size_t i) {
+    const std::size_t c = i / kChunk;
+    std::uint64_t& word = chunk_ready_[c / 64];
+    const std::uint64_t bit = std::uint64_t{1} << (c % 64);
+    if ((word & bit) != 0) return;
+    std::byte* first = table_bytes_.data() + c * kChunk * sizeof(Entry);
+    for (std::size_t j = 0; j < kChunk; ++j) ::new (static_cast<void*>(first + j * sizeof(Entry))) Entry{};
+    word |= bit;
+  }
 
   void begin_search() {
     node_count_ = 0;
     heap_size_ = 0;
     if (++generation_ == 0) {  // wrapped: stale stamps could alias, wipe once every 2^32 plans
-      for (auto& e : table_) e = Entry{};
+      for (std::size_t c = 0; c < kChunks; ++c) {
+        if ((chunk_ready_[c / 64] >> (c % 64)) & 1u) {
+          for (std::size_t j = 0; j < kChunk; ++j) entry(c * kChunk + j) = Entry{};
+        }
+      }
       generation_ = 1;
     }
   }
@@ -327,9 +369,10 @@ class AStarPlanner {
     return (static_cast<std::size_t>(h << 6) | in_brick) & (kTable - 1);
   }
   /// Slot of key k: where it is (*hit = true) or the free slot where it goes.
-  std::size_t probe(const VoxelKey& k, bool* hit) const {
+  std::size_t probe(const VoxelKey& k, bool* hit) {
     for (std::size_t i = hash(k);; i = (i + 1) & (kTable - 1)) {
-      const Entry& e = table_[i];
+      ensure_chunk(i);
+      const Entry& e = entry(i);
       if (e.generation != generation_) {
         *hit = false;
         return i;
@@ -343,7 +386,7 @@ class AStarPlanner {
   std::int32_t add_node(std::size_t slot, const VoxelKey& k, double g, std::int32_t parent) {
     const auto id = static_cast<std::int32_t>(node_count_);
     nodes_[node_count_++] = Node{k, parent, 0, static_cast<std::uint32_t>(slot)};
-    table_[slot] = Entry{g, k, generation_, id, false};
+    entry(slot) = Entry{g, k, generation_, id, false};
     return id;
   }
 
@@ -436,7 +479,9 @@ class AStarPlanner {
   std::size_t heap_size_ = 0;
   std::array<Node, MaxNodes> nodes_;
   std::array<HeapEntry, MaxNodes> heap_;
-  std::array<Entry, kTable> table_;
+  // The search table as raw storage: chunks hold live Entry objects once ensure_chunk() ran.
+  alignas(Entry) std::array<std::byte, kTable * sizeof(Entry)> table_bytes_;
+  std::array<std::uint64_t, (kChunks + 63) / 64> chunk_ready_{};
 };
 
 }  // namespace irbl::map

@@ -106,6 +106,8 @@ class Replanner {
     return false;
   }
 
+  /// Writes the planner's whole search table (init only; see AStarPlanner::commit_table).
+  void commit_planner() { planner_.commit_table(); }
   [[nodiscard]] const StaticVector<Vec3, P>& path() const { return path_; }
   [[nodiscard]] const PlanResult& last_result() const { return last_; }
   [[nodiscard]] const ReplanConfig& config() const { return cfg_; }

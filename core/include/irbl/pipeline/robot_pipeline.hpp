@@ -271,8 +271,12 @@ class RobotPipeline {
   [[nodiscard]] const estimation::MahonyFilter& attitude_estimate() const { return attitude_; }
 
   /// Init only: writes the pages of the buffers that are otherwise committed on first use (the
-  /// global map's block pool), so a process without mlockall() does not page-fault on the RT path.
-  void commit_memory() { global_.commit_pool(); }
+  /// global map's block pool, the planner's search table), so a process without mlockall() does not
+  /// page-fault on the RT path.
+  void commit_memory() {
+    global_.commit_pool();
+    replanner_.commit_planner();
+  }
 
   // ---- inspection (logging, tests, the simulator's report; not for other rate groups) --------
   [[nodiscard]] const PipelineConfig& config() const { return cfg_; }
