@@ -104,6 +104,10 @@ RobotPipeline::RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount
   // LiDAR does not look down, and the local map is 6 m tall).
   (void)geofence_.push_back(geom::HalfSpace{-Vec3::UnitZ(), -(cfg_.ground_z + cfg_.min_altitude)});
   (void)geofence_.push_back(geom::HalfSpace{Vec3::UnitZ(), cfg_.ground_z + cfg_.max_altitude});
+  // Both maps start all unknown, so the local map's construction-time "every block may have
+  // changed" has nothing to fold: drop it rather than re-judge every global voxel of the window on
+  // the first planner step (15 % of a 10-robot simulator start).
+  local_.take_changed_blocks([](std::size_t, std::size_t, std::size_t) {});
 }
 
 MapStepReport RobotPipeline::step_map(std::int64_t now_ns, std::span<const estimation::ScanPoint> points,
