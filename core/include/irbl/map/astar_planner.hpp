@@ -329,9 +329,6 @@ class AStarPlanner {
   [[nodiscard]] Entry& entry(std::size_t i) {
     return *std::launder(reinterpret_cast<Entry*>(table_bytes_.data() + i * sizeof(Entry)));
   }
-  [[nodiscard]] const Entry& entry(std::size_t i) const {
-    return *std::launder(reinterpret_cast<const Entry*>(table_bytes_.data() + i * sizeof(Entry)));
-  }
   /// Initialises (generation 0: stale for every search) the chunk holding entry i, once.
   void ensure_chunk(std::size_t i) {
     const std::size_t c = i / kChunk;
