@@ -22,7 +22,6 @@ namespace {
 struct Job {
   const PaperTable* table = nullptr;
   std::size_t row = 0;
-  int repeat = 0;
   std::string dir;
   std::string cmd;
 };
@@ -208,7 +207,6 @@ int run_table(const TableArgs& a) {
         Job j;
         j.table = table;
         j.row = r;
-        j.repeat = k;
         j.dir = a.out + "/runs/t" + std::to_string(table->number) + "_r" + std::to_string(r) + "_k" + std::to_string(k);
         j.cmd = run_command(a, *table, table->rows[r], k, j.dir);
         jobs.push_back(j);

@@ -329,15 +329,18 @@ class AStarPlanner {
   [[nodiscard]] Entry& entry(std::size_t i) {
     return *std::launder(reinterpret_cast<Entry*>(table_bytes_.data() + i * sizeof(Entry)));
   }
-  /// Initialises (generation 0: stale for every search) the chunk holding entry i, once.
-  void ensure_chunk(std::size_t i) {
-    const std::size_t c = i / kChunk;
-    std::uint64_t& word = chunk_ready_[c / 64];
-    const std::uint64_t bit = std::uint64_t{1} << (c % 64);
-    if ((word & bit) != 0) return;
+  [[nodiscard]] bool chunk_is_ready(std::size_t c) const { return ((chunk_ready_[c / 64] >> (c % 64)) & 1u) != 0; }
+  /// Writes chunk c's entries fresh (generation 0: stale for every search).
+  void init_chunk(std::size_t c) {
     std::byte* first = table_bytes_.data() + c * kChunk * sizeof(Entry);
     for (std::size_t j = 0; j < kChunk; ++j) ::new (static_cast<void*>(first + j * sizeof(Entry))) Entry{};
-    word |= bit;
+  }
+  /// Initialises the chunk holding entry i, once.
+  void ensure_chunk(std::size_t i) {
+    const std::size_t c = i / kChunk;
+    if (chunk_is_ready(c)) return;
+    init_chunk(c);
+    chunk_ready_[c / 64] |= std::uint64_t{1} << (c % 64);
   }
 
   void begin_search() {
@@ -345,9 +348,7 @@ class AStarPlanner {
     heap_size_ = 0;
     if (++generation_ == 0) {  // wrapped: stale stamps could alias, wipe once every 2^32 plans
       for (std::size_t c = 0; c < kChunks; ++c) {
-        if ((chunk_ready_[c / 64] >> (c % 64)) & 1u) {
-          for (std::size_t j = 0; j < kChunk; ++j) entry(c * kChunk + j) = Entry{};
-        }
+        if (chunk_is_ready(c)) init_chunk(c);  // the others are written fresh on their first probe
       }
       generation_ = 1;
     }

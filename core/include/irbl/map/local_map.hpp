@@ -118,13 +118,9 @@ class LocalMap {
 
   /// Forgets everything (all voxels unknown). The window does not move.
   void clear() {
-    std::fill(values_.begin(), values_.end(), kUnknownLogOdds);
+    clear_all_values();
     std::fill(touched_.begin(), touched_.end(), std::uint64_t{0});
     std::fill(missed_.begin(), missed_.end(), std::uint64_t{0});
-    std::fill(block_mask_.begin(), block_mask_.end(), std::uint64_t{0});
-    std::fill(row_mask_.begin(), row_mask_.end(), std::uint64_t{0});
-    std::fill(changed_.begin(), changed_.end(), ~std::uint64_t{0});  // every block may have changed
-    occupied_total_ = 0;
   }
 
   /// Forgets one voxel (unknown again); no-op outside the window.
@@ -463,9 +459,9 @@ class LocalMap {
       const double tmin = std::min(tx, std::min(ty, tz));
       if (tmin == kInf) break;  // no step left: the current voxel is the end voxel, not a miss
       const auto uidx = static_cast<std::size_t>(idx);
-      // Branch-free on the stamp: the voxel loads miss the cache, and a branch on them that
-      // mispredicts serialises the misses; with a select the walk runs ahead of them. Only a class
-      // change (first observation, occupied -> free) takes the bookkeeping branch.
+      // A revisit (most steps near the sensor) reads only the 300 KB bit set; the 2.4 MB value
+      // array is read once per voxel and scan. Only a class change (first observation,
+      // occupied -> free) takes the bookkeeping branch.
       if (!test_and_set(touched_, uidx)) {
         const std::int8_t old = values_[uidx];
         const int base = old == kUnknownLogOdds ? 0 : static_cast<int>(old);
@@ -565,7 +561,7 @@ class LocalMap {
     std::fill(values_.begin(), values_.end(), kUnknownLogOdds);
     std::fill(block_mask_.begin(), block_mask_.end(), std::uint64_t{0});
     std::fill(row_mask_.begin(), row_mask_.end(), std::uint64_t{0});
-    std::fill(changed_.begin(), changed_.end(), ~std::uint64_t{0});
+    std::fill(changed_.begin(), changed_.end(), ~std::uint64_t{0});  // every block may have changed
     occupied_total_ = 0;
   }
 
