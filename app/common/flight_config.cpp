@@ -141,7 +141,7 @@ std::string parse_table(const toml::table& root, FlightConfig& c) {
     r.only({"d_u", "beta_d", "cwvd_epsilon", "rotation_offset", "rotate_counter_clockwise", "d1", "d2", "d3", "d4",
             "r_s", "k_beta", "k_wp", "delta", "obstacle_margin", "sample_spacing", "min_samples", "fov", "mode", "ciri_max_iterations",
             "ciri_min_volume_gain", "ciri_back_extent", "p_bar_reset_tolerance", "escape_clearance", "escape_max_step", "hold_brake_lead",
-            "neighbour_escape_reach", "blind_neighbour_lead_s", "blind_neighbour_lead_max",
+            "neighbour_escape_reach", "unmet_step_cap", "blind_neighbour_lead_s", "blind_neighbour_lead_max",
             "blind_neighbour_margin_deg"});
     r.number("d_u", p.d_u);
     r.number("beta_d", p.beta_d);
@@ -167,6 +167,7 @@ std::string parse_table(const toml::table& root, FlightConfig& c) {
     r.number("escape_max_step", p.escape_max_step);
     r.number("hold_brake_lead", p.hold_brake_lead);
     r.number("neighbour_escape_reach", p.neighbour_escape_reach);
+    r.number("unmet_step_cap", p.unmet_step_cap);
     r.number("blind_neighbour_lead_s", c.blind_neighbour_lead_s);
     r.number("blind_neighbour_lead_max", c.blind_neighbour_lead_max);
     r.number("blind_neighbour_margin_deg", c.blind_neighbour_margin_deg);

@@ -72,12 +72,13 @@ TEST(FlightConfig, MountAndNeighbourModelReachThePipeline) {
 
 TEST(FlightConfig, BlindNeighbourKeysReachThePipeline) {
   FlightConfig c;
-  ASSERT_EQ(parse_flight_config("[cell]\nneighbour_escape_reach = 0.8\nblind_neighbour_lead_s = 0.5\n"
+  ASSERT_EQ(parse_flight_config("[cell]\nneighbour_escape_reach = 0.8\nunmet_step_cap = 0.7\nblind_neighbour_lead_s = 0.5\n"
                                 "blind_neighbour_lead_max = 1.5\nblind_neighbour_margin_deg = 4\n",
                                 c),
             "");
   const irbl::pipeline::PipelineConfig pc = irbl::app::pipeline_config(c, irbl::Vec3(5.0, 0.0, 2.0));
   EXPECT_DOUBLE_EQ(pc.cell.neighbour_escape_reach, 0.8);
+  EXPECT_DOUBLE_EQ(pc.cell.unmet_step_cap, 0.7);
   EXPECT_DOUBLE_EQ(pc.blind_neighbour_lead_s, 0.5);
   EXPECT_DOUBLE_EQ(pc.blind_neighbour_lead_max, 1.5);
   EXPECT_DOUBLE_EQ(pc.blind_neighbour_margin_deg, 4.0);

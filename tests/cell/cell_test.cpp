@@ -212,6 +212,56 @@ CellInput centroid_behind(const Vec3& p) {
   return in;
 }
 
+// Two walls of points along x at y = +-w. With w = 0.45 m and delta 0.2, B is 0.5 m wide, thinner
+// than 2 d_u = 0.6 m, so no beta meets eq. (6) and p^D is capped at unmet_step_cap from p, on the
+// segment p -> proj_W(c_B) (analytic). At w = 1.5 m eq. (6) holds and the step is not capped.
+std::vector<Vec3> corridor_walls(const Vec3& p, double w) {
+  std::vector<Vec3> pts;
+  for (int i = -30; i <= 30; ++i)
+    for (int k = -15; k <= 15; ++k)
+      for (const double y : {-w, w}) pts.emplace_back(p.x() + 0.2 * i, p.y() + y, p.z() + 0.2 * k);
+  return pts;
+}
+
+TEST(Cell, AThinCellCapsTheStepWhenEq6CannotBeMet) {
+  const Vec3 p(0, 0, 2);
+  for (const double w : {0.45, 1.5}) {
+    const std::vector<Vec3> walls = corridor_walls(p, w);
+    ASSERT_LE(walls.size(), irbl::cap::kMaxObstaclePoints);
+    CellInput in;
+    in.position = p;
+    in.heading = Vec3::UnitX();
+    in.waypoint = Vec3(20, 0, 2);
+    in.obstacle_points = walls;
+    CellParams capped = test_params();
+    CellParams free_step = capped;
+    free_step.unmet_step_cap = 0.0;  // off
+    CellOutput a, b;
+    auto cell_a = std::make_unique<Cell>();
+    auto cell_b = std::make_unique<Cell>();
+    ASSERT_EQ(cell_a->step(in, capped, a), CellStatus::kOk) << w;
+    ASSERT_EQ(cell_b->step(in, free_step, b), CellStatus::kOk) << w;
+    expect_cell_safe(*cell_a, in, capped, a);
+    ASSERT_TRUE(a.diag.advancing && b.diag.advancing) << w;
+    EXPECT_LT((a.proj_w - b.proj_w).norm(), 1e-12) << w;  // the cap changes p^D only
+    const double free_len = (b.desired_position - p).norm();
+    EXPECT_GT(free_len, 1.5 * capped.unmet_step_cap) << w;  // c_B is the centroid of a long B, far ahead
+    EXPECT_FALSE(b.diag.step_capped);
+    if (w < capped.d_u + capped.delta) {
+      EXPECT_LT(cell_a->region().boundary_distance(a.c_b), capped.d_u);  // eq. (6) unmet
+      EXPECT_TRUE(a.diag.step_capped);
+      EXPECT_NEAR((a.desired_position - p).norm(), capped.unmet_step_cap, 1e-9);
+      // On the segment p -> p^D of the uncapped cell.
+      const Vec3 dir = (b.desired_position - p) / free_len;
+      EXPECT_LT((a.desired_position - (p + capped.unmet_step_cap * dir)).norm(), 1e-9);
+    } else {
+      EXPECT_GE(cell_a->region().boundary_distance(a.c_b), capped.d_u - 1e-9);
+      EXPECT_FALSE(a.diag.step_capped);
+      EXPECT_LT((a.desired_position - b.desired_position).norm(), 1e-12);
+    }
+  }
+}
+
 TEST(Cell, HoldsAndTurnsWhenTheCentroidIsBehind) {
   auto cell = std::make_unique<Cell>();
   CellParams params = full_fov_params();

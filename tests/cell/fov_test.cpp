@@ -172,4 +172,24 @@ TEST(FieldOfView, SensorBandNarrowsTheElevationOfEveryPreset) {
   EXPECT_TRUE(planar.contains(dir(0, -30)));
 }
 
+TEST(FieldOfView, ElevationWindowIsThePresetCutToTheBand) {
+  using irbl::cell::elevation_window;
+  using irbl::cell::SensorBand;
+  const SensorBand upright{-7.0, 52.0};
+  const auto expect_window = [](const SensorBand& w, double lo, double hi) {
+    EXPECT_DOUBLE_EQ(w.elevation_min_deg, lo);
+    EXPECT_DOUBLE_EQ(w.elevation_max_deg, hi);
+  };
+  expect_window(elevation_window(FieldOfView::lim()), -49.5, 9.5);
+  expect_window(elevation_window(FieldOfView::half()), -90.0, 0.0);
+  EXPECT_TRUE(elevation_window(FieldOfView::full()).unlimited());
+  expect_window(elevation_window(FieldOfView::full(), upright), -7.0, 52.0);
+  expect_window(elevation_window(FieldOfView::lim(), upright), -7.0, 9.5);
+  expect_window(elevation_window(FieldOfView::half(), upright), -7.0, 0.0);
+  expect_window(elevation_window(FieldOfView::lim(), SensorBand{-52.0, 7.0}), -49.5, 7.0);
+  const SensorBand none = elevation_window(FieldOfView::lim(), SensorBand{20.0, 52.0});
+  EXPECT_GT(none.elevation_min_deg, none.elevation_max_deg);  // disjoint: empty
+  EXPECT_TRUE(elevation_window(FieldOfView::planar_2d(), upright).unlimited());
+}
+
 }  // namespace

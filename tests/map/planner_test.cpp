@@ -3,15 +3,19 @@
 // replanning triggers.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <queue>
 #include <random>
+#include <span>
 #include <vector>
 
 #include "irbl/map/altitude_band_map.hpp"
 #include "irbl/map/astar_planner.hpp"
 #include "irbl/map/global_map.hpp"
+#include "irbl/map/path_geometry.hpp"
 #include "irbl/map/replanner.hpp"
 
 namespace {
@@ -82,9 +86,11 @@ bool corner_free(const Grid& g, const VoxelKey& k, int dx, int dy, int dz) {
 }
 
 /// Dijkstra over the same move model (26-neighbour, length * factor for unknown targets, blocked
-/// and outside never entered, no corner cutting, start exempt). Returns the cost to `goal` (inf if
+/// and outside never entered, no corner cutting, start exempt). A move down (up) one voxel costs
+/// `descent_extra` (`ascent_extra`) voxels on top of its length. Returns the cost to `goal` (inf if
 /// unreachable).
-double dijkstra(const Grid& g, const VoxelKey& s, const VoxelKey& t, double unknown_factor) {
+double dijkstra(const Grid& g, const VoxelKey& s, const VoxelKey& t, double unknown_factor, double descent_extra = 0.0,
+                double ascent_extra = 0.0) {
   const auto idx = [](const VoxelKey& k) { return static_cast<std::size_t>(k.x + kX * (k.y + kY * k.z)); };
   std::vector<double> dist(static_cast<std::size_t>(kX * kY * kZ), INFINITY);
   using Item = std::pair<double, std::size_t>;
@@ -105,7 +111,8 @@ double dijkstra(const Grid& g, const VoxelKey& s, const VoxelKey& t, double unkn
           const CellClass c = g.classify(n);
           if (c == CellClass::kOutside || c == CellClass::kBlocked) continue;
           if (!corner_free(g, k, dx, dy, dz)) continue;
-          const double step = 0.2 * std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz)) *
+          const double vertical = dz < 0 ? descent_extra : (dz > 0 ? ascent_extra : 0.0);
+          const double step = 0.2 * (std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz)) + vertical) *
                               (c == CellClass::kUnknown ? unknown_factor : 1.0);
           if (d + step < dist[idx(n)]) {
             dist[idx(n)] = d + step;
@@ -117,6 +124,15 @@ double dijkstra(const Grid& g, const VoxelKey& s, const VoxelKey& t, double unkn
 }
 
 Vec3 centre(const VoxelKey& k) { return Vec3((k.x + 0.5) * 0.2, (k.y + 0.5) * 0.2, (k.z + 0.5) * 0.2); }
+
+/// Every voxel observed free, then a wall across the map (all y) at x voxel `wall_x`, z voxels 0..wall_top.
+void free_with_wall(Grid& g, int wall_x, int wall_top) {
+  for (int x = 0; x < kX; ++x)
+    for (int y = 0; y < kY; ++y)
+      for (int z = 0; z < kZ; ++z) ASSERT_EQ(g.set_state(VoxelKey{x, y, z}, VoxelState::kFree), MapStatus::kOk);
+  for (int y = 0; y < kY; ++y)
+    for (int z = 0; z <= wall_top; ++z) ASSERT_EQ(g.set_state(VoxelKey{wall_x, y, z}, VoxelState::kOccupied), MapStatus::kOk);
+}
 
 /// Brute-force inflation: voxel v is blocked when some occupied voxel's centre is within r_inf.
 std::vector<bool> brute_inflation(const RandomWorld& w, double r_inf) {
@@ -187,6 +203,72 @@ TEST(AStar, CostEqualsDijkstraOnRandomGrids) {
   }
   EXPECT_GT(reached, 15);
   EXPECT_GT(unreachable, 0);
+}
+
+// The band-edge prices of vertical moves (PlannerConfig::descent_cost_factor, ascent_cost_factor):
+// exact A* matches Dijkstra over the same priced move model, weighted A* stays within its weight,
+// and on an open grid a drop of dz costs descent_cost_factor * dz (analytic).
+TEST(AStar, VerticalMovePricesEqualDijkstra) {
+  std::mt19937 rng(77);
+  auto planner = std::make_unique<Planner>();
+  int reached = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    auto g = std::make_unique<Grid>(gcfg(0.0));
+    fill_random(*g, rng, trial % 3 == 0 ? 0.25 : 0.1, 0.3);
+    std::uniform_int_distribution<int> ux(0, kX - 1), uy(0, kY - 1), uz(0, kZ - 1);
+    const VoxelKey s{ux(rng), uy(rng), uz(rng)};
+    VoxelKey t{ux(rng), uy(rng), uz(rng)};
+    while (g->classify(t) == CellClass::kBlocked) t = VoxelKey{ux(rng), uy(rng), uz(rng)};
+    PlannerConfig pc;
+    pc.unknown_cost_factor = 1.0 + 0.5 * (trial % 3);
+    pc.descent_cost_factor = 1.0 + 3.7 * (trial % 4);  // up to 12.1 (the upright -7 deg edge: 8.14)
+    pc.ascent_cost_factor = 1.0 + 0.6 * (trial % 3);
+    pc.heuristic_weight = 1.0;
+    pc.shorten = false;
+    StaticVector<Vec3, 1024> path;
+    const auto r = planner->plan(centre(s), centre(t), *g, pc, path);
+    const double want =
+        dijkstra(*g, s, t, pc.unknown_cost_factor, pc.descent_cost_factor - 1.0, pc.ascent_cost_factor - 1.0);
+    if (std::isinf(want)) {
+      EXPECT_EQ(r.status, PlanStatus::kNoPath) << trial;
+      continue;
+    }
+    ++reached;
+    ASSERT_EQ(r.status, PlanStatus::kOk) << trial;
+    EXPECT_NEAR(r.cost, want, 1e-9) << trial;
+    PlannerConfig pw = pc;
+    pw.heuristic_weight = 1.2;
+    const auto rw = planner->plan(centre(s), centre(t), *g, pw, path);
+    ASSERT_EQ(rw.status, PlanStatus::kOk) << trial;
+    EXPECT_GE(rw.cost, want - 1e-9) << trial;
+    EXPECT_LE(rw.cost, 1.2 * want + 1e-9) << trial;
+  }
+  EXPECT_GT(reached, 15);
+
+  // Open, all-free grid: a straight drop of 4 voxels costs 4 * 0.2 * factor, a climb 4 * 0.2 * factor_up.
+  auto open = std::make_unique<Grid>(gcfg(0.0));
+  for (int x = 0; x < kX; ++x)
+    for (int y = 0; y < kY; ++y)
+      for (int z = 0; z < kZ; ++z) ASSERT_EQ(open->set_state(VoxelKey{x, y, z}, VoxelState::kFree), MapStatus::kOk);
+  PlannerConfig pc;
+  pc.heuristic_weight = 1.0;
+  pc.shorten = false;
+  pc.descent_cost_factor = 8.14;
+  pc.ascent_cost_factor = 1.5;
+  StaticVector<Vec3, 1024> path;
+  const auto down = planner->plan(centre(VoxelKey{5, 5, 5}), centre(VoxelKey{5, 5, 1}), *open, pc, path);
+  ASSERT_EQ(down.status, PlanStatus::kOk);
+  EXPECT_NEAR(down.cost, 4 * 0.2 * 8.14, 1e-9);
+  const auto up = planner->plan(centre(VoxelKey{5, 5, 1}), centre(VoxelKey{5, 5, 5}), *open, pc, path);
+  ASSERT_EQ(up.status, PlanStatus::kOk);
+  EXPECT_NEAR(up.cost, 4 * 0.2 * 1.5, 1e-9);
+  // Invalid prices are refused (typed), not silently used.
+  pc.descent_cost_factor = 0.5;
+  EXPECT_EQ(planner->plan(centre(VoxelKey{5, 5, 5}), centre(VoxelKey{5, 5, 1}), *open, pc, path).status,
+            PlanStatus::kBadInput);
+  pc.descent_cost_factor = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(planner->plan(centre(VoxelKey{5, 5, 5}), centre(VoxelKey{5, 5, 1}), *open, pc, path).status,
+            PlanStatus::kBadInput);
 }
 
 TEST(AStar, SearchTableChunksAreInitialisedOnFirstProbe) {
@@ -385,6 +467,42 @@ TEST(Replanner, PeriodicReplanKeepsThePathUnlessClearlyShorter) {
   EXPECT_FALSE(plain->update(1.1, drifted, goal, *g).kept_previous);
 }
 
+TEST(Replanner, HysteresisComparesPricedLengths) {
+  // A wall across the map (x voxel 10, z voxels 0-3) leaves only a gap over it: the first path
+  // climbs 0.6 m. Then a gap opens at the wall's side (y voxel 0): around it is longer than over it
+  // (so a plain-length hysteresis would keep the climb) but with climbing priced 20x it is much
+  // cheaper, and the periodic replan takes it.
+  auto g = std::make_unique<Grid>(gcfg(0.0));
+  free_with_wall(*g, 10, 3);
+  irbl::map::ReplanConfig rc;
+  rc.period_s = 1.0;
+  rc.switch_gain = 0.15;
+  rc.planner.ascent_cost_factor = 20.0;
+  auto rp = std::make_unique<irbl::map::Replanner<20000, 256>>(rc);
+  const Vec3 start(0.3, 2.0, 0.3), goal(4.5, 2.0, 0.3);
+  ASSERT_EQ(rp->update(0.0, start, goal, *g).result.status, PlanStatus::kOk);
+  const std::vector<Vec3> over(rp->path().begin(), rp->path().end());
+  double top = 0.0;
+  for (const Vec3& v : over) top = std::max(top, v.z());
+  ASSERT_GT(top, 0.8);  // over the wall (z voxel 4 and up)
+  for (int z = 0; z <= 3; ++z) ASSERT_EQ(g->set_state(VoxelKey{10, 0, z}, VoxelState::kFree), MapStatus::kOk);
+  const auto o = rp->update(1.1, start, goal, *g);
+  ASSERT_TRUE(o.replanned);
+  EXPECT_EQ(o.reason, irbl::map::ReplanReason::kPeriod);
+  EXPECT_FALSE(o.kept_previous);
+  const std::span<const Vec3> around = rp->path().span();
+  for (const Vec3& v : around) EXPECT_LT(v.z(), 0.45);  // level: no climb
+  // The premise, computed here: longer than (1 - gain) x over by plain length, cheaper priced.
+  const double over_len = irbl::map::path_length(over), around_len = irbl::map::path_length(around);
+  EXPECT_GT(around_len, (1.0 - rc.switch_gain) * over_len);
+  EXPECT_LT(irbl::map::priced_path_length(around, 1.0, 20.0),
+            (1.0 - rc.switch_gain) * irbl::map::priced_path_length(over, 1.0, 20.0));
+  // priced_length on its own (analytic): 3-4-5 segment dropping 4, rising 4.
+  EXPECT_DOUBLE_EQ(irbl::map::priced_length(Vec3(0, 0, 4), Vec3(3, 0, 0), 8.0, 2.0), 5.0 + 7.0 * 4.0);
+  EXPECT_DOUBLE_EQ(irbl::map::priced_length(Vec3(0, 0, 0), Vec3(3, 0, 4), 8.0, 2.0), 5.0 + 1.0 * 4.0);
+  EXPECT_DOUBLE_EQ(irbl::map::priced_length(Vec3(0, 0, 0), Vec3(3, 4, 0), 8.0, 2.0), 5.0);
+}
+
 TEST(Replanner, StartInsideInflationMayLeaveButNotRunIntoTheObstacle) {
   auto g = std::make_unique<Grid>(gcfg(0.5));
   for (int x = 0; x < kX; ++x)
@@ -407,11 +525,7 @@ TEST(AltitudeBand, PathsStayInsideTheBand) {
   // with a 0-0.8 m band the wall cannot be passed (no path), and a gap below the band's ceiling
   // is found instead when there is one.
   auto g = std::make_unique<Grid>(gcfg(0.0));
-  for (int x = 0; x < kX; ++x)
-    for (int y = 0; y < kY; ++y)
-      for (int z = 0; z < kZ; ++z) ASSERT_EQ(g->set_state(VoxelKey{x, y, z}, VoxelState::kFree), MapStatus::kOk);
-  for (int y = 0; y < kY; ++y)
-    for (int z = 0; z <= 3; ++z) ASSERT_EQ(g->set_state(VoxelKey{12, y, z}, VoxelState::kOccupied), MapStatus::kOk);
+  free_with_wall(*g, 12, 3);
   auto planner = std::make_unique<Planner>();
   StaticVector<Vec3, 1024> path;
   const Vec3 s(0.5, 2.0, 0.3), t(4.5, 2.0, 0.3);

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <memory>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "alloc_guard.hpp"
@@ -230,6 +231,58 @@ TEST(RobotPipeline, TheCellsBandIsTheSensorWindowTurnedByTheMount) {
   EXPECT_EQ(std::make_unique<RobotPipeline>(cfg, SensorMount{})->configure_error(), nullptr);
 }
 
+TEST(RobotPipeline, ThePlannersVerticalPricesFollowTheCellsElevationWindow) {
+  // W spans the preset's elevations cut to the sensor's band (upright -7..52 deg, hung upside down
+  // -52..7): a move down (up) costs 1/tan of the window's lower (upper) edge per metre, at least 1,
+  // 20 where W cannot go that way at all (analytic; the band is rounded inward by up to 0.25 deg).
+  const auto prices = [](const irbl::cell::FieldOfView& fov, bool band, const SensorMount& m,
+                         irbl::cell::CellMode mode = irbl::cell::CellMode::kIrbl3D) {
+    PipelineConfig cfg;
+    cfg.cell.fov = fov;
+    cfg.cell.mode = mode;
+    cfg.cell_within_sensor_window = band;
+    const auto pipe = std::make_unique<RobotPipeline>(cfg, m);
+    EXPECT_EQ(pipe->configure_error(), nullptr);
+    const irbl::map::PlannerConfig& pc = pipe->replan_config().planner;
+    return std::pair{pc.descent_cost_factor, pc.ascent_cost_factor};
+  };
+  const auto cot_deg = [](double d) { return 1.0 / std::tan(d * M_PI / 180.0); };
+  const auto near_band_edge = [&](double f, double edge_deg) {  // f in [cot(edge), cot(edge - 0.25)]
+    EXPECT_GE(f, cot_deg(edge_deg) - 1e-9);
+    EXPECT_LE(f, cot_deg(edge_deg - 0.25) + 1e-9);
+  };
+  using irbl::cell::FieldOfView;
+  const SensorMount upright{};
+  SensorMount inverted;
+  inverted.q = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Vec3::UnitX()));
+  auto [d, a] = prices(FieldOfView::full(), true, upright);
+  near_band_edge(d, 7.0);
+  EXPECT_EQ(a, 1.0);  // 52 deg: steeper than 45, a climb costs its length
+  std::tie(d, a) = prices(FieldOfView::lim(), true, upright);
+  near_band_edge(d, 7.0);
+  EXPECT_NEAR(a, cot_deg(9.5), 1e-12);  // the preset's upper edge, -20 + 59/2
+  std::tie(d, a) = prices(FieldOfView::half(), true, upright);
+  near_band_edge(d, 7.0);
+  EXPECT_EQ(a, 20.0);  // -90..0: W never rises
+  std::tie(d, a) = prices(FieldOfView::full(), true, inverted);
+  EXPECT_EQ(d, 1.0);
+  near_band_edge(a, 7.0);
+  // Without the band, the preset alone.
+  std::tie(d, a) = prices(FieldOfView::full(), false, upright);
+  EXPECT_EQ(d, 1.0);
+  EXPECT_EQ(a, 1.0);
+  std::tie(d, a) = prices(FieldOfView::half(), false, upright);
+  EXPECT_EQ(d, 1.0);
+  EXPECT_EQ(a, 20.0);
+  std::tie(d, a) = prices(FieldOfView::lim(), false, upright);
+  EXPECT_EQ(d, 1.0);  // 49.5 deg down
+  EXPECT_NEAR(a, cot_deg(9.5), 1e-12);
+  // The planar RBL-2D cell has no elevation window.
+  std::tie(d, a) = prices(FieldOfView::full(), true, upright, irbl::cell::CellMode::kRbl2D);
+  EXPECT_EQ(d, 1.0);
+  EXPECT_EQ(a, 1.0);
+}
+
 TEST(RobotPipeline, PlannerInflationClosesGapsTheRobotCannotPass) {
   // Two trunk columns whose surfaces are 1.9 m apart: a robot of radius 1 m cannot pass between
   // them (it needs 2 m plus the cell's margins), so the planner must see the gap's middle blocked;
@@ -275,6 +328,10 @@ double lowest_path_vertex(double floor_margin) {
   cfg.external_neighbours = true;
   cfg.planner_floor_margin = floor_margin;
   cfg.global_map.origin = Vec3(-10.0, -30.0, -1.0);
+  // Vertical moves at their length (full FoV, no sensor band: no elevation limit to price), so
+  // only the floor margin keeps the path from diving under the slab.
+  cfg.cell.fov = irbl::cell::FieldOfView::full();
+  cfg.cell_within_sensor_window = false;
   auto pipe = std::make_unique<RobotPipeline>(cfg, SensorMount{});
   EXPECT_EQ(pipe->configure_error(), nullptr);
   auto scan = std::make_unique<irbl::StaticVector<irbl::estimation::ScanPoint, irbl::cap::kMaxScanPoints>>();

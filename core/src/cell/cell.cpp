@@ -342,6 +342,7 @@ CellStatus Cell::step(const CellInput& in, const CellParams& params, CellOutput&
   dist_.compute(q, p_bar);
   Vec3 c_b = density_centroid(q, dist_, beta);
   std::uint32_t evals = 1;
+  bool beta_min_unmet = false;  // eq. (6) could not put c_B d_u inside B (B thinner than 2 d_u)
   // eq. (6): beta <- max(beta, beta_min). dist(c_B(beta), dB) grows with beta (the centroid spreads
   // from the point of B nearest p_bar toward B's plain centroid), so beta_min > beta only when c_B is
   // closer than d_u to the boundary; only then is the bounded search run, on [beta, beta_search_max].
@@ -356,6 +357,7 @@ CellStatus Cell::step(const CellInput& in, const CellParams& params, CellOutput&
       c_b = r.centroid;
       out.diag.beta_min_active = true;
     }
+    beta_min_unmet = r.boundary_distance < params.d_u;
   }
   const Vec3 c_s = ball_centroid(p, params.r_s, p_bar, beta, planar);
 
@@ -397,6 +399,16 @@ CellStatus Cell::step(const CellInput& in, const CellParams& params, CellOutput&
   out.desired_heading = hd.desired_heading;
   if (hd.advance) {
     out.desired_position = hd.desired_position;
+    if (beta_min_unmet && params.unmet_step_cap > 0.0 && !rbl2d) {
+      // eq. (6) left c_B closer than d_u to the boundary of B (B thinner than 2 d_u): the margin for
+      // the tracking error is gone, so p^D stays within unmet_step_cap of p, on the segment p ->
+      // proj_W(c_B) (inside B, which is convex and holds p). Not in the paper; the RBL-2D baseline
+      // keeps the paper's cell.
+      const Vec3 step = out.desired_position - p;
+      const double n = step.norm();
+      if (n > params.unmet_step_cap) out.desired_position = p + step * (params.unmet_step_cap / n);
+      out.diag.step_capped = n > params.unmet_step_cap;
+    }
     hold_valid_ = false;
   } else if (blind_inside_delta_ && !region_.within_faces(p, 1e-9)) {
     // eq. (10)'s hold, but a neighbour that cannot see us is closer than Delta_ij, so A cuts p off.

@@ -79,6 +79,7 @@ ParamCheck CellParams::validate() const {
       in_range(escape_max_step <= r_s, ParamField::kEscapeMaxStep, c) &&
       non_negative(hold_brake_lead, ParamField::kHoldBrakeLead, c) &&
       in_range(hold_brake_lead <= 2.0, ParamField::kHoldBrakeLead, c) &&
+      non_negative(unmet_step_cap, ParamField::kUnmetStepCap, c) &&
       non_negative(neighbour_escape_reach, ParamField::kNeighbourEscapeReach, c) &&
       in_range(neighbour_escape_reach <= r_s, ParamField::kNeighbourEscapeReach, c) &&
       in_range(sensor_band.unlimited() || sensor_band.valid(), ParamField::kSensorBand, c);
@@ -124,6 +125,8 @@ const char* to_string(ParamField f) {
       return "escape_max_step";
     case ParamField::kHoldBrakeLead:
       return "hold_brake_lead";
+    case ParamField::kUnmetStepCap:
+      return "unmet_step_cap";
     case ParamField::kNeighbourEscapeReach:
       return "neighbour_escape_reach";
     case ParamField::kSensorBand:

@@ -8,6 +8,19 @@ namespace {
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 }
 
+SensorBand elevation_window(const FieldOfView& fov, const SensorBand& band) {
+  if (fov.planar()) return SensorBand{};
+  const bool preset_unlimited = !(fov.fz_deg < 360.0);
+  SensorBand w{preset_unlimited ? -90.0 : std::clamp(fov.fa_deg - 0.5 * fov.fz_deg, -90.0, 90.0),
+               preset_unlimited ? 90.0 : std::clamp(fov.fa_deg + 0.5 * fov.fz_deg, -90.0, 90.0)};
+  if (!band.unlimited()) {
+    // W = B ∩ FoV ∩ band: both bands on the same (world) elevation. Disjoint bands leave only p.
+    w.elevation_min_deg = std::max(w.elevation_min_deg, std::clamp(band.elevation_min_deg, -90.0, 90.0));
+    w.elevation_max_deg = std::min(w.elevation_max_deg, std::clamp(band.elevation_max_deg, -90.0, 90.0));
+  }
+  return w;
+}
+
 FovFrame::FovFrame(const Vec3& origin, const Vec3& heading, const FieldOfView& fov, const SensorBand& band)
     : origin_(origin) {
   const Vec3 horizontal(heading.x(), heading.y(), 0.0);
@@ -16,15 +29,10 @@ FovFrame::FovFrame(const Vec3& origin, const Vec3& heading, const FieldOfView& f
   y_ = Vec3(-x_.y(), x_.x(), 0.0);  // z × x with z = +z
   azimuth_unlimited_ = !(fov.fx_deg < 360.0);
   cos_half_azimuth_ = std::cos(0.5 * std::clamp(fov.fx_deg, 0.0, 360.0) * kDegToRad);
-  const bool preset_unlimited = !(fov.fz_deg < 360.0);
-  double lo = preset_unlimited ? -90.0 : std::clamp(fov.fa_deg - 0.5 * fov.fz_deg, -90.0, 90.0);
-  double hi = preset_unlimited ? 90.0 : std::clamp(fov.fa_deg + 0.5 * fov.fz_deg, -90.0, 90.0);
-  if (!band.unlimited()) {
-    // W = B ∩ FoV ∩ band: both bands on the same (world) elevation. Disjoint bands leave only p.
-    lo = std::max(lo, std::clamp(band.elevation_min_deg, -90.0, 90.0));
-    hi = std::min(hi, std::clamp(band.elevation_max_deg, -90.0, 90.0));
-  }
-  elevation_unlimited_ = fov.planar() || (preset_unlimited && band.unlimited());
+  const SensorBand w = elevation_window(fov, band);
+  elevation_unlimited_ = w.unlimited();
+  const double lo = w.elevation_min_deg;
+  const double hi = w.elevation_max_deg;
   sin_elevation_lo_ = std::sin(lo * kDegToRad);
   sin_elevation_hi_ = std::sin(hi * kDegToRad);
 }

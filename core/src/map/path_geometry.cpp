@@ -33,6 +33,17 @@ double path_length(std::span<const Vec3> path) {
   return s;
 }
 
+double priced_length(const Vec3& a, const Vec3& b, double descent_factor, double ascent_factor) {
+  const double dz = b.z() - a.z();
+  return (b - a).norm() + (dz < 0.0 ? (descent_factor - 1.0) * -dz : (ascent_factor - 1.0) * dz);
+}
+
+double priced_path_length(std::span<const Vec3> path, double descent_factor, double ascent_factor) {
+  double s = 0.0;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) s += priced_length(path[i], path[i + 1], descent_factor, ascent_factor);
+  return s;
+}
+
 Vec3 point_at_arc(std::span<const Vec3> path, double s, std::size_t* segment) {
   if (segment != nullptr) *segment = 0;
   if (path.empty()) return Vec3::Zero();

@@ -44,6 +44,41 @@ map::GlobalMapConfig planner_map_config(const PipelineConfig& cfg) {
   return g;
 }
 
+// Price of a vertical move (PlannerConfig::descent_cost_factor / ascent_cost_factor) when W reaches
+// at most `edge_deg` above (below) the horizontal: the cell moves dz vertically only over
+// dz / tan(edge) of horizontal flight. At or past the horizontal it cannot move that way at all; the
+// planner may still need to (a goal above the floor of a half-FoV robot), so the price is capped
+// rather than infinite (kMaxVerticalCostFactor ~ a 2.9 deg slope) and A* keeps such moves for last.
+constexpr double kMaxVerticalCostFactor = 20.0;
+double vertical_cost_factor(double edge_deg) {
+  if (!(edge_deg < 90.0)) return 1.0;
+  if (!(edge_deg > 0.0)) return kMaxVerticalCostFactor;
+  return std::clamp(1.0 / std::tan(edge_deg * std::numbers::pi / 180.0), 1.0, kMaxVerticalCostFactor);
+}
+
+// A* prices vertical moves at the horizontal run the cell needs for them. W lies inside the FoV
+// preset's elevation window and, with cell_within_sensor_window, inside the band the sensor sees all
+// round, so the cell descends (climbs) no steeper than that window's lower (upper) edge: upright
+// MID-360 -7..52 deg, so 7 deg down in every preset; up 52 deg in full, 9.5 in lim, not at all in
+// half (-90..0). Without it the planner sent the robot under branches at the floor of its altitude
+// band (1.1 m) from 2 m flight, which the -7 deg edge cannot follow (Table 1 runs hovered above
+// the path or turned to the clutter's edge), and a half-FoV robot at 1.2 m hovered for 110 s below
+// a path over a mapped obstacle at the crossing's centre (Table 2, delta 1, seed 3).
+map::ReplanConfig planner_replan_config(const PipelineConfig& cfg, const SensorMount& mount) {
+  map::ReplanConfig r = cfg.replan;
+  const cell::FieldOfView fov = cfg.cell.effective_fov();
+  if (!cfg.use_replanner || fov.planar()) return r;
+  cell::SensorBand band{};
+  if (cfg.cell_within_sensor_window) {
+    band = cell::SensorBand::from_mount(mount.q, cfg.sensor_elevation_min_deg, cfg.sensor_elevation_max_deg);
+    if (!band.valid()) return r;  // a config error (see the constructor)
+  }
+  const cell::SensorBand w = cell::elevation_window(fov, band);
+  r.planner.descent_cost_factor = std::max(r.planner.descent_cost_factor, vertical_cost_factor(-w.elevation_min_deg));
+  r.planner.ascent_cost_factor = std::max(r.planner.ascent_cost_factor, vertical_cost_factor(w.elevation_max_deg));
+  return r;
+}
+
 }  // namespace
 
 RobotPipeline::RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount)
@@ -51,7 +86,7 @@ RobotPipeline::RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount
       mount_(mount),
       local_(cfg.local_map),
       global_(planner_map_config(cfg)),
-      replanner_(cfg.replan),
+      replanner_(planner_replan_config(cfg, mount)),
       detector_(cfg.markers),
       tracker_(cfg.tracker) {
   cfg_.cell.obstacle_margin = cell_obstacle_margin(cfg);

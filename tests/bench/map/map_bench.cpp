@@ -135,17 +135,20 @@ std::unique_ptr<ForestGlobal> make_forest_global(bool free_known) {
   return g;
 }
 
-void run_astar(benchmark::State& state, bool free_known) {
+const ForestGlobal& forest_global(bool free_known) {
   static std::unique_ptr<ForestGlobal> maps[2];
   auto& g = maps[free_known ? 1 : 0];
   if (!g) g = make_forest_global(free_known);
+  return *g;
+}
+
+void run_astar(benchmark::State& state, const ForestGlobal& g, const Vec3& start, const Vec3& goal,
+               const PlannerConfig& pc) {
   static auto planner = std::make_unique<AStarPlanner<>>();
   irbl::StaticVector<Vec3, irbl::cap::kMaxPathPoints> path;
-  PlannerConfig pc;
-  pc.heuristic_weight = static_cast<double>(state.range(0)) / 100.0;
   PlanResult r;
   for (auto _ : state) {
-    r = planner->plan(Vec3(1.0, 1.0, 2.0), Vec3(39.0, 39.0, 2.0), *g, pc, path);
+    r = planner->plan(start, goal, g, pc, path);
     benchmark::DoNotOptimize(path.data());
   }
   state.counters["expansions"] = static_cast<double>(r.expansions);
@@ -153,8 +156,17 @@ void run_astar(benchmark::State& state, bool free_known) {
   state.counters["cost_m"] = r.cost;
   state.counters["ok"] = r.status == PlanStatus::kOk ? 1.0 : 0.0;
 }
-void BM_AStar(benchmark::State& state) { run_astar(state, true); }
-void BM_AStarMostlyUnknown(benchmark::State& state) { run_astar(state, false); }
+PlannerConfig weighted(benchmark::State& state) {
+  PlannerConfig pc;
+  pc.heuristic_weight = static_cast<double>(state.range(0)) / 100.0;
+  return pc;
+}
+void BM_AStar(benchmark::State& state) {
+  run_astar(state, forest_global(true), Vec3(1.0, 1.0, 2.0), Vec3(39.0, 39.0, 2.0), weighted(state));
+}
+void BM_AStarMostlyUnknown(benchmark::State& state) {
+  run_astar(state, forest_global(false), Vec3(1.0, 1.0, 2.0), Vec3(39.0, 39.0, 2.0), weighted(state));
+}
 // Argument: heuristic weight x 100 (100 = optimal A*).
 BENCHMARK(BM_AStar)
     ->Arg(100)
@@ -169,6 +181,21 @@ BENCHMARK(BM_AStarMostlyUnknown)
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
+
+// The pipeline's vertical prices (robot_pipeline.cpp: the upright MID-360's -7 deg lower edge,
+// 8.14 per metre of descent; the half preset's 0 deg upper edge, 20 per metre of climb) against
+// plain lengths, on a replan that must come down 1.6 m (3.6 -> 2.0 m) across the same forest,
+// weight 1.5 as the pipeline plans. Argument: 0 plain, 1 priced.
+void BM_AStarDescending(benchmark::State& state) {
+  PlannerConfig pc;
+  pc.heuristic_weight = 1.5;
+  if (state.range(0) == 1) {
+    pc.descent_cost_factor = 8.14;
+    pc.ascent_cost_factor = 20.0;
+  }
+  run_astar(state, forest_global(true), Vec3(1.0, 1.0, 3.6), Vec3(39.0, 39.0, 2.0), pc);
+}
+BENCHMARK(BM_AStarDescending)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 // Occupied voxel centres within R of the robot in a local map built from 5 forest scans. The
 // issue's figure is R = 10 m (over kMaxObstaclePoints: nearest-M selection); the pipeline asks for

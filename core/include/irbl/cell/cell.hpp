@@ -92,6 +92,7 @@ struct CellDiagnostics {
   std::uint32_t ciri_iterations = 0;
   std::uint32_t neighbours_used = 0;
   bool beta_min_active = false;  ///< eq. (6) raised beta this step
+  bool step_capped = false;      ///< p^D shortened to unmet_step_cap (eq. 6 could not keep c_B d_u inside B)
   double beta_min = 0.0;         ///< result of the search (0 when not run)
   std::uint32_t centroid_evaluations = 0;
   bool centroid_visible = false;  ///< c_B in FoV: proj_W(c_B) = c_B

@@ -54,6 +54,7 @@ enum class ParamField : std::uint8_t {
   kEscapeClearance,
   kEscapeMaxStep,
   kHoldBrakeLead,
+  kUnmetStepCap,
   kNeighbourEscapeReach,
   kSensorBand,
 };
@@ -134,6 +135,14 @@ struct CellParams {
   /// p that is farthest outside every neighbour's Delta_ij (ties: the nearest to p). 0 turns it
   /// off (hold).
   double neighbour_escape_reach = 1.5;
+  /// When eq. (6) cannot keep c_B d_u inside B (even the plain centroid, beta at
+  /// beta_search_max, is closer than d_u to the boundary: B thinner than 2 d_u), p^D is kept within
+  /// this distance of p (m) on the way to proj_W(c_B). There c_B is the centroid of a thin B, which
+  /// moves by metres from one step to the next; tracked at full pace (1.3-1.96 m/s) the robot swung
+  /// outside B (Table 1, delta 0.2, full FoV: the two smallest d_obs_min of the 40 runs, 0.237 and
+  /// 0.246 m, and all five obstacle contacts of the planner variants tried, 0.08-0.19 m, came
+  /// within 1.5 s of beta >= 17 at the top of the search). 0 turns it off; RBL-2D never caps.
+  double unmet_step_cap = 1.0;
 
   [[nodiscard]] double dt() const { return 1.0 / cell_rate_hz; }
   [[nodiscard]] bool planar() const { return mode == CellMode::kRbl2D || fov.planar(); }

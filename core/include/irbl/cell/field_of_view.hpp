@@ -39,6 +39,12 @@ struct FieldOfView {
   }
 };
 
+/// The elevations (deg, world frame) W may span: the preset's window [f_a - f_z/2, f_a + f_z/2]
+/// clamped to [-90, 90] (f_z >= 360: all), cut to `band` unless it is unlimited. Disjoint windows
+/// give an empty one (min > max: only p itself). A planar FoV (the 2D cell) gives all elevations:
+/// no vertical limit applies there.
+[[nodiscard]] SensorBand elevation_window(const FieldOfView& fov, const SensorBand& band = {});
+
 /// The FoV placed at a robot pose: precomputed frame and thresholds, so contains() is a few dot
 /// products (no trigonometry per sample).
 class FovFrame {

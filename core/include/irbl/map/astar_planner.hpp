@@ -47,6 +47,14 @@ struct PlannerConfig {
   /// 10 ms replan budget on a 40 x 40 x 8 m forest at 0.2 m (~40x fewer expansions, see bench_map).
   double heuristic_weight = 1.2;
   bool shorten = true;               ///< line-of-sight shortening of the output path
+  /// >= 1: a move that descends one voxel costs (descent_cost_factor - 1) voxels on top of its
+  /// length, so a straight drop costs descent_cost_factor per metre (ascent_cost_factor likewise
+  /// for climbing). A robot whose sensor sees down only to elevation -e (upright MID-360: e = 7 deg)
+  /// can descend by dz only over dz / tan(e) of horizontal flight (its cell keeps W inside the
+  /// band), so 1 / tan(e) prices a descent at about the horizontal run it needs. Costs stay >= the
+  /// move length: the octile heuristic stays consistent. 1: off.
+  double descent_cost_factor = 1.0;
+  double ascent_cost_factor = 1.0;
 };
 
 enum class PlanStatus : std::uint8_t {
@@ -181,7 +189,9 @@ class AStarPlanner {
     PlanResult res;
     if (!all_finite(start) || !all_finite(goal) || !(cfg.unknown_cost_factor >= 1.0) ||
         !(cfg.heuristic_weight >= 1.0) || !std::isfinite(cfg.unknown_cost_factor) ||
-        !std::isfinite(cfg.heuristic_weight)) {
+        !std::isfinite(cfg.heuristic_weight) || !(cfg.descent_cost_factor >= 1.0) ||
+        !std::isfinite(cfg.descent_cost_factor) || !(cfg.ascent_cost_factor >= 1.0) ||
+        !std::isfinite(cfg.ascent_cost_factor)) {
       return res;
     }
     VoxelKey ks{};
@@ -199,7 +209,17 @@ class AStarPlanner {
     const double step = map.resolution();
     const double hw = cfg.heuristic_weight * step;
     const double unknown_factor = cfg.unknown_cost_factor;
-    const auto h_of = [&](const VoxelKey& k) { return hw * octile_distance(kg.x - k.x, kg.y - k.y, kg.z - k.z); };
+    const double descent_extra = cfg.descent_cost_factor - 1.0;  // per voxel of descent (|dz| = 1)
+    const double ascent_extra = cfg.ascent_cost_factor - 1.0;
+    // Octile distance plus the vertical prices no path can avoid (the goal lies dz voxels above or
+    // below): still a lower bound and consistent, since every voxel of climb or descent pays its
+    // price once. Without that term a priced replan that must descend 1.6 m across the bench_map
+    // forest expanded 19k nodes (15 ms) instead of 0.8k.
+    const auto h_of = [&](const VoxelKey& k) {
+      const int dz = kg.z - k.z;  // > 0: the goal is above k
+      const double vertical = dz < 0 ? descent_extra * -dz : ascent_extra * dz;
+      return hw * (octile_distance(kg.x - k.x, kg.y - k.y, kg.z - k.z) + vertical);
+    };
 
     begin_search();
     bool pool_full = false;
@@ -239,7 +259,8 @@ class AStarPlanner {
         // fresh path read as blocked at once and was replanned at every check (measured: most
         // "blocked" replans in the clutter were 0.28/0.35 m diagonal steps).
         if (m.diagonal && !box_enterable(map, ku, m)) continue;
-        const double g = gu + m.len * step * (c == CellClass::kUnknown ? unknown_factor : 1.0);
+        const double vertical = m.dz < 0 ? descent_extra : (m.dz > 0 ? ascent_extra : 0.0);
+        const double g = gu + (m.len + vertical) * step * (c == CellClass::kUnknown ? unknown_factor : 1.0);
         const std::size_t slot = probe(kv, &hit);
         if (!hit) {
           if (node_count_ == MaxNodes) {

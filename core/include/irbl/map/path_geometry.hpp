@@ -22,6 +22,14 @@ struct PathProjection {
 /// Total arc length.
 [[nodiscard]] double path_length(std::span<const Vec3> path);
 
+/// Length of a -> b with its vertical part priced as A* prices it (PlannerConfig::
+/// descent_cost_factor, ascent_cost_factor): |b - a| + (descent - 1) * drop + (ascent - 1) * rise.
+/// With both factors 1 it is the plain length.
+[[nodiscard]] double priced_length(const Vec3& a, const Vec3& b, double descent_factor, double ascent_factor);
+
+/// Sum of priced_length over the polyline's segments.
+[[nodiscard]] double priced_path_length(std::span<const Vec3> path, double descent_factor, double ascent_factor);
+
 /// Point at arc length s (clamped to [0, length]); *segment receives its segment index.
 [[nodiscard]] Vec3 point_at_arc(std::span<const Vec3> path, double s, std::size_t* segment = nullptr);
 

@@ -23,7 +23,9 @@ struct ReplanConfig {
   double goal_tolerance = 0.25;      ///< [m] goal moves larger than this trigger a replan
   /// Hysteresis of a periodic replan: when the current path still reaches the goal unblocked, a new
   /// one replaces it only if it is shorter than (1 - switch_gain) x the current path's remainder
-  /// (from the robot's projection, plus the distance to it). Without it, two routes of about equal
+  /// (from the robot's projection, plus the distance to it). Both lengths price vertical moves as
+  /// the planner does (priced_length), so a path around an obstacle, longer but cheaper than the
+  /// current one over it, is not refused for its length. Without it, two routes of about equal
   /// cost around an obstacle alternated at every replan (measured in the Table 1 clutter: the
   /// waypoint jumped between them every 1-2 s and the robot flew back and forth for 100 s).
   /// 0 turns it off.
@@ -74,17 +76,21 @@ class Replanner {
     // The current path's remainder, measured before planning (the check must see the same map).
     const bool hysteresis = out.reason == ReplanReason::kPeriod && cfg_.switch_gain > 0.0 && last_.reached_goal &&
                             path_.size() >= 2 && !path_blocked(position, map);
+    const double fd = cfg_.planner.descent_cost_factor;
+    const double fa = cfg_.planner.ascent_cost_factor;
     double remaining = 0.0;
     if (hysteresis) {
-      const PathProjection proj = project_on_path(path_.span(), position);
-      remaining = proj.distance + path_length(path_.span()) - proj.arc;
+      const std::span<const Vec3> p = path_.span();
+      const PathProjection proj = project_on_path(p, position);
+      remaining = priced_length(position, proj.point, fd, fa) + priced_length(proj.point, p[proj.segment + 1], fd, fa) +
+                  priced_path_length(p.subspan(proj.segment + 1), fd, fa);
     }
     out.result = planner_.plan(position, goal, map, cfg_.planner, scratch_);
     last_plan_s_ = now_s;
     goal_ = goal;
     has_plan_ = true;
     if (hysteresis && out.result.reached_goal && scratch_.size() >= 2 &&
-        path_length(scratch_.span()) > (1.0 - cfg_.switch_gain) * remaining) {
+        priced_path_length(scratch_.span(), fd, fa) > (1.0 - cfg_.switch_gain) * remaining) {
       out.kept_previous = true;  // last_ keeps describing the path that is flown
       return out;
     }

@@ -286,6 +286,9 @@ class RobotPipeline {
   [[nodiscard]] const Local& local_map() const { return local_; }
   [[nodiscard]] const Global& global_map() const { return global_; }
   [[nodiscard]] std::span<const Vec3> current_path() const { return replanner_.path().span(); }
+  /// The planner's configuration as used: PipelineConfig::replan with vertical moves priced for
+  /// the cell's elevation window (robot_pipeline.cpp, planner_replan_config).
+  [[nodiscard]] const map::ReplanConfig& replan_config() const { return replanner_.config(); }
   [[nodiscard]] const NeighbourList& last_neighbours() const { return cell_neighbours_; }
   [[nodiscard]] bool goal_reached() const { return goal_reached_; }
   [[nodiscard]] std::uint64_t cell_failures() const { return cell_failures_; }
