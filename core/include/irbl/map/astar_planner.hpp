@@ -52,7 +52,8 @@ struct PlannerConfig {
   /// for climbing). A robot whose sensor sees down only to elevation -e (upright MID-360: e = 7 deg)
   /// can descend by dz only over dz / tan(e) of horizontal flight (its cell keeps W inside the
   /// band), so 1 / tan(e) prices a descent at about the horizontal run it needs. Costs stay >= the
-  /// move length: the octile heuristic stays consistent. 1: off.
+  /// move length, and the heuristic adds only the climb or descent to the goal's height that every
+  /// path pays, so it stays consistent (exact A* is still optimal). 1: off.
   double descent_cost_factor = 1.0;
   double ascent_cost_factor = 1.0;
 };
