@@ -10,6 +10,7 @@
 #include <queue>
 #include <random>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "irbl/map/altitude_band_map.hpp"
@@ -155,6 +156,15 @@ bool brute_blocked(const std::vector<bool>& inflated, const Vec3& p) {
   return inflated[static_cast<std::size_t>(x + kX * (y + kY * z))];
 }
 
+/// A random start voxel and a random goal voxel that is not blocked (redrawn until it is not).
+std::pair<VoxelKey, VoxelKey> random_start_and_goal(const Grid& g, std::mt19937& rng) {
+  std::uniform_int_distribution<int> ux(0, kX - 1), uy(0, kY - 1), uz(0, kZ - 1);
+  const VoxelKey s{ux(rng), uy(rng), uz(rng)};
+  VoxelKey t{ux(rng), uy(rng), uz(rng)};
+  while (g.classify(t) == CellClass::kBlocked) t = VoxelKey{ux(rng), uy(rng), uz(rng)};
+  return {s, t};
+}
+
 TEST(AStar, CostEqualsDijkstraOnRandomGrids) {
   std::mt19937 rng(21);
   auto planner = std::make_unique<Planner>();
@@ -163,10 +173,7 @@ TEST(AStar, CostEqualsDijkstraOnRandomGrids) {
     auto g = std::make_unique<Grid>(gcfg(trial % 2 == 0 ? 0.0 : 0.2));
     const double p_occ = trial % 4 == 2 ? 0.9 : (trial % 2 == 0 ? 0.3 : 0.08);
     const RandomWorld w = fill_random(*g, rng, p_occ, 0.2);
-    std::uniform_int_distribution<int> ux(0, kX - 1), uy(0, kY - 1), uz(0, kZ - 1);
-    const VoxelKey s{ux(rng), uy(rng), uz(rng)};
-    VoxelKey t{ux(rng), uy(rng), uz(rng)};
-    while (g->classify(t) == CellClass::kBlocked) t = VoxelKey{ux(rng), uy(rng), uz(rng)};
+    const auto [s, t] = random_start_and_goal(*g, rng);
     PlannerConfig pc;
     pc.unknown_cost_factor = 1.0 + 0.25 * (trial % 5);
     pc.heuristic_weight = 1.0;  // exact A*
@@ -215,10 +222,7 @@ TEST(AStar, VerticalMovePricesEqualDijkstra) {
   for (int trial = 0; trial < 30; ++trial) {
     auto g = std::make_unique<Grid>(gcfg(0.0));
     fill_random(*g, rng, trial % 3 == 0 ? 0.25 : 0.1, 0.3);
-    std::uniform_int_distribution<int> ux(0, kX - 1), uy(0, kY - 1), uz(0, kZ - 1);
-    const VoxelKey s{ux(rng), uy(rng), uz(rng)};
-    VoxelKey t{ux(rng), uy(rng), uz(rng)};
-    while (g->classify(t) == CellClass::kBlocked) t = VoxelKey{ux(rng), uy(rng), uz(rng)};
+    const auto [s, t] = random_start_and_goal(*g, rng);
     PlannerConfig pc;
     pc.unknown_cost_factor = 1.0 + 0.5 * (trial % 3);
     pc.descent_cost_factor = 1.0 + 3.7 * (trial % 4);  // up to 12.1 (the upright -7 deg edge: 8.14)

@@ -31,10 +31,8 @@ FovFrame::FovFrame(const Vec3& origin, const Vec3& heading, const FieldOfView& f
   cos_half_azimuth_ = std::cos(0.5 * std::clamp(fov.fx_deg, 0.0, 360.0) * kDegToRad);
   const SensorBand w = elevation_window(fov, band);
   elevation_unlimited_ = w.unlimited();
-  const double lo = w.elevation_min_deg;
-  const double hi = w.elevation_max_deg;
-  sin_elevation_lo_ = std::sin(lo * kDegToRad);
-  sin_elevation_hi_ = std::sin(hi * kDegToRad);
+  sin_elevation_lo_ = std::sin(w.elevation_min_deg * kDegToRad);
+  sin_elevation_hi_ = std::sin(w.elevation_max_deg * kDegToRad);
 }
 
 bool FovFrame::contains(const Vec3& q) const {
