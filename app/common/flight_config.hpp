@@ -62,8 +62,9 @@ struct FlightConfig {
   cell::CellParams cell_params;
   LidarConfig lidar;
   /// map.early_stop_free_beams (map::LocalMapConfig): a 20,000-point MID-360 frame inserts 2.9x
-  /// faster (BM_LocalMapInsertEarlyStop), at the price of stale hits cleared later. Off by default.
-  bool map_early_stop_free_beams = false;
+  /// faster (BM_LocalMapInsertEarlyStop), at the price of stale hits cleared later. On by default,
+  /// as in pipeline::default_local_map() (the simulator's setting): false gives OctoMap's whole beams.
+  bool map_early_stop_free_beams = true;
   /// cell.blind_neighbour_lead_s / _max (pipeline::PipelineConfig): the separation we take alone
   /// from a neighbour whose sensor band does not hold us.
   double blind_neighbour_lead_s = pipeline::kBlindNeighbourLeadS;

@@ -94,12 +94,13 @@ LidarStatus LidarSim::scan(const World& world, const Vec3& body_position, const 
   std::array<SphereFromOrigin, kMaxOtherRobots> spheres;
   const std::size_t n_others = std::min(others.size(), kMaxOtherRobots);
   for (std::size_t j = 0; j < n_others; ++j) spheres[j] = sphere_from(o, others[j].centre, others[j].radius);
+  fan_.build(world, o, cfg_.max_range);
 
   for (std::size_t k = 0; k < rays_per_frame_; ++k) {
     const Vec3 ds = pattern_direction(n_++);
     const Vec3 dw = R * ds;
     ++out->emitted;
-    RayHit hit = world.raycast(o, dw, cfg_.max_range, 0.0);
+    RayHit hit = fan_.raycast(world, dw, cfg_.max_range, 0.0);
     std::int32_t source = hit.obstacle;
     for (std::size_t j = 0; j < others.size(); ++j) {
       const SphereFromOrigin sp = j < n_others ? spheres[j] : sphere_from(o, others[j].centre, others[j].radius);

@@ -115,11 +115,13 @@ TEST(FlightConfig, TheLidarWindowBoundsTheCell) {
   ASSERT_EQ(parse_flight_config("[lidar]\nwindow_min_deg = -15\nwindow_max_deg = 15\n", other), "");
   EXPECT_NEAR(band(other).elevation_min_deg, -15.0, 0.25);
   EXPECT_NEAR(band(other).elevation_max_deg, 15.0, 0.25);
-  // The map's early-stopping free beams reach the pipeline's local map (off by default).
-  EXPECT_FALSE(irbl::app::pipeline_config(up, irbl::Vec3(5.0, 0.0, 2.0)).local_map.early_stop_free_beams);
-  FlightConfig fast;
-  ASSERT_EQ(parse_flight_config("[map]\nearly_stop_free_beams = true\n", fast), "");
-  EXPECT_TRUE(irbl::app::pipeline_config(fast, irbl::Vec3(5.0, 0.0, 2.0)).local_map.early_stop_free_beams);
+  // The map's early-stopping free beams reach the pipeline's local map (on by default, as the
+  // simulator's pipeline has them; false gives whole beams).
+  EXPECT_TRUE(irbl::app::pipeline_config(up, irbl::Vec3(5.0, 0.0, 2.0)).local_map.early_stop_free_beams);
+  EXPECT_TRUE(irbl::pipeline::default_local_map().early_stop_free_beams);
+  FlightConfig whole;
+  ASSERT_EQ(parse_flight_config("[map]\nearly_stop_free_beams = false\n", whole), "");
+  EXPECT_FALSE(irbl::app::pipeline_config(whole, irbl::Vec3(5.0, 0.0, 2.0)).local_map.early_stop_free_beams);
   // Off: the FoV preset alone.
   FlightConfig off;
   ASSERT_EQ(parse_flight_config("[lidar]\ncell_within_window = false\n", off), "");

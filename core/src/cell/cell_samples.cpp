@@ -42,6 +42,39 @@ std::size_t CellSamples::scan(const CellRegion& region, double h, bool emit) {
   const long kmax = static_cast<long>(std::floor(r / h));
   const long kz = region.planar ? 0 : kmax;
   const double r2 = r * r;
+  if (!emit) {
+    // Counting only (the coarsening passes): rows in y-major order, so that each face's
+    // rhs0 - n_y y is formed once per y instead of once per row. The same operations in the same
+    // order as the emitting loop below ((rhs0 - n_y y) - n_z z), so the same rows and counts.
+    std::array<double, kMaxCellFaces> au{}, al{}, a0{};
+    std::size_t total = 0;
+    for (long j = -kmax; j <= kmax; ++j) {
+      const double y = static_cast<double>(j) * h;
+      const double ry = r2 - y * y;
+      for (std::size_t f = 0; f < nu; ++f) au[f] = upper[f].rhs0 - upper[f].ny * y;
+      for (std::size_t f = 0; f < nl; ++f) al[f] = lower[f].rhs0 - lower[f].ny * y;
+      for (std::size_t f = 0; f < nz0; ++f) a0[f] = level[f].rhs0 - level[f].ny * y;
+      for (long k = -kz; k <= kz; ++k) {
+        const double z = static_cast<double>(k) * h;
+        const double rest = ry - z * z;
+        if (rest < 0.0) continue;
+        const double half = std::sqrt(rest) - kMargin;
+        double lo = -half;
+        double hi = half;
+        bool cut = false;
+        for (std::size_t f = 0; f < nz0; ++f) cut = cut || a0[f] - level[f].nz * z < 0.0;
+        if (cut) continue;
+        for (std::size_t f = 0; f < nu; ++f) hi = std::min(hi, (au[f] - upper[f].nz * z) * upper[f].inv_nx);
+        for (std::size_t f = 0; f < nl; ++f) lo = std::max(lo, (al[f] - lower[f].nz * z) * lower[f].inv_nx);
+        if (lo > hi) continue;
+        const double ilo = std::ceil(lo / h);
+        const double ihi = std::floor(hi / h);
+        if (ilo > ihi) continue;
+        total += static_cast<std::size_t>(ihi - ilo) + 1U;
+      }
+    }
+    return total;
+  }
   const double cx = region.center.x();
   const double cy = region.center.y();
   const double cz = region.center.z();
@@ -68,16 +101,11 @@ std::size_t CellSamples::scan(const CellRegion& region, double h, bool emit) {
       const double ilo = std::ceil(lo / h);
       const double ihi = std::floor(hi / h);
       if (ilo > ihi) continue;
-      const std::size_t n = static_cast<std::size_t>(ihi - ilo) + 1U;
-      if (emit) {
-        const double py = cy + y;
-        const double pz = cz + z;
-        for (double i = ilo; i <= ihi; i += 1.0) {
-          if (points_.emplace_back(cx + i * h, py, pz) != ContainerStatus::kOk) return count;
-          ++count;
-        }
-      } else {
-        count += n;
+      const double py = cy + y;
+      const double pz = cz + z;
+      for (double i = ilo; i <= ihi; i += 1.0) {
+        if (points_.emplace_back(cx + i * h, py, pz) != ContainerStatus::kOk) return count;
+        ++count;
       }
     }
   }

@@ -11,23 +11,22 @@ namespace irbl::cell {
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
 
 void SampleDistances::compute(std::span<const Vec3> samples, const Vec3& target) {
-  r_.clear();
   target_ = target;
-  const std::size_t n = std::min(samples.size(), r_.capacity());
-  const double* q = samples.empty() ? nullptr : samples.data()->data();
-  const double tx = target.x();
-  const double ty = target.y();
-  const double tz = target.z();
-  double r_min = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < n; ++i) {
-    const double dx = q[3 * i] - tx;
-    const double dy = q[3 * i + 1] - ty;
-    const double dz = q[3 * i + 2] - tz;
-    const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
-    (void)r_.push_back(r);
-    r_min = std::min(r_min, r);
+  size_ = std::min(samples.size(), r_.size());
+  if (size_ == 0) {
+    r_min_ = 0.0;
+    return;
   }
-  r_min_ = n > 0 ? r_min : 0.0;
+  // One array expression, so that the square roots vectorise (a scalar loop calling std::sqrt
+  // keeps errno's slow path); the same operations in the same order as dx*dx + dy*dy + dz*dz.
+  const double* q = samples.data()->data();
+  const auto n = static_cast<Eigen::Index>(size_);
+  const Eigen::Map<const Eigen::ArrayXd, 0, Eigen::InnerStride<3>> qx(q, n);
+  const Eigen::Map<const Eigen::ArrayXd, 0, Eigen::InnerStride<3>> qy(q + 1, n);
+  const Eigen::Map<const Eigen::ArrayXd, 0, Eigen::InnerStride<3>> qz(q + 2, n);
+  Eigen::Map<Eigen::ArrayXd> r(r_.data(), n);
+  r = ((qx - target.x()).square() + (qy - target.y()).square() + (qz - target.z()).square()).sqrt();
+  r_min_ = r.minCoeff();
 }
 
 Vec3 density_centroid(std::span<const Vec3> samples, const SampleDistances& dist, double beta) {

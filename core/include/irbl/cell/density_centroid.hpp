@@ -7,12 +7,12 @@
 // beta_min trials of eq. 6) is one pass of exp + multiply-adds over that buffer. Weights are taken
 // relative to the nearest sample (exp(-(r_q - r_min)/beta)), which cancels in the ratio and keeps
 // the sums finite for any beta > 0.
+#include <array>
 #include <cstddef>
 #include <span>
 
 #include "irbl/config/capacities.hpp"
 #include "irbl/geometry/types.hpp"
-#include "irbl/support/static_vector.hpp"
 
 namespace irbl::cell {
 
@@ -20,12 +20,13 @@ namespace irbl::cell {
 class SampleDistances {
  public:
   void compute(std::span<const Vec3> samples, const Vec3& target);
-  [[nodiscard]] std::span<const double> values() const { return r_.span(); }
+  [[nodiscard]] std::span<const double> values() const { return {r_.data(), size_}; }
   [[nodiscard]] double min() const { return r_min_; }
   [[nodiscard]] const Vec3& target() const { return target_; }
 
  private:
-  StaticVector<double, cap::kMaxCellSamples> r_;
+  std::array<double, cap::kMaxCellSamples> r_{};
+  std::size_t size_ = 0;
   double r_min_ = 0.0;
   Vec3 target_ = Vec3::Zero();
 };

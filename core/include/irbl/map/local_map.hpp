@@ -48,9 +48,9 @@ struct LocalMapConfig {
   /// this beam would have reached past such a stop is not cleared this frame (a nearby beam of a
   /// later frame clears it), so a stale hit can stay occupied longer. Measured (bench_map): a
   /// 20,000-point forest frame (the MID-360 at 10 Hz) inserts in 4.5 ms instead of 13.6 ms, with
-  /// 359k instead of 576k voxel updates; in the simulator's 4,000-point frames the beams overlap
-  /// less and a forest run gained 4 %. false (default): every beam is walked whole (OctoMap's
-  /// semantics).
+  /// 359k instead of 576k voxel updates; in the simulator's 4,000-point frames it takes 17-19 % off
+  /// a run's CPU (session 13). false (this struct's default): every beam is walked whole (OctoMap's
+  /// semantics); pipeline::default_local_map() turns it on.
   bool early_stop_free_beams = false;
   LogOddsParams log_odds{};
 };
@@ -220,6 +220,7 @@ class LocalMap {
       }
       st.voxel_updates += config_.early_stop_free_beams ? cast_free_back(sensor_origin, end) : cast_free(sensor_origin, end);
     }
+    drain_misses();
     return st;
   }
 
@@ -397,6 +398,33 @@ class LocalMap {
     }
   }
 
+  /// A free beam's miss on a voxel first visited in this scan, deferred: its value is prefetched
+  /// now and updated kMissLag misses later (or at the end of the scan), so the beam walk does not
+  /// wait on the value array's cache miss. Exact: within a scan each voxel takes at most one miss
+  /// (the touched_ bit set), no walk reads the values, and one voxel's update does not depend on
+  /// another's (the class bookkeeping only sets bits and counts).
+  void defer_miss(std::size_t idx) {
+    __builtin_prefetch(&values_[idx], 1);
+    const std::size_t slot_i = pending_count_ % kMissLag;
+    if (pending_count_ >= kMissLag) apply_miss(pending_[slot_i]);
+    pending_[slot_i] = static_cast<std::uint32_t>(idx);
+    ++pending_count_;
+  }
+  /// A miss only lowers a value (quantize() makes lo_.miss negative): only the lower clamp acts.
+  void apply_miss(std::size_t idx) {
+    const std::int8_t old = values_[idx];
+    const int base = old == kUnknownLogOdds ? 0 : static_cast<int>(old);
+    const int nv = std::max(base + static_cast<int>(lo_.miss), static_cast<int>(lo_.min));
+    values_[idx] = static_cast<std::int8_t>(nv);
+    const int thr = lo_.occupied_threshold;
+    if (old == kUnknownLogOdds || (old > thr) != (nv > thr)) class_changed(idx, old, nv);
+  }
+  void drain_misses() {
+    const std::size_t n = std::min(pending_count_, kMissLag);
+    for (std::size_t i = pending_count_ - n; i < pending_count_; ++i) apply_miss(pending_[i % kMissLag]);
+    pending_count_ = 0;
+  }
+
   void forget(std::size_t idx) {
     const std::int8_t old = values_[idx];
     if (old != kUnknownLogOdds) mark_changed(idx);
@@ -451,24 +479,15 @@ class LocalMap {
                    kNZ = static_cast<std::int32_t>(NZ);
     auto idx = static_cast<std::ptrdiff_t>(index_of(k0));
     std::uint32_t updates = 0;
-    // A miss only lowers a value (quantize() makes lo_.miss negative), so only the lower clamp acts.
-    const int miss = lo_.miss;
-    const int lo_min = lo_.min;
-    const int thr = lo_.occupied_threshold;
     for (;;) {
       const double tmin = std::min(tx, std::min(ty, tz));
       if (tmin == kInf) break;  // no step left: the current voxel is the end voxel, not a miss
       const auto uidx = static_cast<std::size_t>(idx);
       // A revisit (most steps near the sensor) reads only the 300 KB bit set; the 2.4 MB value
-      // array is read once per voxel and scan. Only a class change (first observation,
-      // occupied -> free) takes the bookkeeping branch.
+      // array is read once per voxel and scan, later (defer_miss).
       if (!test_and_set(touched_, uidx)) {
-        const std::int8_t old = values_[uidx];
-        const int base = old == kUnknownLogOdds ? 0 : static_cast<int>(old);
-        const int nv = std::max(base + miss, lo_min);
-        values_[uidx] = static_cast<std::int8_t>(nv);
+        defer_miss(uidx);
         ++updates;
-        if (old == kUnknownLogOdds || (old > thr) != (nv > thr)) class_changed(uidx, old, nv);
       }
       if (tx == tmin) {
         if (wx-- == 0) break;  // the next voxel is outside the window
@@ -536,7 +555,7 @@ class LocalMap {
         if (is_set(missed_, uidx)) break;  // an earlier beam cleared this voxel and, near enough, the rest
         if (!test_and_set(touched_, uidx)) {  // a hit of this scan is neither cleared nor a stop
           (void)test_and_set(missed_, uidx);
-          apply(uidx, lo_.miss);
+          apply_miss(uidx);
           ++updates;
         }
       }
@@ -795,6 +814,10 @@ class LocalMap {
   std::array<std::int8_t, kVoxels> values_;
   std::array<std::uint64_t, (kVoxels + 63) / 64> touched_;
   std::array<std::uint64_t, (kVoxels + 63) / 64> missed_;
+  // cast_free's misses in flight (prefetched, not yet applied): a ring of the last kMissLag.
+  static constexpr std::size_t kMissLag = 64;
+  std::array<std::uint32_t, kMissLag> pending_{};
+  std::size_t pending_count_ = 0;
   std::array<std::uint64_t, kBX * kBY * kBZ> block_mask_;
   std::array<std::uint64_t, kRowWords * kBY * kBZ> row_mask_;
   std::array<std::uint64_t, (kBX * kBY * kBZ + 63) / 64> changed_;  ///< see take_changed_blocks()

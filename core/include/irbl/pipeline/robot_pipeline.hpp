@@ -55,12 +55,16 @@ inline map::ReplanConfig default_replan() {
   return r;
 }
 
-/// Local map for flight: free space cleared within r_s + 2 m of the sensor. Measured on the
-/// N = 10 crossing: the simulator ran 5.9x real time with whole beams, 7.3-7.7x with 7 m,
-/// same trajectories; Table 1 (12 iRBL runs) reached the goal in all 12 either way.
+/// Local map for flight and the simulator: free space cleared within r_s + 2 m of the sensor
+/// (measured on the N = 10 crossing: 5.9x real time with whole beams, 7.3-7.7x with 7 m, same
+/// trajectories), each beam walked back from its end only to the first voxel an earlier beam of the
+/// frame cleared (early_stop_free_beams: the simulator's CPU per simulated second -17 % in a 10-robot
+/// crossing with obstacles, -19 % in the forest; the 10-repeat evaluation 27.4 min instead of 37.2,
+/// as many robots at the goal; README, "Early-stopping free beams").
 inline map::LocalMapConfig default_local_map() {
   map::LocalMapConfig m;
   m.free_range = 7.0;
+  m.early_stop_free_beams = true;
   return m;
 }
 

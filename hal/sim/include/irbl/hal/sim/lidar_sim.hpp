@@ -23,6 +23,7 @@
 #include "irbl/estimation/scan_point.hpp"
 #include "irbl/hal/lidar_source.hpp"
 #include "irbl/hal/sim/sim_rng.hpp"
+#include "irbl/hal/sim/ray_fan.hpp"
 #include "irbl/hal/sim/world.hpp"
 
 namespace irbl::hal::sim {
@@ -111,6 +112,7 @@ class LidarSim {
   static constexpr std::size_t kNormalTable = 1u << 12;  // standard normals, drawn once (32 KiB)
   static constexpr std::size_t kMaxOtherRobots = 64;     // spheres prepared per frame; more are per ray
   std::array<double, kNormalTable> normals_{};
+  RayFan fan_;  // this frame's obstacles by azimuth (one origin per frame)
 };
 
 }  // namespace irbl::hal::sim
