@@ -5,10 +5,12 @@
 #include <benchmark/benchmark.h>
 
 #include <memory>
+#include <vector>
 
 #include "irbl/estimation/marker_detector.hpp"
 #include "irbl/estimation/neighbour_tracker.hpp"
 #include "irbl/hal/sim/lidar_sim.hpp"
+#include "irbl/hal/sim/ray_fan.hpp"
 #include "irbl/hal/sim/traversability_mc.hpp"
 #include "irbl/hal/sim/world_generators.hpp"
 
@@ -17,14 +19,21 @@ namespace {
 using irbl::Vec3;
 using namespace irbl::hal::sim;
 
+// A generated world of seed 1; density <= 0 keeps the generator's tuned default.
+World generated(Scenario scenario, std::size_t robots, double density) {
+  GeneratorParams p;
+  p.scenario = scenario;
+  p.robots = robots;
+  p.seed = 1;
+  if (density > 0.0) {
+    p.density = density;
+    p.final_trials = 200;
+  }
+  return generate_world(p);
+}
+
 const World& forest() {
-  static const World w = [] {
-    GeneratorParams p;
-    p.scenario = Scenario::kForest;
-    p.robots = 5;
-    p.seed = 1;
-    return generate_world(p);
-  }();
+  static const World w = generated(Scenario::kForest, 5, 0.0);
   return w;
 }
 
@@ -65,6 +74,38 @@ void BM_LidarFrameGridCell(benchmark::State& state) {  // grid cell edge in cm
   }
 }
 BENCHMARK(BM_LidarFrameGridCell)->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Unit(benchmark::kMicrosecond);
+
+const World& crossing_obstacles() {
+  static const World w = generated(Scenario::kCrossingObstacles, 10, 9.4);  // as Table 3's tau 6.56 world: 30 obstacles
+  return w;
+}
+
+// One frame's 4,000 rays (the MID-360 pattern) from a robot walking through the world: the world's
+// 3-D grid walk (World::raycast) against the per-frame azimuth bins (RayFan, built every frame as
+// LidarSim does). Arg 0: 0 forest (~700 obstacles), 1 crossing with obstacles (30). The hits are
+// equal (ray_fan_test.cpp); the counter says how many rays hit an obstacle.
+void BM_FrameRaycast(benchmark::State& state, bool fan) {
+  const World& w = state.range(0) == 0 ? forest() : crossing_obstacles();
+  const LidarSim pattern;
+  std::vector<Vec3> dirs;
+  for (std::uint64_t n = 0; n < 4000; ++n) dirs.push_back(pattern.pattern_direction(n));
+  auto rf = std::make_unique<RayFan>();
+  double x = -15.0;
+  std::size_t hits = 0;
+  for (auto _ : state) {
+    const Vec3 o(x, 0.0, 2.0);
+    if (fan) rf->build(w, o, 40.0);
+    for (const Vec3& d : dirs) {
+      const RayHit h = fan ? rf->raycast(w, d, 40.0) : w.raycast(o, d, 40.0);
+      hits += h.obstacle >= 0 ? 1 : 0;
+    }
+    x = x > 15.0 ? -15.0 : x + 0.05;
+  }
+  state.counters["obstacle_hits"] = static_cast<double>(hits) / static_cast<double>(state.iterations());
+  state.counters["obstacles"] = static_cast<double>(w.obstacles().size());
+}
+BENCHMARK_CAPTURE(BM_FrameRaycast, grid, false)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_FrameRaycast, fan, true)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_WorldDistance(benchmark::State& state) {
   const World& w = forest();

@@ -814,8 +814,10 @@ class LocalMap {
   std::array<std::int8_t, kVoxels> values_;
   std::array<std::uint64_t, (kVoxels + 63) / 64> touched_;
   std::array<std::uint64_t, (kVoxels + 63) / 64> missed_;
-  // cast_free's misses in flight (prefetched, not yet applied): a ring of the last kMissLag.
+  // cast_free's misses in flight (prefetched, not yet applied): a ring of the last kMissLag
+  // (64: measured on a 10-robot run, 16 and 256 gained less).
   static constexpr std::size_t kMissLag = 64;
+  static_assert(kVoxels <= 0xFFFFFFFFu, "pending_ holds 32-bit storage indices");
   std::array<std::uint32_t, kMissLag> pending_{};
   std::size_t pending_count_ = 0;
   std::array<std::uint64_t, kBX * kBY * kBZ> block_mask_;

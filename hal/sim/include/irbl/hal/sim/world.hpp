@@ -2,8 +2,9 @@
 // The simulated world: a ground plane and static obstacles (vertical cylinders for trunks and poles,
 // spheres for branches and canopy, axis-aligned boxes for walls), with analytic ray intersection and
 // exact distance-to-surface queries. Acceleration: a uniform 3-D grid for rays (3-D DDA; trunks and
-// canopy fall in different cells) and a uniform 2-D x-y grid for distance queries (ring search). Used by the LiDAR simulator,
-// the metrics (d^o_min) and the traversability estimate (eq. 8).
+// canopy fall in different cells) and a uniform 2-D x-y grid for distance queries (ring search). Used by the LiDAR simulator
+// (through a per-frame RayFan, ray_fan.hpp, which returns this raycast's hits), the metrics (d^o_min) and the
+// traversability estimate (eq. 8).
 //
 // Heap use: building the world and its index allocates; raycast() and distance() do not.
 #include <cstdint>
