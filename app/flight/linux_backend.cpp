@@ -204,6 +204,7 @@ class LinuxBackend final : public FlightBackend {
                     {"rejected", rc.rejected.load()},
                     {"points", pc.points},
                     {"bad_crc", pc.bad_crc},
+                    {"bad_timestamp", pc.bad_timestamp},
                     {"zero_crc", pc.zero_crc},
                     {"gaps", pc.gaps},
                     {"imu_queue_full", rc.imu_queue_full.load()}};

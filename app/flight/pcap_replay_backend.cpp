@@ -94,7 +94,7 @@ class PcapReplayBackend final : public FlightBackend {
                      {"capture_seconds", 1e-9 * static_cast<double>(replay_.clock().now_ns())},
                      {"finished", finished()},
                      {"parser", {{"accepted", d.accepted}, {"points", d.points}, {"imu_records", d.imu_records},
-                                 {"bad_length", d.bad_length}, {"bad_crc", d.bad_crc}, {"zero_crc", d.zero_crc},
+                                 {"bad_length", d.bad_length}, {"bad_crc", d.bad_crc}, {"bad_timestamp", d.bad_timestamp}, {"zero_crc", d.zero_crc},
                                  {"unknown_type", d.unknown_type}, {"bad_dot_num", d.bad_dot_num},
                                  {"out_of_order", d.out_of_order}, {"gaps", d.gaps}, {"lost_packets", d.lost_packets}}},
                      {"assembler", {{"frames", a.frames_published}, {"superseded", a.frames_superseded},

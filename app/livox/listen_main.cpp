@@ -144,7 +144,8 @@ int main(int argc, char** argv) {
   j["sum_y_mm"] = got.sum_y_mm;
   j["sum_z_mm"] = got.sum_z_mm;
   const auto& d = rx.decoder();
-  j["parser"] = {{"accepted", d.accepted}, {"bad_length", d.bad_length}, {"bad_crc", d.bad_crc}, {"zero_crc", d.zero_crc},
+  j["parser"] = {{"accepted", d.accepted}, {"bad_length", d.bad_length}, {"bad_crc", d.bad_crc},
+                 {"bad_timestamp", d.bad_timestamp}, {"zero_crc", d.zero_crc},
                  {"unknown_type", d.unknown_type}, {"bad_dot_num", d.bad_dot_num}, {"out_of_order", d.out_of_order},
                  {"gaps", d.gaps}, {"lost_packets", d.lost_packets}};
   const auto& a = rx.assembler();

@@ -10,10 +10,11 @@ irbl_warnings(irbl_hal_livox)
 option(IRBL_BUILD_FUZZERS "Build libFuzzer targets (clang only; make fuzz / fuzz-smoke)" OFF)
 # libFuzzer target (clang only): cmake --build build/fuzz --target fuzz_livox_parser
 if(CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND IRBL_BUILD_FUZZERS)
-  # Coverage feedback needs the library itself instrumented, not only the entry file.
-  target_compile_options(irbl_hal_livox PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+  # Coverage feedback needs the library itself instrumented, not only the entry file. Undefined
+  # behaviour aborts (-fno-sanitize-recover): a report alone would let the smoke run pass.
+  target_compile_options(irbl_hal_livox PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
   add_executable(fuzz_livox_parser fuzz/fuzz_livox_parser.cpp)
-  target_compile_options(fuzz_livox_parser PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_compile_options(fuzz_livox_parser PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
   target_link_options(fuzz_livox_parser PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(fuzz_livox_parser PRIVATE irbl_hal_livox)
   irbl_warnings(fuzz_livox_parser)

@@ -85,6 +85,8 @@ const char* to_string(ParseStatus s) {
       return "bad_crc";
     case ParseStatus::kOutOfOrder:
       return "out_of_order";
+    case ParseStatus::kBadTimestamp:
+      return "bad_timestamp";
   }
   return "unknown";
 }
@@ -131,6 +133,8 @@ ParseStatus parse_packet(std::span<const std::uint8_t> dg, CrcMode crc, ParsedPa
       out.crc = CrcOutcome::kVerified;
     }
   }
+  // After the CRC: a timestamp corrupted in transit is a CRC reject; one that passes is a clock's.
+  if (h.timestamp_ns >= kMaxTimestampNs) return ParseStatus::kBadTimestamp;
   const std::uint8_t* d = dg.data() + kHeaderSize;
   switch (static_cast<DataType>(h.data_type)) {
     case DataType::kImu: {
@@ -180,6 +184,9 @@ ParseStatus PacketDecoder::decode(std::span<const std::uint8_t> dg, ParsedPacket
       return st;
     case ParseStatus::kOutOfOrder:
       ++counters_.out_of_order;
+      return st;
+    case ParseStatus::kBadTimestamp:
+      ++counters_.bad_timestamp;
       return st;
   }
   // udp_cnt: +1 per packet, back to 0 at a frame start (A2). Forward jumps of less than half the

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "alloc_guard.hpp"
+#include "irbl/hal/livox/frame_assembler.hpp"
 #include "irbl/hal/livox/packet_parser.hpp"
 #include "packet_bytes.hpp"
 
@@ -217,6 +218,34 @@ TEST(LivoxParser, DecoderCountsEveryRejectAndTheSequence) {
   EXPECT_EQ(c.imu_records, 5u);
   EXPECT_EQ(c.points, 2u);
   EXPECT_EQ(c.accepted + c.rejected(), c.datagrams);
+}
+
+TEST(LivoxParser, TimestampsBeyondAnyClockAreTypedRejects) {
+  // A2's timestamp is a uint64 of ns; from kMaxTimestampNs (2^62 ns, 146 years) on, the per-point
+  // times and the assembler's windows would overflow int64 (found by the fuzz smoke under UBSan).
+  auto with_ts = [](std::vector<std::uint8_t> v, std::uint64_t ts) {
+    for (std::size_t k = 0; k < 8; ++k) v[28 + k] = static_cast<std::uint8_t>(ts >> (8 * k));
+    return v;
+  };
+  auto out = std::make_unique<ParsedPacket>();
+  // The largest one taken: point 1 of 2 is half the 100 us interval later (A2), and the assembler
+  // frames it without overflow (this test runs under UBSan, recover off, in the dev preset).
+  const auto last_ok = with_ts(type1_packet(0), kMaxTimestampNs - 1);
+  ASSERT_EQ(parse(last_ok, CrcMode::kIgnore, *out), ParseStatus::kOk);
+  EXPECT_EQ(out->points[1].t_ns, static_cast<std::int64_t>(kMaxTimestampNs - 1) + 50'000);
+  auto assembler = std::make_unique<FrameAssembler>();
+  assembler->add_packet(*out);
+  assembler->add_packet(*out);
+  EXPECT_EQ(assembler->counters().points_late, 0u);
+  for (const std::uint64_t ts : {kMaxTimestampNs, std::uint64_t{1} << 63, ~std::uint64_t{0}}) {
+    EXPECT_EQ(parse(with_ts(type1_packet(0), ts), CrcMode::kIgnore, *out), ParseStatus::kBadTimestamp) << ts;
+  }
+  // The decoder counts it, and a reject counts as one.
+  PacketDecoder dec(CrcMode::kIgnore);
+  EXPECT_EQ(dec.decode(with_ts(type1_packet(0), ~std::uint64_t{0}), *out), ParseStatus::kBadTimestamp);
+  EXPECT_EQ(dec.counters().bad_timestamp, 1u);
+  EXPECT_EQ(dec.counters().rejected(), 1u);
+  EXPECT_STREQ(to_string(ParseStatus::kBadTimestamp), "bad_timestamp");
 }
 
 TEST(LivoxParser, ParseDoesNotAllocate) {

@@ -18,7 +18,13 @@ enum class ParseStatus : std::uint8_t {
   kBadDotNum,     ///< dot_num does not match data_type and length (A3: N <= 96, IMU 1)
   kBadCrc,        ///< CRC-32 over timestamp + data does not match (A2)
   kOutOfOrder,    ///< udp_cnt went backwards or repeated (PacketDecoder only)
+  kBadTimestamp,  ///< timestamp >= kMaxTimestampNs: no clock (the per-point and frame times would overflow)
 };
+
+/// Largest packet timestamp taken (2^62 ns, 146 years; A2's field is a uint64 of ns). Above it the
+/// per-point times and the assembler's window arithmetic would overflow int64, so such a packet
+/// (a corrupted field where the CRC is not checked, or a sensor's clock gone wrong) is rejected.
+inline constexpr std::uint64_t kMaxTimestampNs = std::uint64_t{1} << 62;
 const char* to_string(ParseStatus s);
 
 /// CRC-32 policy, per sensor: the SDK never checks it and firmware may leave it 0 (A2 note).
@@ -45,13 +51,14 @@ struct ParserCounters {
   std::uint64_t unknown_type = 0;
   std::uint64_t bad_dot_num = 0;
   std::uint64_t bad_crc = 0;
+  std::uint64_t bad_timestamp = 0;  ///< rejected: timestamp >= kMaxTimestampNs
   std::uint64_t zero_crc = 0;      ///< accepted with a zero CRC field (CrcMode::kAllowZero)
   std::uint64_t out_of_order = 0;  ///< rejected: udp_cnt behind or equal to the last one
   std::uint64_t gaps = 0;          ///< accepted after a jump forward in udp_cnt
   std::uint64_t lost_packets = 0;  ///< sum of the jumps (packets never seen)
   std::uint64_t restarts = 0;      ///< udp_cnt back to 0 (A2: "reset to 0 at start of a frame")
   [[nodiscard]] std::uint64_t rejected() const {
-    return bad_length + bad_version + unknown_type + bad_dot_num + bad_crc + out_of_order;
+    return bad_length + bad_version + unknown_type + bad_dot_num + bad_crc + bad_timestamp + out_of_order;
   }
 };
 
