@@ -55,6 +55,17 @@ inline map::ReplanConfig default_replan() {
   return r;
 }
 
+/// Neighbour tracker for flight: a confirmed track whose marker lies wholly outside the sensor's
+/// vertical window is held (velocity zeroed) for 2 s instead of being dropped after 1 s (blind
+/// coasting, TrackerConfig::max_blind_coast_s). Session 13: two robots passing over each other,
+/// each outside the other's window, touched in 2 of the 310 iRBL runs of the 10-repeat evaluation;
+/// with the hold, both runs had no contact (README, "Neighbour blind cone").
+inline estimation::TrackerConfig default_tracker() {
+  estimation::TrackerConfig t;
+  t.max_blind_coast_s = 2.0;
+  return t;
+}
+
 /// Local map for flight and the simulator: free space cleared within r_s + 2 m of the sensor
 /// (measured on the N = 10 crossing: 5.9x real time with whole beams, 7.3-7.7x with 7 m, same
 /// trajectories), each beam walked back from its end only to the first voxel an earlier beam of the
@@ -98,7 +109,7 @@ struct PipelineConfig {
   map::ReplanConfig replan = default_replan();
   map::WaypointConfig waypoint = default_waypoint();  ///< keep r_s equal to cell.r_s
   estimation::MarkerDetectorConfig markers;
-  estimation::TrackerConfig tracker;
+  estimation::TrackerConfig tracker = default_tracker();
   Vec3 goal = Vec3::Zero();
   double goal_radius = 0.5;          ///< reaching the goal region (m): hold there
   bool use_replanner = true;         ///< iRBL: A* moving waypoint; RBL baseline: wp = goal
