@@ -46,7 +46,7 @@ struct SimOptions {
   /// W stays inside the elevations the LiDAR sees (PipelineConfig::cell_within_sensor_window); off:
   /// the FoV preset alone. Ground-truth sensing (perfect_sensing) sees everything and turns it off.
   bool sensor_band = true;
-  /// TrackerConfig::max_blind_coast_s (s; NaN: the core's default, off).
+  /// TrackerConfig::max_blind_coast_s (s; NaN: the pipeline's default_tracker(), 2 s; 1 turns it off).
   double blind_coast_s = std::numeric_limits<double>::quiet_NaN();
   double max_time_s = 150.0;    ///< a robot not at its goal by then has timed out
   int threads = 2;

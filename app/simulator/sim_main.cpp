@@ -95,7 +95,7 @@ void add_run_options(CLI::App* c, RunArgs& a) {
   c->add_flag("!--no-sensor-band", a.sensor_band,
               "let W reach elevations the LiDAR does not see (the FoV preset alone; ablation)");
   c->add_option("--blind-coast", a.blind_coast,
-                "hold a neighbour track lost outside the LiDAR's vertical window this long (s; default 1 = off)")
+                "hold a neighbour track lost outside the LiDAR's vertical window this long (s; default 2; 1 = off)")
       ->check(CLI::Range(1.0, 30.0));
   c->add_option("--threads", a.threads, "robots stepped in parallel (results do not depend on it)");
   c->add_option("--sample-spacing", a.sample_spacing, "cell sample spacing h (m)");

@@ -139,7 +139,7 @@ struct PipelineConfig {
   double blind_neighbour_margin_deg = kBlindNeighbourMarginDeg;
   /// The LiDAR's vertical window in its own frame (MID-360: -7..52 deg, shared/specs
   /// lidar-and-can-protocols.md "FoV"). A track hidden outside it may coast longer
-  /// (TrackerConfig::max_blind_coast_s, off by default).
+  /// (TrackerConfig::max_blind_coast_s: 2 s in default_tracker()).
   double sensor_elevation_min_deg = -7.0;
   double sensor_elevation_max_deg = 52.0;
   /// W stays inside the elevations this window, turned by the mount, sees at every azimuth
