@@ -34,22 +34,16 @@ void RayFan::build(const World& world, const Vec3& origin, double reach) {
   n_candidates_ = 0;
   n_items_ = 0;
   if (!world.indexed() || !origin.allFinite() || !(reach >= 0.0)) return;
-  const std::vector<Obstacle>& obs = world.obstacles();
-  for (std::size_t i = 0; i < obs.size(); ++i) {
-    const Obstacle& ob = obs[i];
-    Vec3 a, b;
-    ob.bounds(&a, &b);
-    if (a.z() > origin.z() + reach || b.z() < origin.z() - reach) continue;
-    // x-y bounding circle, as World's index draws it (exact for cylinders and spheres).
-    const double cx = 0.5 * (a.x() + b.x());
-    const double cy = 0.5 * (a.y() + b.y());
-    const double r0 = ob.kind == ObstacleKind::kBox ? 0.5 * std::hypot(b.x() - a.x(), b.y() - a.y()) : ob.radius;
-    const double r = r0 * (1.0 + 1e-12) + 1e-12;
-    const double dist = std::hypot(cx - origin.x(), cy - origin.y());
-    const double near = std::max(0.0, dist - r);
+  // The world index's x-y bounding circles (World::bounds(), the ones its raycast rejects with).
+  const std::vector<World::Bound>& bounds = world.bounds();
+  for (std::size_t i = 0; i < bounds.size(); ++i) {
+    const World::Bound& bd = bounds[i];
+    if (bd.zlo > origin.z() + reach || bd.zhi < origin.z() - reach) continue;
+    const double dist = std::hypot(bd.cx - origin.x(), bd.cy - origin.y());
+    const double near = std::max(0.0, dist - bd.r);
     if (near > reach) continue;
     if (n_candidates_ == kMaxObstacles) return;  // does not fit: World::raycast serves this frame
-    candidates_[n_candidates_++] = Candidate{near, cx, cy, r, static_cast<std::uint32_t>(i)};
+    candidates_[n_candidates_++] = Candidate{near, bd.cx, bd.cy, bd.r, static_cast<std::uint32_t>(i)};
   }
   // Nearest first (index breaks ties: deterministic), so a bin's walk can stop early.
   std::sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(n_candidates_),

@@ -12,28 +12,15 @@
 #include "irbl/hal/sim/sim_rng.hpp"
 #include "irbl/hal/sim/world.hpp"
 #include "irbl/hal/sim/world_generators.hpp"
+#include "sim_test_worlds.hpp"
 
 namespace {
 
 using irbl::Vec3;
 using namespace irbl::hal::sim;
 
-Vec3 random_unit(SimRng& rng) {
-  const double z = rng.uniform(-1.0, 1.0);
-  const double a = rng.uniform(0.0, 2.0 * std::numbers::pi);
-  const double s = std::sqrt(1.0 - z * z);
-  return {s * std::cos(a), s * std::sin(a), z};
-}
-
-World generated(Scenario scenario, std::uint64_t seed, double density) {
-  GeneratorParams p;
-  p.scenario = scenario;
-  p.robots = scenario == Scenario::kSingle ? 1 : 5;
-  p.seed = seed;
-  p.density = density;  // fixed density: no tuning, keeps the test fast
-  p.final_trials = 200;
-  return generate_world(p);
-}
+using sim_test::generated;
+using sim_test::random_unit;
 
 // Every ray of `rays` frames from random origins: the fan's hit equals the grid's.
 int expect_same_hits(const World& w, SimRng& rng, int frames, int rays, double z_lo, double z_hi) {

@@ -8,6 +8,7 @@
 #include "irbl/hal/sim/sim_rng.hpp"
 #include "irbl/hal/sim/world.hpp"
 #include "irbl/hal/sim/world_generators.hpp"
+#include "sim_test_worlds.hpp"
 
 namespace {
 
@@ -39,12 +40,7 @@ double entry_sphere(const Vec3& o, const Vec3& d, const Vec3& c, double r) {
   return t > 0.0 ? t : kNoHit;
 }
 
-Vec3 random_unit(SimRng& rng) {
-  const double z = rng.uniform(-1.0, 1.0);
-  const double a = rng.uniform(0.0, 2.0 * std::numbers::pi);
-  const double s = std::sqrt(1.0 - z * z);
-  return Vec3(s * std::cos(a), s * std::sin(a), z);
-}
+using sim_test::random_unit;
 
 TEST(WorldRay, CylinderSideMatchesClosedForm) {
   SimRng rng(3);
@@ -106,15 +102,7 @@ TEST(WorldRay, BoxSlabMatchesPlaneIntersection) {
   EXPECT_NEAR(intersect_ray(box, Vec3(1.5, 0, 1), Vec3(1, 0, 0), 0.0, 1e9), 0.5, 1e-12);
 }
 
-World forest(std::uint64_t seed) {
-  GeneratorParams p;
-  p.scenario = Scenario::kForest;
-  p.robots = 5;
-  p.seed = seed;
-  p.density = 4.0;  // fixed density: no tuning, keeps the test fast
-  p.final_trials = 200;
-  return generate_world(p);
-}
+World forest(std::uint64_t seed) { return sim_test::generated(Scenario::kForest, seed, 4.0); }
 
 TEST(WorldQueries, GridRaycastEqualsBruteForce) {
   const World w = forest(11);

@@ -113,6 +113,13 @@ class World {
   /// Same, but also counts the ground plane (height of p above it) when it is enabled.
   [[nodiscard]] double distance_with_ground(const Vec3& p) const;
 
+  /// Per obstacle (index as obstacles()): its x-y bounding circle, padded so rounding never culls a
+  /// hit, and its z extent; built by build_index() (empty before).
+  struct Bound {
+    double cx, cy, r, zlo, zhi;
+  };
+  [[nodiscard]] const std::vector<Bound>& bounds() const { return bound_; }
+
   /// Bounds of all obstacles (valid after build_index(); lo > hi when empty).
   [[nodiscard]] const Vec3& obstacles_lo() const { return lo_; }
   [[nodiscard]] const Vec3& obstacles_hi() const { return hi_; }
@@ -141,10 +148,7 @@ class World {
   long nx_ = 0, ny_ = 0;
   std::vector<std::uint32_t> cell_start_;
   std::vector<std::uint32_t> cell_items_;
-  struct Bound {  // per obstacle: x-y bounding circle and z extent (cheap rejects in raycast)
-    double cx, cy, r, zlo, zhi;
-  };
-  std::vector<Bound> bound_;
+  std::vector<Bound> bound_;  // bounds(): cheap rejects in raycast and RayFan
   // 3-D grid for raycast() (CSR like the x-y one).
   double cell3_ = 1.5;
   Vec3 g3_lo_ = Vec3::Zero();
