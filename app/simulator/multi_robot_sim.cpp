@@ -40,6 +40,7 @@ std::string MultiRobotSim::init(const hal::sim::World& world, const SimOptions& 
     pc.goal = tasks[i].goal;
     pc.external_neighbours = opt.perfect_sensing;
     if (!std::isnan(opt.blind_coast_s)) pc.tracker.max_blind_coast_s = opt.blind_coast_s;
+    pc.symmetric_cell_slab = opt.symmetric_cell_slab;
     pc.global_map.origin = Vec3(centre.x() - 50.0, centre.y() - 50.0, -1.0);
     pc.waypoint.r_s = pc.cell.r_s;
     pc.waypoint.lookahead = std::min(pc.waypoint.lookahead, pc.cell.r_s);

@@ -48,6 +48,8 @@ struct SimOptions {
   bool sensor_band = true;
   /// TrackerConfig::max_blind_coast_s (s; NaN: the pipeline's default_tracker(), 2 s; 1 turns it off).
   double blind_coast_s = std::numeric_limits<double>::quiet_NaN();
+  /// PipelineConfig::symmetric_cell_slab (ablation; off by default).
+  bool symmetric_cell_slab = false;
   double max_time_s = 150.0;    ///< a robot not at its goal by then has timed out
   int threads = 2;
   VehicleKind vehicle = VehicleKind::kQuadrotor;

@@ -22,6 +22,7 @@
 #include "multi_robot_sim.hpp"
 #include "paper_tables.hpp"
 #include "table_runner.hpp"
+#include "trace_recorder.hpp"
 #ifdef IRBL_HAVE_ROS
 #include "sim_bag_recorder.hpp"  // app/ros: linked in only when ROS 1 is found
 #endif
@@ -62,6 +63,7 @@ struct RunArgs {
   std::string lidar_mount = "upright";
   bool sensor_band = true;
   double blind_coast = std::nan("");
+  bool symmetric_slab = false;
   int threads = 2;
   double sample_spacing = 0.2;
   bool plot = true;
@@ -70,7 +72,8 @@ struct RunArgs {
   std::string vehicle = "quadrotor";
   double mpc_qv = std::nan("");
   double lookahead = std::nan("");
-  std::string bag;  ///< rosbag output (ROS builds only)
+  std::string bag;    ///< rosbag output (ROS builds only)
+  std::string trace;  ///< per-window decision trace (CSV)
 };
 
 void add_run_options(CLI::App* c, RunArgs& a) {
@@ -97,6 +100,9 @@ void add_run_options(CLI::App* c, RunArgs& a) {
   c->add_option("--blind-coast", a.blind_coast,
                 "hold a neighbour track lost outside the LiDAR's vertical window this long (s; default 2; 1 = off)")
       ->check(CLI::Range(1.0, 30.0));
+  c->add_flag("--symmetric-cell-slab", a.symmetric_slab,
+              "cut the cell's geofence slab to p.z +- (distance to the floor or ceiling) so B's centroid is level "
+              "with the robot (ablation)");
   c->add_option("--threads", a.threads, "robots stepped in parallel (results do not depend on it)");
   c->add_option("--sample-spacing", a.sample_spacing, "cell sample spacing h (m)");
   c->add_flag("!--no-plot", a.plot, "do not render top.png");
@@ -107,7 +113,11 @@ void add_run_options(CLI::App* c, RunArgs& a) {
   c->add_option("--mpc-velocity-weight", a.mpc_qv, "MPC q_v on x, y, z (default: the core's)")->check(CLI::Range(0.0, 100.0));
   c->add_option("--waypoint-lookahead", a.lookahead, "moving-waypoint look-ahead on the A* path (m)")
       ->check(CLI::Range(0.1, 20.0));
-  c->add_option("--bag", a.bag, "also write a rosbag (odometry, clouds, Fig. 6 markers; needs a ROS build)");
+  auto* bag = c->add_option("--bag", a.bag, "also write a rosbag (odometry, clouds, Fig. 6 markers; needs a ROS build)");
+  c->add_option("--trace", a.trace,
+                "also write a CSV row per robot per 100 ms window: waypoint, A* path, c_B, proj_W(c_B), p^D, "
+                "beta, p_bar, cell flags")
+      ->excludes(bag);
 }
 
 /// The cache file of the world a run would generate, "" without --world-cache. The key is every
@@ -155,6 +165,7 @@ int do_run(const RunArgs& a) {
   opt.lidar_mount = a.lidar_mount == "inverted" ? simulator::LidarMount::kInverted : simulator::LidarMount::kUpright;
   opt.sensor_band = a.sensor_band;
   opt.blind_coast_s = a.blind_coast;
+  opt.symmetric_cell_slab = a.symmetric_slab;
   opt.threads = a.threads;
   opt.cell_sample_spacing = a.sample_spacing;
   opt.progress = !a.quiet;
@@ -221,6 +232,15 @@ int do_run(const RunArgs& a) {
     std::fprintf(stderr, "irbl-sim: --bag needs a build with ROS 1 (toolchain/install-deps.sh --ros, reconfigure)\n");
     return 2;
 #endif
+  }
+  std::unique_ptr<simulator::TraceRecorder> trace;
+  if (!a.trace.empty()) {
+    trace = simulator::TraceRecorder::open(a.trace, &err);
+    if (!trace) {
+      std::fprintf(stderr, "irbl-sim: %s\n", err.c_str());
+      return 1;
+    }
+    sim.set_recorder(trace.get());
   }
   std::vector<Vec3> goals;
   std::vector<double> deltas;

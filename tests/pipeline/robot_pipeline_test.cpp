@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <memory>
+#include <span>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -354,6 +355,53 @@ double lowest_path_vertex(double floor_margin) {
 TEST(RobotPipeline, PlannerKeepsItsFloorMargin) {
   EXPECT_LT(lowest_path_vertex(0.0), 1.0) << "without the margin the path should dive under the slab";
   EXPECT_GE(lowest_path_vertex(0.3), 1.1 - 1e-9);
+}
+
+// Mean height above p of the cell's samples (B's plain centroid, the place eq. (6) spreads c_B to)
+// and their top, for a robot at 2 m in open space (floor 0.8 m, ceiling 5 m, r_s = 5 m).
+std::pair<double, double> cell_sample_height(bool symmetric_slab) {
+  PipelineConfig cfg;
+  cfg.goal = Vec3(20.0, 0.0, 2.0);
+  cfg.external_neighbours = true;
+  cfg.symmetric_cell_slab = symmetric_slab;
+  cfg.cell.fov = irbl::cell::FieldOfView::full();
+  cfg.cell.sample_spacing = 0.35;
+  cfg.global_map.origin = Vec3(-10.0, -30.0, -1.0);
+  auto pipe = std::make_unique<RobotPipeline>(cfg, SensorMount{});
+  EXPECT_EQ(pipe->configure_error(), nullptr);
+  PoseEstimate pose;
+  pose.p = Vec3(0.0, 0.0, 2.0);
+  const std::span<const irbl::estimation::ScanPoint> none;
+  (void)pipe->step_map(0, none, pose);
+  (void)pipe->step_plan(0, pose);
+  (void)pipe->step_cell(0, pose);
+  const auto q = pipe->cell().samples();
+  EXPECT_GT(q.size(), 100u);
+  double sum = 0.0, top = -1e9;
+  for (const Vec3& s : q) {
+    sum += s.z() - pose.p.z();
+    top = std::max(top, s.z());
+  }
+  return {sum / static_cast<double>(std::max<std::size_t>(q.size(), 1)), top};
+}
+
+// Analytic oracle: the ball of radius 5 cut to the slab 0.8..5 m has its centroid 0.78 m above a
+// centre at 2 m; cut to p.z +- 1.2 m (the distance to the floor) it is level with p.
+TEST(RobotPipeline, TheCellsSlabIsSymmetricAboutTheRobot) {
+  const auto [mean_on, top_on] = cell_sample_height(true);
+  EXPECT_NEAR(mean_on, 0.0, 0.05);
+  EXPECT_LE(top_on, 3.2 + 1e-9);
+  const auto [mean_off, top_off] = cell_sample_height(false);
+  EXPECT_NEAR(mean_off, 0.78, 0.1) << "the plain geofence's slab";
+  EXPECT_GT(top_off, 4.5);
+}
+
+TEST(RobotPipeline, CellSlabHalfHeightMustBePositive) {
+  PipelineConfig cfg;
+  cfg.cell_slab_min_half_height = 0.0;
+  EXPECT_STREQ(std::make_unique<RobotPipeline>(cfg, SensorMount{})->configure_error(), "cell slab half height invalid");
+  cfg.cell_slab_min_half_height = std::nan("");
+  EXPECT_NE(std::make_unique<RobotPipeline>(cfg, SensorMount{})->configure_error(), nullptr);
 }
 
 TEST(RobotPipeline, PlannerCeilingMarginMustLeaveABand) {

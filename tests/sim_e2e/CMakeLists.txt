@@ -11,5 +11,8 @@ if(TARGET irbl-sim)
   add_test(NAME sim_e2e_world_cache
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_world_cache.py $<TARGET_FILE:irbl-sim>
             ${CMAKE_BINARY_DIR}/e2e/world_cache)
-  set_tests_properties(sim_e2e_head_on_swap sim_e2e_crossing_4 sim_e2e_world_cache PROPERTIES LABELS e2e TIMEOUT 900)
+  add_test(NAME sim_e2e_trace
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_trace.py $<TARGET_FILE:irbl-sim>
+            ${CMAKE_BINARY_DIR}/e2e/trace)
+  set_tests_properties(sim_e2e_head_on_swap sim_e2e_crossing_4 sim_e2e_world_cache sim_e2e_trace PROPERTIES LABELS e2e TIMEOUT 900)
 endif()

@@ -133,6 +133,8 @@ RobotPipeline::RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount
   } else if (!(cfg_.planner_ceiling_margin >= 0.0) || !(cfg_.planner_floor_margin >= 0.0) ||
              !(cfg_.planner_ceiling_margin + cfg_.planner_floor_margin < cfg_.max_altitude - cfg_.min_altitude)) {
     config_error_ = "planner altitude margins invalid";  // the margins must leave the planner a band
+  } else if (!(cfg_.cell_slab_min_half_height > 0.0 && cfg_.cell_slab_min_half_height <= cfg_.max_altitude)) {
+    config_error_ = "cell slab half height invalid";
   }
   mount_.q.normalize();
   // Geofence of every cell: floor and ceiling (the ground is not in the obstacle map when the
@@ -294,6 +296,12 @@ cell::CellStatus RobotPipeline::step_cell(std::int64_t now_ns, const PoseEstimat
   in.neighbour_blind = cell_neighbour_blind_.span();
   in.obstacle_points = obstacles_.read().points.span();
   in.waypoint = wp;
+  if (cfg_.symmetric_cell_slab) {  // see PipelineConfig::symmetric_cell_slab
+    const double floor = cfg_.ground_z + cfg_.min_altitude;
+    const double ceiling = cfg_.ground_z + cfg_.max_altitude;
+    const double a = std::max(std::min(pose.p.z() - floor, ceiling - pose.p.z()), cfg_.cell_slab_min_half_height);
+    if (std::isfinite(a)) geofence_[1].d = std::min(ceiling, std::max(pose.p.z(), floor) + a);
+  }
   in.geofence = geofence_.span();
   const cell::CellStatus st = cell_.step(in, cfg_.cell, cell_out_);
   if (cell::is_failure(st)) ++cell_failures_;

@@ -161,6 +161,16 @@ struct PipelineConfig {
   /// d_u of room below it. Table 1 (seed 3, tau 0.98): a path at 0.9 m under a branch held the robot
   /// hovering 60 s above it with c_B at p.
   double planner_floor_margin = 0.3;
+  /// Option, off: the cell's geofence slab is cut to p.z +- a, a = the smaller of p's distances to
+  /// the floor and the ceiling (at least cell_slab_min_half_height). With the plain geofence
+  /// (0.8..5 m) a robot at 2 m has 1.2 m of B below it and 3 m above, so whenever eq. (6) or a
+  /// blocked front spreads beta the centroid of B rises, and the upright MID-360's band lets W climb
+  /// at 52 deg but descend at only 7 deg: Table 1 robots fly at 2.4 m on average (2.07 with it). It
+  /// stays off because over the whole 10-repeat evaluation it did not pay: iRBL robots at the goal
+  /// 2,270 of 2,290 against 2,274, one Table 4 contact run (full, delta 1), Table 1 37 of 40 (36);
+  /// it takes the vertical room robots use to pass each other (README, "The cell's slab").
+  bool symmetric_cell_slab = false;
+  double cell_slab_min_half_height = 1.0;  ///< m
 };
 
 /// Everything sized by the robot radius delta, which the whole team shares: the cell's delta, the
@@ -334,7 +344,7 @@ class RobotPipeline {
   NeighbourList cell_neighbours_;
   cell::SensorBand blind_test_band_;  ///< a neighbour sees us iff we are inside it (blind_neighbour_margin_deg)
   StaticVector<std::uint8_t, cap::kMaxNeighbours> cell_neighbour_blind_;  ///< parallel: 1 = it cannot see us
-  StaticVector<geom::HalfSpace, 2> geofence_;
+  StaticVector<geom::HalfSpace, 2> geofence_;  ///< floor, ceiling (the ceiling is set per cell step)
   Vec3 waypoint_ = Vec3::Zero();
   bool goal_reached_ = false;
   std::uint64_t cell_failures_ = 0;
