@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# make demo. Until the simulator lands this is a stand-in: it runs the core self-check and says so.
+# make demo: the default multi-UAV run (forest, N = 5, half FoV, delta 0.2 m) into build/demo/,
+# its summary table on stdout and where top.png is. `make demo` builds irbl-sim first.
 set -euo pipefail
 bin=build/release/bin
-if [[ -x $bin/irbl-sim ]]; then
-  exec $bin/irbl-sim demo --out build/demo
+if [[ ! -x $bin/irbl-sim ]]; then
+  echo "demo: $bin/irbl-sim is not built (run make demo, which builds it)" >&2
+  exit 1
 fi
-echo "demo: the multi-UAV simulator is not built yet; running the core self-check instead"
-$bin/irbl-selfcheck --version
-$bin/irbl-selfcheck
+exec $bin/irbl-sim demo --out build/demo

@@ -258,6 +258,10 @@ int do_run(const RunArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   sim.run(rec);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (trace && !trace->finish(&err)) {
+    std::fprintf(stderr, "irbl-sim: %s: %s\n", a.trace.c_str(), err.c_str());
+    return 1;
+  }
 
   sim::RunInfo ri;
   ri.scenario = a.scenario;

@@ -20,9 +20,23 @@ std::unique_ptr<TraceRecorder> TraceRecorder::open(const std::string& path, std:
   return std::unique_ptr<TraceRecorder>(new TraceRecorder(f));
 }
 
-TraceRecorder::~TraceRecorder() { std::fclose(f_); }
+TraceRecorder::~TraceRecorder() {
+  if (f_ != nullptr) std::fclose(f_);
+}
+
+bool TraceRecorder::finish(std::string* error) {
+  const bool write_failed = std::ferror(f_) != 0;
+  const bool close_failed = std::fclose(f_) != 0;
+  f_ = nullptr;
+  if (write_failed || close_failed) {
+    if (error) *error = "writing the trace file failed";
+    return false;
+  }
+  return true;
+}
 
 void TraceRecorder::on_window(std::size_t robot, std::int64_t t0_ns, const RobotRecord& r) {
+  if (f_ == nullptr) return;
   const pipeline::RobotPipeline& p = *r.pipe;
   const cell::CellOutput& c = p.last_cell_output();
   const cell::CellDiagnostics& d = c.diag;

@@ -16,6 +16,8 @@ class TraceRecorder final : public StepRecorder {
   /// nullptr and *error set when the file cannot be opened.
   static std::unique_ptr<TraceRecorder> open(const std::string& path, std::string* error);
   ~TraceRecorder() override;
+  /// Closes the file; false and *error set when a write or the close failed (disk full, ...).
+  bool finish(std::string* error);
   TraceRecorder(const TraceRecorder&) = delete;
   TraceRecorder& operator=(const TraceRecorder&) = delete;
   void on_window(std::size_t robot, std::int64_t t0_ns, const RobotRecord& r) override;

@@ -2,17 +2,18 @@
 """`irbl-sim run --trace`: the trace does not change the run (metrics.json byte-identical to the run
 without it), has one row per robot per 100 ms window, and its positions are the trajectory's
 (trajectories.csv, an independent record written by the metrics recorder: the trace row of the
-window starting at t is the state after it, at t + 0.1 s)."""
+window starting at t is the state after it, at t + 0.1 s). A trace that cannot be opened or
+written (a missing folder, /dev/full) fails the run with an error instead of losing the rows."""
 import csv
 import filecmp
 import subprocess
 import sys
 
 
-def run(sim, out, extra):
+def run(sim, out, extra, check=True, max_time="8"):
     cmd = [sim, "run", "--out", out, "--quiet", "--no-plot", "--deterministic", "--threads", "2",
-           "--scenario", "crossing", "--robots", "2", "--seed", "3", "--max-time", "8"] + extra
-    subprocess.run(cmd, check=True)
+           "--scenario", "crossing", "--robots", "2", "--seed", "3", "--max-time", max_time] + extra
+    return subprocess.run(cmd, check=check, stderr=subprocess.PIPE, text=True)
 
 
 def main():
@@ -48,6 +49,10 @@ def main():
         bad.append(f"only {matched} of {len(trace)} trace rows found in the trajectory")
     if any(int(r["path_n"]) < 2 for r in trace[20:]):
         bad.append("an iRBL robot without an A* path after 1 s")
+    for target in (out + "/no/such/folder/trace.csv", "/dev/full"):
+        r = run(sim, out + "/bad", ["--trace", target], check=False, max_time="1")
+        if r.returncode == 0 or "trace" not in r.stderr:
+            bad.append(f"--trace {target}: exit {r.returncode}, stderr {r.stderr.strip()!r}")
     if bad:
         print("\n".join(bad[:20]))
         return 1

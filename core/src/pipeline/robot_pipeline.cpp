@@ -300,7 +300,7 @@ cell::CellStatus RobotPipeline::step_cell(std::int64_t now_ns, const PoseEstimat
     const double floor = cfg_.ground_z + cfg_.min_altitude;
     const double ceiling = cfg_.ground_z + cfg_.max_altitude;
     const double a = std::max(std::min(pose.p.z() - floor, ceiling - pose.p.z()), cfg_.cell_slab_min_half_height);
-    if (std::isfinite(a)) geofence_[1].d = std::min(ceiling, std::max(pose.p.z(), floor) + a);
+    geofence_[1].d = std::isfinite(a) ? std::min(ceiling, std::max(pose.p.z(), floor) + a) : ceiling;
   }
   in.geofence = geofence_.span();
   const cell::CellStatus st = cell_.step(in, cfg_.cell, cell_out_);

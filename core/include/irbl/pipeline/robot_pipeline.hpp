@@ -344,7 +344,7 @@ class RobotPipeline {
   NeighbourList cell_neighbours_;
   cell::SensorBand blind_test_band_;  ///< a neighbour sees us iff we are inside it (blind_neighbour_margin_deg)
   StaticVector<std::uint8_t, cap::kMaxNeighbours> cell_neighbour_blind_;  ///< parallel: 1 = it cannot see us
-  StaticVector<geom::HalfSpace, 2> geofence_;  ///< floor, ceiling (the ceiling is set per cell step)
+  StaticVector<geom::HalfSpace, 2> geofence_;  ///< floor, ceiling (cut per cell step with symmetric_cell_slab)
   Vec3 waypoint_ = Vec3::Zero();
   bool goal_reached_ = false;
   std::uint64_t cell_failures_ = 0;
