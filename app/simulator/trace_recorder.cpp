@@ -1,7 +1,6 @@
 #include "trace_recorder.hpp"
 
-#include <cmath>
-
+#include "irbl/map/path_geometry.hpp"
 #include "multi_robot_sim.hpp"
 
 namespace irbl::simulator {
@@ -43,8 +42,7 @@ void TraceRecorder::on_window(std::size_t robot, std::int64_t t0_ns, const Robot
   const Vec3 x = r.state().p;
   const Vec3 wp = p.last_waypoint();
   const auto path = p.current_path();
-  double len = 0.0;
-  for (std::size_t k = 1; k < path.size(); ++k) len += (path[k] - path[k - 1]).norm();
+  const double len = map::path_length(path);
   std::fprintf(f_,
                "%zu,%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%zu,%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,"
                "%.3f,%.3f,%.3f,%d,%u,%u,%u,%d,%d,%d,%d,%d,%d,%d,%d\n",
