@@ -22,12 +22,13 @@ target_include_directories(irbl_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(irbl_test_support PUBLIC GTest::gtest Eigen3::Eigen)
 irbl_warnings(irbl_test_support)
 
-# irbl_add_test(<name> SOURCES ... [LIBS ...] [LABEL l] [PROPERTY]) : one gtest executable.
+# irbl_add_test(<name> SOURCES ... [LIBS ...] [LABEL l] [PROPERTY] [ENV VAR=value ...]) : one gtest
+# executable (ENV: the tests' environment, e.g. RC_PARAMS for a property's case count).
 # Every test executable gets the allocation guard. One label per test (gtest_discover_tests splits
 # lists): "core" = core unit tests, also run on the cross targets under qemu; "unit" = host-only
 # unit tests; "property" (RapidCheck, host-only); "timing"; "e2e".
 function(irbl_add_test name)
-  cmake_parse_arguments(T "PROPERTY" "LABEL" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "PROPERTY" "LABEL" "SOURCES;LIBS;ENV" ${ARGN})
   if(T_PROPERTY AND NOT TARGET rapidcheck_gtest)
     return()
   endif()
@@ -44,7 +45,12 @@ function(irbl_add_test name)
     target_link_libraries(${name} PRIVATE rapidcheck rapidcheck_gtest)
   endif()
   irbl_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${T_LABEL})
+  if(T_ENV)
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120
+                         PROPERTIES LABELS ${T_LABEL} ENVIRONMENT "${T_ENV}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${T_LABEL})
+  endif()
 endfunction()
 
 add_subdirectory(support_tests)

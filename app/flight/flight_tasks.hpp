@@ -32,6 +32,11 @@ struct FlightState {
 };
 
 /// Flight-log record kinds (irbl-logconv decodes them).
+///  kMap:  v0 points in, v1 map hits, v2 occupied voxels found, v3 markers, v4..v8 steps so far in
+///         which the map group's capacities overflowed (scan points, marker points, marker
+///         detections, neighbour tracks, obstacle points; pipeline/capacity_overflows.hpp)
+///  kCell: v0..v2 c_B, v3..v5 proj_W(c_B), v6 status, v7 samples, v8 beta, v9..v11 steps so far in
+///         which the cell's capacities overflowed (cell neighbours, CIRI faces, polytope faces)
 enum class LogKind : std::uint16_t { kMap = 1, kCell = 2, kModeChange = 3, kMotors = 4 };
 
 struct MapTask final : hal::linux_backend::RtTask {
@@ -65,6 +70,12 @@ struct MapTask final : hal::linux_backend::RtTask {
       r.values[1] = rep.insert.hits;
       r.values[2] = static_cast<double>(rep.query.found);
       r.values[3] = rep.markers;
+      const pipeline::OverflowSnapshot ov = pipe.overflows();
+      r.values[4] = ov[pipeline::Capacity::kScanPoints];
+      r.values[5] = ov[pipeline::Capacity::kMarkerPoints];
+      r.values[6] = ov[pipeline::Capacity::kMarkerDetections];
+      r.values[7] = ov[pipeline::Capacity::kNeighbourTracks];
+      r.values[8] = ov[pipeline::Capacity::kObstaclePoints];
       (void)log->write(r);
     }
   }
@@ -103,6 +114,10 @@ struct CellTask final : hal::linux_backend::RtTask {
       r.values[6] = static_cast<double>(st);
       r.values[7] = o.diag.sample_count;
       r.values[8] = o.beta;
+      const pipeline::OverflowSnapshot ov = pipe.overflows();
+      r.values[9] = ov[pipeline::Capacity::kCellNeighbours];
+      r.values[10] = ov[pipeline::Capacity::kCiriFaces];
+      r.values[11] = ov[pipeline::Capacity::kPolytopeFaces];
       (void)log->write(r);
     }
   }

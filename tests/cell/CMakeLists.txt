@@ -11,6 +11,9 @@ irbl_add_test(test_cell_centroids_rules
   LIBS ${IRBL_CELL_TEST_LIBS} LABEL core)
 # Cell::step end to end (CIRI and the fallback C), failures and their hold/escape, RBL-2D.
 irbl_add_test(test_cell_step SOURCES cell_test.cpp obstacle_escape_test.cpp LIBS ${IRBL_CELL_TEST_LIBS} LABEL core)
+# Safe-overflow rules: a capacity over its limit upstream or in the cell leaves B clear of all of
+# the input (brute force over everything left out).
+irbl_add_test(test_cell_overflow SOURCES cell_overflow_test.cpp LIBS ${IRBL_CELL_TEST_LIBS} LABEL core)
 # 10,000 steps under the allocation guard and Eigen's no-malloc switch.
 irbl_add_test(test_cell_alloc SOURCES cell_alloc_test.cpp LIBS ${IRBL_CELL_TEST_LIBS} LABEL core)
 if(TARGET test_cell_alloc AND (IRBL_SANITIZE OR CMAKE_BUILD_TYPE STREQUAL "Debug" OR CMAKE_CROSSCOMPILING))

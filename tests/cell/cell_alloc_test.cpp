@@ -82,4 +82,46 @@ TEST(CellAllocation, NoHeapAndNoEigenMallocOver10000Steps) {
   EXPECT_GT(beta_min_steps, 0);  // the search path ran inside the guard
 }
 
+// The overflow paths at their capacities: a full obstacle set (4,096 points, a shell that runs CIRI
+// out of faces), more neighbours than kMaxNeighbours and finite coverages, under the same guard.
+TEST(CellAllocation, NoHeapOnTheOverflowPaths) {
+  auto cell = std::make_unique<Cell>();
+  CellParams params;
+  params.sample_spacing = IRBL_CELL_ALLOC_SPACING;
+  params.min_samples = 0;
+  std::vector<Vec3> cloud = irbl::cell::test::forest_cloud(Vec3(0, 0, 1), irbl::cap::kMaxObstaclePoints / 2, 6.0, 2.5, 78, 30);
+  for (std::size_t i = 0; cloud.size() < irbl::cap::kMaxObstaclePoints; ++i) {  // Fibonacci shell, 1.5 m
+    const double n = static_cast<double>(irbl::cap::kMaxObstaclePoints / 2);
+    const double z = 1.0 - 2.0 * (static_cast<double>(i) + 0.5) / n;
+    const double a = 2.399963229728653 * static_cast<double>(i);
+    cloud.push_back(Vec3(0, 0, 1) + 1.5 * Vec3(std::sqrt(1 - z * z) * std::cos(a), std::sqrt(1 - z * z) * std::sin(a), z));
+  }
+  const std::vector<NeighbourEstimate> nbs =
+      irbl::cell::test::neighbour_ring(Vec3(0, 0, 1), static_cast<int>(irbl::cap::kMaxNeighbours) + 16, 4.5);
+  CellInput in;
+  in.heading = Vec3::UnitX();
+  in.position = Vec3(0, 0, 1);
+  in.waypoint = Vec3(8, 1, 1);
+  in.neighbours = nbs;
+  in.obstacle_points = cloud;
+  in.obstacle_coverage = 4.0;
+  in.neighbour_coverage = 6.0;
+  CellOutput out;
+  (void)cell->step(in, params, out);  // warm-up after init
+  int face_capacity = 0, dropped = 0;
+  {
+    irbl::test::AllocGuard guard;
+    irbl::test::EigenNoMallocScope no_eigen_malloc;
+    for (int k = 0; k < 20; ++k) {
+      in.position = Vec3(0.01 * k, 0, 1);
+      (void)cell->step(in, params, out);
+      face_capacity += out.diag.ciri_face_capacity ? 1 : 0;
+      dropped += out.diag.neighbours_dropped > 0 ? 1 : 0;
+    }
+    EXPECT_EQ(guard.allocations(), 0u);
+  }
+  EXPECT_EQ(face_capacity, 20);  // both overflow paths ran inside the guard
+  EXPECT_EQ(dropped, 20);
+}
+
 }  // namespace

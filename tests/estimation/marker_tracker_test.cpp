@@ -54,6 +54,7 @@ TEST(MarkerDetector, ClustersEqualBruteForceConnectedComponents) {
   MarkerDetectorConfig cfg;
   cfg.merge_gain = 0.0;            // plain single linkage
   cfg.max_cluster_extent = 1e9;
+  cfg.split_extent = 0.0;
   cfg.min_range = 0.0;
   auto det = std::make_unique<MarkerDetector>(cfg);
   for (int trial = 0; trial < 20; ++trial) {
@@ -172,10 +173,12 @@ TEST(MarkerDetector, RejectsSelfReturnsLargeReflectorsAndBadInput) {
   MarkerDetector det;
   MarkerDetections out;
   std::vector<ScanPoint> pts = {{Vec3(0.1, 0, 0), 250.0, 0}};  // own frame, inside min_range
-  for (int k = 0; k < 40; ++k) pts.push_back({Vec3(5.0, -1.0 + 0.05 * k, 0.0), 250.0, 0});  // a 2 m reflective sign
+  // A 20 m strip of reflective tape: too large to split into marker-sized parts, so no robot (a
+  // 2 m sign would be split into a few and taken as robots: see CloseRobotsAreSplit...).
+  for (int k = 0; k < 400; ++k) pts.push_back({Vec3(5.0, -10.0 + 0.05 * k, 0.0), 250.0, 0});
   EXPECT_EQ(det.detect(pts, Vec3::Zero(), &out), DetectorStatus::kOk);
   EXPECT_TRUE(out.empty());
-  EXPECT_EQ(det.rejected_wide(), 1u);  // the sign is counted, the self return is not a cluster
+  EXPECT_EQ(det.rejected_wide(), 1u);  // the strip is counted, the self return is not a cluster
   EXPECT_EQ(det.detect(pts, Vec3(NAN, 0, 0), &out), DetectorStatus::kBadInput);
   EXPECT_TRUE(out.empty());
 }
@@ -207,6 +210,87 @@ struct FullKf {
     P = (Eigen::Matrix<double, 6, 6>::Identity() - K * H) * P;
   }
 };
+
+// Robots flying close together (not touching) chain into one single-linkage cluster: each must
+// still get its own detection. Oracle: the true centres.
+TEST(MarkerDetector, CloseRobotsAreSplitIntoOneDetectionEach) {
+  std::mt19937 rng(13);
+  const Vec3 o(0, 0, 0);
+  MarkerDetectorConfig cfg;
+  size_for_marker(cfg, 0.2);
+  auto det = std::make_unique<MarkerDetector>(cfg);
+  for (const double gap : {0.45, 0.6, 0.8}) {  // centre spacing; contact at 2 delta = 0.4
+    for (const int count : {2, 3, 5}) {
+      std::vector<Vec3> centres;
+      std::vector<ScanPoint> pts;
+      for (int k = 0; k < count; ++k) {
+        centres.push_back(Vec3(3.0, gap * (k - 0.5 * (count - 1)), 0.3 * (k % 2)));
+        const std::vector<ScanPoint> s = sphere_returns(rng, o, centres.back(), 0.2, 60, 200.0);
+        pts.insert(pts.end(), s.begin(), s.end());
+      }
+      MarkerDetections out;
+      (void)det->detect(pts, o, &out);
+      ASSERT_EQ(out.size(), centres.size()) << count << " robots " << gap << " m apart";
+      for (const Vec3& c : centres) {
+        double best = 1e9;
+        for (const MarkerDetection& d : out) best = std::min(best, (d.position - c).norm());
+        EXPECT_LT(best, 0.15) << count << " robots " << gap << " m apart";  // 2-means misassigns a few rim returns
+      }
+      // Surfaces closer than the 0.35 m cluster tolerance chain (0.45 and 0.6 m); at 0.8 m they do not.
+      EXPECT_EQ(det->split_clusters(), gap < 0.75 ? 1u : 0u) << count << " robots " << gap << " m apart";
+    }
+  }
+}
+
+// More bright returns than kMaxMarkerPoints: the nearest are clustered, never the scan's first.
+// Oracle: the returns sorted by range.
+TEST(MarkerDetector, OverCapacityKeepsTheNearestReturns) {
+  std::mt19937 rng(9);
+  const Vec3 o(0, 0, 0);
+  // Markers at 2, 4, 6 and 9 m, 1,600 returns each (6,400 > 4,096), interleaved in scan order.
+  const std::vector<Vec3> centres{Vec3(9, 0, 0), Vec3(0, 6, 0), Vec3(-4, 0, 0), Vec3(0, -2, 0)};
+  std::vector<ScanPoint> pts;
+  for (const Vec3& c : centres) {
+    const std::vector<ScanPoint> s = sphere_returns(rng, o, c, 0.2, 1600, 200.0);
+    pts.insert(pts.end(), s.begin(), s.end());
+  }
+  std::shuffle(pts.begin(), pts.end(), rng);
+  ASSERT_GT(pts.size(), irbl::cap::kMaxMarkerPoints);
+  auto det = std::make_unique<MarkerDetector>();
+  MarkerDetections out;
+  EXPECT_EQ(det->detect(pts, o, &out), DetectorStatus::kTooManyPoints);
+  EXPECT_TRUE(det->points_overflowed());
+  std::vector<double> ranges;
+  for (const ScanPoint& s : pts) ranges.push_back((s.p - o).norm());
+  std::sort(ranges.begin(), ranges.end());
+  const double r_cap = ranges[irbl::cap::kMaxMarkerPoints - 1];
+  // Every return nearer than kept_range was clustered, and kept_range is within one bin of the
+  // capacity's range.
+  EXPECT_LE(det->kept_range(), r_cap + 1e-12);
+  EXPECT_GT(det->kept_range(), r_cap - MarkerDetector::kRangeBin);
+  std::uint32_t clustered = 0;
+  for (const MarkerDetection& d : out) clustered += d.points;
+  const auto nearer = static_cast<std::uint32_t>(
+      std::count_if(ranges.begin(), ranges.end(), [&](double r) { return r < det->kept_range(); }));
+  EXPECT_GE(clustered, nearer);
+  EXPECT_LE(clustered, irbl::cap::kMaxMarkerPoints);
+  // The 2 and 4 m markers are detected with every return; the 9 m one is left to the map.
+  const auto found = [&](const Vec3& c, std::uint32_t* n) {
+    for (const MarkerDetection& d : out) {
+      if ((d.position - c).norm() < 0.3) {
+        *n = d.points;
+        return true;
+      }
+    }
+    return false;
+  };
+  std::uint32_t n = 0;
+  ASSERT_TRUE(found(centres[3], &n));
+  EXPECT_EQ(n, 1600u);
+  ASSERT_TRUE(found(centres[2], &n));
+  EXPECT_EQ(n, 1600u);
+  EXPECT_FALSE(found(centres[0], &n));
+}
 
 TEST(NeighbourTracker, MatchesFullMatrixKalmanFilter) {
   TrackerConfig cfg;
@@ -292,11 +376,65 @@ TEST(NeighbourTracker, LifeCycleFalsePositivesMissesAndCapacity) {
   bad.position = Vec3(NAN, 0, 0);
   EXPECT_EQ(tr.update(21.3, std::span(&bad, 1)), TrackerStatus::kBadInput);
   EXPECT_TRUE(tr.tracks().empty());
-  // More neighbours than kMaxNeighbours: the rest are refused, counted in the status.
-  MarkerDetections many;
-  for (int k = 0; k < 20; ++k) (void)many.push_back({Vec3(2.0 * k, 0, 0), Vec3::Zero(), 3, 0, 0});
-  EXPECT_EQ(tr.update(22.0, many.span()), TrackerStatus::kOverCapacity);
-  EXPECT_EQ(tr.tracks().size(), irbl::cap::kMaxNeighbours);
+}
+
+// A full tracker keeps the nearest robots: oracle = sort every robot it has seen by range.
+TEST(NeighbourTracker, FullKeepsTheNearestRobotsAndReportsTheNearestLeftOut) {
+  constexpr std::size_t K = irbl::cap::kMaxNeighbours;
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> J(-0.3, 0.3);
+  // Robots on a 3 m lattice (outside each other's gate and birth exclusion), jittered so that no
+  // two ranges tie; the sensor at the origin.
+  std::vector<Vec3> cells;
+  for (int i = -3; i <= 3; ++i)
+    for (int j = -3; j <= 3; ++j)
+      for (int k = -1; k <= 1; ++k)
+        if (i != 0 || j != 0 || k != 0) cells.push_back(Vec3(3.0 * i + J(rng), 3.0 * j + J(rng), 3.0 * k + J(rng)));
+  std::shuffle(cells.begin(), cells.end(), rng);
+  ASSERT_GE(cells.size(), K + 40);
+  const std::vector<Vec3> first(cells.begin(), cells.begin() + K);
+  const std::vector<Vec3> newcomers(cells.begin() + K, cells.begin() + K + 40);
+  const auto dets_of = [](const std::vector<Vec3>& ps) {
+    std::vector<MarkerDetection> d;
+    for (const Vec3& p : ps) d.push_back({p, p, 5, p.norm(), 0});
+    return d;
+  };
+  NeighbourTracker tr;
+  for (int f = 0; f < 3; ++f) {
+    ASSERT_EQ(tr.update(0.1 * f, dets_of(first)), TrackerStatus::kOk);
+  }
+  ASSERT_EQ(tr.tracks().size(), K);
+  EXPECT_EQ(tr.unseen_range(), 1e300);
+  // Half of the first robots go undetected (their tracks coast); 40 new ones appear.
+  std::vector<Vec3> seen(first.begin(), first.begin() + K / 2);
+  seen.insert(seen.end(), newcomers.begin(), newcomers.end());
+  std::shuffle(seen.begin(), seen.end(), rng);
+  std::vector<MarkerDetection> frame = dets_of(seen);
+  frame.resize(std::min(frame.size(), irbl::cap::kMaxMarkerDetections));  // one frame's worth
+  ASSERT_EQ(tr.update(0.3, frame), TrackerStatus::kOverCapacity);
+  // Oracle: the K nearest of every robot alive in the tracker or offered to it.
+  std::vector<Vec3> pool = first;
+  for (const MarkerDetection& d : frame) {
+    if (std::find(first.begin(), first.end(), d.position) == first.end()) pool.push_back(d.position);
+  }
+  std::sort(pool.begin(), pool.end(), [](const Vec3& a, const Vec3& b) { return a.norm() < b.norm(); });
+  ASSERT_GT(pool.size(), K);
+  ASSERT_EQ(tr.tracks().size(), K);
+  for (std::size_t i = 0; i < K; ++i) {
+    const bool tracked = std::any_of(tr.tracks().begin(), tr.tracks().end(),
+                                     [&](const NeighbourTrack& t) { return (t.p - pool[i]).norm() < 1e-9; });
+    EXPECT_TRUE(tracked) << "robot " << i << " by range (" << pool[i].norm() << " m) has no track";
+  }
+  EXPECT_NEAR(tr.unseen_range(), pool[K].norm(), 1e-9);
+  // More detections than one frame holds: the ones beyond are not tracked but their range counts.
+  std::vector<MarkerDetection> flood = dets_of(cells);
+  ASSERT_GT(flood.size(), irbl::cap::kMaxMarkerDetections);
+  ASSERT_EQ(tr.update(0.4, flood), TrackerStatus::kOverCapacity);
+  double nearest_ignored = 1e300;
+  for (std::size_t i = irbl::cap::kMaxMarkerDetections; i < flood.size(); ++i) {
+    nearest_ignored = std::min(nearest_ignored, flood[i].position.norm());
+  }
+  EXPECT_LE(tr.unseen_range(), nearest_ignored + 1e-9);
 }
 
 TEST(SensorCoverage, HidesASphereExactlyWhenItsConeLeavesTheWindow) {

@@ -27,6 +27,7 @@ bool finite_input(const CellInput& in) {
     if (!nb.position.allFinite() || !std::isfinite(nb.radius) || nb.radius < 0.0) return false;
   }
   if (!in.neighbour_blind.empty() && in.neighbour_blind.size() != in.neighbours.size()) return false;
+  if (std::isnan(in.neighbour_coverage) || std::isnan(in.obstacle_coverage)) return false;
   for (const geom::HalfSpace& g : in.geofence) {
     if (!g.n.allFinite() || !std::isfinite(g.d) || std::abs(g.n.norm() - 1.0) > 1e-6) return false;
   }
@@ -37,6 +38,26 @@ bool finite_input(const CellInput& in) {
   }
   return true;
 }
+
+// How far from p the ball S may reach so that every point's sphere (radius r) that no face of
+// `faces` excludes stays outside it: min |o - p| - r over those points (+inf when all are excluded).
+double unexcluded_reach(const Vec3& p, std::span<const Vec3> points, std::span<const geom::HalfSpace> faces, double r) {
+  double reach = std::numeric_limits<double>::infinity();
+  for (const Vec3& o : points) {
+    bool excluded = false;
+    for (const geom::HalfSpace& h : faces) {
+      if (h.signed_distance(o) >= r * (1.0 - 1e-9)) {
+        excluded = true;
+        break;
+      }
+    }
+    if (!excluded) reach = std::min(reach, (o - p).norm() - r);
+  }
+  return reach;
+}
+
+// How far from p a CWVD face lets S reach (the face's distance from p; negative when p is outside).
+double face_reach(const geom::HalfSpace& h, const Vec3& p) { return -h.signed_distance(p); }
 
 // Degraded statuses: the first one seen is reported.
 void note(CellStatus& current, CellStatus s) {
@@ -55,6 +76,8 @@ const char* to_string(CellStatus s) {
       return "neighbour_too_close";
     case CellStatus::kCiriNotConverged:
       return "ciri_not_converged";
+    case CellStatus::kCellShrunk:
+      return "cell_shrunk";
     case CellStatus::kInvalidParams:
       return "invalid_params";
     case CellStatus::kInvalidInput:
@@ -175,13 +198,46 @@ CellStatus Cell::build_region(const CellInput& in, const CellParams& params, Cel
   region_.radius = params.r_s;
   region_.planar = params.planar();
   region_.faces.clear();
+  const Vec3& p = in.position;
 
-  // At most kMaxNeighbours: keep the nearest (insertion into a short sorted list).
+  // Capacities that overflowed upstream: S keeps to what was seen in full.
+  if (in.obstacle_coverage < std::numeric_limits<double>::infinity()) {
+    const double reach = in.obstacle_coverage - (params.delta + params.obstacle_margin);
+    if (reach < region_.radius) {
+      region_.radius = std::max(0.0, reach);
+      out.diag.shrunk_for_obstacles = true;
+    }
+  }
+  if (in.neighbour_coverage < std::numeric_limits<double>::infinity()) {
+    // The face an unseen robot of the team (radius delta) at that range would give, toward any side.
+    geom::HalfSpace h;
+    const double d = std::max(in.neighbour_coverage, 1e-6);
+    const double reach =
+        cwvd_halfspace(p, params.delta, p + d * Vec3::UnitX(), params.delta, params.cwvd_epsilon, &h) == CwvdStatus::kInvalidInput
+            ? 0.0
+            : face_reach(h, p);
+    if (reach < region_.radius) {
+      region_.radius = std::max(0.0, reach);
+      out.diag.shrunk_for_neighbours = true;
+    }
+  }
+
+  // At most kMaxNeighbours: keep the nearest (insertion into a short sorted list). Over capacity,
+  // only faces that cut S compete (the others cannot change B), and S then shrinks inside every
+  // face left out, so B never reaches a dropped neighbour's side.
+  const bool over = in.neighbours.size() > cap::kMaxNeighbours;
+  const auto cuts_s = [&](std::size_t i) {
+    geom::HalfSpace h;
+    const NeighbourEstimate& nb = in.neighbours[i];
+    const CwvdStatus s = cwvd_halfspace(p, params.delta, nb.position, nb.radius, params.cwvd_epsilon, &h);
+    return s == CwvdStatus::kInvalidInput || s == CwvdStatus::kCoincident || face_reach(h, p) < region_.radius;
+  };
   std::array<std::uint32_t, cap::kMaxNeighbours> chosen{};
   std::array<double, cap::kMaxNeighbours> chosen_d2{};
   std::size_t n_chosen = 0;
   for (std::size_t i = 0; i < in.neighbours.size(); ++i) {
-    const double d2 = (in.neighbours[i].position - in.position).squaredNorm();
+    if (over && !cuts_s(i)) continue;
+    const double d2 = (in.neighbours[i].position - p).squaredNorm();
     if (n_chosen == cap::kMaxNeighbours && d2 >= chosen_d2[n_chosen - 1]) continue;
     std::size_t k = n_chosen < cap::kMaxNeighbours ? n_chosen++ : n_chosen - 1;
     while (k > 0 && chosen_d2[k - 1] > d2) {
@@ -192,7 +248,30 @@ CellStatus Cell::build_region(const CellInput& in, const CellParams& params, Cel
     chosen[k] = static_cast<std::uint32_t>(i);
     chosen_d2[k] = d2;
   }
-  if (in.neighbours.size() > cap::kMaxNeighbours) note(out.diag.status, CellStatus::kNeighboursTruncated);
+  if (over) {
+    std::array<std::uint32_t, cap::kMaxNeighbours> kept = chosen;
+    std::sort(kept.begin(), kept.begin() + static_cast<std::ptrdiff_t>(n_chosen));
+    double reach = region_.radius;
+    std::uint32_t dropped = 0;
+    for (std::size_t i = 0; i < in.neighbours.size(); ++i) {
+      if (std::binary_search(kept.begin(), kept.begin() + static_cast<std::ptrdiff_t>(n_chosen), static_cast<std::uint32_t>(i)) ||
+          !cuts_s(i)) {
+        continue;
+      }
+      geom::HalfSpace h;
+      const NeighbourEstimate& nb = in.neighbours[i];
+      const CwvdStatus s = cwvd_halfspace(p, params.delta, nb.position, nb.radius, params.cwvd_epsilon, &h);
+      if (s == CwvdStatus::kInvalidInput) return CellStatus::kInvalidInput;
+      if (s == CwvdStatus::kCoincident) return CellStatus::kNeighbourCoincident;
+      reach = std::min(reach, face_reach(h, p));
+      ++dropped;
+    }
+    out.diag.neighbours_dropped = dropped;
+    if (dropped > 0) {
+      region_.radius = std::max(0.0, reach);
+      note(out.diag.status, CellStatus::kNeighboursTruncated);
+    }
+  }
 
   blind_inside_delta_ = false;
   blind_present_ = false;
@@ -210,16 +289,31 @@ CellStatus Cell::build_region(const CellInput& in, const CellParams& params, Cel
   }
   out.diag.cwvd_faces = static_cast<std::uint32_t>(n_chosen);
   out.diag.neighbours_used = static_cast<std::uint32_t>(n_chosen);
+  if (out.diag.shrunk_for_obstacles || out.diag.shrunk_for_neighbours) note(out.diag.status, CellStatus::kCellShrunk);
   // Geofence (flight-stack limits such as a floor and a ceiling): B stays inside. When the robot is
   // already outside a face, the face is moved to pass through p, so the cell leads back inside.
   geofence_.clear();
   for (const geom::HalfSpace& g : in.geofence) {
     geom::HalfSpace f = g;
     if (f.signed_distance(in.position) > 0.0) f.d = f.n.dot(in.position);
-    if (geofence_.push_back(f) != ContainerStatus::kOk) return CellStatus::kObstacleFaceCapacity;
-    if (region_.faces.push_back(f) != ContainerStatus::kOk) return CellStatus::kObstacleFaceCapacity;
+    if (geofence_.push_back(f) != ContainerStatus::kOk || region_.faces.push_back(f) != ContainerStatus::kOk) {
+      out.diag.polytope_face_capacity = true;
+      return CellStatus::kObstacleFaceCapacity;
+    }
   }
   return CellStatus::kOk;
+}
+
+bool Cell::shrink_to_unexcluded(const Vec3& p, std::span<const Vec3> points, std::span<const geom::HalfSpace> faces,
+                                double radius, const CellParams& params, CellOutput& out) {
+  const double reach = unexcluded_reach(p, points, faces, radius);
+  // Too little room left to be worth a cell (less than one sample step): hold instead.
+  if (!(reach > params.sample_spacing)) return false;
+  if (reach < region_.radius) {
+    region_.radius = reach;
+    note(out.diag.status, CellStatus::kCellShrunk);
+  }
+  return true;
 }
 
 CellStatus Cell::build_obstacle_set(const CellInput& in, const CellParams& params, CellOutput& out) {
@@ -227,14 +321,15 @@ CellStatus Cell::build_obstacle_set(const CellInput& in, const CellParams& param
   const geom::Polytope* c_set = &obstacle_faces_;
   if (params.obstacle_set == ObstacleSetMethod::kCiri) {
     bounds_.clear();
-    const Vec3 half = Vec3::Constant(params.r_s);
+    const double r = region_.radius;
+    const Vec3 half = Vec3::Constant(r);
     (void)bounds_.add_box(p - half, p + half);
     for (const geom::HalfSpace& g : geofence_) (void)bounds_.add(g);  // C inside the geofence too
     // Direction: no more than ciri_back_extent behind p, against p_bar (see cell_params.hpp).
     Vec3 ahead = wp_state_.p_bar - p;
     if (params.planar()) ahead.z() = 0.0;
     const double ahead_norm = ahead.norm();
-    if (ahead_norm > 1e-6 && params.ciri_back_extent < params.r_s) {
+    if (ahead_norm > 1e-6 && params.ciri_back_extent < r) {
       geom::HalfSpace back;
       back.n = -ahead / ahead_norm;
       back.d = back.n.dot(p) + params.ciri_back_extent;
@@ -243,7 +338,7 @@ CellStatus Cell::build_obstacle_set(const CellInput& in, const CellParams& param
     }
     // Seeds (sec. III-A): {p, p} at start, then {p, proj_W(c_B) of the previous step}.
     Vec3 seed_b = p;
-    if (seed_b_valid_ && (seed_b_ - p).norm() < params.r_s) seed_b = seed_b_;
+    if (seed_b_valid_ && (seed_b_ - p).norm() < r) seed_b = seed_b_;
     if (params.planar()) seed_b.z() = p.z();
     // The last proj_W(c_B) can lie beyond this step's bounds (p_bar turned since, e.g. eq. (7)'s
     // reset): start again from {p, p} rather than fail.
@@ -264,8 +359,14 @@ CellStatus Cell::build_obstacle_set(const CellInput& in, const CellParams& param
       case geom::CiriStatus::kSeedInObstacle:
         return CellStatus::kSeedInObstacle;
       case geom::CiriStatus::kFaceCapacity:
-        if (ciri_result_.points_unseparated != 0) return CellStatus::kObstacleFaceCapacity;
-        break;  // every sphere is still excluded: C is safe
+        out.diag.ciri_face_capacity = true;
+        if (ciri_result_.points_unseparated != 0) {
+          // C left some spheres in: S shrinks to the nearest of them (kMaxCiriCandidateFaces rule).
+          if (!shrink_to_unexcluded(p, in.obstacle_points, ciri_result_.polytope.faces().span(), cp.robot_radius, params, out)) {
+            return CellStatus::kObstacleFaceCapacity;
+          }
+        }
+        break;
       case geom::CiriStatus::kInvalidInput:
         return CellStatus::kObstacleSetFailed;
     }
@@ -274,20 +375,28 @@ CellStatus Cell::build_obstacle_set(const CellInput& in, const CellParams& param
     obstacle_faces_.clear();
     std::uint32_t added = 0;
     const SeparationStatus s = separator_.build(p, in.obstacle_points, params.delta + params.obstacle_margin,
-                                                params.r_s, obstacle_faces_, added);
+                                                region_.radius, obstacle_faces_, added);
     switch (s) {
       case SeparationStatus::kOk:
         break;
       case SeparationStatus::kSeedInObstacle:
         return CellStatus::kSeedInObstacle;
       case SeparationStatus::kFaceCapacity:
-        return CellStatus::kObstacleFaceCapacity;
+        out.diag.ciri_face_capacity = true;
+        if (!shrink_to_unexcluded(p, in.obstacle_points, obstacle_faces_.faces().span(), params.delta + params.obstacle_margin,
+                                  params, out)) {
+          return CellStatus::kObstacleFaceCapacity;
+        }
+        break;
       case SeparationStatus::kInvalidInput:
         return CellStatus::kObstacleSetFailed;
     }
   }
   for (const geom::HalfSpace& h : c_set->faces()) {
-    if (region_.faces.push_back(h) != ContainerStatus::kOk) return CellStatus::kObstacleFaceCapacity;
+    if (region_.faces.push_back(h) != ContainerStatus::kOk) {
+      out.diag.polytope_face_capacity = true;
+      return CellStatus::kObstacleFaceCapacity;
+    }
   }
   out.diag.obstacle_faces = static_cast<std::uint32_t>(c_set->size());
   out.diag.face_count = static_cast<std::uint32_t>(region_.faces.size());
@@ -320,6 +429,7 @@ CellStatus Cell::step(const CellInput& in, const CellParams& params, CellOutput&
 
   // 1-2: B's constraints.
   if (const CellStatus s = build_region(in, params, out); s != CellStatus::kOk) return fail(s, in, out);
+  if (!(region_.radius > 0.0)) return fail_empty(in, params, out);  // shrunk to nothing: no room to move
   if (const CellStatus s = build_obstacle_set(in, params, out); s != CellStatus::kOk) {
     return s == CellStatus::kSeedInObstacle ? fail_in_obstacle(in, params, out) : fail(s, in, out);
   }
@@ -336,6 +446,8 @@ CellStatus Cell::step(const CellInput& in, const CellParams& params, CellOutput&
   const std::span<const Vec3> q = samples_.points();
   out.diag.sample_count = static_cast<std::uint32_t>(q.size());
   out.diag.effective_spacing = samples_.spacing();
+  out.diag.samples_coarsened = samples_.spacing() > params.sample_spacing * (1.0 + 1e-9);
+  out.diag.sensing_radius = region_.radius;
 
   const Vec3 p_bar = wp_state_.p_bar;
   double beta = std::max(beta_, kBetaFloor);
@@ -359,7 +471,7 @@ CellStatus Cell::step(const CellInput& in, const CellParams& params, CellOutput&
     }
     beta_min_unmet = r.boundary_distance < params.d_u;
   }
-  const Vec3 c_s = ball_centroid(p, params.r_s, p_bar, beta, planar);
+  const Vec3 c_s = ball_centroid(p, region_.radius, p_bar, beta, planar);
 
   // 4: proj_W(c_B) and the MPC targets (eqs. 9-10).
   const FieldOfView fov = params.effective_fov();

@@ -33,6 +33,7 @@ TrackerStatus NeighbourTracker::update(double t_s, std::span<const MarkerDetecti
                                        const SensorCoverage& coverage, double neighbour_radius) {
   if (!std::isfinite(t_s) || t_s < last_t_) return TrackerStatus::kBadInput;
   last_t_ = t_s;
+  unseen_range_ = kNoUnseen;
   TrackerStatus status = TrackerStatus::kOk;
   const double R = cfg_.meas_sigma * cfg_.meas_sigma;
 
@@ -41,11 +42,16 @@ TrackerStatus NeighbourTracker::update(double t_s, std::span<const MarkerDetecti
   // Gate every (track, detection) pair.
   pairs_.clear();
   const std::size_t nd = std::min(detections.size(), cap::kMaxMarkerDetections);
+  for (std::size_t j = nd; j < detections.size(); ++j) {  // beyond one frame's worth: not tracked, not forgotten
+    status = TrackerStatus::kOverCapacity;
+    const double r = (detections[j].position - coverage.origin).norm();
+    if (r < unseen_range_) unseen_range_ = r;
+  }
   bool det_used[cap::kMaxMarkerDetections] = {};
   bool det_valid[cap::kMaxMarkerDetections] = {};
   for (std::size_t j = 0; j < nd; ++j) {
     det_valid[j] = detections[j].position.allFinite();
-    if (!det_valid[j]) status = TrackerStatus::kBadInput;
+    if (!det_valid[j]) status = TrackerStatus::kBadInput;  // reported over kOverCapacity
   }
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     const double S = tracks_[i].P_pp + R;
@@ -116,9 +122,27 @@ TrackerStatus NeighbourTracker::update(double t_s, std::span<const MarkerDetecti
     tr.last_update = t_s;
     tr.hits = 1;
     tr.confirmed = cfg_.confirm_hits <= 1;
-    if (tracks_.push_back(tr) != ContainerStatus::kOk) {
+    if (tracks_.full()) {
+      // Keep the nearest robots: evict the farthest track for a nearer detection, else refuse it.
       status = TrackerStatus::kOverCapacity;
-      break;
+      std::size_t far = 0;
+      double far_d2 = -1.0;
+      for (std::size_t k = 0; k < tracks_.size(); ++k) {
+        const double d2 = (tracks_[k].p - coverage.origin).squaredNorm();
+        if (d2 > far_d2) {
+          far_d2 = d2;
+          far = k;
+        }
+      }
+      const double det_d2 = (tr.p - coverage.origin).squaredNorm();
+      if (!(far_d2 > det_d2)) {
+        unseen_range_ = std::min(unseen_range_, std::sqrt(det_d2));
+        continue;
+      }
+      unseen_range_ = std::min(unseen_range_, std::sqrt(far_d2));
+      tracks_[far] = tr;
+    } else {
+      (void)tracks_.push_back(tr);
     }
     ++next_id_;
   }

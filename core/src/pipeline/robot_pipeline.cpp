@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "irbl/map/altitude_band_map.hpp"
@@ -124,7 +125,8 @@ RobotPipeline::RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount
              !(cfg_.neighbour_margin_max >= 0.0 && cfg_.neighbour_margin_max <= 2.0) ||
              !(cfg_.blind_neighbour_lead_s >= 0.0 && cfg_.blind_neighbour_lead_s <= 10.0) ||
              !(cfg_.blind_neighbour_lead_max >= 0.0 && cfg_.blind_neighbour_lead_max <= 10.0) ||
-             !(cfg_.blind_neighbour_margin_deg >= 0.0 && cfg_.blind_neighbour_margin_deg <= 90.0)) {
+             !(cfg_.blind_neighbour_margin_deg >= 0.0 && cfg_.blind_neighbour_margin_deg <= 90.0) ||
+             !(cfg_.closing_speed_bound >= 0.0 && cfg_.closing_speed_bound <= 50.0)) {
     config_error_ = "neighbour margin invalid";
   } else if (!(cfg_.sensor_elevation_min_deg >= -90.0 && cfg_.sensor_elevation_min_deg < cfg_.sensor_elevation_max_deg &&
                cfg_.sensor_elevation_max_deg <= 90.0) ||
@@ -156,17 +158,19 @@ MapStepReport RobotPipeline::step_map(std::int64_t now_ns, std::span<const estim
   // Sensor frame -> world frame with the pose at the frame time.
   const Eigen::Quaterniond q_ws = pose.q.normalized() * mount_.q;
   const Vec3 origin = pose.p + pose.q.normalized() * mount_.t;
-  world_points_.clear();
+  // The marker detector takes the bright returns (it ignores the others); the map takes every
+  // return, below in chunks of cap::kMaxScanPoints, so a frame larger than that loses nothing.
   world_scan_.clear();
+  bool bright_overflow = false;
   for (const estimation::ScanPoint& sp : points) {
-    if (world_points_.full()) {
+    if (!(sp.reflectivity >= cfg_.markers.reflectivity_threshold)) continue;
+    if (world_scan_.push_back(estimation::ScanPoint{origin + q_ws * sp.p, sp.reflectivity, sp.t_ns}) !=
+        ContainerStatus::kOk) {
+      bright_overflow = true;  // far past kMaxMarkerPoints: the cell holds (below)
       ++rep.points_dropped;
-      continue;
     }
-    const Vec3 w = origin + q_ws * sp.p;
-    (void)world_points_.push_back(w);
-    (void)world_scan_.push_back(estimation::ScanPoint{w, sp.reflectivity, sp.t_ns});
   }
+  if (points.size() > cap::kMaxScanPoints) overflows_.note(Capacity::kScanPoints);
 
   // Neighbours: reflective markers -> detections -> constant-velocity tracks (the paper's relative
   // localisation), or the caller's ground truth. Their returns are not obstacles (sec. III-A).
@@ -174,6 +178,8 @@ MapStepReport RobotPipeline::step_map(std::int64_t now_ns, std::span<const estim
   NeighbourSnapshot& snap = neighbours_.write_slot();
   snap.tracks.clear();
   snap.stamp_ns = now_ns;
+  snap.unseen_range = std::numeric_limits<double>::infinity();
+  snap.origin = origin;
   if (cfg_.external_neighbours) {
     for (const cell::NeighbourEstimate& e : external) {
       (void)exclude_.push_back(map::NeighbourSphere{e.position, e.radius + cfg_.neighbour_exclusion_margin});
@@ -182,12 +188,25 @@ MapStepReport RobotPipeline::step_map(std::int64_t now_ns, std::span<const estim
     rep.detector = detector_.detect(world_scan_.span(), origin, &detections_);
     rep.markers = static_cast<std::uint32_t>(detections_.size());
     rep.markers_rejected_wide = detector_.rejected_wide();
+    if (detector_.points_overflowed()) overflows_.note(Capacity::kMarkerPoints);
+    if (detector_.detections_overflowed()) overflows_.note(Capacity::kMarkerDetections);
     estimation::SensorCoverage coverage;
     coverage.origin = origin;
     coverage.q_ws = q_ws;
     coverage.elevation_min_rad = cfg_.sensor_elevation_min_deg * std::numbers::pi / 180.0;
     coverage.elevation_max_rad = cfg_.sensor_elevation_max_deg * std::numbers::pi / 180.0;
     (void)tracker_.update(seconds(now_ns), detections_.span(), coverage, cfg_.neighbour_radius);
+    if (tracker_.unseen_range() < estimation::NeighbourTracker::kNoUnseen) {  // full: a robot left without a track
+      overflows_.note(Capacity::kNeighbourTracks);
+      snap.unseen_range = tracker_.unseen_range();
+    }
+    // Robots beyond the bright returns kept, or whose clusters were dropped, may be undetected;
+    // with more bright returns than a frame holds, any robot may be.
+    snap.unseen_range = std::min({snap.unseen_range, detector_.kept_range(), detector_.dropped_range()});
+    if (bright_overflow) {
+      snap.unseen_range = 0.0;
+      overflows_.note(Capacity::kMarkerPoints);
+    }
     estimation::NeighbourEstimates est;
     tracker_.estimates(seconds(now_ns), &est);
     for (const estimation::NeighbourEstimate& e : est) (void)snap.tracks.push_back(e);
@@ -200,13 +219,37 @@ MapStepReport RobotPipeline::step_map(std::int64_t now_ns, std::span<const estim
 
   // Local map (robot-centric, rolling), then the global map for the planner.
   (void)local_.recenter(pose.p);
-  rep.insert = local_.insert_scan(origin, world_points_.span(), exclude_.span());
+  for (std::size_t first = 0; first < points.size() || first == 0; first += cap::kMaxScanPoints) {
+    world_points_.clear();
+    const std::size_t last = std::min(points.size(), first + cap::kMaxScanPoints);
+    for (std::size_t i = first; i < last; ++i) (void)world_points_.push_back(origin + q_ws * points[i].p);
+    const map::ScanInsertStats st = local_.insert_scan(origin, world_points_.span(), exclude_.span());
+    if (first == 0) {
+      rep.insert = st;
+    } else {
+      if (st.status != map::MapStatus::kOk) rep.insert.status = st.status;
+      rep.insert.hits += st.hits;
+      rep.insert.beyond_range += st.beyond_range;
+      rep.insert.excluded += st.excluded;
+      rep.insert.rejected += st.rejected;
+      rep.insert.voxel_updates += st.voxel_updates;
+    }
+  }
 
   // Bounded-point input of CIRI: occupied voxel centres in the ball r_s + delta, nearest first.
   ObstacleSnapshot& obs = obstacles_.write_slot();
   obs.points.clear();
   obs.stamp_ns = now_ns;
+  obs.origin = pose.p;
+  obs.coverage = std::numeric_limits<double>::infinity();
   rep.query = local_.query_occupied(pose.p, cfg_.cell.r_s + cfg_.cell.delta, obs.points);
+  if (rep.query.status == map::MapStatus::kTruncated) {
+    // Exact nearest-M: every voxel nearer than the farthest kept one is in (ties at it may not be).
+    double far2 = 0.0;
+    for (const Vec3& q : obs.points) far2 = std::max(far2, (q - pose.p).squaredNorm());
+    obs.coverage = std::sqrt(far2);
+    overflows_.note(Capacity::kObstaclePoints);
+  }
   obstacles_.publish();
   return rep;
 }
@@ -250,11 +293,18 @@ cell::CellStatus RobotPipeline::step_cell(std::int64_t now_ns, const PoseEstimat
   // Neighbour estimates at this time (tracks extrapolated with their constant-velocity model).
   cell_neighbours_.clear();
   cell_neighbour_blind_.clear();  // empty with external neighbours: all see each other
+  std::span<const cell::NeighbourEstimate> neighbours = cell_neighbours_.span();
+  double neighbour_coverage = std::numeric_limits<double>::infinity();
   if (cfg_.external_neighbours) {
-    for (const cell::NeighbourEstimate& e : external) (void)cell_neighbours_.push_back(e);
+    neighbours = external;  // any number: the cell keeps the nearest and shrinks (kMaxNeighbours rule)
+    for (const cell::NeighbourEstimate& e : external) {
+      if (cell_neighbours_.push_back(e) != ContainerStatus::kOk) break;  // inspection copy only
+    }
   } else {
     const NeighbourSnapshot& ns = neighbours_.read();
     const double dt = seconds(now_ns - ns.stamp_ns);
+    // A robot left without a track may have come closer since the frame, and we moved.
+    neighbour_coverage = ns.unseen_range - (pose.p - ns.origin).norm() - cfg_.closing_speed_bound * std::max(0.0, dt);
     const bool planar = cfg_.cell.planar();
     for (const estimation::NeighbourEstimate& e : ns.tracks) {
       const double margin = std::min(cfg_.neighbour_margin_max, cfg_.neighbour_sigma_margin * e.position_sigma);
@@ -270,6 +320,7 @@ cell::CellStatus RobotPipeline::step_cell(std::int64_t now_ns, const PoseEstimat
           cell::NeighbourEstimate{pj, cfg_.neighbour_radius + std::max(0.0, margin) + lead});
       (void)cell_neighbour_blind_.push_back(blind ? std::uint8_t{1} : std::uint8_t{0});
     }
+    neighbours = cell_neighbours_.span();
   }
 
   // Moving waypoint wp_i (Fig. 6) on the latest A* path; RBL: the goal itself. Before the first
@@ -292,9 +343,12 @@ cell::CellStatus RobotPipeline::step_cell(std::int64_t now_ns, const PoseEstimat
   in.position = pose.p;
   in.heading = Vec3(std::cos(yaw), std::sin(yaw), 0.0);
   in.velocity = pose.v;
-  in.neighbours = cell_neighbours_.span();
+  in.neighbours = neighbours;
   in.neighbour_blind = cell_neighbour_blind_.span();
+  in.neighbour_coverage = neighbour_coverage;
   in.obstacle_points = obstacles_.read().points.span();
+  // We moved since the frame: the ball the kept points cover, seen from here, is that much smaller.
+  in.obstacle_coverage = obstacles_.read().coverage - (pose.p - obstacles_.read().origin).norm();
   in.waypoint = wp;
   if (cfg_.symmetric_cell_slab) {  // see PipelineConfig::symmetric_cell_slab
     const double floor = cfg_.ground_z + cfg_.min_altitude;
@@ -305,6 +359,10 @@ cell::CellStatus RobotPipeline::step_cell(std::int64_t now_ns, const PoseEstimat
   in.geofence = geofence_.span();
   const cell::CellStatus st = cell_.step(in, cfg_.cell, cell_out_);
   if (cell::is_failure(st)) ++cell_failures_;
+  const cell::CellDiagnostics& dg = cell_out_.diag;
+  if (dg.neighbours_dropped > 0) overflows_.note(Capacity::kCellNeighbours);
+  if (dg.ciri_face_capacity) overflows_.note(Capacity::kCiriFaces);
+  if (dg.polytope_face_capacity) overflows_.note(Capacity::kPolytopeFaces);
   // On failure the cell's output already is the safe hold (p^D = p): pass it on either way.
   target.valid = true;
   target.desired_position = cell_out_.desired_position;

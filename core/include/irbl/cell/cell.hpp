@@ -2,8 +2,11 @@
 // irbl::cell::Cell: one robot's iRBL cell step (paper sec. III), fixed memory, allocation-free.
 //
 // One step():
+//   0. S's radius: r_s, shrunk when a capacity upstream overflowed (CellInput::obstacle_coverage,
+//      neighbour_coverage) so that nothing left out can reach B (status kCellShrunk).
 //   1. A: CWVD half-spaces against the neighbours (eqs. 1-3), at most cap::kMaxNeighbours (more:
-//      the nearest are kept, status kNeighboursTruncated).
+//      faces that miss S are dropped, then the nearest kept and S shrunk inside every dropped face,
+//      status kNeighboursTruncated).
 //   2. C: CIRI on the obstacle points with seeds {p, p} on the first step and then {p, previous
 //      proj_W(c_B)} (sec. III-A), bounds = the box around S; or the separating-plane fallback
 //      (CellParams::obstacle_set).
@@ -17,6 +20,7 @@
 //
 // Large (~1 MB: samples, distances, CIRI workspace): create once at init (std::make_unique).
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 
@@ -56,7 +60,13 @@ struct CellInput {
   /// then does a hold back out of its Delta_ij, or an empty cell escape (CellParams::
   /// neighbour_escape_reach); between robots that see each other both yield, as eqs. (1-3) assume.
   std::span<const std::uint8_t> neighbour_blind;
+  /// Every robot not in `neighbours` is at least this far from p (m; +inf: all are in). Set when the
+  /// tracker was full: S shrinks inside the CWVD face a robot at that range would give.
+  double neighbour_coverage = std::numeric_limits<double>::infinity();
   std::span<const Vec3> obstacle_points;  ///< robots removed, at most cap::kMaxObstaclePoints
+  /// Every obstacle point nearer p than this is in `obstacle_points` (m; +inf: all of S's reach).
+  /// Set when the map query was truncated: S shrinks to it minus delta and the obstacle margin.
+  double obstacle_coverage = std::numeric_limits<double>::infinity();
   std::span<const geom::HalfSpace> geofence;  ///< extra faces B must respect (floor, ceiling); a face the
                                              ///< robot is already outside is moved to pass through p
   Vec3 waypoint = Vec3::Zero();           ///< wp_i (from the replanner; the goal for RBL-2D)
@@ -68,13 +78,14 @@ enum class CellStatus : std::uint8_t {
   kNeighboursTruncated,  ///< more than kMaxNeighbours neighbours: the nearest were used
   kNeighbourTooClose,    ///< a neighbour is closer than Delta_ij: A excludes p, the cell moves away
   kCiriNotConverged,     ///< CIRI's MVIE stopped early; C is still collision-free
+  kCellShrunk,           ///< a capacity overflowed upstream or in CIRI: S shrunk to stay safe
   // Failure (hold-position output):
   kInvalidParams,          ///< CellParams::validate() failed (see CellOutput::param_check)
   kInvalidInput,           ///< NaN/inf position, heading, waypoint, velocity, neighbour or point; zero heading
   kNeighbourCoincident,    ///< a neighbour at (numerically) our own position
   kTooManyObstaclePoints,  ///< more than cap::kMaxObstaclePoints points (select them first)
   kSeedInObstacle,         ///< p is within delta of an obstacle point
-  kObstacleFaceCapacity,   ///< C needs more faces than fit: not collision-free, refused
+  kObstacleFaceCapacity,   ///< C needs more faces than fit and no shrunk S is left: hold
   kObstacleSetFailed,      ///< CIRI refused its input for another reason
   kEmptyCell,              ///< B has no sample
 };
@@ -91,6 +102,14 @@ struct CellDiagnostics {
   double effective_spacing = 0.0;  ///< h actually used (coarsened/refined from the request)
   std::uint32_t ciri_iterations = 0;
   std::uint32_t neighbours_used = 0;
+  /// Radius of S actually used (r_s, or less when a capacity overflowed; see kCellShrunk).
+  double sensing_radius = 0.0;
+  std::uint32_t neighbours_dropped = 0;  ///< neighbours over capacity whose faces cut S (S shrunk)
+  bool shrunk_for_obstacles = false;     ///< S cut to CellInput::obstacle_coverage
+  bool shrunk_for_neighbours = false;    ///< S cut to CellInput::neighbour_coverage
+  bool ciri_face_capacity = false;       ///< CIRI (or the separator) ran out of faces
+  bool polytope_face_capacity = false;   ///< B's faces did not fit (hold)
+  bool samples_coarsened = false;        ///< B held more than cap::kMaxCellSamples at the requested h
   bool beta_min_active = false;  ///< eq. (6) raised beta this step
   bool step_capped = false;      ///< p^D shortened to unmet_step_cap (eq. 6 could not keep c_B d_u inside B)
   double beta_min = 0.0;         ///< result of the search (0 when not run)
@@ -149,6 +168,9 @@ class Cell {
   Vec3 hold_at(const Vec3& p);
   CellStatus build_region(const CellInput& in, const CellParams& params, CellOutput& out);
   CellStatus build_obstacle_set(const CellInput& in, const CellParams& params, CellOutput& out);
+  // S cut to the nearest point whose sphere no face excludes; false when too little is left (hold).
+  bool shrink_to_unexcluded(const Vec3& p, std::span<const Vec3> points, std::span<const geom::HalfSpace> faces,
+                            double radius, const CellParams& params, CellOutput& out);
 
   bool initialised_ = false;
   double beta_ = 0.0;

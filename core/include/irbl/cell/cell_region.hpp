@@ -18,7 +18,7 @@ inline constexpr std::size_t kMaxCellFaces = cap::kMaxPolytopeFaces + cap::kMaxN
 
 struct CellRegion {
   Vec3 center = Vec3::Zero();  ///< robot position p (centre of S)
-  double radius = 0.0;         ///< r_s
+  double radius = 0.0;         ///< r_s (or less: CellDiagnostics::sensing_radius)
   bool planar = false;         ///< B restricted to the plane z = center.z
   StaticVector<geom::HalfSpace, kMaxCellFaces> faces;
 

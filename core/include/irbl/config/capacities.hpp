@@ -5,19 +5,40 @@
 
 namespace irbl::cap {
 
-// --- cell (paper sec. III-A) ---------------------------------------------------------------------
-/// Neighbours (other robots seen by the LiDAR) that one cell can take into set A (eqs. 1-3).
-inline constexpr std::size_t kMaxNeighbours = 16;
+// Safe-overflow rules. Every capacity on the safety path (what the cell must respect: obstacles and
+// neighbours) says beside it what happens when more arrives than fits. None drops an obstacle or a
+// neighbour silently: the rule keeps the nearest and either turns the rest into obstacles, shrinks
+// the cell to the distance the kept items cover, or holds. Each firing is counted per capacity
+// (pipeline/capacity_overflows.hpp) into the cell's diagnostics, the flight log and metrics.json.
+
+// --- neighbours (paper sec. III-A, eqs. 1-3; relative localisation, sec. VI) ---------------------
+/// Neighbour tracks, and the neighbours one cell takes into set A. Sized for a 50-robot crossing in
+/// which every robot sees the other 49 at the centre.
+/// Overflow (tracker): the farthest track (predicted distance) is evicted for a nearer new
+/// detection; a detection farther than every track is refused and its range bounds the cell
+/// (RobotPipeline: S shrinks to the CWVD offset of an unseen robot at that range).
+/// Overflow (cell): faces that do not cut S are dropped first (exact); then the nearest are kept and
+/// S shrinks to the smallest offset of the dropped faces (B never reaches a dropped neighbour's side).
+inline constexpr std::size_t kMaxNeighbours = 64;
 /// Retro-reflective (marker) returns one LiDAR frame may hand to the marker detector.
+/// Overflow: the nearest returns (by range) are kept; the farther ones are not clustered, so their
+/// robots are not excluded from the map and enter it as obstacles.
 inline constexpr std::size_t kMaxMarkerPoints = 4096;
-/// Marker clusters (neighbour detections) per frame, before tracking.
-inline constexpr std::size_t kMaxMarkerDetections = 32;
+/// Marker clusters (neighbour detections) per frame, before tracking (robots + false positives).
+/// Overflow: the nearest are kept; the returns of the dropped clusters enter the map as obstacles.
+inline constexpr std::size_t kMaxMarkerDetections = 64;
+
+// --- obstacles and the cell ------------------------------------------------------------------------
 /// Obstacle points given to CIRI after cropping to the ball r_s + delta and voxel down-sampling.
-/// When more arrive, the nearest are kept (the closest obstacle is never dropped).
+/// Overflow: the nearest are kept (exact nearest-M) and S shrinks to the range they cover minus
+/// delta and the obstacle margin, so no obstacle left out can be within delta of B.
 inline constexpr std::size_t kMaxObstaclePoints = 4096;
 /// Faces of one H-polytope: CIRI half-spaces + CWVD half-spaces + bounding box of S.
+/// Overflow (CIRI output cut to it): see kMaxCiriCandidateFaces.
 inline constexpr std::size_t kMaxPolytopeFaces = 96;
 /// Samples of the discretised cell B used for the density centroid (eq. 4 and sec. III step ii).
+/// Overflow: the grid spacing is coarsened until B fits; every sample is still inside B (not a
+/// safety capacity, so not counted as an overflow: CellDiagnostics::samples_coarsened).
 inline constexpr std::size_t kMaxCellSamples = 16384;
 /// CIRI outer iterations (separating half-spaces + MVIE) per cell step.
 inline constexpr std::size_t kMaxCiriIterations = 8;
@@ -28,6 +49,8 @@ inline constexpr std::size_t kMaxCiriIterations = 8;
 inline constexpr std::size_t kMaxLpConstraints = 256;
 /// Faces CIRI may generate in one iteration (bounds + separating half-spaces) before redundant
 /// faces are removed and the result is cut to kMaxPolytopeFaces.
+/// Overflow: the faces of the nearest points are kept; S shrinks to the nearest point whose sphere
+/// no kept face excludes, minus delta and the margin; when that leaves no room, the cell holds.
 inline constexpr std::size_t kMaxCiriCandidateFaces = 240;
 /// Distinct voxels the obstacle-point selector can hold (>= kMaxScanPoints: one frame never
 /// overflows). Its open-addressing table has twice as many slots.
@@ -45,6 +68,8 @@ inline constexpr std::size_t kGlobalMapCellsX = 500;
 inline constexpr std::size_t kGlobalMapCellsY = 500;
 inline constexpr std::size_t kGlobalMapCellsZ = 60;
 /// Points in one LiDAR frame handed to the core (MID-360: 200,000 pts/s at 10 Hz -> 20,000).
+/// Overflow: the map takes the frame in chunks of this size (nothing is lost); the marker detector
+/// takes only the bright returns, and when even those overflow, the cell holds.
 inline constexpr std::size_t kMaxScanPoints = 24000;
 /// A* node pool and path length.
 inline constexpr std::size_t kMaxPlannerNodes = 200000;

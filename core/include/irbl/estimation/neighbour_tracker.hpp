@@ -2,6 +2,9 @@
 // Constant-velocity Kalman filter per neighbour track (the paper's relative localisation "fusing
 // observations using a Kalman filter", sec. VI), with gating, greedy nearest-neighbour
 // association, track birth / confirmation / deletion, at most cap::kMaxNeighbours tracks.
+// Full: a new detection evicts the track farthest from the sensor (predicted position) when it is
+// nearer than that track; otherwise it is refused. Either way the range of the robot left without
+// a track is kept (unseen_range()), so the cell can stay clear of where it may be.
 //
 // Model per axis: x = [p, v], p' = p + v dt, v' = v, white-noise acceleration of spectral density
 // q = accel_noise^2: Q = q [dt^3/3, dt^2/2; dt^2/2, dt]; measurement z = p + n, n ~ N(0, meas_sigma^2).
@@ -83,7 +86,7 @@ using NeighbourEstimates = StaticVector<NeighbourEstimate, cap::kMaxNeighbours>;
 enum class TrackerStatus : std::uint8_t {
   kOk = 0,
   kBadInput,       ///< non-finite time, time going back, or non-finite detection (skipped)
-  kOverCapacity,   ///< a new track could not be started: kMaxNeighbours tracks alive
+  kOverCapacity,   ///< kMaxNeighbours tracks alive: the farthest evicted or the new one refused
 };
 
 constexpr const char* to_string(TrackerStatus s) {
@@ -97,6 +100,7 @@ constexpr const char* to_string(TrackerStatus s) {
 
 class NeighbourTracker {
  public:
+  static constexpr double kNoUnseen = 1e300;
   explicit NeighbourTracker(const TrackerConfig& cfg = {}) : cfg_(cfg) {}
   [[nodiscard]] const TrackerConfig& config() const { return cfg_; }
 
@@ -106,9 +110,14 @@ class NeighbourTracker {
   /// Confirmed tracks extrapolated (constant velocity) to t_s; the tracks are not changed.
   void estimates(double t_s, NeighbourEstimates* out) const;
   [[nodiscard]] std::span<const NeighbourTrack> tracks() const { return tracks_.span(); }
+  /// Range from the sensor (coverage.origin) of the nearest robot the last update() left without a
+  /// track (an evicted track, a refused detection, or one beyond cap::kMaxMarkerDetections);
+  /// kNoUnseen (1e300) when none.
+  [[nodiscard]] double unseen_range() const { return unseen_range_; }
   void reset() {
     tracks_.clear();
     last_t_ = -1e300;
+    unseen_range_ = kNoUnseen;
   }
 
  private:
@@ -118,6 +127,7 @@ class NeighbourTracker {
   StaticVector<NeighbourTrack, cap::kMaxNeighbours> tracks_;
   std::uint32_t next_id_ = 1;
   double last_t_ = -1e300;
+  double unseen_range_ = kNoUnseen;
   struct Pair {
     double d2;
     std::uint16_t track;

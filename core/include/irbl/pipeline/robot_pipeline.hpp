@@ -20,6 +20,7 @@
 // (std::make_unique in app/ and tests); no step allocates.
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <limits>
 #include <span>
 
 #include "irbl/cell/cell.hpp"
@@ -36,6 +37,7 @@
 #include "irbl/map/local_map.hpp"
 #include "irbl/map/replanner.hpp"
 #include "irbl/map/waypoint.hpp"
+#include "irbl/pipeline/capacity_overflows.hpp"
 #include "irbl/pipeline/failsafe_monitor.hpp"
 #include "irbl/support/static_vector.hpp"
 #include "irbl/support/triple_buffer.hpp"
@@ -149,6 +151,9 @@ struct PipelineConfig {
   /// Bound the horizontal norm of v, a, j (the paper's |a| limit), not each axis: the MPC's x/y
   /// limits are scaled along the direction to the target (MpcTracker::set_horizontal_direction).
   bool mpc_norm_bounds = true;
+  /// Fastest two robots close on each other (m/s): an unseen robot's range (tracker full) is taken
+  /// this much nearer per second since the frame that saw it.
+  double closing_speed_bound = 6.0;
   double landing_speed = 0.5;  ///< failsafe descent (m/s)
   double ground_z = 0.0;       ///< failsafe landing height of the body centre (m)
   double min_altitude = 0.8;   ///< geofence floor above ground_z (m): the cell never goes lower
@@ -201,10 +206,18 @@ using NeighbourList = StaticVector<cell::NeighbourEstimate, cap::kMaxNeighbours>
 struct ObstacleSnapshot {
   std::int64_t stamp_ns = 0;
   StaticVector<Vec3, cap::kMaxObstaclePoints> points;
+  /// Every occupied voxel whose centre is nearer the robot than this is in `points`; +inf when the
+  /// whole query ball fitted (cap::kMaxObstaclePoints overflow rule: the cell shrinks to it).
+  double coverage = std::numeric_limits<double>::infinity();
+  Vec3 origin = Vec3::Zero();  ///< where `coverage` is measured from (the robot at the frame)
 };
 struct NeighbourSnapshot {
   std::int64_t stamp_ns = 0;
   StaticVector<estimation::NeighbourEstimate, cap::kMaxNeighbours> tracks;
+  /// Range from the sensor of the nearest robot detected but left without a track (tracker full);
+  /// +inf when none. The cell keeps clear of it (cap::kMaxNeighbours overflow rule).
+  double unseen_range = std::numeric_limits<double>::infinity();
+  Vec3 origin = Vec3::Zero();  ///< the sensor at the frame
 };
 struct PathSnapshot {
   std::int64_t stamp_ns = 0;
@@ -249,7 +262,9 @@ struct MapStepReport {
   map::QueryResult query;
   estimation::DetectorStatus detector = estimation::DetectorStatus::kOk;
   std::uint32_t points_in = 0;
-  std::uint32_t points_dropped = 0;  ///< over cap::kMaxScanPoints (counted, not processed)
+  /// Bright returns beyond cap::kMaxScanPoints, not given to the marker detector (the cell holds);
+  /// the map takes every return of a frame of any size (in chunks of cap::kMaxScanPoints).
+  std::uint32_t points_dropped = 0;
   std::uint32_t markers = 0;
   std::uint32_t markers_rejected_wide = 0;  ///< bright clusters too wide for a marker (not tracked)
 };
@@ -317,11 +332,15 @@ class RobotPipeline {
   [[nodiscard]] const NeighbourList& last_neighbours() const { return cell_neighbours_; }
   [[nodiscard]] bool goal_reached() const { return goal_reached_; }
   [[nodiscard]] std::uint64_t cell_failures() const { return cell_failures_; }
+  /// Steps in which a safety-path capacity overflowed (and its safe-overflow rule fired), per
+  /// capacity; safe to call from any thread.
+  [[nodiscard]] OverflowSnapshot overflows() const { return overflows_.snapshot(); }
 
  private:
   PipelineConfig cfg_;
   SensorMount mount_;
   const char* config_error_ = nullptr;
+  OverflowCounters overflows_;  // map-group capacities written by step_map, cell-group ones by step_cell
   // Map thread state.
   Local local_;
   Global global_;
