@@ -57,6 +57,10 @@ void MetricsRecorder::record(double t_s, std::span<const RobotSample> robots) {
       m_[j].d_min = std::min(m_[j].d_min, d);
       const bool contact = d < deltas_[i] + deltas_[j];
       std::uint8_t& flag = in_robot_contact_[i * goals_.size() + j];
+      if (contact) {
+        m.safe = false;
+        m_[j].safe = false;
+      }
       if (contact && !flag) {
         ++m.robot_collisions;
         ++m_[j].robot_collisions;
@@ -78,7 +82,17 @@ bool MetricsRecorder::all_reached() const {
   return std::all_of(m_.begin(), m_.end(), [](const RobotMetrics& m) { return m.reached; });
 }
 
+void MetricsRecorder::set_overflows(std::size_t i, const pipeline::OverflowSnapshot& s) {
+  if (i < m_.size()) m_[i].overflows = s;
+}
+
 RunSummary MetricsRecorder::summary() const { return summarize(m_); }
+
+std::uint64_t RunSummary::overflow_total() const {
+  std::uint64_t sum = 0;
+  for (const std::uint64_t n : overflows) sum += n;
+  return sum;
+}
 
 RunSummary summarize(std::span<const RobotMetrics> robots) {
   RunSummary s;
@@ -86,26 +100,29 @@ RunSummary summarize(std::span<const RobotMetrics> robots) {
   if (robots.empty()) return s;
   double l = 0.0, t = 0.0, v = 0.0;
   double vmax = 0.0, dmin = kInf, dobs = kInf;
-  std::size_t acc = 0, safe = 0;
+  std::size_t acc = 0, safe = 0, flown = 0;
   std::uint64_t robot_onsets = 0;
   for (const RobotMetrics& m : robots) {
-    if (m.reached) {
-      ++s.reached;
+    if (m.reached) ++s.reached;
+    if (m.reached && m.t > 0.0) {
+      ++flown;
       l += m.l;
       t += m.t;
       v += m.v_mean;
     }
+    for (std::size_t c = 0; c < pipeline::kCapacityCount; ++c) s.overflows[c] += m.overflows.steps[c];
     vmax = std::max(vmax, m.v_max);
     dmin = std::min(dmin, m.d_min);
     dobs = std::min(dobs, m.d_obs_min);
     acc += m.acc_ok ? 1u : 0u;
     safe += m.safe ? 1u : 0u;
     robot_onsets += m.robot_collisions;
-    s.collisions += m.obstacle_collisions;
+    s.obstacle_collisions += m.obstacle_collisions;
   }
-  s.collisions += robot_onsets / 2;  // each robot-robot onset is counted by both robots
-  if (s.reached > 0) {
-    const double k = static_cast<double>(s.reached);
+  s.robot_collisions = robot_onsets / 2;  // each robot-robot onset is counted by both robots
+  s.collisions = s.robot_collisions + s.obstacle_collisions;
+  if (flown > 0) {
+    const double k = static_cast<double>(flown);
     s.l = l / k;
     s.t = t / k;
     s.v_mean = v / k;
@@ -140,6 +157,9 @@ RunSummary aggregate_runs(std::span<const RunSummary> runs) {
   for (const RunSummary& r : runs) {
     for (std::size_t k = 0; k < 3; ++k) out.sr[k] += r.sr[k] / static_cast<double>(runs.size());
     out.collisions += r.collisions;
+    out.robot_collisions += r.robot_collisions;
+    out.obstacle_collisions += r.obstacle_collisions;
+    for (std::size_t c = 0; c < pipeline::kCapacityCount; ++c) out.overflows[c] += r.overflows[c];
     out.robots += r.robots;
     out.reached += r.reached;
   }
@@ -149,6 +169,14 @@ RunSummary aggregate_runs(std::span<const RunSummary> runs) {
 namespace {
 using Json = nlohmann::ordered_json;
 Json num(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
+template <typename Array>
+Json overflow_object(const Array& steps) {
+  Json o = Json::object();
+  for (std::size_t c = 0; c < pipeline::kCapacityCount; ++c) {
+    o[pipeline::to_string(static_cast<pipeline::Capacity>(c))] = static_cast<std::uint64_t>(steps[c]);
+  }
+  return o;
+}
 }  // namespace
 
 std::string metrics_json(const RunInfo& info, const MetricsConfig& cfg, std::span<const RobotMetrics> robots,
@@ -185,7 +213,8 @@ std::string metrics_json(const RunInfo& info, const MetricsConfig& cfg, std::spa
                    {"safe", m.safe},
                    {"a_max", num(m.a_max)},
                    {"robot_collisions", m.robot_collisions},
-                   {"obstacle_collisions", m.obstacle_collisions}});
+                   {"obstacle_collisions", m.obstacle_collisions},
+                   {"overflows", overflow_object(m.overflows.steps)}});
   }
   j["per_robot"] = per;
   j["summary"] = {{"l", num(s.l)},
@@ -196,7 +225,10 @@ std::string metrics_json(const RunInfo& info, const MetricsConfig& cfg, std::spa
                   {"d_obs_min", num(s.d_obs_min)},
                   {"sr", Json::array({s.sr[0], s.sr[1], s.sr[2]})},
                   {"collisions", s.collisions},
-                  {"reached", s.reached}};
+                  {"robot_collisions", s.robot_collisions},
+                  {"obstacle_collisions", s.obstacle_collisions},
+                  {"reached", s.reached},
+                  {"overflows", overflow_object(s.overflows)}};
   return j.dump(2) + "\n";
 }
 

@@ -14,7 +14,9 @@
 //  d_min     smallest centre distance to any other robot over the whole run;
 //  d_obs_min smallest distance from the centre to an obstacle surface over the whole run
 //            (World::distance; the ground is not an obstacle);
-//  reached   t is defined;  safe  d_obs_min >= delta_i;
+//  reached   t is defined;
+//  safe      d_obs_min >= delta_i and never in contact with another robot: for every j,
+//            |p_i - p_j| >= delta_i + delta_j at every sample (a robot contact makes both unsafe);
 //  acc_ok    max |a| over the run <= acc_limit + acc_tolerance. a is the vehicle's kinematic
 //            acceleration (without gravity): the sample's own value when the simulator gives one,
 //            else the finite difference of consecutive velocities. The tolerance (default
@@ -22,11 +24,16 @@
 //            and integration noise, which are not the planner's violations.
 // Collisions: onsets of contact, counted once per episode: robot-robot (|p_i - p_j| < delta_i +
 // delta_j) and robot-obstacle (d_obs < delta_i).
+// Overflows: per robot, the steps in which each fixed capacity of its pipeline overflowed
+// (pipeline::OverflowSnapshot), set by the simulator at the end of the run (set_overflows).
 // Summary of one run: l, t, v_mean = means over the robots that reached (NaN if none); v_max = max;
 // d_min, d_obs_min = min; sr = [share acc_ok, share reached, share safe] over the robots (for
-// N = 1 this is the run's 0/1 outcome); collisions = total onsets.
+// N = 1 this is the run's 0/1 outcome); collisions = total onsets (robot pairs + obstacle);
+// overflows = per capacity, summed over the robots. A robot whose goal is its start (reached at
+// t = 0) counts as reached but not in the means of l, t and v_mean, which it has no value of.
 // Over repeated runs (aggregate_runs): means of the per-run values that are defined, sr = mean of
-// the per-run sr (= share of robot-runs), collisions summed. NaN is written as null ("-").
+// the per-run sr (= share of robot-runs), collisions and overflows summed. NaN is written as null
+// ("-").
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -36,6 +43,7 @@
 
 #include "irbl/geometry/types.hpp"
 #include "irbl/hal/sim/world.hpp"
+#include "irbl/pipeline/capacity_overflows.hpp"
 
 namespace irbl::sim {
 
@@ -64,13 +72,21 @@ struct RobotMetrics {
   bool reached = false, acc_ok = true, safe = true;
   std::uint64_t robot_collisions = 0;     ///< contact onsets with other robots
   std::uint64_t obstacle_collisions = 0;  ///< contact onsets with obstacles
+  pipeline::OverflowSnapshot overflows{};  ///< steps with a capacity overflow, per capacity
 };
+
+/// Per capacity (enum order), summed over robots or runs.
+using OverflowTotals = std::array<std::uint64_t, pipeline::kCapacityCount>;
 
 struct RunSummary {
   double l = kNaN, t = kNaN, v_mean = kNaN, v_max = kNaN, d_min = kNaN, d_obs_min = kNaN;
   std::array<double, 3> sr = {0.0, 0.0, 0.0};  ///< [acc, goal, safety]
-  std::uint64_t collisions = 0;
+  std::uint64_t collisions = 0;           ///< robot_collisions + obstacle_collisions
+  std::uint64_t robot_collisions = 0;     ///< robot-robot contact onsets (each pair once)
+  std::uint64_t obstacle_collisions = 0;  ///< robot-obstacle contact onsets
+  OverflowTotals overflows{};
   std::size_t robots = 0, reached = 0;
+  [[nodiscard]] std::uint64_t overflow_total() const;
 };
 
 struct TrajectoryRow {
@@ -93,6 +109,8 @@ class MetricsRecorder {
   [[nodiscard]] const MetricsConfig& config() const { return cfg_; }
   [[nodiscard]] bool all_reached() const;
   [[nodiscard]] double last_time() const { return last_t_; }
+  /// The capacity overflow counts of robot i's pipeline (read at the end of the run).
+  void set_overflows(std::size_t i, const pipeline::OverflowSnapshot& s);
 
  private:
   MetricsConfig cfg_;
@@ -135,9 +153,11 @@ struct RunInfo {
 /// metrics.json text: scenario, method, robots, fov, delta, tau, seed, wall_s, sim_s,
 /// realtime_factor (sim_s / wall_s), goal_radius, acc_limit, acc_tolerance,
 /// sensing: {lidar_mount, perfect, band_deg: [min, max] or null},
-/// per_robot: [{l, t, v_mean, v_max, d_min, d_obs_min, reached, acc_ok, safe, a_max,
-/// robot_collisions, obstacle_collisions}], summary: {l, t, v_mean, v_max, d_min, d_obs_min,
-/// sr: [acc, goal, safety], collisions, reached}. NaN and inf are written as null.
+/// per_robot: [{l, t, v_mean, v_max, d_min, d_obs_min, reached, acc_ok, safe (obstacle and robot
+/// clearance, see above), a_max, robot_collisions, obstacle_collisions, overflows: {scan_points: n,
+/// ...: every capacity, in pipeline::Capacity order}}], summary: {l, t, v_mean, v_max, d_min,
+/// d_obs_min, sr: [acc, goal, safety], collisions, robot_collisions, obstacle_collisions, reached,
+/// overflows: {per capacity, summed over the robots}}. NaN and inf are written as null.
 std::string metrics_json(const RunInfo& info, const MetricsConfig& cfg, std::span<const RobotMetrics> robots,
                          const RunSummary& summary);
 bool write_text_file(const std::string& path, const std::string& text, std::string* error = nullptr);

@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
     };
     if (a == "--scenario") {
       if (!parse_scenario(need(), &p.scenario)) {
-        std::fprintf(stderr, "unknown scenario (single, crossing, crossing-obstacles, forest)\n");
+        std::fprintf(stderr, "unknown scenario (single, crossing, crossing-obstacles, forest, swarm, swarm-forest, swap, "
+                             "swap-forest)\n");
         return 2;
       }
     } else if (a == "--robots") p.robots = std::stoul(need());

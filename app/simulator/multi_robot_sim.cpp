@@ -25,9 +25,22 @@ std::string MultiRobotSim::init(const hal::sim::World& world, const SimOptions& 
   robots_.clear();
   const auto& tasks = world.tasks();
   if (tasks.empty()) return "world has no robot tasks (starts/goals)";
+  if (tasks.size() > kMaxRobots) {
+    return "world has " + std::to_string(tasks.size()) + " robots, at most " + std::to_string(kMaxRobots);
+  }
   Vec3 centre = Vec3::Zero();
   for (const auto& t : tasks) centre += 0.5 * (t.start + t.goal);
   centre /= static_cast<double>(tasks.size());
+  // The global map covers 100 m at its 0.2 m voxels; a wider mission (a 50-robot swarm's circle is
+  // 170 m across) gets coarser voxels over the same cell count, so every start and goal is on it
+  // and A* plans there too (10 m of margin around them).
+  double half_extent = 50.0;
+  for (const auto& t : tasks) {
+    for (const Vec3& q : {t.start, t.goal}) half_extent = std::max(half_extent, (q - centre).head<2>().cwiseAbs().maxCoeff() + 10.0);
+  }
+  const double global_cells = static_cast<double>(std::min(cap::kGlobalMapCellsX, cap::kGlobalMapCellsY));
+  const double global_resolution = std::max(cap::kGlobalMapResolution, std::ceil(2.0 * half_extent / global_cells * 20.0) / 20.0);
+  half_extent = 0.5 * global_resolution * global_cells;
 
   for (std::size_t i = 0; i < tasks.size(); ++i) {
     RobotRecord r;
@@ -41,7 +54,8 @@ std::string MultiRobotSim::init(const hal::sim::World& world, const SimOptions& 
     pc.external_neighbours = opt.perfect_sensing;
     if (!std::isnan(opt.blind_coast_s)) pc.tracker.max_blind_coast_s = opt.blind_coast_s;
     pc.symmetric_cell_slab = opt.symmetric_cell_slab;
-    pc.global_map.origin = Vec3(centre.x() - 50.0, centre.y() - 50.0, -1.0);
+    pc.global_map.origin = Vec3(centre.x() - half_extent, centre.y() - half_extent, -1.0);
+    pc.global_map.resolution = global_resolution;
     pc.waypoint.r_s = pc.cell.r_s;
     pc.waypoint.lookahead = std::min(pc.waypoint.lookahead, pc.cell.r_s);
     if (!std::isnan(opt.waypoint_lookahead)) pc.waypoint.lookahead = opt.waypoint_lookahead;
@@ -92,8 +106,8 @@ std::string MultiRobotSim::init(const hal::sim::World& world, const SimOptions& 
 void MultiRobotSim::step_robot_window(std::size_t i, std::int64_t t0_ns, const std::vector<VehicleState>& frozen) {
   RobotRecord& r = robots_[i];
   // What this robot can know of the others: LiDAR markers (perception) or ground truth.
-  StaticVector<hal::sim::RobotMarker, 64> markers;
-  StaticVector<cell::NeighbourEstimate, 64> truth;
+  StaticVector<hal::sim::RobotMarker, kMaxRobots - 1> markers;
+  StaticVector<cell::NeighbourEstimate, kMaxRobots - 1> truth;
   for (std::size_t j = 0; j < frozen.size(); ++j) {
     if (j == i) continue;
     (void)markers.push_back(hal::sim::RobotMarker{frozen[j].p, opt_.delta, 230.0});
@@ -181,6 +195,7 @@ void MultiRobotSim::run(sim::MetricsRecorder& metrics) {
       next_progress += 10.0;
     }
   }
+  for (std::size_t i = 0; i < n; ++i) metrics.set_overflows(i, robots_[i].pipe->overflows());
 }
 
 }  // namespace irbl::simulator

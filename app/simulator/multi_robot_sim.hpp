@@ -25,6 +25,10 @@
 
 namespace irbl::simulator {
 
+/// Robots one simulation can hold: each robot's view of the others is a fixed-size list of
+/// kMaxRobots - 1 (the scale scenarios go to N = 64).
+inline constexpr std::size_t kMaxRobots = 64;
+
 enum class Method : std::uint8_t { kIrbl, kRbl };
 /// kQuadrotor: rigid-body model + the pipeline's attitude group (SE(3), mixer); kReference: the
 /// vehicle flies the MPC reference exactly (kinematic; fast sweeps, ablations).
@@ -80,7 +84,8 @@ class MultiRobotSim {
  public:
   /// Builds every robot's pipeline for the world's tasks. Empty string when ready.
   std::string init(const hal::sim::World& world, const SimOptions& opt);
-  /// Runs until every robot reached its goal (and held it 1 s) or max_time_s.
+  /// Runs until every robot reached its goal (and held it 1 s) or max_time_s, then gives the
+  /// metrics each robot's capacity overflow counts.
   void run(sim::MetricsRecorder& metrics);
   [[nodiscard]] double sim_time_s() const { return static_cast<double>(now_ns_) * 1e-9; }
   /// The elevation band every robot's W is kept in (unlimited when off or with ground truth).

@@ -2,6 +2,8 @@
 //   irbl-sim run   --scenario S --robots N --fov F --delta D --method M --seed S [--tau T]
 //                  [--world FILE] --out DIR
 //   irbl-sim table --paper {K|K..L|K,L} --repeats R --jobs J --out DIR [--list]
+//   irbl-sim table --scale [--scenario S] [--robots LIST] [--fovs F,..] [--deltas D,..]
+//                  [--seeds LIST | --repeats R] --jobs J --out DIR [--list | --collect]
 //   irbl-sim plot  --out DIR
 //   irbl-sim demo  [--out DIR]
 #include <CLI/CLI.hpp>
@@ -21,6 +23,7 @@
 #include "metrics.hpp"
 #include "multi_robot_sim.hpp"
 #include "paper_tables.hpp"
+#include "scale_table.hpp"
 #include "table_runner.hpp"
 #include "trace_recorder.hpp"
 #ifdef IRBL_HAVE_ROS
@@ -77,8 +80,11 @@ struct RunArgs {
 };
 
 void add_run_options(CLI::App* c, RunArgs& a) {
-  c->add_option("--scenario", a.scenario, "single | crossing | crossing-obstacles | forest");
-  c->add_option("--robots", a.robots, "number of robots N")->check(CLI::Range(1, 64));
+  c->add_option("--scenario", a.scenario,
+                "single | crossing | crossing-obstacles | forest | swarm | swarm-forest | swap | swap-forest (scale "
+                "scenarios: starts 10.68 m apart whatever N, the crossing's spacing at N = 10)");
+  c->add_option("--robots", a.robots, "number of robots N")
+      ->check(CLI::Range(1, static_cast<int>(simulator::kMaxRobots)));
   c->add_option("--fov", a.fov, "lim | half | full | 2d | fx,fz,fa (degrees)");
   c->add_option("--delta", a.delta, "robot radius delta (m)")->check(CLI::Range(0.05, 2.0));
   c->add_option("--method", a.method, "irbl | rbl")->check(CLI::IsMember({"irbl", "rbl"}));
@@ -311,19 +317,60 @@ int main(int argc, char** argv) {
   add_run_options(run, run_args);
 
   simulator::TableArgs table_args;
-  CLI::App* table = cli.add_subcommand("table", "reproduce a table of the paper's section V");
+  CLI::App* table = cli.add_subcommand(
+      "table", "reproduce a table of the paper's section V (--paper), or run the scale sweep (--scale)");
   std::string table_list;
-  table->add_option("--paper", table_list, "table number 1..4, or several in one pool: 1..4 or 1,3")
-      ->required()
-      ->check([](const std::string& s) {
-        std::vector<int> v;
-        std::string err;
-        return simulator::parse_table_list(s, &v, &err) ? std::string() : err;
-      });
-  table->add_option("--repeats", table_args.repeats, "runs per table cell (each its own seed)");
+  auto* paper = table->add_option("--paper", table_list, "table number 1..4, or several in one pool: 1..4 or 1,3")
+                    ->check([](const std::string& s) {
+                      std::vector<int> v;
+                      std::string err;
+                      return simulator::parse_table_list(s, &v, &err) ? std::string() : err;
+                    });
+  bool scale = false;
+  simulator::ScaleArgs scale_args;
+  std::string scale_robots, scale_seeds;
+  auto* scale_flag = table->add_flag("--scale", scale,
+                                     "the scale sweep instead of a paper table: N x FoV x delta x seeds runs of a "
+                                     "scale scenario, written to DIR/scale.md and .csv")
+                         ->excludes(paper);
+  const auto int_list = [](int lo, int hi) {
+    return [lo, hi](const std::string& s) {
+      std::vector<int> v;
+      std::string err;
+      return simulator::parse_int_list(s, lo, hi, &v, &err) ? std::string() : err;
+    };
+  };
+  table->add_option("--scenario", scale_args.scenario, "--scale: swarm (default) | swarm-forest | swap | swap-forest")
+      ->check(CLI::IsMember({"swarm", "swarm-forest", "swap", "swap-forest"}))
+      ->needs(scale_flag);
+  table->add_option("--robots", scale_robots, "--scale: robot counts N (default 10,20,30,50)")
+      ->check(int_list(1, static_cast<int>(simulator::kMaxRobots)))
+      ->needs(scale_flag);
+  table->add_option("--fovs", scale_args.fovs, "--scale: FoV presets (default full,half)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"lim", "half", "full"}))
+      ->needs(scale_flag);
+  table->add_option("--deltas", scale_args.deltas, "--scale: robot radii delta (m; default 0.2,0.3)")
+      ->delimiter(',')
+      ->check(CLI::Range(0.05, 2.0))
+      ->needs(scale_flag);
+  auto* repeats = table->add_option("--repeats", table_args.repeats,
+                                    "runs per table cell (each its own seed); --scale: seeds 1..R (default 10)")
+                     ->check(CLI::Range(1, 1000000));
+  table->add_option("--seeds", scale_seeds, "--scale: the seeds, K..L or K,L,... (default 1..10)")
+      ->check(int_list(1, 1000000))
+      ->excludes(repeats)
+      ->needs(scale_flag);
+  table->add_flag("--collect", scale_args.collect,
+                  "--scale: run nothing, write the table from the runs in DIR/runs (after running the --list "
+                  "commands elsewhere)")
+      ->needs(scale_flag);
   table->add_option("--jobs", table_args.jobs, "runs in parallel (independent processes)");
-  table->add_option("--out", table_args.out, "output directory");
-  table->add_option("--max-time", table_args.max_time, "simulated time limit per run (s)");
+  auto* table_out =
+      table->add_option("--out", table_args.out, "output directory (--scale default: build/tables/scale)");
+  auto* table_max_time = table->add_option(
+      "--max-time", table_args.max_time,
+      "simulated time limit per run (s); --scale default: max(150, 60 + longest start-goal distance / 1 m/s)");
   table->add_flag("--list", table_args.list, "print the run commands (for GNU parallel / Slurm) and exit");
   table->add_flag("--perfect-sensing", table_args.perfect_sensing, "ground-truth sensing in every run");
   table->add_option("--lidar-mount", table_args.lidar_mount, "upright | inverted, for every run")
@@ -350,8 +397,26 @@ int main(int argc, char** argv) {
     return 0;
   }
   table_args.self = argv[0];
+  if (*table && scale) {
+    std::string err;
+    // Both were checked by the options' validators.
+    const int max_robots = static_cast<int>(simulator::kMaxRobots);
+    if (!scale_robots.empty()) (void)simulator::parse_int_list(scale_robots, 1, max_robots, &scale_args.robots, &err);
+    if (!scale_seeds.empty()) (void)simulator::parse_int_list(scale_seeds, 1, 1000000, &scale_args.seeds, &err);
+    if (*repeats) {
+      scale_args.seeds.clear();
+      for (int k = 1; k <= table_args.repeats; ++k) scale_args.seeds.push_back(k);
+    }
+    if (*table_max_time) scale_args.max_time = table_args.max_time;
+    if (!*table_out) table_args.out += "/scale";
+    return simulator::run_scale_table(table_args, scale_args);
+  }
   if (*table) {
     std::string err;
+    if (table_list.empty()) {
+      std::fprintf(stderr, "irbl-sim table: --paper K or --scale is required\n");
+      return 2;
+    }
     if (!simulator::parse_table_list(table_list, &table_args.papers, &err)) {
       std::fprintf(stderr, "irbl-sim table: --paper %s\n", err.c_str());
       return 2;

@@ -31,6 +31,15 @@ double num(const nlohmann::json& j, const char* key) {
   return j[key].get<double>();
 }
 
+/// Sum of an "overflows" object of metrics.json (0 when absent).
+std::uint64_t overflow_sum(const nlohmann::json& j) {
+  std::uint64_t n = 0;
+  if (j.contains("overflows") && j["overflows"].is_object()) {
+    for (const auto& item : j["overflows"].items()) n += item.value().get<std::uint64_t>();
+  }
+  return n;
+}
+
 std::string fmt(double v, int prec = 2) {
   if (!std::isfinite(v)) return "-";
   char b[32];
@@ -42,7 +51,7 @@ struct Agg {
   double sum_l = 0, sum_t = 0, sum_v = 0, sum_d = 0;
   int n_reached_runs = 0, runs = 0, n_d = 0;
   double sr[3] = {0, 0, 0};
-  std::uint64_t collisions = 0;
+  std::uint64_t collisions = 0, overflows = 0;
   double tau_sum = 0;
   int tau_n = 0;
 };
@@ -81,6 +90,7 @@ void write_table(const TableArgs& a, const PaperTable& table, const std::vector<
     }
     for (int i = 0; i < 3; ++i) g.sr[i] += s["sr"][static_cast<std::size_t>(i)].get<double>();
     g.collisions += s.value("collisions", 0ull);
+    g.overflows += overflow_sum(s);
     const double d = table.number == 1 ? num(s, "d_obs_min") : num(s, "d_min");
     if (std::isfinite(d)) {
       g.sum_d += d;
@@ -99,10 +109,11 @@ void write_table(const TableArgs& a, const PaperTable& table, const std::vector<
   md << "# Table " << table.number << ": " << table.title << "\n\n"
      << "Each cell: ours / paper. " << a.repeats << " run(s) per row (seeds 1.." << a.repeats
      << "); l, t, v_mean are means over the runs where every robot reached its goal (radius 0.5 m); SR = "
-        "[no acceleration-limit violation | reached goal | d^o_min >= delta] over robot-runs.\n\n";
+        "[no acceleration-limit violation | reached goal | d^o_min >= delta and no robot contact] over robot-runs; "
+        "overflows: steps with a capacity overflow, summed over robots and runs.\n\n";
   md << "| method | FoV | delta (m) | tau target (m) | tau ours (m) | l (m) | t (s) | v_mean (m/s) | " << dname
-     << " (m) | SR | collisions |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
-  csv << "method,fov,delta,tau_target,tau_ours,l,l_paper,t,t_paper,v_mean,v_mean_paper," << "d,d_paper,sr_acc,sr_goal,sr_safe,sr_paper,runs,collisions\n";
+     << " (m) | SR | collisions | overflows |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  csv << "method,fov,delta,tau_target,tau_ours,l,l_paper,t,t_paper,v_mean,v_mean_paper," << "d,d_paper,sr_acc,sr_goal,sr_safe,sr_paper,runs,collisions,overflows\n";
   for (std::size_t r = 0; r < table.rows.size(); ++r) {
     const PaperRow& p = table.rows[r];
     const Agg& g = agg[r];
@@ -116,11 +127,11 @@ void write_table(const TableArgs& a, const PaperTable& table, const std::vector<
        << fmt(p.tau, 3) << " | " << fmt(tau_ours, 3) << " | " << fmt(l) << " / " << fmt(p.l) << " | " << fmt(t)
        << " / " << fmt(p.t) << " | " << fmt(v) << " / " << fmt(p.v_mean) << " | " << fmt(d, 3) << " / "
        << fmt(p.d_min, 3) << " | " << fmt(sr0, 1) << "|" << fmt(sr1, 1) << "|" << fmt(sr2, 1)
-       << (p.sr.empty() ? "" : " / " + p.sr) << " | " << g.collisions << " |\n";
+       << (p.sr.empty() ? "" : " / " + p.sr) << " | " << g.collisions << " | " << g.overflows << " |\n";
     csv << p.method << "," << p.fov << "," << p.delta << "," << fmt(p.tau, 3) << "," << fmt(tau_ours, 3) << ","
         << fmt(l) << "," << fmt(p.l) << "," << fmt(t) << "," << fmt(p.t) << "," << fmt(v) << "," << fmt(p.v_mean)
         << "," << fmt(d, 3) << "," << fmt(p.d_min, 3) << "," << fmt(sr0, 2) << "," << fmt(sr1, 2) << ","
-        << fmt(sr2, 2) << "," << p.sr << "," << g.runs << "," << g.collisions << "\n";
+        << fmt(sr2, 2) << "," << p.sr << "," << g.runs << "," << g.collisions << "," << g.overflows << "\n";
   }
   const std::string base = a.out + "/table" + std::to_string(table.number);
   std::ofstream(base + ".md") << md.str();
@@ -189,6 +200,28 @@ std::vector<std::size_t> longest_first(std::span<const double> costs) {
   return order;
 }
 
+std::vector<char> run_pool(std::span<const PoolJob> jobs, std::span<const double> costs, int workers) {
+  const std::vector<std::size_t> order = longest_first(costs);
+  std::atomic<std::size_t> next{0};
+  std::mutex io;
+  std::vector<char> failed(jobs.size(), 0);
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, workers); ++t) {
+    pool.emplace_back([&] {
+      for (std::size_t n = next++; n < order.size(); n = next++) {
+        const PoolJob& j = jobs[order[n]];
+        const int rc = std::system((j.cmd + " 2> '" + j.dir + ".log'").c_str());
+        std::lock_guard<std::mutex> lk(io);
+        std::fprintf(stderr, "%s: run %zu/%zu %s%s\n", j.label.c_str(), n + 1, jobs.size(), j.dir.c_str(),
+                     rc == 0 ? "" : " FAILED");
+        if (rc != 0) failed[order[n]] = 1;
+      }
+    });
+  }
+  for (auto& th : pool) th.join();
+  return failed;
+}
+
 int run_table(const TableArgs& a) {
   std::vector<const PaperTable*> tables;
   for (const int k : a.papers) {
@@ -227,24 +260,9 @@ int run_table(const TableArgs& a) {
   }
   // One pool for every table, longest runs first: the last runs are short, so no worker idles
   // behind a long one at a table's end (10-repeat tables 1-4 in one call: see the README).
-  const std::vector<std::size_t> order = longest_first(costs);
-  std::atomic<std::size_t> next{0};
-  std::mutex io;
-  std::vector<char> failed(jobs.size(), 0);
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, a.jobs); ++t) {
-    pool.emplace_back([&] {
-      for (std::size_t n = next++; n < order.size(); n = next++) {
-        const Job& j = jobs[order[n]];
-        const int rc = std::system((j.cmd + " 2> '" + j.dir + ".log'").c_str());
-        std::lock_guard<std::mutex> lk(io);
-        std::fprintf(stderr, "table %d: run %zu/%zu %s%s\n", j.table->number, n + 1, jobs.size(), j.dir.c_str(),
-                     rc == 0 ? "" : " FAILED");
-        if (rc != 0) failed[order[n]] = 1;
-      }
-    });
-  }
-  for (auto& th : pool) th.join();
+  std::vector<PoolJob> pool_jobs;
+  for (const Job& j : jobs) pool_jobs.push_back({j.cmd, j.dir, "table " + std::to_string(j.table->number)});
+  const std::vector<char> failed = run_pool(pool_jobs, costs, a.jobs);
 
   bool any_failed = false;
   for (const PaperTable* table : tables) {
@@ -260,22 +278,24 @@ std::string summary_table_from_metrics(const std::string& text) {
   nlohmann::json m = nlohmann::json::parse(text, nullptr, false);
   if (m.is_discarded()) return "(metrics.json unreadable)";
   std::ostringstream o;
-  o << "robot |    l (m) |    t (s) | v_mean | v_max | d_min (m) | d_obs_min (m) | reached | acc_ok | safe\n";
+  o << "robot |    l (m) |    t (s) | v_mean | v_max | d_min (m) | d_obs_min (m) | reached | acc_ok | safe | "
+       "overflows\n";
   std::size_t i = 0;
   for (const auto& r : m["per_robot"]) {
     char line[256];
-    std::snprintf(line, sizeof(line), "%5zu | %8s | %8s | %6s | %5s | %9s | %13s | %7s | %6s | %4s\n", i++,
+    std::snprintf(line, sizeof(line), "%5zu | %8s | %8s | %6s | %5s | %9s | %13s | %7s | %6s | %4s | %9llu\n", i++,
                   fmt(num(r, "l")).c_str(), fmt(num(r, "t")).c_str(), fmt(num(r, "v_mean")).c_str(),
                   fmt(num(r, "v_max")).c_str(), fmt(num(r, "d_min"), 3).c_str(), fmt(num(r, "d_obs_min"), 3).c_str(),
                   r.value("reached", false) ? "yes" : "no", r.value("acc_ok", false) ? "yes" : "no",
-                  r.value("safe", false) ? "yes" : "no");
+                  r.value("safe", false) ? "yes" : "no", static_cast<unsigned long long>(overflow_sum(r)));
     o << line;
   }
   const auto& s = m["summary"];
   o << "summary: l " << fmt(num(s, "l")) << " m, t " << fmt(num(s, "t")) << " s, v_mean " << fmt(num(s, "v_mean"))
     << " m/s, d_min " << fmt(num(s, "d_min"), 3) << " m, d_obs_min " << fmt(num(s, "d_obs_min"), 3) << " m, SR "
     << fmt(s["sr"][0].get<double>(), 2) << "|" << fmt(s["sr"][1].get<double>(), 2) << "|"
-    << fmt(s["sr"][2].get<double>(), 2) << ", collisions " << s.value("collisions", 0ull) << ", sim/wall "
+    << fmt(s["sr"][2].get<double>(), 2) << ", collisions " << s.value("collisions", 0ull) << ", overflows "
+    << overflow_sum(s) << ", sim/wall "
     << fmt(num(m, "realtime_factor"), 1) << "x";
   return o.str();
 }

@@ -39,6 +39,15 @@ double estimated_run_cost(const PaperTable& table, const PaperRow& row, double m
 /// 4/3 - 1/(3m) times the optimum, so a long run never starts last and runs alone).
 std::vector<std::size_t> longest_first(std::span<const double> costs);
 
+/// One `irbl-sim run` of a pool: its shell command, its run directory (stderr goes to DIR.log) and
+/// the label of its progress line.
+struct PoolJob {
+  std::string cmd, dir, label;
+};
+/// Runs the jobs on `workers` threads, longest first by `costs` (longest_first); returns, per job,
+/// whether it failed (non-zero exit).
+std::vector<char> run_pool(std::span<const PoolJob> jobs, std::span<const double> costs, int workers);
+
 /// Runs every table of args.papers through one pool of args.jobs workers, longest runs first, then
 /// writes each DIR/tableK.md and .csv. `--list` prints the run commands instead, table by table.
 int run_table(const TableArgs& args);

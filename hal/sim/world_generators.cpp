@@ -17,12 +17,17 @@ const char* to_string(Scenario s) {
     case Scenario::kCrossing: return "crossing";
     case Scenario::kCrossingObstacles: return "crossing-obstacles";
     case Scenario::kForest: return "forest";
+    case Scenario::kSwarm: return "swarm";
+    case Scenario::kSwarmForest: return "swarm-forest";
+    case Scenario::kSwap: return "swap";
+    case Scenario::kSwapForest: return "swap-forest";
   }
   return "unknown";
 }
 
 bool parse_scenario(std::string_view name, Scenario* out) {
-  for (Scenario s : {Scenario::kSingle, Scenario::kCrossing, Scenario::kCrossingObstacles, Scenario::kForest}) {
+  for (Scenario s : {Scenario::kSingle, Scenario::kCrossing, Scenario::kCrossingObstacles, Scenario::kForest,
+                     Scenario::kSwarm, Scenario::kSwarmForest, Scenario::kSwap, Scenario::kSwapForest}) {
     if (name == to_string(s)) {
       *out = s;
       return true;
@@ -35,9 +40,14 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
+bool has_obstacles(Scenario s) { return s != Scenario::kCrossing && s != Scenario::kSwarm && s != Scenario::kSwap; }
+bool is_scale(Scenario s) {
+  return s == Scenario::kSwarm || s == Scenario::kSwarmForest || s == Scenario::kSwap || s == Scenario::kSwapForest;
+}
+
 struct Field {
   Vec3 lo, hi;         // placement box (x, y); z = flight band for tau
-  bool disc = false;   // crossing-obstacles: only inside the disc of radius `disc_r`
+  bool disc = false;   // crossing-obstacles, swarm: only inside the disc of radius `disc_r`
   double disc_r = 0.0;
   double area() const {
     return disc ? kPi * disc_r * disc_r : (hi.x() - lo.x()) * (hi.y() - lo.y());
@@ -64,6 +74,25 @@ Field field_of(const GeneratorParams& p) {
       f.lo = Vec3(-15.0, -15.0, z0);
       f.hi = Vec3(15.0, 15.0, z1);
       break;
+    case Scenario::kSwarm:
+    case Scenario::kSwarmForest: {
+      const double r = swarm_radius(p.robots, p.scale_spacing);
+      f.lo = Vec3(-r, -r, z0);
+      f.hi = Vec3(r, r, z1);
+      f.disc = true;
+      f.disc_r = r;
+      break;
+    }
+    case Scenario::kSwap:
+    case Scenario::kSwapForest: {
+      // Every robot's spacing x spacing cell: with one row the robots' segment alone has no area.
+      const SwapGrid g = swap_grid(p.robots, p.scale_spacing);
+      const double hx = 0.5 * static_cast<double>(g.columns) * g.spacing;
+      const double hy = 0.5 * static_cast<double>(g.rows) * g.spacing;
+      f.lo = Vec3(-hx, -hy, z0);
+      f.hi = Vec3(hx, hy, z1);
+      break;
+    }
   }
   return f;
 }
@@ -71,6 +100,12 @@ Field field_of(const GeneratorParams& p) {
 std::vector<RobotTask> tasks_of(const GeneratorParams& p) {
   std::vector<RobotTask> t;
   const std::size_t n = std::max<std::size_t>(p.robots, 1);
+  if (p.scenario == Scenario::kSwarm || p.scenario == Scenario::kSwarmForest) {
+    return swarm_tasks(n, p.flight_z, p.scale_spacing);
+  }
+  if (p.scenario == Scenario::kSwap || p.scenario == Scenario::kSwapForest) {
+    return swap_tasks(n, p.flight_z, p.seed, p.scale_spacing);
+  }
   if (p.scenario == Scenario::kCrossing || p.scenario == Scenario::kCrossingObstacles) {
     for (std::size_t i = 0; i < n; ++i) {
       const double a = 2.0 * kPi * static_cast<double>(i) / static_cast<double>(n);
@@ -175,6 +210,8 @@ class Candidates {
     Element e;
     switch (p_.scenario) {
       case Scenario::kForest:
+      case Scenario::kSwarmForest:
+      case Scenario::kSwapForest:
         e = make_tree(rng_, x, y, true, true);
         break;
       case Scenario::kSingle:
@@ -225,8 +262,12 @@ double default_tau(Scenario s) {
   switch (s) {
     case Scenario::kSingle: return 2.036;
     case Scenario::kCrossingObstacles: return 6.56;
-    case Scenario::kForest: return 8.67;
-    case Scenario::kCrossing: break;
+    case Scenario::kForest:
+    case Scenario::kSwarmForest:
+    case Scenario::kSwapForest: return 8.67;
+    case Scenario::kCrossing:
+    case Scenario::kSwarm:
+    case Scenario::kSwap: break;
   }
   return std::numeric_limits<double>::quiet_NaN();
 }
@@ -261,7 +302,7 @@ World generate_world(const GeneratorParams& p, GeneratorInfo* info) {
   const double target = std::isnan(p.target_tau) ? default_tau(p.scenario) : p.target_tau;
 
   std::vector<std::size_t> chosen;  // indices into the candidate sequence
-  if (p.scenario != Scenario::kCrossing) {
+  if (has_obstacles(p.scenario)) {
     Candidates cand(p, f, w.tasks());
     const double per_area = f.area() / 100.0;
     if (!std::isnan(p.density)) {
@@ -326,7 +367,7 @@ World generate_world(const GeneratorParams& p, GeneratorInfo* info) {
   }
 
   const TauConfig fin = tau_config_for(p, p.final_trials);
-  if (p.scenario != Scenario::kCrossing) {
+  if (has_obstacles(p.scenario)) {
     const TauResult r = estimate_traversability(w, fin);
     record_tau(&w, fin, r);
   } else {
@@ -345,6 +386,7 @@ World generate_world(const GeneratorParams& p, GeneratorInfo* info) {
   params["path_length"] = p.path_length;
   params["circle_radius"] = p.circle_radius;
   params["robot_spacing"] = p.robot_spacing;
+  if (is_scale(p.scenario)) params["scale_spacing"] = p.scale_spacing;
   params["start_clearance"] = p.start_clearance;
   params["reflective_fraction"] = p.reflective_fraction;
   w.params_json = params.dump();

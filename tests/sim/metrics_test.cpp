@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -66,8 +67,9 @@ TEST(Metrics, HandComputedStraightLineAndPassingPair) {
 
 TEST(Metrics, AccelerationCollisionsAndSafety) {
   // Finite-difference acceleration: velocity jumps 0 -> 1 m/s in 0.2 s = 5 m/s^2 > 4 + 0.5.
-  // Robots 0 and 1 meet twice (|d| < 0.4 at two separate episodes): 2 collisions; robot 0 comes
-  // 0.1 m from a box face (delta 0.2): unsafe and 1 obstacle collision.
+  // Robots 0 and 1 meet twice (|d| < 0.4 at two separate episodes): 2 collisions, and both are
+  // unsafe (robot contact); robot 0 also comes 0.1 m from a box face (delta 0.2): 1 obstacle
+  // collision.
   World w;
   w.add(Obstacle::box(Vec3(0, 5, 0), Vec3(1, 6, 3)));
   w.build_index();
@@ -89,11 +91,16 @@ TEST(Metrics, AccelerationCollisionsAndSafety) {
   EXPECT_FALSE(m[0].safe);
   EXPECT_EQ(m[0].obstacle_collisions, 1u);
   EXPECT_EQ(m[0].robot_collisions, 2u);
+  EXPECT_GT(m[1].d_obs_min, m[1].d_min);  // robot 1 is clear of the box: unsafe by the contact alone
+  EXPECT_GE(m[1].d_obs_min, 0.2);
+  EXPECT_FALSE(m[1].safe);
   const RunSummary s = rec.summary();
   EXPECT_EQ(s.collisions, 3u);
+  EXPECT_EQ(s.robot_collisions, 2u);
+  EXPECT_EQ(s.obstacle_collisions, 1u);
   EXPECT_NEAR(s.d_min, 0.1, 1e-9);
   EXPECT_EQ(s.sr[0], 0.5);
-  EXPECT_EQ(s.sr[2], 0.5);
+  EXPECT_EQ(s.sr[2], 0.0);
   // Aggregation over runs: defined values averaged, sr averaged, collisions summed.
   RunSummary a = s, b = s;
   a.l = 10.0;
@@ -142,6 +149,153 @@ TEST(Metrics, JsonAndCsvWriters) {
             "robot,t,x,y,z,vx,vy,vz,speed\n"
             "0,0.000,0.0000,0.0000,0.0000,0.0000,0.0000,0.0000,0.0000\n"
             "0,0.500,1.0000,0.0000,0.0000,3.0000,4.0000,0.0000,5.0000\n");
+}
+
+TEST(Metrics, RobotContactMakesBothRobotsUnsafe) {
+  // Robots 0 and 1 (delta 0.2 and 0.3) fly toward each other along y = 0 and y = 0.4 and pass
+  // with centre distance 0.4 < 0.5 = delta_0 + delta_1; robot 2 flies 50 m away. The only
+  // obstacle, a pole at (0, 40), stays > 30 m from every robot. Oracle: brute force over the
+  // samples of min_k |p_i - p_j| - (delta_i + delta_j) and of d_obs.
+  World w;
+  w.add(Obstacle::cylinder(0.0, 40.0, 0.0, 10.0, 0.3));
+  w.build_index();
+  const std::vector<double> deltas = {0.2, 0.3, 0.2};
+  const std::vector<Vec3> goals = {Vec3(10, 0, 2), Vec3(-10, 0.4, 2), Vec3(10, -50, 2)};
+  std::vector<std::vector<Vec3>> traj(3);
+  for (int k = 0; k <= 100; ++k) {
+    const double t = 0.1 * k;
+    traj[0].push_back(Vec3(-10.0 + 2.0 * t, 0.0, 2.0));
+    traj[1].push_back(Vec3(10.0 - 2.0 * t, 0.4, 2.0));
+    traj[2].push_back(Vec3(-10.0 + 2.0 * t, -50.0, 2.0));
+  }
+  for (const std::size_t n : {std::size_t{2}, std::size_t{3}}) {
+    MetricsRecorder rec(MetricsConfig{}, std::vector<Vec3>(goals.begin(), goals.begin() + static_cast<long>(n)),
+                        std::vector<double>(deltas.begin(), deltas.begin() + static_cast<long>(n)), &w);
+    for (std::size_t k = 0; k < traj[0].size(); ++k) {
+      std::vector<RobotSample> s(n);
+      for (std::size_t i = 0; i < n; ++i) s[i].position = traj[i][k];
+      rec.record(0.1 * static_cast<double>(k), s);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      bool oracle_safe = true;
+      for (std::size_t k = 0; k < traj[i].size(); ++k) {
+        oracle_safe = oracle_safe && w.distance(traj[i][k]) >= deltas[i];
+        for (std::size_t j = 0; j < n; ++j) {
+          if (j != i) oracle_safe = oracle_safe && (traj[i][k] - traj[j][k]).norm() >= deltas[i] + deltas[j];
+        }
+      }
+      EXPECT_EQ(rec.robots()[i].safe, oracle_safe) << "n " << n << " robot " << i;
+      EXPECT_GT(rec.robots()[i].d_obs_min, 30.0);
+    }
+    EXPECT_FALSE(rec.robots()[0].safe);
+    EXPECT_FALSE(rec.robots()[1].safe);
+    const RunSummary sum = rec.summary();
+    if (n == 2) {
+      EXPECT_EQ(sum.sr[2], 0.0);
+    } else {
+      EXPECT_TRUE(rec.robots()[2].safe);
+      EXPECT_DOUBLE_EQ(sum.sr[2], 1.0 / 3.0);
+    }
+    EXPECT_EQ(sum.robot_collisions, 1u);
+    EXPECT_EQ(sum.obstacle_collisions, 0u);
+  }
+}
+
+TEST(Metrics, SafetyMatchesBruteForceOnRandomWalks) {
+  // Random walks of 5 robots with mixed radii among a few poles; oracle: robot i is safe iff at
+  // every sample d_obs >= delta_i and |p_i - p_j| >= delta_i + delta_j for all j != i.
+  World w;
+  w.add(Obstacle::cylinder(1.0, 1.0, 0.0, 10.0, 0.4));
+  w.add(Obstacle::cylinder(-2.0, 0.5, 0.0, 10.0, 0.3));
+  w.build_index();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> step(-0.15, 0.15);
+  const std::vector<double> deltas = {0.2, 0.3, 0.25, 0.2, 0.35};
+  int unsafe_seen = 0, safe_seen = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    std::vector<Vec3> p = {Vec3(-4, -4, 2), Vec3(4, -4, 2), Vec3(4, 4, 2), Vec3(-4, 4, 2), Vec3(0, -5, 2)};
+    std::vector<std::vector<Vec3>> traj(p.size());
+    MetricsRecorder rec(MetricsConfig{}, std::vector<Vec3>(p.size(), Vec3(100, 100, 2)), deltas, &w);
+    for (int k = 0; k < 120; ++k) {
+      std::vector<RobotSample> s(p.size());
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        p[i] += Vec3(step(rng) - 0.01 * p[i].x(), step(rng) - 0.01 * p[i].y(), 0.0);  // drift to the middle
+        traj[i].push_back(p[i]);
+        s[i].position = p[i];
+      }
+      rec.record(0.1 * k, s);
+    }
+    std::size_t safe_count = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      bool safe = true;
+      for (std::size_t k = 0; k < traj[i].size(); ++k) {
+        safe = safe && w.distance(traj[i][k]) >= deltas[i];
+        for (std::size_t j = 0; j < p.size(); ++j)
+          if (j != i) safe = safe && (traj[i][k] - traj[j][k]).norm() >= deltas[i] + deltas[j];
+      }
+      ASSERT_EQ(rec.robots()[i].safe, safe) << "trial " << trial << " robot " << i;
+      safe_count += safe ? 1u : 0u;
+      (safe ? safe_seen : unsafe_seen) += 1;
+    }
+    EXPECT_DOUBLE_EQ(rec.summary().sr[2], static_cast<double>(safe_count) / static_cast<double>(p.size()));
+  }
+  EXPECT_GT(safe_seen, 0);  // both outcomes occur: the comparison is not vacuous
+  EXPECT_GT(unsafe_seen, 0);
+}
+
+TEST(Metrics, OverflowCountsPerRobotAndSummedInTheJson) {
+  MetricsRecorder rec(MetricsConfig{}, {Vec3(1, 0, 0), Vec3(-1, 0, 0)}, {0.2, 0.2}, nullptr);
+  RobotSample s[2];
+  s[1].position = Vec3(5, 0, 0);
+  rec.record(0.0, s);
+  irbl::pipeline::OverflowSnapshot a, b;
+  for (std::size_t c = 0; c < irbl::pipeline::kCapacityCount; ++c) {
+    a.steps[c] = static_cast<std::uint32_t>(c + 1);
+    b.steps[c] = static_cast<std::uint32_t>(10 * c);
+  }
+  rec.set_overflows(0, a);
+  rec.set_overflows(1, b);
+  const RunSummary sum = rec.summary();
+  const auto j = nlohmann::ordered_json::parse(metrics_json(RunInfo{}, rec.config(), rec.robots(), sum));
+  std::uint64_t total = 0;
+  for (std::size_t c = 0; c < irbl::pipeline::kCapacityCount; ++c) {
+    const char* name = irbl::pipeline::to_string(static_cast<irbl::pipeline::Capacity>(c));
+    EXPECT_EQ(j["per_robot"][0]["overflows"][name], a.steps[c]) << name;
+    EXPECT_EQ(j["per_robot"][1]["overflows"][name], b.steps[c]) << name;
+    EXPECT_EQ(j["summary"]["overflows"][name], a.steps[c] + b.steps[c]) << name;
+    total += a.steps[c] + b.steps[c];
+  }
+  EXPECT_EQ(sum.overflow_total(), a.total() + b.total());
+  EXPECT_EQ(sum.overflow_total(), total);
+  // Every capacity, in enum order (ordered_json keeps the file's order).
+  std::size_t c = 0;
+  for (const auto& item : j["summary"]["overflows"].items()) {
+    ASSERT_LT(c, irbl::pipeline::kCapacityCount);
+    EXPECT_EQ(item.key(), irbl::pipeline::to_string(static_cast<irbl::pipeline::Capacity>(c++)));
+  }
+  EXPECT_EQ(c, irbl::pipeline::kCapacityCount);
+  const RunSummary agg = aggregate_runs(std::vector<RunSummary>{sum, sum});
+  EXPECT_EQ(agg.overflow_total(), 2 * total);
+}
+
+TEST(Metrics, RobotStartingAtItsGoalIsReachedButNotInTheMeans) {
+  // Robot 1's goal is its start: reached at t = 0 with l = 0 and no speed. l, t and v_mean are
+  // robot 0's alone (4 m in 2 s); SR goal counts both.
+  MetricsRecorder rec(MetricsConfig{}, {Vec3(4, 0, 2), Vec3(0, 10, 2)}, {0.2, 0.2}, nullptr);
+  for (int k = 0; k <= 20; ++k) {
+    RobotSample s[2];
+    s[0].position = Vec3(0.2 * k, 0, 2);
+    s[1].position = Vec3(0, 10, 2);
+    rec.record(0.1 * k, s);
+  }
+  EXPECT_TRUE(rec.robots()[1].reached);
+  EXPECT_EQ(rec.robots()[1].t, 0.0);
+  const RunSummary sum = rec.summary();
+  EXPECT_EQ(sum.reached, 2u);
+  EXPECT_EQ(sum.sr[1], 1.0);
+  EXPECT_NEAR(sum.l, 3.6, 1e-9);  // first sample within 0.5 m of x = 4: x = 3.6 at t = 1.8
+  EXPECT_NEAR(sum.t, 1.8, 1e-9);
+  EXPECT_NEAR(sum.v_mean, 2.0, 1e-9);
 }
 
 }  // namespace

@@ -12,17 +12,35 @@
 //  crossing-obstacles the same with poles, trees and boxes in the disc |p| <= 9 m.
 //  forest             N robots in a column at x = -17.5 m crossing a forest (|x|, |y| <= 15 m:
 //                     trunks, branch spheres, canopy spheres) to x = +17.5 m.
+// Scale scenarios (scale_layout.hpp: starts `scale_spacing` apart whatever N):
+//  swarm              N robots on a circle of radius N spacing / (2 pi), each to the antipodal
+//                     point; no obstacles.
+//  swap               N robots on a square grid, each to the start of a random partner; no obstacles.
+//  swarm-forest,      the same among the forest's trees (same elements and target tau) filling the
+//  swap-forest        region the robots cross: the disc of the circle, or the grid's box of
+//                     spacing x spacing cells; no tree within start_clearance + delta of a start
+//                     or goal.
 #include <cstdint>
 #include <limits>
 #include <string>
 #include <string_view>
 
+#include "irbl/hal/sim/scale_layout.hpp"
 #include "irbl/hal/sim/traversability_mc.hpp"
 #include "irbl/hal/sim/world.hpp"
 
 namespace irbl::hal::sim {
 
-enum class Scenario : std::uint8_t { kSingle, kCrossing, kCrossingObstacles, kForest };
+enum class Scenario : std::uint8_t {
+  kSingle,
+  kCrossing,
+  kCrossingObstacles,
+  kForest,
+  kSwarm,
+  kSwarmForest,
+  kSwap,
+  kSwapForest
+};
 
 const char* to_string(Scenario s);
 bool parse_scenario(std::string_view name, Scenario* out);
@@ -32,7 +50,7 @@ struct GeneratorParams {
   std::size_t robots = 1;
   std::uint64_t seed = 1;
   /// Target tau (m) for a robot of radius `delta`. NaN: the scenario's default (paper values:
-  /// single 2.036, crossing-obstacles 6.56, forest 8.67).
+  /// single 2.036, crossing-obstacles 6.56, forest and the scale forests 8.67).
   double target_tau = std::numeric_limits<double>::quiet_NaN();
   double delta = 0.2;
   /// Obstacles (trees/poles/boxes) per 100 m^2 of the field; set (not NaN) to skip tuning.
@@ -41,6 +59,7 @@ struct GeneratorParams {
   double path_length = 35.0;   ///< single/forest start-to-goal distance (m)
   double circle_radius = 17.0; ///< crossing scenarios (m)
   double robot_spacing = 3.0;  ///< forest/single column spacing (m)
+  double scale_spacing = kScaleSpacing;  ///< swarm arc / swap grid spacing of the starts (m)
   double start_clearance = 2.0;///< no obstacle closer than this (+delta) to any start or goal (m)
   double reflective_fraction = 0.0;  ///< share of obstacles given a retro-reflective value (false positives)
   double tau_tolerance = 0.05; ///< relative tolerance of the bisection
