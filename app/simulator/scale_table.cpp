@@ -119,7 +119,7 @@ void write_scale_table(const TableArgs& a, const ScaleArgs& sc, const std::vecto
     const double sr0 = n ? g.sr[0] : std::nan(""), sr1 = n ? g.sr[1] : std::nan(""), sr2 = n ? g.sr[2] : std::nan("");
     md << "| " << c.robots << " | " << c.fov << " | " << c.delta << " | " << n << " | " << fmt(c.max_time, 0) << " | "
        << fmt(tau, 2) << " | " << fmt(g.l, 2) << " | " << fmt(g.t, 2) << " | " << fmt(g.v_mean, 2) << " | "
-       << fmt(g.d_min, 3) << " | " << fmt(g.d_obs_min, 3) << " | " << fmt(sr0, 2) << "|" << fmt(sr1, 2) << "|"
+       << fmt(g.d_min, 3) << " | " << fmt(g.d_obs_min, 3) << " | " << fmt(sr0, 2) << "\\|" << fmt(sr1, 2) << "\\|"
        << fmt(sr2, 2) << " | " << g.collisions << " (" << g.robot_collisions << " + " << g.obstacle_collisions << ") | "
        << g.overflow_total() << " |\n";
     csv << sc.scenario << "," << c.robots << "," << c.fov << "," << c.delta << "," << n << "," << c.max_time << ","

@@ -18,6 +18,15 @@ namespace fs = std::filesystem;
 
 namespace irbl::simulator {
 namespace {
+// A Markdown table cell holding '|' (the paper's SR triples): escaped, so the row keeps its columns.
+std::string md_cell(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
 
 struct Job {
   const PaperTable* table = nullptr;
@@ -126,8 +135,8 @@ void write_table(const TableArgs& a, const PaperTable& table, const std::vector<
     md << "| " << (p.method == "rbl" ? "RBL" : "iRBL") << " | " << p.fov << " | " << fmt(p.delta, 1) << " | "
        << fmt(p.tau, 3) << " | " << fmt(tau_ours, 3) << " | " << fmt(l) << " / " << fmt(p.l) << " | " << fmt(t)
        << " / " << fmt(p.t) << " | " << fmt(v) << " / " << fmt(p.v_mean) << " | " << fmt(d, 3) << " / "
-       << fmt(p.d_min, 3) << " | " << fmt(sr0, 1) << "|" << fmt(sr1, 1) << "|" << fmt(sr2, 1)
-       << (p.sr.empty() ? "" : " / " + p.sr) << " | " << g.collisions << " | " << g.overflows << " |\n";
+       << fmt(p.d_min, 3) << " | " << fmt(sr0, 1) << "\\|" << fmt(sr1, 1) << "\\|" << fmt(sr2, 1)
+       << (p.sr.empty() ? "" : " / " + md_cell(p.sr)) << " | " << g.collisions << " | " << g.overflows << " |\n";
     csv << p.method << "," << p.fov << "," << p.delta << "," << fmt(p.tau, 3) << "," << fmt(tau_ours, 3) << ","
         << fmt(l) << "," << fmt(p.l) << "," << fmt(t) << "," << fmt(p.t) << "," << fmt(v) << "," << fmt(p.v_mean)
         << "," << fmt(d, 3) << "," << fmt(p.d_min, 3) << "," << fmt(sr0, 2) << "," << fmt(sr1, 2) << ","

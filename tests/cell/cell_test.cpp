@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -584,3 +585,24 @@ TEST(Cell, Rbl2dIsPlanarWithGoalAsPBar) {
 }
 
 }  // namespace
+
+// A geofence the robot is outside on both sides (floor above the ceiling) is moved to pass through
+// p on both sides: the slab is one plane and B has no interior, so the cell holds (typed) and its
+// output stays in the fence (the plane z = p.z).
+TEST(Cell, AZeroThicknessGeofenceIsTypedAndKeepsToItsPlane) {
+  auto cell = std::make_unique<Cell>();
+  const CellParams params = test_params();
+  const Vec3 p(0, 0, 2);
+  const std::array<irbl::geom::HalfSpace, 2> fence{irbl::geom::HalfSpace{-Vec3::UnitZ(), -3.0},
+                                                   irbl::geom::HalfSpace{Vec3::UnitZ(), 1.0}};
+  CellInput in;
+  in.position = p;
+  in.heading = Vec3::UnitX();
+  in.waypoint = Vec3(10, 0, 2);
+  in.geofence = fence;
+  CellOutput out;
+  EXPECT_EQ(cell->step(in, params, out), CellStatus::kEmptyCell);
+  EXPECT_TRUE(out.diag.holding);
+  EXPECT_NEAR(out.desired_position.z(), p.z(), 1e-9);
+  for (const Vec3& q : cell->samples()) EXPECT_NEAR(q.z(), p.z(), 1e-9);
+}
