@@ -139,42 +139,6 @@ void write_scale_table(const TableArgs& a, const ScaleArgs& sc, const std::vecto
 
 }  // namespace
 
-bool parse_int_list(const std::string& text, int lo, int hi, std::vector<int>* out, std::string* err) {
-  const auto fail = [&](const std::string& why) {
-    *err = "'" + text + "': " + why + " (want K, K..L or K,L,... with K in " + std::to_string(lo) + ".." +
-           std::to_string(hi) + ")";
-    return false;
-  };
-  const auto number = [&](const std::string& s, int* v) {
-    if (s.empty() || s.size() > 9 || !std::all_of(s.begin(), s.end(), [](char ch) { return ch >= '0' && ch <= '9'; }))
-      return false;
-    *v = std::stoi(s);
-    return *v >= lo && *v <= hi;
-  };
-  std::vector<int> got;
-  if (const auto dots = text.find(".."); dots != std::string::npos) {
-    int a = 0, b = 0;
-    if (!number(text.substr(0, dots), &a) || !number(text.substr(dots + 2), &b)) return fail("bad range");
-    if (a > b) return fail("empty range");
-    for (int k = a; k <= b; ++k) got.push_back(k);
-  } else {
-    std::size_t from = 0;
-    for (;;) {
-      const std::size_t comma = text.find(',', from);
-      int k = 0;
-      if (!number(text.substr(from, comma == std::string::npos ? std::string::npos : comma - from), &k)) {
-        return fail("bad number");
-      }
-      if (std::find(got.begin(), got.end(), k) != got.end()) return fail(std::to_string(k) + " twice");
-      got.push_back(k);
-      if (comma == std::string::npos) break;
-      from = comma + 1;
-    }
-  }
-  *out = got;
-  return true;
-}
-
 double scale_time_limit(const std::string& scenario, int robots) {
   const auto n = static_cast<std::size_t>(std::max(robots, 1));
   double longest = 0.0;

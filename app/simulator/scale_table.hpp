@@ -23,10 +23,6 @@ struct ScaleArgs {
   bool collect = false;  ///< only write the table from the runs already in DIR/runs
 };
 
-/// Parses "K", "K..L" or "K,L,..." of integers in [lo, hi], each at most once, in the given order.
-/// On failure returns false and says why in *err (out untouched).
-bool parse_int_list(const std::string& text, int lo, int hi, std::vector<int>* out, std::string* err);
-
 /// The default time limit of an N-robot run of `scenario`: 60 s plus the longest start-goal
 /// distance of the layout at 1 m/s (swarm: the diameter; swap: the grid's diagonal), at least the
 /// paper tables' 150 s. A crossing at N = 10 takes 20-40 s for 34 m; the 50-robot swarm flies 170 m.

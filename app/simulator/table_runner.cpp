@@ -151,33 +151,34 @@ void write_table(const TableArgs& a, const PaperTable& table, const std::vector<
 
 }  // namespace
 
-bool parse_table_list(const std::string& text, std::vector<int>* out, std::string* err) {
+bool parse_int_list(const std::string& text, int lo, int hi, std::vector<int>* out, std::string* err) {
   const auto fail = [&](const std::string& why) {
-    *err = "'" + text + "': " + why + " (want K, K..L or K,L,... with K in 1..4)";
+    *err = "'" + text + "': " + why + " (want K, K..L or K,L,... with K in " + std::to_string(lo) + ".." +
+           std::to_string(hi) + ")";
     return false;
   };
-  const auto number = [](const std::string& s, int* v) {
-    if (s.size() != 1 || s[0] < '1' || s[0] > '4') return false;
-    *v = s[0] - '0';
-    return true;
+  const auto number = [&](const std::string& s, int* v) {
+    if (s.empty() || s.size() > 9 || (s.size() > 1 && s[0] == '0') ||
+        !std::all_of(s.begin(), s.end(), [](char ch) { return ch >= '0' && ch <= '9'; }))
+      return false;
+    *v = std::stoi(s);
+    return *v >= lo && *v <= hi;
   };
   std::vector<int> got;
   if (const auto dots = text.find(".."); dots != std::string::npos) {
-    int lo = 0, hi = 0;
-    if (!number(text.substr(0, dots), &lo) || !number(text.substr(dots + 2), &hi)) return fail("bad range");
-    if (lo > hi) return fail("empty range");
-    for (int k = lo; k <= hi; ++k) got.push_back(k);
+    int a = 0, b = 0;
+    if (!number(text.substr(0, dots), &a) || !number(text.substr(dots + 2), &b)) return fail("bad range");
+    if (a > b) return fail("empty range");
+    for (int k = a; k <= b; ++k) got.push_back(k);
   } else {
     std::size_t from = 0;
     for (;;) {
       const std::size_t comma = text.find(',', from);
       int k = 0;
       if (!number(text.substr(from, comma == std::string::npos ? std::string::npos : comma - from), &k)) {
-        return fail("bad table number");
+        return fail("bad number");
       }
-      for (const int g : got) {
-        if (g == k) return fail("table " + std::to_string(k) + " twice");
-      }
+      if (std::find(got.begin(), got.end(), k) != got.end()) return fail(std::to_string(k) + " twice");
       got.push_back(k);
       if (comma == std::string::npos) break;
       from = comma + 1;
@@ -185,6 +186,10 @@ bool parse_table_list(const std::string& text, std::vector<int>* out, std::strin
   }
   *out = got;
   return true;
+}
+
+bool parse_table_list(const std::string& text, std::vector<int>* out, std::string* err) {
+  return parse_int_list(text, 1, 4, out, err);
 }
 
 double estimated_run_cost(const PaperTable& table, const PaperRow& row, double max_time) {

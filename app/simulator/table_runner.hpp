@@ -25,8 +25,10 @@ struct TableArgs {
   std::string self;  ///< path of this executable (argv[0])
 };
 
-/// Parses `--paper`: "K", "K..L" or "K,L,..." with table numbers 1..4, each at most once. On
-/// failure returns false and says why in *err (out untouched).
+/// Parses "K", "K..L" or "K,L,..." of integers in [lo, hi], each at most once, in the given order
+/// (no leading zeros). On failure returns false and says why in *err (out untouched).
+bool parse_int_list(const std::string& text, int lo, int hi, std::vector<int>* out, std::string* err);
+/// Parses `--paper`: parse_int_list with table numbers 1..4.
 bool parse_table_list(const std::string& text, std::vector<int>* out, std::string* err);
 
 /// Relative CPU cost of one run of `row` in `table`, for ordering the pool: robots x a per-robot
