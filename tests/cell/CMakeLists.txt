@@ -1,4 +1,4 @@
-# Cell module tests (issue 3, items 2 and 4-8). Each asserts against an independent oracle.
+# Cell module tests. Each asserts against an independent oracle.
 set(IRBL_CELL_TEST_LIBS irbl_core_cell irbl_core_geometry irbl_core_support)
 
 # CWVD, FoV presets, sampling of B, projection (brute force over the raw inputs).

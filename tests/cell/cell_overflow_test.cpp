@@ -4,10 +4,12 @@
 // never over what the cell kept; each test also checks that the overflow really happened.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
 #include <random>
+#include <span>
 #include <vector>
 
 #include "cell_fixtures.hpp"
@@ -85,6 +87,54 @@ TEST(CellOverflow, ObstacleCoverageShrinksSSoNoPointLeftOutIsWithinDelta) {
     EXPECT_LE((q - p).norm(), out.diag.sensing_radius + 1e-9);
   }
   EXPECT_GE(min_distance(out.desired_position, all), prm.delta - 1e-9);
+}
+
+// The pipeline gives CIRI the nearest points and the rest as far points: B must be clear of both.
+TEST(CellOverflow, FarObstaclePointsAreKeptOutOfB) {
+  const CellParams prm = params();
+  const Vec3 p(0, 0, 2);
+  std::vector<Vec3> all = irbl::cell::test::forest_cloud(p, 3000, 9.0, 0.8, 5, 60);
+  std::sort(all.begin(), all.end(), [&p](const Vec3& a, const Vec3& b) { return (a - p).norm() < (b - p).norm(); });
+  // Near: the points within 2.5 m (as a truncated query would keep them); far: the rest.
+  std::size_t n_near = 0;
+  while (n_near < all.size() && (all[n_near] - p).norm() < 2.5) ++n_near;
+  const std::span<const Vec3> near = std::span<const Vec3>(all).first(n_near);
+  const std::span<const Vec3> far = std::span<const Vec3>(all).subspan(n_near);
+  for (const auto method : {irbl::cell::ObstacleSetMethod::kCiri, irbl::cell::ObstacleSetMethod::kSeparatingHalfSpaces}) {
+    CellParams m = prm;
+    m.obstacle_set = method;
+    auto cell = std::make_unique<Cell>();
+    CellInput in;
+    in.position = p;
+    in.waypoint = p + Vec3(5, 0, 0);
+    in.obstacle_points = near;
+    CellOutput out;
+    // The near points alone leave far ones inside B (not vacuous).
+    ASSERT_FALSE(irbl::cell::is_failure(cell->step(in, m, out)));
+    double worst_blind = std::numeric_limits<double>::infinity();
+    for (const Vec3& q : cell->samples()) worst_blind = std::min(worst_blind, min_distance(q, all));
+    EXPECT_LT(worst_blind, m.delta);
+
+    cell->reset();
+    in.obstacle_points_far = far;
+    const CellStatus st = cell->step(in, m, out);
+    ASSERT_FALSE(irbl::cell::is_failure(st)) << irbl::cell::to_string(st);
+    EXPECT_EQ(out.diag.far_points, far.size());
+    ASSERT_GT(cell->samples().size(), 10u);
+    for (const Vec3& q : cell->samples()) EXPECT_GE(min_distance(q, all), m.delta - 1e-9);
+    EXPECT_GE(min_distance(out.desired_position, all), m.delta - 1e-9);
+    if (method == irbl::cell::ObstacleSetMethod::kCiri) {
+      // CIRI separates them with extra faces: S keeps its radius.
+      EXPECT_GT(out.diag.far_separated, 0u);
+      EXPECT_EQ(out.diag.far_left, 0u);
+      EXPECT_FALSE(out.diag.shrunk_for_obstacles);
+      EXPECT_DOUBLE_EQ(out.diag.sensing_radius, m.r_s);
+    } else {
+      // The separator does not take them: S stops short of the nearest one left in.
+      EXPECT_TRUE(out.diag.shrunk_for_obstacles);
+      EXPECT_LT(out.diag.sensing_radius, m.r_s);
+    }
+  }
 }
 
 TEST(CellOverflow, MoreNeighboursThanFitKeepsBInsideEveryFace) {

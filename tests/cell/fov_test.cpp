@@ -1,4 +1,4 @@
-// FoV presets (issue 3, item 4): hand-computed visible / invisible directions.
+// FoV presets: hand-computed visible / invisible directions.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -61,13 +61,13 @@ Polytope cube(const Vec3& c, double h) {
 }
 
 // Bounding box of the polytope's samples: the bounds cube.
+// `inscribed`: the ellipsoid is the polytope's (inflate alone; separate_far cuts without a new MVIE).
 void check_safe(const CiriResult& r, const Vec3& sa, const Vec3& sb, const std::vector<Vec3>& pts, double delta,
-                const Vec3& c, double h, std::mt19937& rng, const char* what) {
+                const Vec3& c, double h, std::mt19937& rng, const char* what, bool inscribed = true) {
   EXPECT_TRUE(r.polytope.contains(sa, 1e-9)) << what;
   EXPECT_TRUE(r.polytope.contains(sb, 1e-9)) << what;
   EXPECT_LE(r.polytope.size(), irbl::cap::kMaxPolytopeFaces);
-  // The ellipsoid is inscribed in the polytope.
-  for (int i = 0; i < 200; ++i) {
+  for (int i = 0; inscribed && i < 200; ++i) {
     EXPECT_LE(r.polytope.max_violation(r.ellipsoid.c + r.ellipsoid.L * random_unit(rng)), 1e-7) << what;
   }
   int inside = 0;
@@ -225,6 +225,89 @@ TEST(Ciri, FaceCapacityReportsEveryUnseparatedPoint) {
   }
 }
 
+// Bounded-point CIRI's second stage: inflate on the nearest points, then the far ones. Oracle:
+// every point of the whole cloud (near and far) is >= delta from every sample of the output.
+TEST(Ciri, FarPointsGetFacesSoTheWholeCloudIsSeparated) {
+  std::mt19937 rng(47);
+  auto ciri = std::make_unique<Ciri>();
+  CiriParams params;
+  params.robot_radius = 0.25;
+  std::uint32_t separated = 0;
+  for (int trial = 0; trial < 4; ++trial) {
+    const std::vector<Vec3> pts = forest_cloud(rng, 1500);
+    const Vec3 sa = Vec3::Zero();
+    const Vec3 sb = trial % 2 == 0 ? sa : Vec3(0.4, -0.3, 0.1);
+    // The nearest 300 to CIRI, the rest beyond (as the pipeline splits the query).
+    std::vector<Vec3> sorted = pts;
+    std::sort(sorted.begin(), sorted.end(), [](const Vec3& a, const Vec3& b) { return a.norm() < b.norm(); });
+    const std::vector<Vec3> near(sorted.begin(), sorted.begin() + 300);
+    const std::vector<Vec3> far(sorted.begin() + 300, sorted.end());
+    CiriResult r;
+    const CiriStatus s = ciri->inflate(sa, sb, near, cube(sa, 5.0), params, r);
+    ASSERT_TRUE(s == CiriStatus::kOk || s == CiriStatus::kMvieNotConverged) << to_string(s);
+    // Without the second stage the polytope leaves far points in (the test is not vacuous).
+    std::uint32_t in_before = 0;
+    for (const Vec3& o : far) {
+      bool sep = false;
+      for (const HalfSpace& h : r.polytope.faces()) sep = sep || h.signed_distance(o) >= params.robot_radius;
+      in_before += sep ? 0u : 1u;
+    }
+    ASSERT_GT(in_before, 0u) << trial;
+    const FarSeparation fs = ciri->separate_far(sa, far, params, r);
+    EXPECT_EQ(fs.checked, far.size());
+    EXPECT_EQ(fs.left, 0u) << trial;
+    EXPECT_GT(fs.faces_added, 0u);
+    EXPECT_LE(fs.separated, in_before);
+    separated += fs.separated;
+    check_safe(r, sa, r.seed_b_used, pts, params.robot_radius, sa, 5.0, rng, "near + far", false);
+  }
+  EXPECT_GT(separated, 0u);
+}
+
+TEST(Ciri, FarPointsThatCannotBeSeparatedAreCounted) {
+  std::mt19937 rng(48);
+  auto ciri = std::make_unique<Ciri>();
+  CiriParams params;
+  params.robot_radius = 0.2;
+  const auto brute_left = [&](const CiriResult& r, const std::vector<Vec3>& far) {
+    std::uint32_t n = 0;
+    for (const Vec3& o : far) {
+      bool sep = false;
+      for (const HalfSpace& h : r.polytope.faces()) sep = sep || h.signed_distance(o) >= params.robot_radius * (1 - 1e-12);
+      n += sep ? 0u : 1u;
+    }
+    return n;
+  };
+  // A far point by the seed segment (no face keeps the segment in) is left; one the bounds exclude is not.
+  const Vec3 sa = Vec3::Zero();
+  const Vec3 sb(1.0, 0, 0);
+  CiriResult r;
+  ASSERT_EQ(ciri->inflate(sa, sb, std::vector<Vec3>{Vec3(0, 2.9, 0)}, cube(sa, 3.0), params, r), CiriStatus::kOk);
+  const std::vector<Vec3> by_segment{Vec3(0.5, 0.05, 0.0), Vec3(0, 3.5, 0)};
+  FarSeparation fs = ciri->separate_far(sa, by_segment, params, r);
+  EXPECT_EQ(fs.left, 1u);
+  EXPECT_EQ(brute_left(r, by_segment), 1u);
+  EXPECT_TRUE(r.polytope.contains(sa, 1e-9));
+  EXPECT_TRUE(r.polytope.contains(r.seed_b_used, 1e-9));
+  // A polytope already at its face capacity cannot take more faces: every far point still in is counted.
+  std::vector<Vec3> shell;
+  for (int i = 0; i < 400; ++i) shell.push_back(random_unit(rng));
+  ASSERT_EQ(ciri->inflate(sa, sa, shell, cube(sa, 3.0), params, r), CiriStatus::kFaceCapacity);
+  std::vector<Vec3> far;
+  for (int i = 0; i < 300; ++i) far.push_back(1.1 * random_unit(rng));
+  fs = ciri->separate_far(sa, far, params, r);
+  const std::uint32_t left = brute_left(r, far);
+  EXPECT_EQ(fs.left, left);
+  EXPECT_GT(left, 0u);
+  EXPECT_LE(r.polytope.size(), irbl::cap::kMaxPolytopeFaces);
+  EXPECT_TRUE(r.polytope.contains(sa, 1e-9));
+  // A failed inflation is left alone: everything not excluded is counted.
+  CiriResult bad;
+  ASSERT_EQ(ciri->inflate(sa, sa, std::vector<Vec3>{Vec3(0.1, 0, 0)}, cube(sa, 3.0), params, bad),
+            CiriStatus::kSeedInObstacle);
+  EXPECT_EQ(ciri->separate_far(sa, std::vector<Vec3>{Vec3(0, 0, 0.05)}, params, bad).left, 1u);
+}
+
 TEST(Ciri, NoHeapAndNoEigenMalloc) {
   std::mt19937 rng(46);
   auto ciri = std::make_unique<Ciri>();
@@ -237,7 +320,10 @@ TEST(Ciri, NoHeapAndNoEigenMalloc) {
   std::uint32_t faces = 0;
   for (int i = 0; i < 20; ++i) {
     const Vec3 sb(0.02 * i, 0.01 * i, 0.0);
-    if (ciri->inflate(Vec3::Zero(), sb, pts, b, CiriParams{}, *r) == CiriStatus::kOk) faces += r->ciri_faces;
+    if (ciri->inflate(Vec3::Zero(), sb, std::span<const Vec3>(pts).first(64), b, CiriParams{}, *r) == CiriStatus::kOk) {
+      faces += ciri->separate_far(Vec3::Zero(), std::span<const Vec3>(pts).subspan(64), CiriParams{}, *r).faces_added;
+      faces += r->ciri_faces;
+    }
   }
   EXPECT_EQ(guard.allocations(), 0u);
   EXPECT_GT(faces, 0u);

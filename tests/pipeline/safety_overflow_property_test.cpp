@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -81,6 +82,7 @@ struct CaseResult {
   irbl::pipeline::OverflowSnapshot overflows;
   bool ciri_face_capacity = false;
   std::size_t checked = 0;
+  std::uint32_t far_points = 0;  ///< obstacle points beyond CIRI's input that the cell checked against C
 };
 
 // lopsided: most robots and voxels packed behind the robot (x < p.x), a few ahead and farther.
@@ -109,7 +111,7 @@ CaseResult run_case(std::uint32_t seed, int n_robots, int n_voxels, double sprea
   }
   std::unordered_set<Key, KeyHash> voxels;
   std::vector<Key> voxel_list;
-  for (int tries = 0; static_cast<int>(voxel_list.size()) < n_voxels && tries < 200000; ++tries) {
+  for (int tries = 0; static_cast<int>(voxel_list.size()) < n_voxels && tries < 10 * n_voxels + 200000; ++tries) {
     Vec3 q = p + Vec3(spread * U(rng), spread * U(rng), 1.9 * U(rng));
     if (lopsided) {
       const bool ahead = static_cast<int>(voxel_list.size()) >= n_voxels * 19 / 20;
@@ -136,19 +138,25 @@ CaseResult run_case(std::uint32_t seed, int n_robots, int n_voxels, double sprea
   auto pipe = std::make_unique<RobotPipeline>(cfg, irbl::pipeline::SensorMount{});
   if (pipe->configure_error() != nullptr) return {false, pipe->configure_error(), {}, false, 0};
 
-  // One frame (sensor frame = world frame shifted to p: identity attitude and mount), repeated
-  // scan_copies times within the frame to overflow the scan capacity when asked.
-  std::vector<irbl::estimation::ScanPoint> world;
-  for (const Key& k : voxel_list) world.push_back({centre_of(k), 10.0, 0});
-  for (const Vec3& c : robots) marker_returns(rng, p, c, 12, world);
-  std::vector<irbl::estimation::ScanPoint> scan;
-  for (int copy = 0; copy < scan_copies; ++copy) {
-    for (const auto& s : world) scan.push_back({s.p - p, s.reflectivity, 0});
-  }
+  // Frames in the sensor frame (= world frame shifted to p: identity attitude and mount). Each
+  // carries every marker and one chunk of the voxels (more voxels than a scan holds reach the map
+  // over several frames), repeated scan_copies times within the frame to overflow the scan capacity
+  // when asked.
+  std::vector<irbl::estimation::ScanPoint> markers;
+  for (const Vec3& c : robots) marker_returns(rng, p, c, 12, markers);
+  constexpr std::size_t kChunk = 20000;
+  const std::size_t chunks = std::max<std::size_t>(1, (voxel_list.size() + kChunk - 1) / kChunk);
   PoseEstimate pose;
   pose.p = p;
   std::int64_t now = 0;
-  for (int f = 0; f < 4; ++f, now += 100'000'000) {  // tracks confirm, voxels saturate
+  std::vector<irbl::estimation::ScanPoint> scan;
+  for (std::size_t f = 0; f < chunks + 3; ++f, now += 100'000'000) {  // tracks confirm, voxels saturate
+    scan.clear();
+    const std::size_t lo = (f % chunks) * kChunk, hi = std::min(voxel_list.size(), lo + kChunk);
+    for (int copy = 0; copy < scan_copies; ++copy) {
+      for (std::size_t i = lo; i < hi; ++i) scan.push_back({centre_of(voxel_list[i]) - p, 10.0, 0});
+      for (const auto& m : markers) scan.push_back({m.p - p, m.reflectivity, 0});
+    }
     pose.stamp_ns = now;
     (void)pipe->step_map(now, scan, pose);
   }
@@ -156,6 +164,7 @@ CaseResult run_case(std::uint32_t seed, int n_robots, int n_voxels, double sprea
   const irbl::cell::CellOutput& out = pipe->last_cell_output();
   res.overflows = pipe->overflows();
   res.ciri_face_capacity = out.diag.ciri_face_capacity;
+  res.far_points = out.diag.far_points;
 
   std::vector<Vec3> check(pipe->cell().samples().begin(), pipe->cell().samples().end());
   if (irbl::cell::is_failure(st)) check.clear();  // the samples are not B then: only p^D counts
@@ -222,13 +231,24 @@ RC_GTEST_PROP(SafetyOverflow, TheCellIsSafeAgainstTheWholeWorld, ()) {
 }
 
 // The same check at the edges, with the overflows it must go through asserted (not vacuous).
-TEST(SafetyOverflow, HundredRobotsAndTwentyThousandVoxelsOverflowEveryMapCapacitySafely) {
+TEST(SafetyOverflow, HundredRobotsAndTwentyThousandVoxelsOverflowEveryNeighbourCapacitySafely) {
   const CaseResult r = run_case(7, 100, 20000, 3.0, /*lopsided=*/true, /*scan_copies=*/2);
   EXPECT_TRUE(r.safe) << r.why;
   EXPECT_GT(r.checked, 100u);
   EXPECT_GT(r.overflows[Capacity::kScanPoints], 0u);
   EXPECT_GT(r.overflows[Capacity::kMarkerDetections], 0u);
+  // 20,000 voxels fit the query, more than CIRI's input: the farther ones are checked against C.
+  EXPECT_EQ(r.overflows[Capacity::kObstaclePoints], 0u);
+  EXPECT_GT(r.far_points, 1000u);
+}
+
+TEST(SafetyOverflow, MoreVoxelsThanTheMapQueryHoldsShrinkTheCellSafely) {
+  const std::size_t n = irbl::cap::kMaxObstacleQueryPoints + 6000;
+  const CaseResult r = run_case(11, 30, static_cast<int>(n), 3.5, /*lopsided=*/true);
+  EXPECT_TRUE(r.safe) << r.why;
+  EXPECT_GT(r.checked, 10u);
   EXPECT_GT(r.overflows[Capacity::kObstaclePoints], 0u);
+  EXPECT_GT(r.far_points, 20000u);
 }
 
 }  // namespace

@@ -32,9 +32,11 @@ bool finite_input(const CellInput& in) {
     if (!g.n.allFinite() || !std::isfinite(g.d) || std::abs(g.n.norm() - 1.0) > 1e-6) return false;
   }
   if (in.geofence.size() > kMaxGeofenceFaces) return false;
-  for (const Vec3& q : in.obstacle_points) {
-    const double* v = q.data();
-    if (!std::isfinite(v[0] + v[1] + v[2])) return false;  // NaN or inf in any component
+  for (const std::span<const Vec3> set : {in.obstacle_points, in.obstacle_points_far}) {
+    for (const Vec3& q : set) {
+      const double* v = q.data();
+      if (!std::isfinite(v[0] + v[1] + v[2])) return false;  // NaN or inf in any component
+    }
   }
   return true;
 }
@@ -370,6 +372,10 @@ CellStatus Cell::build_obstacle_set(const CellInput& in, const CellParams& param
       case geom::CiriStatus::kInvalidInput:
         return CellStatus::kObstacleSetFailed;
     }
+    // Bounded-point CIRI: the points beyond its input get faces from its final ellipsoid.
+    const geom::FarSeparation fs = ciri_.separate_far(p, in.obstacle_points_far, cp, ciri_result_);
+    out.diag.far_separated = fs.separated;
+    out.diag.far_left = fs.left;
     c_set = &ciri_result_.polytope;
   } else {
     obstacle_faces_.clear();
@@ -400,6 +406,18 @@ CellStatus Cell::build_obstacle_set(const CellInput& in, const CellParams& param
   }
   out.diag.obstacle_faces = static_cast<std::uint32_t>(c_set->size());
   out.diag.face_count = static_cast<std::uint32_t>(region_.faces.size());
+  // Far points that no face of B excludes (CIRI's faces full, a point by the seed segment, or the
+  // separator, which does not take them): S stops short of the nearest, or the cell holds.
+  out.diag.far_points = static_cast<std::uint32_t>(in.obstacle_points_far.size());
+  const bool far_checked_by_ciri = params.obstacle_set == ObstacleSetMethod::kCiri;
+  if (!in.obstacle_points_far.empty() && (!far_checked_by_ciri || out.diag.far_left > 0)) {
+    const double before = region_.radius;
+    if (!shrink_to_unexcluded(p, in.obstacle_points_far, region_.faces.span(), params.delta + params.obstacle_margin,
+                              params, out)) {
+      return CellStatus::kObstacleFaceCapacity;
+    }
+    if (region_.radius < before) out.diag.shrunk_for_obstacles = true;
+  }
   return CellStatus::kOk;
 }
 

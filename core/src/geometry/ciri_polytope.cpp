@@ -345,4 +345,63 @@ CiriStatus Ciri::inflate(const Vec3& seed_a, const Vec3& seed_b, std::span<const
   return out.status;
 }
 
+FarSeparation Ciri::separate_far(const Vec3& seed_a, std::span<const Vec3> far, const CiriParams& params,
+                                 CiriResult& out) {
+  FarSeparation fs;
+  fs.checked = static_cast<std::uint32_t>(far.size());
+  if (far.empty()) return fs;
+  const double delta = params.robot_radius;
+  const bool usable = out.status == CiriStatus::kOk || out.status == CiriStatus::kMvieNotConverged ||
+                      out.status == CiriStatus::kFaceCapacity;
+  const auto excluded = [&](const Vec3& o) {
+    for (const HalfSpace& h : out.polytope.faces()) {
+      if (h.signed_distance(o) >= delta * (1.0 - 1e-12)) return true;
+    }
+    return false;
+  };
+  if (!usable || !finite(seed_a) || !(delta >= 0.0) || !std::isfinite(delta)) {
+    for (const Vec3& o : far) fs.left += excluded(o) ? 0u : 1u;
+    return fs;
+  }
+  // Load the points the polytope leaves in and the seed rule can separate: >= delta + seed_margin
+  // from the segment {s_a, s_b_used} (n* then keeps both seeds inside, as in inflate()).
+  const Vec3 sa = seed_a;
+  const Vec3 sb = out.seed_b_used;
+  const double margin = params.seed_margin;
+  const double need = delta + margin;
+  n_points_ = 0;
+  std::uint32_t skipped = 0;
+  for (const Vec3& o : far) {
+    if (!o.allFinite() || excluded(o)) continue;
+    if ((o - nearest_on_segment(sa, sb, o)).norm() < need || n_points_ == px_.size()) {
+      ++skipped;
+      continue;
+    }
+    px_[n_points_] = o[0];
+    py_[n_points_] = o[1];
+    pz_[n_points_] = o[2];
+    ++n_points_;
+  }
+  if (n_points_ == 0) {
+    fs.left = skipped;
+    return fs;
+  }
+  faces_.clear();
+  for (const HalfSpace& h : out.polytope.faces()) (void)faces_.push_back(h);
+  n_bounds_ = faces_.size();
+  const std::size_t unseparated = separate(out.ellipsoid, sa, sb, delta, margin);
+  fs.separated = static_cast<std::uint32_t>(n_points_ - unseparated);
+  for (std::size_t i = n_bounds_; i < faces_.size(); ++i) {
+    if (out.polytope.add(faces_[i]) != ContainerStatus::kOk) break;
+    ++fs.faces_added;
+  }
+  out.ciri_faces += fs.faces_added;
+  // Count what is still in: the points not loaded, and any whose face did not fit.
+  fs.left = skipped;
+  if (unseparated > 0 || n_bounds_ + fs.faces_added < faces_.size()) {
+    for (std::size_t i = 0; i < n_points_; ++i) fs.left += excluded(Vec3(px_[i], py_[i], pz_[i])) ? 0u : 1u;
+  }
+  return fs;
+}
+
 }  // namespace irbl::geom

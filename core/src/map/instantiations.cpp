@@ -21,6 +21,8 @@ template class VoxelTravelWorld<DefaultLocalMap>;
 
 template QueryResult DefaultLocalMap::query_occupied<cap::kMaxObstaclePoints>(
     const Vec3&, double, StaticVector<Vec3, cap::kMaxObstaclePoints>&) const;
+template QueryResult DefaultLocalMap::query_occupied<cap::kMaxObstacleQueryPoints>(
+    const Vec3&, double, StaticVector<Vec3, cap::kMaxObstacleQueryPoints>&) const;
 template QueryResult DefaultLocalMap::query_occupied_box<cap::kMaxObstaclePoints>(
     const Vec3&, const Vec3&, StaticVector<Vec3, cap::kMaxObstaclePoints>&) const;
 template AccumulateStats DefaultGlobalMap::accumulate<cap::kLocalMapCellsX, cap::kLocalMapCellsY, cap::kLocalMapCellsZ>(

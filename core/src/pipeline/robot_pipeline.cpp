@@ -137,6 +137,8 @@ RobotPipeline::RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount
     config_error_ = "planner altitude margins invalid";  // the margins must leave the planner a band
   } else if (!(cfg_.cell_slab_min_half_height > 0.0 && cfg_.cell_slab_min_half_height <= cfg_.max_altitude)) {
     config_error_ = "cell slab half height invalid";
+  } else if (!(cfg_.obstacle_query_motion >= 0.0 && cfg_.obstacle_query_motion <= 5.0)) {
+    config_error_ = "obstacle query motion allowance invalid";
   }
   mount_.q.normalize();
   // Geofence of every cell: floor and ceiling (the ground is not in the obstacle map when the
@@ -236,19 +238,27 @@ MapStepReport RobotPipeline::step_map(std::int64_t now_ns, std::span<const estim
     }
   }
 
-  // Bounded-point input of CIRI: occupied voxel centres in the ball r_s + delta, nearest first.
+  // Every occupied voxel centre that can come within delta + margin of S, here or after moving up
+  // to obstacle_query_motion; the nearest kMaxObstaclePoints first (bounded-point CIRI's input).
   ObstacleSnapshot& obs = obstacles_.write_slot();
   obs.points.clear();
   obs.stamp_ns = now_ns;
   obs.origin = pose.p;
-  obs.coverage = std::numeric_limits<double>::infinity();
-  rep.query = local_.query_occupied(pose.p, cfg_.cell.r_s + cfg_.cell.delta, obs.points);
+  const double query_radius =
+      cfg_.cell.r_s + cfg_.cell.delta + cfg_.cell.obstacle_margin + std::max(0.0, cfg_.obstacle_query_motion);
+  obs.coverage = query_radius;
+  rep.query = local_.query_occupied(pose.p, query_radius, obs.points);
   if (rep.query.status == map::MapStatus::kTruncated) {
     // Exact nearest-M: every voxel nearer than the farthest kept one is in (ties at it may not be).
     double far2 = 0.0;
     for (const Vec3& q : obs.points) far2 = std::max(far2, (q - pose.p).squaredNorm());
     obs.coverage = std::sqrt(far2);
     overflows_.note(Capacity::kObstaclePoints);
+  }
+  if (obs.points.size() > cap::kMaxObstaclePoints) {
+    const Vec3 c = pose.p;
+    std::nth_element(obs.points.begin(), obs.points.begin() + cap::kMaxObstaclePoints, obs.points.end(),
+                     [&c](const Vec3& a, const Vec3& b) { return (a - c).squaredNorm() < (b - c).squaredNorm(); });
   }
   obstacles_.publish();
   return rep;
@@ -346,7 +356,10 @@ cell::CellStatus RobotPipeline::step_cell(std::int64_t now_ns, const PoseEstimat
   in.neighbours = neighbours;
   in.neighbour_blind = cell_neighbour_blind_.span();
   in.neighbour_coverage = neighbour_coverage;
-  in.obstacle_points = obstacles_.read().points.span();
+  const std::span<const Vec3> obstacle_points = obstacles_.read().points.span();
+  const std::size_t n_near = std::min(obstacle_points.size(), cap::kMaxObstaclePoints);
+  in.obstacle_points = obstacle_points.first(n_near);
+  in.obstacle_points_far = obstacle_points.subspan(n_near);
   // We moved since the frame: the ball the kept points cover, seen from here, is that much smaller.
   in.obstacle_coverage = obstacles_.read().coverage - (pose.p - obstacles_.read().origin).norm();
   in.waypoint = wp;

@@ -64,6 +64,10 @@ struct CellInput {
   /// tracker was full: S shrinks inside the CWVD face a robot at that range would give.
   double neighbour_coverage = std::numeric_limits<double>::infinity();
   std::span<const Vec3> obstacle_points;  ///< robots removed, at most cap::kMaxObstaclePoints
+  /// More obstacle points (any number; in the pipeline the query's points beyond the nearest
+  /// kMaxObstaclePoints). C is built from `obstacle_points`; these are then checked against it,
+  /// separated by extra faces where C leaves them in, and S shrinks to the nearest one still left.
+  std::span<const Vec3> obstacle_points_far;
   /// Every obstacle point nearer p than this is in `obstacle_points` (m; +inf: all of S's reach).
   /// Set when the map query was truncated: S shrinks to it minus delta and the obstacle margin.
   double obstacle_coverage = std::numeric_limits<double>::infinity();
@@ -105,7 +109,10 @@ struct CellDiagnostics {
   /// Radius of S actually used (r_s, or less when a capacity overflowed; see kCellShrunk).
   double sensing_radius = 0.0;
   std::uint32_t neighbours_dropped = 0;  ///< neighbours over capacity whose faces cut S (S shrunk)
-  bool shrunk_for_obstacles = false;     ///< S cut to CellInput::obstacle_coverage
+  bool shrunk_for_obstacles = false;     ///< S cut to CellInput::obstacle_coverage, or to a far point left in
+  std::uint32_t far_points = 0;          ///< CellInput::obstacle_points_far checked against C
+  std::uint32_t far_separated = 0;       ///< of them, C left in and an extra face separated
+  std::uint32_t far_left = 0;            ///< of them, still not excluded by C (S shrank to the nearest)
   bool shrunk_for_neighbours = false;    ///< S cut to CellInput::neighbour_coverage
   bool ciri_face_capacity = false;       ///< CIRI (or the separator) ran out of faces
   bool polytope_face_capacity = false;   ///< B's faces did not fit (hold)

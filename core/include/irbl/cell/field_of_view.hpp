@@ -2,7 +2,7 @@
 // Sensor field of view FoV = {f_x, f_z, f_a} (degrees) of the paper (sec. III-A, Fig. 4) and the
 // membership test used for W = B ∩ FoV.
 //
-// Interpretation (issue 3, item 4), in the robot's yaw frame: x axis = the horizontal part of the
+// Interpretation, in the robot's yaw frame: x axis = the horizontal part of the
 // heading h, z axis = world +z, y = z × x. A point q (relative to the robot p) is visible when
 //   |azimuth(q)| <= f_x / 2                      (f_x >= 360: no horizontal limit)
 //   elevation(q) in [f_a - f_z/2, f_a + f_z/2]   (f_z >= 360: no vertical limit;

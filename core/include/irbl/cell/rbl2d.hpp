@@ -1,5 +1,5 @@
 #pragma once
-// RBL-2D baseline (issue 3, item 8; Boldrer et al. 2025, the paper's "RBL" rows): the same cell step
+// RBL-2D baseline (Boldrer et al. 2025, the paper's "RBL" rows): the same cell step
 // restricted to the plane of the robot (S becomes the disc of radius r_s at z = p.z, B its slice),
 // FoV {360, 0, 0} (W = B: the heading test always passes), and p_bar = the goal (no replanner, no
 // rotation rule of eq. 7). beta keeps the rules of eqs. (5)-(6). Shares all code with Cell.

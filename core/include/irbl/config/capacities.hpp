@@ -29,10 +29,17 @@ inline constexpr std::size_t kMaxMarkerPoints = 4096;
 inline constexpr std::size_t kMaxMarkerDetections = 64;
 
 // --- obstacles and the cell ------------------------------------------------------------------------
-/// Obstacle points given to CIRI after cropping to the ball r_s + delta and voxel down-sampling.
+/// Occupied voxels the map query hands to the cell: every voxel centre in the ball r_s + delta +
+/// margin + motion allowance around the robot (a 5.5 m ball in a dense forest holds ~10^4).
 /// Overflow: the nearest are kept (exact nearest-M) and S shrinks to the range they cover minus
 /// delta and the obstacle margin, so no obstacle left out can be within delta of B.
+inline constexpr std::size_t kMaxObstacleQueryPoints = 32768;
+/// Obstacle points CIRI inflates against (bounded-point CIRI): the nearest of the query's.
+/// Overflow (not lossy, so not counted): the farther points are checked against C; those it leaves
+/// in get their own separating faces from CIRI's final ellipsoid (Ciri::separate_far), and S
+/// shrinks to the nearest one still left in (faces full, or too near the seed segment).
 inline constexpr std::size_t kMaxObstaclePoints = 4096;
+static_assert(kMaxObstaclePoints <= kMaxObstacleQueryPoints);
 /// Faces of one H-polytope: CIRI half-spaces + CWVD half-spaces + bounding box of S.
 /// Overflow (CIRI output cut to it): see kMaxCiriCandidateFaces.
 inline constexpr std::size_t kMaxPolytopeFaces = 96;
@@ -56,7 +63,7 @@ inline constexpr std::size_t kMaxCiriCandidateFaces = 240;
 /// overflows). Its open-addressing table has twice as many slots.
 inline constexpr std::size_t kMaxSelectionVoxels = 32768;
 
-// --- maps and planning (issue: voxel grid, global map, A*) ---------------------------------------
+// --- maps and planning (voxel grid, global map, A*) -----------------------------------------------
 /// Local robot-centric rolling grid: 0.1 m voxels, 20 x 20 x 6 m.
 inline constexpr double kLocalMapResolution = 0.1;
 inline constexpr std::size_t kLocalMapCellsX = 200;
@@ -88,7 +95,7 @@ inline constexpr std::size_t kGlobalMapMaxBlocks = 63 * 63 * 8;
 /// The inflation count is 16-bit, so it cannot overflow with this many offsets.
 inline constexpr std::size_t kMaxInflationOffsets = 1800;
 
-// --- control (issue: MPC, SE(3), mixer) ---------------------------------------------------------
+// --- control (MPC, SE(3), mixer) -----------------------------------------------------------------
 /// MPC prediction horizon N_t (eq. 9).
 inline constexpr std::size_t kMpcHorizon = 40;
 /// Motors of the mixer (quad X by default; up to an octo).

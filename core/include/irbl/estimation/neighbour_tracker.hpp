@@ -43,7 +43,8 @@ struct TrackerConfig {
   std::uint32_t max_tentative_misses = 2;
   double max_coast_s = 1.0;       ///< s without an update before a track is dropped
   /// Same, while the track is outside the sensor's window; <= max_coast_s turns blind coasting
-  /// off (the default: measured on Tables 3-4 it fixed one contact and cost goals, see README).
+  /// off (the tracker's own default; pipeline::default_tracker() turns it on for flight, see
+  /// docs/design-choices.md, "Neighbour blind cone").
   double max_blind_coast_s = 1.0;
   /// No track is born closer than this to an existing track (a second patch of a marker that is
   /// already tracked); robots closer than this would be in collision.

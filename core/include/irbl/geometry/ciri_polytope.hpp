@@ -87,10 +87,28 @@ struct CiriResult {
   MvieStatus last_mvie = MvieStatus::kOk;
 };
 
+/// What Ciri::separate_far did with the points beyond the inflation's.
+struct FarSeparation {
+  std::uint32_t checked = 0;      ///< far points given
+  std::uint32_t separated = 0;    ///< far points the polytope did not exclude that got a new face
+  std::uint32_t faces_added = 0;  ///< faces appended to the polytope
+  std::uint32_t left = 0;         ///< far points whose sphere the output still does not exclude
+};
+
 class Ciri {  // owns its fixed workspace; construct once at init (~170 kB: heap-allocate it at init)
  public:
   [[nodiscard]] CiriStatus inflate(const Vec3& seed_a, const Vec3& seed_b, std::span<const Vec3> points,
                                    const Polytope& bounds, const CiriParams& params, CiriResult& out);
+
+  /// Bounded-point CIRI's second stage: `far` are obstacle points farther from seed_a than every
+  /// point given to inflate() (which produced `out`). Those whose sphere no face of out.polytope
+  /// excludes get step (a)'s separating half-space from out.ellipsoid, with the same seed rule, and
+  /// the half-spaces are appended to out.polytope (no second MVIE: the polytope only shrinks, the
+  /// seeds stay inside). Points too near the seed segment for that rule, or beyond the face
+  /// capacities, are left: FarSeparation::left counts them, and the caller must keep B away from
+  /// them (the cell shrinks S). Does nothing unless `out` is a kOk / kMvieNotConverged /
+  /// kFaceCapacity result of inflate() with the same seed_a and params.
+  FarSeparation separate_far(const Vec3& seed_a, std::span<const Vec3> far, const CiriParams& params, CiriResult& out);
 
  private:
   using FaceList = StaticVector<HalfSpace, cap::kMaxCiriCandidateFaces>;

@@ -1,5 +1,5 @@
 #pragma once
-// Bounded obstacle points for CIRI (issue 3, item 3): crop a cloud to the ball (center, radius)
+// Bounded obstacle points for CIRI: crop a cloud to the ball (center, radius)
 // (the caller passes r_s + delta), voxel down-sample, and keep at most cap::kMaxObstaclePoints.
 //
 // Voxel down-sampling keeps, per voxel, the input point NEAREST to the centre (not the voxel

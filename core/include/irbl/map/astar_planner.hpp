@@ -1,5 +1,5 @@
 #pragma once
-// AStarPlanner: 3D 26-connected A* on the global map (issue 4, item 3), fixed memory.
+// AStarPlanner: 3D 26-connected A* on the global map, fixed memory.
 //
 // Moves go to the 26 neighbours; a move costs its length (res, res*sqrt2, res*sqrt3) times
 // unknown_cost_factor when the target voxel is unknown (unknown space is traversable but costed),

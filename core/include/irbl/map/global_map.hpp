@@ -1,5 +1,5 @@
 #pragma once
-// GlobalMap: the bounded map of the mission area used by the planner (issue 4, item 2).
+// GlobalMap: the bounded map of the mission area used by the planner.
 //
 // Extent NX x NY x NZ voxels (default 0.2 m, 100 x 100 x 12 m) from a configured min corner, on the
 // world-anchored lattice. Storage is a dense directory of 8^3-voxel blocks pointing into a fixed

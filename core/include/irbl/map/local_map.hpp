@@ -1,5 +1,5 @@
 #pragma once
-// LocalMap: the robot-centric rolling voxel grid (issue 4, item 1).
+// LocalMap: the robot-centric rolling voxel grid.
 //
 // A fixed window of NX x NY x NZ voxels of the world-anchored lattice (voxel_key.hpp) around the
 // robot. Storage is ring-indexed: world key k lives in slot k mod N on each axis, so recentering
@@ -49,7 +49,7 @@ struct LocalMapConfig {
   /// later frame clears it), so a stale hit can stay occupied longer. Measured (bench_map): a
   /// 20,000-point forest frame (the MID-360 at 10 Hz) inserts in 4.5 ms instead of 13.6 ms, with
   /// 359k instead of 576k voxel updates; in the simulator's 4,000-point frames it takes 17-19 % off
-  /// a run's CPU (session 13). false (this struct's default): every beam is walked whole (OctoMap's
+  /// a run's CPU. false (this struct's default): every beam is walked whole (OctoMap's
   /// semantics); pipeline::default_local_map() turns it on.
   bool early_stop_free_beams = false;
   LogOddsParams log_odds{};

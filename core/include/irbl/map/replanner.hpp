@@ -1,5 +1,5 @@
 #pragma once
-// Replanner: when to run A* (issue 4, item 3). Replans at a fixed period, at once when the goal
+// Replanner: when to run A*. Replans at a fixed period, at once when the goal
 // moves, or when the current path becomes blocked on the map (checked every update from the
 // robot's projection on the path onward, by DDA). Keeps the last good path: a failed replan with
 // no partial progress keeps the previous path; a partial path (budget, no path, goal blocked)

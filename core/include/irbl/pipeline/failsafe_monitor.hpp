@@ -60,7 +60,7 @@ class FailsafeMonitor {
   /// arm() (then silence counts from the arm time).
   void on_sensor(Sensor s, std::int64_t stamp_ns);
   /// A sensor delivered data that must not be used (e.g. an odometry jump or NaN): hover, like
-  /// silence, at once (issue 10).
+  /// silence, at once.
   void on_sensor_fault(Sensor s, std::int64_t now_ns);
   /// Starts watching every sensor from now.
   void arm(std::int64_t now_ns);

@@ -59,9 +59,9 @@ inline map::ReplanConfig default_replan() {
 
 /// Neighbour tracker for flight: a confirmed track whose marker lies wholly outside the sensor's
 /// vertical window is held (velocity zeroed) for 2 s instead of being dropped after 1 s (blind
-/// coasting, TrackerConfig::max_blind_coast_s). Session 13: two robots passing over each other,
-/// each outside the other's window, touched in 2 of the 310 iRBL runs of the 10-repeat evaluation;
-/// with the hold, both runs had no contact (README, "Neighbour blind cone").
+/// coasting, TrackerConfig::max_blind_coast_s). Two robots passing over each other, each outside
+/// the other's window, touched in 2 of the 310 iRBL runs of the 10-repeat paper evaluation without
+/// the hold and in none with it (docs, "Neighbour blind cone").
 inline estimation::TrackerConfig default_tracker() {
   estimation::TrackerConfig t;
   t.max_blind_coast_s = 2.0;
@@ -73,7 +73,7 @@ inline estimation::TrackerConfig default_tracker() {
 /// trajectories), each beam walked back from its end only to the first voxel an earlier beam of the
 /// frame cleared (early_stop_free_beams: the simulator's CPU per simulated second -17 % in a 10-robot
 /// crossing with obstacles, -19 % in the forest; the 10-repeat evaluation 27.4 min instead of 37.2,
-/// as many robots at the goal; README, "Early-stopping free beams").
+/// as many robots at the goal; docs, "Early-stopping free beams").
 inline map::LocalMapConfig default_local_map() {
   map::LocalMapConfig m;
   m.free_range = 7.0;
@@ -85,8 +85,8 @@ inline map::LocalMapConfig default_local_map() {
 /// far ahead c_B sits and hence the cruise speed: measured on the N = 10 crossing (full FoV,
 /// delta 0.2 m), 2 m gave v-bar 0.75 m/s, 3.5 m 1.2 m/s and 5 m (= r_s) 1.55 m/s (paper: 1.67)
 /// with the same d_min margin. With 5 m the real-time quadrotor SITL in the forest once came
-/// within 0.11 m of a trunk (session 3, 6 runs; 2 m: >= 0.46 m). 3.5 m, on Tables 1-4 with the
-/// session-5 holds: the same goals or more, 30-50 % shorter flights (README, "Moving waypoint").
+/// within 0.11 m of a trunk (6 runs; 2 m: >= 0.46 m). 3.5 m, on Tables 1-4 with the hold rules:
+/// the same goals or more, 30-50 % shorter flights (docs, "Moving waypoint").
 inline map::WaypointConfig default_waypoint() {
   map::WaypointConfig w;
   w.lookahead = 3.5;
@@ -154,6 +154,9 @@ struct PipelineConfig {
   /// Fastest two robots close on each other (m/s): an unseen robot's range (tracker full) is taken
   /// this much nearer per second since the frame that saw it.
   double closing_speed_bound = 6.0;
+  /// The obstacle query's ball reaches this far past r_s + delta + margin (m), so that the robot may
+  /// move that much between the map frame and the cell step before S reaches past what was queried.
+  double obstacle_query_motion = 0.5;
   double landing_speed = 0.5;  ///< failsafe descent (m/s)
   double ground_z = 0.0;       ///< failsafe landing height of the body centre (m)
   double min_altitude = 0.8;   ///< geofence floor above ground_z (m): the cell never goes lower
@@ -173,7 +176,7 @@ struct PipelineConfig {
   /// at 52 deg but descend at only 7 deg: Table 1 robots fly at 2.4 m on average (2.07 with it). It
   /// stays off because over the whole 10-repeat evaluation it did not pay: iRBL robots at the goal
   /// 2,270 of 2,290 against 2,274, one Table 4 contact run (full, delta 1), Table 1 37 of 40 (36);
-  /// it takes the vertical room robots use to pass each other (README, "The cell's slab").
+  /// it takes the vertical room robots use to pass each other (docs, "The cell's slab").
   bool symmetric_cell_slab = false;
   double cell_slab_min_half_height = 1.0;  ///< m
 };
@@ -205,10 +208,12 @@ using NeighbourList = StaticVector<cell::NeighbourEstimate, cap::kMaxNeighbours>
 
 struct ObstacleSnapshot {
   std::int64_t stamp_ns = 0;
-  StaticVector<Vec3, cap::kMaxObstaclePoints> points;
-  /// Every occupied voxel whose centre is nearer the robot than this is in `points`; +inf when the
-  /// whole query ball fitted (cap::kMaxObstaclePoints overflow rule: the cell shrinks to it).
-  double coverage = std::numeric_limits<double>::infinity();
+  /// Occupied voxel centres around the robot; the first min(size, cap::kMaxObstaclePoints) are the
+  /// nearest (CIRI's input), the rest are checked against C (CellInput::obstacle_points_far).
+  StaticVector<Vec3, cap::kMaxObstacleQueryPoints> points;
+  /// Every occupied voxel whose centre is nearer the robot than this is in `points`: the query's
+  /// radius, or less when it held more than cap::kMaxObstacleQueryPoints (the cell shrinks to it).
+  double coverage = 0.0;
   Vec3 origin = Vec3::Zero();  ///< where `coverage` is measured from (the robot at the frame)
 };
 struct NeighbourSnapshot {
