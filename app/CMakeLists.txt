@@ -13,7 +13,16 @@ find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 
 # Build identity (--version; the head of every log and report).
 configure_file(common/build_info.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp @ONLY)
-add_library(irbl_app_common STATIC ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
+# The git revision is rewritten at every build (only when it changed), not only at configure.
+set(IRBL_GIT_REVISION_CPP ${CMAKE_CURRENT_BINARY_DIR}/git_revision.cpp)
+set(IRBL_GIT_REVISION_ARGS -DSRC_DIR=${PROJECT_SOURCE_DIR} -DOUT=${IRBL_GIT_REVISION_CPP}
+    -P ${PROJECT_SOURCE_DIR}/cmake/IrblGitRevision.cmake)
+execute_process(COMMAND ${CMAKE_COMMAND} ${IRBL_GIT_REVISION_ARGS})
+add_custom_target(irbl_git_revision COMMAND ${CMAKE_COMMAND} ${IRBL_GIT_REVISION_ARGS}
+                  BYPRODUCTS ${IRBL_GIT_REVISION_CPP} COMMENT "git revision" VERBATIM)
+add_library(irbl_app_common STATIC ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp ${IRBL_GIT_REVISION_CPP}
+            common/pipeline_parameters.cpp)
+add_dependencies(irbl_app_common irbl_git_revision)
 target_include_directories(irbl_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(irbl_app_common PUBLIC irbl_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 
@@ -53,14 +62,14 @@ endif()
 if(TARGET irbl_flight_config AND TARGET irbl_core_pipeline AND TARGET irbl_hal_sim)
   add_subdirectory(flight)
 endif()
-add_subdirectory(esc_sim)  # issue 9: irbl-esc-sim, irbl-can-loadtest, irbl-candump-tool
+add_subdirectory(esc_sim)  # irbl-esc-sim, irbl-can-loadtest, irbl-candump-tool
 
-# ---- issue 10: irbl-odom-send (external odometry UDP sender for tests) ----------------------------
+# ---- irbl-odom-send (external odometry UDP sender for tests) --------------------------------------
 add_executable(irbl-odom-send odom_send_main.cpp)
 target_link_libraries(irbl-odom-send PRIVATE irbl_app_common irbl_hal_odometry_udp)
 irbl_warnings(irbl-odom-send)
-add_subdirectory(livox)  # Livox MID-360 tools (issue #8)
-# Optional ROS 1 tools (issue #11): only when hal/ros found Debian's ROS packages.
+add_subdirectory(livox)  # Livox MID-360 tools
+# Optional ROS 1 tools: only when hal/ros found Debian's ROS packages.
 if(TARGET irbl_hal_ros AND TARGET irbl_core_pipeline)
   add_subdirectory(ros)
 endif()

@@ -16,5 +16,7 @@ struct BuildInfo {
 const BuildInfo& build_info();
 /// Multi-line, human-readable block (build identity + capacities).
 std::string build_info_text(const char* program);
+/// One line for the head of a generated report: "Commit <revision>, <YYYY-MM-DD> (UTC)."
+std::string provenance_line();
 
 }  // namespace irbl::app

@@ -254,7 +254,7 @@ std::string parse_table(const toml::table& root, FlightConfig& c) {
     r.only({"goal"});
     r.vec3("goal", c.goal);
   }
-  if (const toml::table* t = root["deploy"].as_table()) {  // issue 10: preflight + systemd unit
+  if (const toml::table* t = root["deploy"].as_table()) {  // preflight + systemd unit
     DeployConfig& d = c.deploy;
     Reader r(*t, "deploy.", err);
     r.only({"lidar_interface", "can_bitrate", "log_dir", "min_free_disk_mb", "discovery_timeout_s", "can_listen_s"});

@@ -43,7 +43,7 @@ struct EscConfig {
   int node_id = 100;                                     ///< our DroneCAN node ID
 };
 
-// ---- deployment (issue 10): what the preflight and the systemd unit check on the target -------
+// ---- deployment: what the preflight and the systemd unit check on the target ------------------
 struct DeployConfig {
   std::string lidar_interface = "eth0";  ///< Ethernet port of the LiDAR (must hold lidar.host_ip)
   int can_bitrate = 1000000;             ///< expected ESC bus bitrate (DroneCAN buses run 1 Mbit/s)

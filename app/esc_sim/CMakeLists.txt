@@ -1,4 +1,4 @@
-# CAN ESC HIL tools (issue 9): simulated ESC node, flight-side load test, candump log tool.
+# CAN ESC HIL tools: simulated ESC node, flight-side load test, candump log tool.
 add_executable(irbl-esc-sim esc_sim_main.cpp)
 target_link_libraries(irbl-esc-sim PRIVATE irbl_hal_linux_can irbl_hal_dronecan CLI11::CLI11)
 irbl_warnings(irbl-esc-sim)

@@ -6,7 +6,7 @@ target_link_libraries(irbl-flight PRIVATE irbl_flight_config irbl_app_common irb
 irbl_warnings(irbl-flight)
 install(TARGETS irbl-flight RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# ---- issue 10: preflight self-test (--preflight) and systemd notify/watchdog ----------------------
+# ---- preflight self-test (--preflight) and systemd notify/watchdog --------------------------------
 add_library(irbl_flight_deploy STATIC preflight/preflight.cpp preflight/preflight_rt.cpp preflight/preflight_lidar.cpp
                                       preflight/preflight_can.cpp preflight/preflight_system.cpp
                                       preflight/livox_discovery.cpp preflight/net_link.cpp sd_notify.cpp)
@@ -14,14 +14,14 @@ target_include_directories(irbl_flight_deploy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(irbl_flight_deploy PUBLIC irbl_flight_config Threads::Threads)
 irbl_warnings(irbl_flight_deploy)
 target_link_libraries(irbl-flight PRIVATE irbl_flight_deploy)
-# --hal replay (issue #8): MID-360 capture + ground-truth trajectory, open loop.
+# --hal replay: MID-360 capture + ground-truth trajectory, open loop.
 if(TARGET irbl_hal_replay_pcap)
   target_sources(irbl-flight PRIVATE pcap_replay_backend.cpp ${PROJECT_SOURCE_DIR}/app/livox/trajectory_csv.cpp)
   target_include_directories(irbl-flight PRIVATE ${PROJECT_SOURCE_DIR}/app/livox)
   target_link_libraries(irbl-flight PRIVATE irbl_hal_replay_pcap)
   target_compile_definitions(irbl-flight PRIVATE IRBL_FLIGHT_HAS_PCAP_REPLAY=1)
 endif()
-# --hal replay --rosbag (issue #11): only when hal/ros found Debian's ROS 1 packages.
+# --hal replay --rosbag: only when hal/ros found Debian's ROS 1 packages.
 if(TARGET irbl_hal_ros_io)
   target_sources(irbl-flight PRIVATE rosbag_backend.cpp)
   target_link_libraries(irbl-flight PRIVATE irbl_hal_ros_io)

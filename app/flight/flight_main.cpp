@@ -23,15 +23,15 @@
 #include "irbl/hal/linux/rt_executive.hpp"
 #include "irbl/pipeline/failsafe_monitor.hpp"
 #include "irbl/pipeline/robot_pipeline.hpp"
-#include "preflight/preflight.hpp"  // issue 10
+#include "preflight/preflight.hpp"
 #include "rt_alloc_counter.hpp"
-#include "sd_notify.hpp"  // issue 10
+#include "sd_notify.hpp"
 #include "sim_backend.hpp"
 #ifdef IRBL_FLIGHT_HAS_LINUX_DRIVERS
 #include "linux_backend.hpp"  // --hal linux: Livox + UDP odometry + DroneCAN over SocketCAN
 #endif
 #ifdef IRBL_FLIGHT_HAS_PCAP_REPLAY
-#include "pcap_replay_backend.hpp"  // --hal replay (issue #8)
+#include "pcap_replay_backend.hpp"  // --hal replay
 #endif
 #ifdef IRBL_HAVE_ROS
 #include "rosbag_backend.hpp"  // --hal replay --rosbag (ROS 1 builds only)
@@ -84,14 +84,14 @@ int main(int argc, char** argv) {
   cli.add_option("--stop-esc-at", stop_esc_at, "sim: the ESCs stop reporting after this many seconds (failsafe test)");
   cli.add_option("--odometry-fault-at", odometry_fault_at,
                  "sim: the odometry reports an integrity fault (NaN/jump) after this many seconds (failsafe test)");
-  // ---- issue 10: preflight self-test ----
+  // ---- preflight self-test ----
   bool preflight = false;
   std::string preflight_only, sys_root;
   cli.add_flag("--preflight", preflight,
                "check this machine against --config, print a PASS/WARN/FAIL table; exit 1 on FAIL");
   cli.add_option("--only", preflight_only, "preflight: comma-separated checks to run (default: all)");
   cli.add_option("--sys-root", sys_root, "preflight: read /sys from this prefix (tests with fake trees)");
-  std::string replay_lidar, replay_trajectory;  // --hal replay (issue #8)
+  std::string replay_lidar, replay_trajectory;  // --hal replay
   cli.add_option("--lidar", replay_lidar, "replay: MID-360 capture (pcap)");
   cli.add_option("--trajectory", replay_trajectory, "replay: ground-truth trajectory CSV (open-loop odometry)");
 #ifdef IRBL_HAVE_ROS
@@ -168,7 +168,7 @@ int main(int argc, char** argv) {
     backend = make_pcap_replay_backend(ro, clock, err);
 #endif
   } else {
-    // Backends of the driver and replay issues register here (one factory each).
+    // Every backend registers above (one factory each); a name not built in ends here.
     err = "--hal " + hal_name + " is not available in this build";
   }
   if (!backend) {
@@ -241,7 +241,7 @@ int main(int argc, char** argv) {
   std::this_thread::sleep_for(std::chrono::milliseconds(150));
   const hal::linux_backend::RtSetupReport setup = exec.start();
   if (!setup.warnings.empty()) std::fprintf(stderr, "irbl-flight: warning: %s", setup.warnings.c_str());
-  // issue 10: systemd Type=notify readiness + watchdog (no-op without $NOTIFY_SOCKET).
+  // systemd Type=notify readiness + watchdog (no-op without $NOTIFY_SOCKET).
   app::SdNotifier notifier(fc.failsafe.hover_before_land_ns + fc.failsafe.land_duration_ns);
   notifier.ready("flying: " + std::to_string(exec.group_count()) + " rate groups running");
   const auto t_start = std::chrono::steady_clock::now();
@@ -321,7 +321,7 @@ int main(int argc, char** argv) {
                     {"watchdog_us", notifier.watchdog_ns() / 1000},
                     {"watchdog_feeds", notifier.feeds()},
                     {"watchdog_extended", notifier.extended()}};
-  // Ordered: the build identity heads the report (issue 10), then the rest.
+  // Ordered: the build identity heads the report, then the rest.
   nlohmann::ordered_json ordered;
   ordered["build"] = rep["build"];
   for (auto it = rep.begin(); it != rep.end(); ++it) {

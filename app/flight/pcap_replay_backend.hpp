@@ -1,5 +1,5 @@
 #pragma once
-// --hal replay: open-loop flight on a MID-360 capture (issue #8). The capture (pcap) is replayed
+// --hal replay: open-loop flight on a MID-360 capture. The capture (pcap) is replayed
 // at 1x through hal/replay's LivoxPcapReplay, i.e. the same parser and frame assembler as the live
 // receiver, on a pump thread paced by the HAL clock; odometry comes from the capture's
 // ground-truth trajectory (CSV t,x,y,z,qw,qx,qy,qz) sampled at the same capture time. The

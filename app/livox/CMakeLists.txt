@@ -1,4 +1,4 @@
-# Livox MID-360 tools (issue #8): capture synthesiser, capture recorder, fake sensor.
+# Livox MID-360 tools: capture synthesiser, capture recorder, fake sensor.
 if(TARGET irbl_hal_replay_pcap AND TARGET irbl_hal_sim)
   add_library(irbl_livox_synth STATIC lidar_synth.cpp trajectory_csv.cpp)
   target_include_directories(irbl_livox_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

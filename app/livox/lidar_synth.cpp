@@ -93,7 +93,7 @@ bool synthesize(const SynthConfig& cfg, SynthResult* res, std::string* error) {
     lv::EncodeHeader h;
     h.timestamp_ns = static_cast<std::uint64_t>(pending_t0 + cfg.sensor_boot_ns);
     // time_interval = n * ray spacing, so t_i = ts + i * interval / n is every ray's own time
-    // (issue #8's per-point formula; see the report on A2's "last minus first" wording).
+    // (the parser's per-point formula, not A2's "last minus first" wording).
     h.time_interval = static_cast<std::uint16_t>(static_cast<std::int64_t>(pending.size()) * ray_ns / lv::kTimeIntervalUnitNs);
     h.udp_cnt = udp_point++;
     h.write_crc = cfg.crc;

@@ -1,4 +1,4 @@
-# ROS 1 tools (issue #11): irbl-sim --bag, irbl-ros-bridge, the RViz config. Added by app/ only
+# ROS 1 tools: irbl-sim --bag, irbl-ros-bridge, the RViz config. Added by app/ only
 # when hal/ros found Debian's ROS packages. ROS-facing sources are C++17 (ROS 1 message headers
 # do not compile as C++20); pipeline-facing sources are C++20; they meet through ROS-free headers.
 add_library(irbl_ros_fig6 STATIC fig6_markers.cpp fig6_bag_writer.cpp fig6_publisher.cpp)

@@ -1,8 +1,8 @@
 # irbl-sim: the multi-robot simulator and the paper's experiments (runner, tables, plots, demo).
 add_library(irbl_simulator STATIC multi_robot_sim.cpp quadrotor_vehicle.cpp paper_tables.cpp table_runner.cpp
-                              scale_table.cpp trace_recorder.cpp)
+                              scale_table.cpp trace_recorder.cpp ablation.cpp)
 target_include_directories(irbl_simulator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(irbl_simulator PUBLIC irbl_core irbl_hal_sim irbl_sim_metrics Threads::Threads
+target_link_libraries(irbl_simulator PUBLIC irbl_core irbl_hal_sim irbl_sim_metrics irbl_app_common Threads::Threads
                                      PRIVATE nlohmann_json::nlohmann_json)
 irbl_warnings(irbl_simulator)
 

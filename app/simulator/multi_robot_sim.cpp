@@ -1,5 +1,7 @@
 #include "multi_robot_sim.hpp"
 
+#include "pipeline_parameters.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -70,6 +72,11 @@ std::string MultiRobotSim::init(const hal::sim::World& world, const SimOptions& 
     pc.sensor_elevation_min_deg = window.v_min_deg;
     pc.sensor_elevation_max_deg = window.v_max_deg;
     pc.cell_within_sensor_window = opt.sensor_band && !opt.perfect_sensing;
+    // --set last, so it wins over the options above.
+    for (const std::string& o : opt.overrides) {
+      if (std::string e = app::set_pipeline_parameter(pc, o); !e.empty()) return "--set " + e;
+    }
+    pc.waypoint.r_s = pc.cell.r_s;  // wp never beyond S, whatever was set
     r.pipe = std::make_unique<pipeline::RobotPipeline>(pc, mount);
     band_ = r.pipe->config().cell.sensor_band;
     if (const char* e = r.pipe->configure_error()) return std::string("robot ") + std::to_string(i) + ": " + e;

@@ -63,6 +63,9 @@ struct SimOptions {
   /// Moving-waypoint look-ahead along the A* path (m; NaN: the core's default).
   double waypoint_lookahead = std::numeric_limits<double>::quiet_NaN();
   bool progress = false;        ///< progress lines on stderr
+  /// "KEY=VALUE" pipeline parameters (app/common/pipeline_parameters.hpp), applied to every robot
+  /// after the options above: `irbl-sim run --set`, the ablation harness.
+  std::vector<std::string> overrides;
 };
 
 struct RobotRecord {

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "build_info.hpp"
 #include "irbl/hal/sim/scale_layout.hpp"
 #include "metrics.hpp"
 
@@ -76,7 +77,7 @@ std::string run_command(const TableArgs& a, const ScaleArgs& sc, const Cell& c, 
   if (a.lidar_mount != "upright") o << " --lidar-mount " << a.lidar_mount;
   if (!a.sensor_band) o << " --no-sensor-band";
   // The FoV rows of one N, delta and seed fly the same world: a forest is tuned once.
-  o << " --world-cache '" << a.out << "/runs/worlds' --out '" << dir << "'";
+  o << run_command_tail(a) << " --out '" << dir << "'";
   return o.str();
 }
 
@@ -98,7 +99,7 @@ void write_scale_table(const TableArgs& a, const ScaleArgs& sc, const std::vecto
   }
   std::ostringstream md, csv;
   md << "# Scale sweep: " << sc.scenario << "\n\n"
-     << "iRBL, starts " << fmt(hal::sim::kScaleSpacing, 2) << " m apart for every N. " << sc.seeds.size()
+     << app::provenance_line() << settings_sentence(a.sets) << " iRBL, starts " << fmt(hal::sim::kScaleSpacing, 2) << " m apart for every N. " << sc.seeds.size()
      << " seed(s) per row. l, t, v_mean, d_min, d_obs_min: means over the runs of the per-run values (l, t, v_mean: "
         "over the robots at the goal, radius 0.5 m); SR = [no acceleration-limit violation | reached goal | "
         "d^o_min >= delta and no robot contact] over robot-runs; contacts: onsets of robot-robot + robot-obstacle "
@@ -133,6 +134,14 @@ void write_scale_table(const TableArgs& a, const ScaleArgs& sc, const std::vecto
   const std::string base = a.out + "/scale";
   std::ofstream(base + ".md") << md.str();
   std::ofstream(base + ".csv") << csv.str();
+  if (!a.results.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(a.results, ec);
+    const std::string pub = a.results + "/scale_" + sc.scenario;
+    std::ofstream(pub + ".md") << md.str();
+    std::ofstream(pub + ".csv") << csv.str();
+    std::printf("written: %s.md, %s.csv\n", pub.c_str(), pub.c_str());
+  }
   std::printf("%s\nwritten: %s.md, %s.csv%s\n", md.str().c_str(), base.c_str(), base.c_str(),
               some_failed ? " (some runs failed: see their .log)" : "");
 }

@@ -4,6 +4,8 @@
 //   irbl-sim table --paper {K|K..L|K,L} --repeats R --jobs J --out DIR [--list]
 //   irbl-sim table --scale [--scenario S] [--robots LIST] [--fovs F,..] [--deltas D,..]
 //                  [--seeds LIST | --repeats R] --jobs J --out DIR [--list | --collect]
+//   irbl-sim ablate --paper {K|K..L|K,L} --set KEY=VALUE... [--base-set KEY=VALUE...] --repeats R
+//   irbl-sim params
 //   irbl-sim plot  --out DIR
 //   irbl-sim demo  [--out DIR]
 #include <CLI/CLI.hpp>
@@ -26,6 +28,8 @@
 #include "scale_table.hpp"
 #include "table_runner.hpp"
 #include "trace_recorder.hpp"
+#include "ablation.hpp"
+#include "pipeline_parameters.hpp"
 #ifdef IRBL_HAVE_ROS
 #include "sim_bag_recorder.hpp"  // app/ros: linked in only when ROS 1 is found
 #endif
@@ -77,7 +81,15 @@ struct RunArgs {
   double lookahead = std::nan("");
   std::string bag;    ///< rosbag output (ROS builds only)
   std::string trace;  ///< per-window decision trace (CSV)
+  std::vector<std::string> sets;  ///< --set KEY=VALUE (pipeline_parameters.hpp)
 };
+
+/// CLI validator of one KEY=VALUE (the key known, the value parsed and in range).
+std::string check_assignment(const std::string& kv) {
+  if (kv.find('\'') != std::string::npos) return "'" + kv + "': no quotes";
+  pipeline::PipelineConfig pc;
+  return app::set_pipeline_parameter(pc, kv);
+}
 
 void add_run_options(CLI::App* c, RunArgs& a) {
   c->add_option("--scenario", a.scenario,
@@ -124,6 +136,9 @@ void add_run_options(CLI::App* c, RunArgs& a) {
                 "also write a CSV row per robot per 100 ms window: waypoint, A* path, c_B, proj_W(c_B), p^D, "
                 "beta, p_bar, cell flags")
       ->excludes(bag);
+  c->add_option("--set", a.sets, "KEY=VALUE: set a pipeline parameter (irbl-sim params lists them); repeatable, the last wins")
+      ->check(check_assignment)
+      ->take_all();
 }
 
 /// The cache file of the world a run would generate, "" without --world-cache. The key is every
@@ -178,6 +193,7 @@ int do_run(const RunArgs& a) {
   opt.mpc_velocity_weight = a.mpc_qv;
   opt.waypoint_lookahead = a.lookahead;
   opt.vehicle = a.vehicle == "reference" ? simulator::VehicleKind::kReference : simulator::VehicleKind::kQuadrotor;
+  opt.overrides = a.sets;
 
   std::error_code ec;
   fs::create_directories(a.out, ec);
@@ -372,11 +388,45 @@ int main(int argc, char** argv) {
       "--max-time", table_args.max_time,
       "simulated time limit per run (s); --scale default: max(150, 60 + longest start-goal distance / 1 m/s)");
   table->add_flag("--list", table_args.list, "print the run commands (for GNU parallel / Slurm) and exit");
+  table->add_option("--results", table_args.results,
+                    "also write the tables (.md, .csv) into this directory, e.g. docs/results");
   table->add_flag("--perfect-sensing", table_args.perfect_sensing, "ground-truth sensing in every run");
   table->add_option("--lidar-mount", table_args.lidar_mount, "upright | inverted, for every run")
       ->check(CLI::IsMember({"upright", "inverted"}));
   table->add_flag("!--no-sensor-band", table_args.sensor_band,
                   "let W reach elevations the LiDAR does not see, in every run (ablation)");
+
+  table->add_option("--set", table_args.sets, "KEY=VALUE: a pipeline parameter for every run (repeatable)")
+      ->check(check_assignment)
+      ->take_all();
+
+  simulator::AblationArgs ablate_args;
+  ablate_args.table.out = "build/ablation";
+  CLI::App* ablate = cli.add_subcommand(
+      "ablate", "judge one change on many seeds: the paper rows flown with and without it, paired differences");
+  std::string ablate_list;
+  ablate->add_option("--paper", ablate_list, "table number 1..4, or several: 1..4 or 1,3")
+      ->required()
+      ->check([](const std::string& s) {
+        std::vector<int> v;
+        std::string err;
+        return simulator::parse_table_list(s, &v, &err) ? std::string() : err;
+      });
+  ablate->add_option("--set", ablate_args.change, "KEY=VALUE of the change (repeatable)")
+      ->required()
+      ->check(check_assignment)
+      ->take_all();
+  ablate->add_option("--base-set", ablate_args.base, "KEY=VALUE for both arms (default: the defaults)")
+      ->check(check_assignment)
+      ->take_all();
+  ablate->add_option("--repeats", ablate_args.table.repeats, "seeds per row (1..R)")->check(CLI::Range(1, 1000000));
+  ablate->add_option("--jobs", ablate_args.table.jobs, "runs in parallel (independent processes)");
+  ablate->add_option("--out", ablate_args.table.out, "output directory (DIR/ablation.md, .csv; runs in DIR/base, DIR/variant)");
+  ablate->add_option("--max-time", ablate_args.table.max_time, "simulated time limit per run (s)");
+  ablate->add_flag("--all-methods", ablate_args.all_methods, "the RBL-2D rows too (default: iRBL rows only)");
+  ablate->add_flag("--list", ablate_args.table.list, "print the run commands and exit");
+
+  CLI::App* params = cli.add_subcommand("params", "list the pipeline parameters --set takes, with defaults and ranges");
 
   std::string plot_dir = "build/sim/run";
   CLI::App* plot = cli.add_subcommand("plot", "render top.png of a run directory (matplotlib)");
@@ -421,6 +471,20 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "irbl-sim table: --paper %s\n", err.c_str());
       return 2;
     }
+  }
+  if (*ablate) {
+    std::string err;
+    (void)simulator::parse_table_list(ablate_list, &ablate_args.table.papers, &err);  // checked above
+    ablate_args.table.self = argv[0];
+    return simulator::run_ablation(ablate_args);
+  }
+  if (*params) {
+    const pipeline::PipelineConfig defaults;
+    for (const app::ParameterInfo& p : app::pipeline_parameters()) {
+      std::printf("%-36s %-10s [%g, %g]  %s\n", p.name, app::get_pipeline_parameter(defaults, p.name).c_str(), p.min,
+                  p.max, p.doc);
+    }
+    return 0;
   }
   if (*run) return do_run(run_args);
   if (*table) return simulator::run_table(table_args);

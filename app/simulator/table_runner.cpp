@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "build_info.hpp"
 #include "paper_tables.hpp"
 
 namespace fs = std::filesystem;
@@ -65,22 +66,6 @@ struct Agg {
   int tau_n = 0;
 };
 
-std::string run_command(const TableArgs& a, const PaperTable& table, const PaperRow& row, int k,
-                        const std::string& dir) {
-  std::ostringstream c;
-  c << "'" << a.self << "' run --scenario " << table.scenario << " --robots " << table.robots << " --fov " << row.fov
-    << " --delta " << row.delta << " --method " << row.method << " --seed " << (k + 1);
-  if (std::isfinite(row.tau)) c << " --tau " << row.tau;
-  c << " --max-time " << a.max_time << " --threads 1 --quiet --no-plot --deterministic";
-  if (a.perfect_sensing) c << " --perfect-sensing";
-  if (a.lidar_mount != "upright") c << " --lidar-mount " << a.lidar_mount;
-  if (!a.sensor_band) c << " --no-sensor-band";
-  // The rows of one delta and seed (every FoV, both methods) fly the same world: tune it once.
-  c << " --world-cache '" << a.out << "/runs/worlds'";
-  c << " --out '" << dir << "'";
-  return c.str();
-}
-
 /// Reads the runs of one table and writes DIR/tableK.md and .csv; the markdown also goes to stdout.
 void write_table(const TableArgs& a, const PaperTable& table, const std::vector<Job>& jobs, bool some_failed) {
   std::vector<Agg> agg(table.rows.size());
@@ -116,7 +101,7 @@ void write_table(const TableArgs& a, const PaperTable& table, const std::vector<
   std::ostringstream md, csv;
   const char* dname = table.number == 1 ? "d^o_min" : "d_min";
   md << "# Table " << table.number << ": " << table.title << "\n\n"
-     << "Each cell: ours / paper. " << a.repeats << " run(s) per row (seeds 1.." << a.repeats
+     << app::provenance_line() << settings_sentence(a.sets) << " Each cell: ours / paper. " << a.repeats << " run(s) per row (seeds 1.." << a.repeats
      << "); l, t, v_mean are means over the runs where every robot reached its goal (radius 0.5 m); SR = "
         "[no acceleration-limit violation | reached goal | d^o_min >= delta and no robot contact] over robot-runs; "
         "overflows: steps with a capacity overflow, summed over robots and runs.\n\n";
@@ -145,11 +130,48 @@ void write_table(const TableArgs& a, const PaperTable& table, const std::vector<
   const std::string base = a.out + "/table" + std::to_string(table.number);
   std::ofstream(base + ".md") << md.str();
   std::ofstream(base + ".csv") << csv.str();
+  if (!a.results.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(a.results, ec);
+    const std::string pub = a.results + "/table" + std::to_string(table.number);
+    std::ofstream(pub + ".md") << md.str();
+    std::ofstream(pub + ".csv") << csv.str();
+    std::printf("written: %s.md, %s.csv\n", pub.c_str(), pub.c_str());
+  }
   std::printf("%s\nwritten: %s.md, %s.csv%s\n", md.str().c_str(), base.c_str(), base.c_str(),
               some_failed ? " (some runs failed: see their .log)" : "");
 }
 
 }  // namespace
+
+std::string paper_run_command(const TableArgs& a, const PaperTable& table, const PaperRow& row, int k,
+                              const std::string& dir) {
+  std::ostringstream c;
+  c << "'" << a.self << "' run --scenario " << table.scenario << " --robots " << table.robots << " --fov " << row.fov
+    << " --delta " << row.delta << " --method " << row.method << " --seed " << (k + 1);
+  if (std::isfinite(row.tau)) c << " --tau " << row.tau;
+  c << " --max-time " << a.max_time << " --threads 1 --quiet --no-plot --deterministic";
+  if (a.perfect_sensing) c << " --perfect-sensing";
+  if (a.lidar_mount != "upright") c << " --lidar-mount " << a.lidar_mount;
+  if (!a.sensor_band) c << " --no-sensor-band";
+  // The rows of one delta and seed (every FoV, both methods) fly the same world: tune it once.
+  c << run_command_tail(a) << " --out '" << dir << "'";
+  return c.str();
+}
+
+std::string run_command_tail(const TableArgs& a) {
+  std::ostringstream c;
+  for (const std::string& kv : a.sets) c << " --set '" << kv << "'";
+  c << " --world-cache '" << (a.world_cache.empty() ? a.out + "/runs/worlds" : a.world_cache) << "'";
+  return c.str();
+}
+
+std::string settings_sentence(const std::vector<std::string>& sets) {
+  if (sets.empty()) return "";
+  std::string s = " Settings:";
+  for (std::size_t i = 0; i < sets.size(); ++i) s += (i == 0 ? " " : ", ") + sets[i];
+  return s + ".";
+}
 
 bool parse_int_list(const std::string& text, int lo, int hi, std::vector<int>* out, std::string* err) {
   const auto fail = [&](const std::string& why) {
@@ -193,12 +215,12 @@ bool parse_table_list(const std::string& text, std::vector<int>* out, std::strin
 }
 
 double estimated_run_cost(const PaperTable& table, const PaperRow& row, double max_time) {
-  // CPU per robot and simulated second, relative to the crossing with obstacles (session 10
+  // CPU per robot and simulated second, relative to the crossing with obstacles (measured
   // profiles: a forest robot costs 1.7x, its LiDAR walks more canopy and A* expands ~40x more).
   double per_robot = 1.0;
   if (table.scenario == "forest") per_robot = 1.7;
   if (table.scenario == "crossing") per_robot = 0.8;
-  // Simulated time: session 10's row means grew with delta (crossing 33-44 s, forest 43-142 s), and
+  // Simulated time: the row means grew with delta (crossing 33-44 s, forest 43-142 s), and
   // the RBL-2D baseline among obstacles mostly deadlocks until the time limit.
   double sim = 35.0 + 45.0 * row.delta;
   if (table.scenario != "crossing") sim += 25.0;
@@ -255,7 +277,7 @@ int run_table(const TableArgs& a) {
         j.table = table;
         j.row = r;
         j.dir = a.out + "/runs/t" + std::to_string(table->number) + "_r" + std::to_string(r) + "_k" + std::to_string(k);
-        j.cmd = run_command(a, *table, table->rows[r], k, j.dir);
+        j.cmd = paper_run_command(a, *table, table->rows[r], k, j.dir);
         jobs.push_back(j);
         costs.push_back(estimated_run_cost(*table, table->rows[r], a.max_time));
       }

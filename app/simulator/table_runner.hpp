@@ -23,7 +23,21 @@ struct TableArgs {
   std::string lidar_mount = "upright";  ///< passed to every run (--lidar-mount)
   bool sensor_band = true;              ///< false: every run gets --no-sensor-band (ablation)
   std::string self;  ///< path of this executable (argv[0])
+  /// "KEY=VALUE" pipeline parameters passed to every run (--set).
+  std::vector<std::string> sets;
+  /// Where runs share their generated worlds ("": OUT/runs/worlds).
+  std::string world_cache;
+  /// Also write the tables (.md, .csv) here, e.g. docs/results ("": only into OUT).
+  std::string results;
 };
+
+/// The `irbl-sim run` command of repeat k (seed k + 1) of `row` in `table`, writing to `dir`.
+std::string paper_run_command(const TableArgs& a, const PaperTable& table, const PaperRow& row, int k,
+                              const std::string& dir);
+/// The `--set KEY=VALUE ...` and `--world-cache` tail of a run command for these args.
+std::string run_command_tail(const TableArgs& a);
+/// " Settings: K=V, K=V." for a report's header, or "" when the runs use the defaults.
+std::string settings_sentence(const std::vector<std::string>& sets);
 
 /// Parses "K", "K..L" or "K,L,..." of integers in [lo, hi], each at most once, in the given order
 /// (no leading zeros). On failure returns false and says why in *err (out untouched).
@@ -33,7 +47,7 @@ bool parse_table_list(const std::string& text, std::vector<int>* out, std::strin
 
 /// Relative CPU cost of one run of `row` in `table`, for ordering the pool: robots x a per-robot
 /// weight of the scenario x the simulated time the row tends to need (larger delta and the RBL-2D
-/// baseline's deadlocks run longer, up to max_time). Only the order matters (session 10's runs).
+/// baseline's deadlocks run longer, up to max_time). Only the order matters.
 double estimated_run_cost(const PaperTable& table, const PaperRow& row, double max_time);
 
 /// The order a pool of workers should start jobs in: costs descending, equal costs in input order

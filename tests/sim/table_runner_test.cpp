@@ -89,7 +89,7 @@ TEST(TableRunner, LongestFirstIsASortedStablePermutationWithinGrahamsBound) {
 }
 
 TEST(TableRunner, CostModelRanksTheTablesAsTheirRunsMeasured) {
-  // Session 10, 10 repeats, 2 jobs: the mean CPU of one run per table was Table 1 3.5 s, Table 2
+  // Measured with 10 repeats and 2 jobs, the mean CPU of one run per table is Table 1 3.5 s, Table 2
   // 8.4 s, Table 4 17 s, Table 3 21 s (wall x 2 / runs). The model's per-table means keep that order.
   std::vector<double> mean(5, 0.0);
   for (int k = 1; k <= 4; ++k) {

@@ -1,5 +1,5 @@
 #pragma once
-// Preflight self-test of the flight computer (issue 10): `irbl-flight --preflight --config FILE`
+// Preflight self-test of the flight computer: `irbl-flight --preflight --config FILE`
 // prints one PASS/WARN/FAIL row per check and exits non-zero when any row FAILs. Every check
 // reads the machine through an Environment, so tests point it at fake sysfs trees and network
 // namespaces instead of real hardware.
