@@ -57,5 +57,5 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/irblConfigVersion.cmake COM
 install(FILES ${CMAKE_BINARY_DIR}/irblConfig.cmake ${CMAKE_BINARY_DIR}/irblConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/irbl)
 
-# ---- Debian packages (issue 10: make package) -----------------------------------------------------
+# ---- Debian packages (make package) ---------------------------------------------------------------
 include(cmake/IrblPackaging.cmake)

@@ -8,12 +8,12 @@ export CCACHE_MAXSIZE ?= 5G
 export CCACHE_NOHASHDIR := 1
 CTEST_JOBS ?= 2
 
-.PHONY: all deps demo demo-ros test bench format lint clean dev release clang aarch64 armhf test-dev test-release test-cross check-cross-elves
+.PHONY: all deps demo demo-ros test bench bench-report format lint clean dev release clang aarch64 armhf test-dev test-release test-cross check-cross-elves
 
 all: release
 
 # ROS=1 (default): also install Debian's ROS 1 packages for the optional bridge/rosbag replay
-# (issue #11; about 3 min on a fresh machine). `make ROS=0 ...` skips them (ROS targets then skip).
+# (about 3 min on a fresh machine). `make ROS=0 ...` skips them (ROS targets then skip).
 ROS ?= 1
 deps:
 	@toolchain/install-deps.sh $(if $(filter 1,$(ROS)),--ros)
@@ -31,9 +31,12 @@ demo: deps
 	cmake --build --preset release -j $(JOBS) --target irbl-sim
 	@scripts/demo.sh
 
-# RViz screenshot of a replayed run (ROS 1, issue #11): build/demo-ros/rviz.png
-demo-ros: release
-	@scripts/demo-ros.sh build/release
+# RViz screenshot of a replayed run (ROS 1): build/demo-ros/rviz.png. The release preset ships
+# without ROS, so this is the release configuration with the bridge, in its own folder.
+demo-ros: deps
+	cmake --preset release -B build/release-ros -DIRBL_WITH_ROS=ON >/dev/null
+	cmake --build build/release-ros -j $(JOBS) --target irbl-sim irbl-ros-bridge
+	@scripts/demo-ros.sh build/release-ros
 
 # ---- tests --------------------------------------------------------------------------------------
 test-dev: dev
@@ -52,14 +55,14 @@ check-cross-elves:
 	@scripts/check-elves.sh build/armhf/bin "ARM, EABI5"
 
 
-# SocketCAN tests on a real kernel in the qemu VM rig (hil/vm/); release binaries (issue 9).
+# SocketCAN tests on a real kernel in the qemu VM rig (hil/vm/); release binaries.
 .PHONY: test-vm
 test-vm: release
 	@scripts/test-vm.sh build/release
 test: test-dev test-release clang test-cross fuzz-smoke test-vm test-deploy
 	@echo "make test: dev (ASan+UBSan) + release + clang + aarch64/armhf (qemu) + fuzz smoke + VM + packages all passed"
 
-# ---- issue 10: Debian packages, their checks, the arm64 SITL run in an emulated board -------------
+# ---- Debian packages, their checks, the arm64 SITL run in an emulated board -----------------------
 .PHONY: package test-package test-vm-sitl test-deploy
 package: deps
 	@scripts/package.sh release aarch64 armhf
@@ -72,7 +75,7 @@ test-vm-sitl: package
 
 test-deploy: test-package test-vm-sitl
 
-# ---- Livox MID-360 parser fuzzing (issue #8): libFuzzer, clang, build/fuzz ----------------------
+# ---- Livox MID-360 parser fuzzing: libFuzzer, clang, build/fuzz ---------------------------------
 FUZZ_RUNS ?= 20000
 FUZZ_SECONDS ?= 600
 .PHONY: fuzz fuzz-smoke fuzz-build
@@ -91,11 +94,18 @@ fuzz: fuzz-build
 bench: release
 	@scripts/bench.sh build/release
 
+# docs/performance.md from the benchmark JSON and three timed simulator runs (N = 10 crossing full
+# and half FoV, N = 50 swarm), with the machine, the commit and the date in its header.
+bench-report: bench
+	@scripts/sim-timing.sh build/release build/release/sim-timing
+	@scripts/bench-report.py build/release/bench build/release/sim-timing docs/performance.md
+
 # ---- style --------------------------------------------------------------------------------------
 format:
 	@git ls-files '*.hpp' '*.cpp' | xargs clang-format -i
 
 lint: dev
+	@scripts/check-history-words.sh
 	@git ls-files 'core/*.cpp' 'hal/*.cpp' 'app/*.cpp' | xargs clang-tidy -p build/dev --quiet
 
 clean:

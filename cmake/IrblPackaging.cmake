@@ -1,4 +1,4 @@
-# Debian packages of the flight module (issue 10): `make package` -> build/<preset>/irbl-flight_*.deb
+# Debian packages of the flight module: `make package` -> build/<preset>/irbl-flight_*.deb
 # for amd64 (release), arm64 (aarch64) and armhf (armhf). One component, "flight": the flight
 # binaries, the default config (a conffile), the systemd unit and the docs. The development files
 # (libirbl_core.a, headers, CMake config) stay out of it: the target runs the flight stack only.

@@ -7,13 +7,13 @@ target_include_directories(irbl_hal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_include_directories(irbl_hal INTERFACE ${PROJECT_SOURCE_DIR}/core/include)
 target_link_libraries(irbl_hal INTERFACE Eigen3::Eigen)
 
-add_subdirectory(dronecan)  # issue 9: DroneCAN codec (pure), used by linux/replay
-add_subdirectory(odometry_udp)  # issue 10: external odometry codec (pure)
-add_subdirectory(livox)  # Livox MID-360 protocol, pure (issue #8)
+add_subdirectory(dronecan)  # DroneCAN codec (pure), used by linux/replay
+add_subdirectory(odometry_udp)  # external odometry codec (pure)
+add_subdirectory(livox)  # Livox MID-360 protocol, pure
 add_subdirectory(linux)
 add_subdirectory(sim)
 add_subdirectory(replay)
-# Optional ROS 1 backend (issue #11); configures to nothing when Debian's ROS packages are absent.
+# Optional ROS 1 backend; configures to nothing when Debian's ROS packages are absent.
 if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(ros)
 endif()

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Checks the .debs of `make package` (issue 10). For each package in DIR (default build/packages):
+# Checks the .debs of `make package`. For each package in DIR (default build/packages):
 #  - control fields (dpkg-deb --info): name, architecture = file name, Depends;
 #  - contents (dpkg-deb --contents): binaries, conffile /etc/irbl/flight.toml, systemd unit, docs;
 #  - every ELF in the unpacked tree is for the package's architecture (file(1) as the oracle);

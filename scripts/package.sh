@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# make package: one .deb per target (issue 10). For each preset (default: release aarch64 armhf):
+# make package: one .deb per target. For each preset (default: release aarch64 armhf):
 # configure, build only the packaged binaries, run CPack; the .debs are collected in build/packages/.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The same artifact on an ARM board (issue 10): unpacks the arm64 .deb of `make package`, boots
+# The same artifact on an ARM board: unpacks the arm64 .deb of `make package`, boots
 # Debian's arm64 kernel in qemu-system-aarch64 -M virt (hil/vm/vm-run.sh, TCG), runs the packaged
 # `irbl-flight --hal sim` for 10 s there and checks its timing report: the run completed, every
 # task ran, zero allocations after init, the build block says aarch64. Timings under emulation are

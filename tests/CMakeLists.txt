@@ -59,14 +59,14 @@ foreach(module geometry cell map control estimation pipeline hal app sim sim_e2e
     add_subdirectory(${module})
   endif()
 endforeach()
-add_subdirectory(livox)  # Livox MID-360 HAL tests (issue #8)
+add_subdirectory(livox)  # Livox MID-360 HAL tests
 
-# --- CAN ESC bus (issue 9): DroneCAN codec, SocketCAN bus, candump logs ---
+# --- CAN ESC bus: DroneCAN codec, SocketCAN bus, candump logs ---
 add_subdirectory(can)
 # --- end CAN ESC bus
-add_subdirectory(deploy)  # issue 10: preflight, systemd notify, packages
-add_subdirectory(odometry_udp)  # issue 10: external odometry input
-# ROS 1 bridge / rosbag tests (issue #11, LABEL ros): only when hal/ros found Debian's ROS packages.
+add_subdirectory(deploy)  # preflight, systemd notify, packages
+add_subdirectory(odometry_udp)  # external odometry input
+# ROS 1 bridge / rosbag tests (LABEL ros): only when hal/ros found Debian's ROS packages.
 if(TARGET irbl_hal_ros)
   add_subdirectory(ros)
 endif()
@@ -86,4 +86,10 @@ if(NOT CMAKE_CROSSCOMPILING AND NOT IRBL_SANITIZE)
             -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run_consumer.cmake)
   set_tests_properties(install_consumer PROPERTIES LABELS "install" TIMEOUT 300)
+endif()
+
+# Files hold no work history (git does): the same check as `make lint`, run with the dev suite.
+if(NOT CMAKE_CROSSCOMPILING AND IRBL_SANITIZE)
+  add_test(NAME history_words COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-history-words.sh)
+  set_tests_properties(history_words PROPERTIES LABELS "lint" TIMEOUT 60)
 endif()

@@ -15,18 +15,18 @@ packages=(
   liboctomap-dev
   # app side: command line, config, reports, captures, plots
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libpcap-dev python3 python3-matplotlib libsystemd-dev
-  # Debian package checks (issue 10: scripts/check-packages.sh)
+  # Debian package checks (scripts/check-packages.sh)
   lintian
-  # Livox MID-360 live test (issue #8): replay captures into a veth inside a network namespace
+  # Livox MID-360 live test: replay captures into a veth inside a network namespace
   tcpreplay iproute2
   # cross builds for the ARM boards and running their tests in user-mode emulation
   g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user-static
-  # --- CAN ESC / VM rig (issue 9): qemu system emulators, busybox initramfs, modprobe/depmod, can-utils
+  # --- CAN ESC / VM rig: qemu system emulators, busybox initramfs, modprobe/depmod, can-utils
   qemu-system-x86 qemu-system-arm busybox-static cpio kmod can-utils python3-can
   # --- end CAN ESC / VM rig
 )
 if [[ "${1:-}" == "--ros" ]]; then
-  # ---- ROS 1 bridge and rosbag replay (issue #11): libraries, roscore/rosbag, RViz + Xvfb screenshot
+  # ---- ROS 1 bridge and rosbag replay: libraries, roscore/rosbag, RViz + Xvfb screenshot
   packages+=(ros-base-dev librosbag-dev libsensor-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
              libtf2-msgs-dev rviz xvfb imagemagick)
 fi

@@ -2,15 +2,15 @@ add_library(irbl_hal_linux STATIC monotonic_clock.cpp rt_executive.cpp file_log_
 target_include_directories(irbl_hal_linux PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(irbl_hal_linux PUBLIC irbl_hal Threads::Threads)
 irbl_warnings(irbl_hal_linux)
-add_subdirectory(can)  # issue 9: DroneCAN ESC bus + SocketCAN transport
+add_subdirectory(can)  # DroneCAN ESC bus + SocketCAN transport
 
-# ---- issue 10: external odometry over UDP (codec in hal/odometry_udp) -----------------------------
+# ---- external odometry over UDP (codec in hal/odometry_udp) ---------------------------------------
 add_library(irbl_hal_linux_odometry STATIC udp_odometry_source.cpp)
 target_include_directories(irbl_hal_linux_odometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(irbl_hal_linux_odometry PUBLIC irbl_hal irbl_hal_odometry_udp)
 irbl_warnings(irbl_hal_linux_odometry)
 
-# ---- Livox MID-360 live receiver + control client (issue #8) ------------------------------------
+# ---- Livox MID-360 live receiver + control client -----------------------------------------------
 if(TARGET irbl_hal_livox)
   add_library(irbl_hal_linux_livox STATIC livox_receiver.cpp livox_control_client.cpp)
   target_include_directories(irbl_hal_linux_livox PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,4 +1,4 @@
-# Optional ROS 1 backend (issue #11): rosbag replay/record adapters and live topic sources for the
+# Optional ROS 1 backend: rosbag replay/record adapters and live topic sources for the
 # HAL types. Built only when Debian's ROS 1 packages are installed (`toolchain/install-deps.sh --ros`);
 # the core and irbl-flight never depend on it. IRBL_WITH_ROS=OFF skips it even when ROS is present.
 option(IRBL_WITH_ROS "Build the ROS 1 bridge and rosbag replay when Debian's ROS packages are found" ON)

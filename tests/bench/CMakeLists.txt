@@ -13,4 +13,4 @@ foreach(module geometry cell map control pipeline sim)
     add_subdirectory(${module})
   endif()
 endforeach()
-add_subdirectory(livox)  # Livox MID-360 parser bench (issue #8)
+add_subdirectory(livox)  # Livox MID-360 parser bench

@@ -1,4 +1,4 @@
-# CAN ESC bus tests (issue 9). Codec tests are LABEL core (also run cross-built under qemu-user).
+# CAN ESC bus tests. Codec tests are LABEL core (also run cross-built under qemu-user).
 irbl_add_test(test_dronecan_vectors SOURCES dronecan_vectors_test.cpp LIBS irbl_hal_dronecan LABEL core)
 irbl_add_test(test_dronecan_float16 SOURCES float16_test.cpp LIBS irbl_hal_dronecan LABEL core)
 irbl_add_test(test_dronecan_reassembler SOURCES reassembler_test.cpp LIBS irbl_hal_dronecan LABEL core)

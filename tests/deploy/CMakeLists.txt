@@ -1,4 +1,4 @@
-# Deployment (issue 10): preflight checks with fake sysfs trees and network namespaces, systemd
+# Deployment: preflight checks with fake sysfs trees and network namespaces, systemd
 # notify with a fake socket, and the flight binary's notify/watchdog path end to end.
 if(TARGET irbl_flight_deploy)
   irbl_add_test(test_deploy_preflight SOURCES preflight_test.cpp LIBS irbl_flight_deploy LABEL unit)

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""--hal linux refuses to start, with a clear reason, when a device is missing (issue 7/10: a
+"""--hal linux refuses to start, with a clear reason, when a device is missing (a
 sensor that does not answer is a typed refusal at init, never a half-started vehicle).
 
 Oracle: the reason printed names the device that is missing, checked step by step on loopback:

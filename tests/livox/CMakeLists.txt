@@ -1,4 +1,4 @@
-# Livox MID-360 protocol tests (issue #8). The pure ones are LABEL core: cross-built, run under qemu.
+# Livox MID-360 protocol tests. The pure ones are LABEL core: cross-built, run under qemu.
 irbl_add_test(test_livox_crc SOURCES crc_test.cpp LIBS irbl_hal_livox LABEL core)
 irbl_add_test(test_livox_parser SOURCES parser_test.cpp LIBS irbl_hal_livox LABEL core)
 irbl_add_test(test_livox_assembler SOURCES frame_assembler_test.cpp LIBS irbl_hal_livox LABEL core)

@@ -1,4 +1,4 @@
-# External odometry over UDP (issue 10): codec + stream checks (core, cross-run under qemu), the
+# External odometry over UDP: codec + stream checks (core, cross-run under qemu), the
 # hal/linux UDP source on loopback, the fuzz entry point replayed over a seed corpus, and a
 # libFuzzer build of it with clang (-DIRBL_BUILD_FUZZ=ON).
 irbl_add_test(test_odometry_udp SOURCES odometry_message_test.cpp LIBS irbl_hal_odometry_udp LABEL core)

@@ -1,4 +1,4 @@
-# irbl_hal_linux_can (issue 9): DroneCAN ESC bus over a CanTransport, and the SocketCAN CAN_RAW
+# irbl_hal_linux_can: DroneCAN ESC bus over a CanTransport, and the SocketCAN CAN_RAW
 # transport. The bus logic has no OS headers (tested with an in-process fake); the socket lives
 # in socketcan_transport.cpp.
 add_library(irbl_hal_linux_can STATIC dronecan_esc_bus.cpp socketcan_transport.cpp)

@@ -1,7 +1,7 @@
-// Cell step benchmarks (issue 3): BM_CellStep = iRBL 3D cell with 10 neighbours and 4096 obstacle
+// Cell step benchmarks: BM_CellStep = iRBL 3D cell with 10 neighbours and 4096 obstacle
 // points of a forest-like cloud (vertical trunks' surface points around the robot), default
 // CellParams (CIRI, default sampling); BM_CellStep2D = the RBL-2D baseline on the same scene.
-// Budget (issue 3): BM_CellStep median <= 2 ms, p99 <= 4 ms (--benchmark_repetitions=20).
+// Budget: BM_CellStep median <= 2 ms, p99 <= 4 ms (--benchmark_repetitions=20).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>

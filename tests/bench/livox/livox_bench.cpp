@@ -1,4 +1,4 @@
-// MID-360 receive-path benchmarks (issue #8 target: BM_ParseMid360 >= 10 M points/s with CRC).
+// MID-360 receive-path benchmarks (target: BM_ParseMid360 >= 10 M points/s with CRC).
 // items_per_second = points per second (96 points per type-1 packet, fact sheet A3).
 #include <benchmark/benchmark.h>
 

@@ -1,4 +1,4 @@
-# Map benchmarks (issue 4). OctoMap (Debian liboctomap-dev) is the comparison baseline; without it
+# Map benchmarks. OctoMap (Debian liboctomap-dev) is the comparison baseline; without it
 # BM_OctomapInsert is left out and BM_LocalMapInsert reports no ratio.
 find_package(octomap QUIET)
 irbl_add_bench(bench_map SOURCES map_bench.cpp LIBS irbl_core_map irbl_core_support)

@@ -1,4 +1,4 @@
-// Map module benchmarks (issue 4). Benchmarks run in registration order: BM_OctomapInsert first,
+// Map module benchmarks. Benchmarks run in registration order: BM_OctomapInsert first,
 // so BM_LocalMapInsert can report its throughput ratio against OctoMap on the same scan
 // (counters ratio_vs_octomap from wall time and ratio_vs_octomap_cpu from process CPU time, which
 // is the stable one on a shared machine; goal >= 50).
@@ -198,7 +198,7 @@ void BM_AStarDescending(benchmark::State& state) {
 BENCHMARK(BM_AStarDescending)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 // Occupied voxel centres within R of the robot in a local map built from 5 forest scans. The
-// issue's figure is R = 10 m (over kMaxObstaclePoints: nearest-M selection); the pipeline asks for
+// specified figure is R = 10 m (over kMaxObstaclePoints: nearest-M selection); the pipeline asks for
 // r_s + delta = 5.2 m every scan. Argument: R in dm.
 void BM_BoxQuery(benchmark::State& state) {
   const double radius = static_cast<double>(state.range(0)) / 10.0;

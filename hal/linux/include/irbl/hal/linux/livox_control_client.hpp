@@ -1,5 +1,5 @@
 #pragma once
-// MID-360 control client (issue #8): discovery broadcast to port 56000, then the parameter
+// MID-360 control client: discovery broadcast to port 56000, then the parameter
 // commands (cmd 0x0100) that set the host address/ports of the point and IMU streams and start
 // sampling. Control frames per fact sheet A2c (hal/livox/control_frame.hpp). Init-time only
 // (blocking with a timeout); every failure is a typed ControlError, never a hang.

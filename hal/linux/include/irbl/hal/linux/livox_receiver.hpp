@@ -1,5 +1,5 @@
 #pragma once
-// Live MID-360 receiver (issue #8): non-blocking UDP sockets bound to the host address and the
+// Live MID-360 receiver: non-blocking UDP sockets bound to the host address and the
 // point/IMU ports (fact sheet A1), recvmmsg batches, kernel receive stamps (SO_TIMESTAMPNS),
 // datagrams accepted only from the configured sensor address (others counted and dropped), then
 // the same hal/livox parser and frame assembler as the replay. Runs its own I/O thread; frames go

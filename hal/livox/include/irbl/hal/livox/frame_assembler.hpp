@@ -1,5 +1,5 @@
 #pragma once
-// Frame assembly by time window (issue #8: the MID-360's non-repetitive scan has no frame
+// Frame assembly by time window (the MID-360's non-repetitive scan has no frame
 // boundary, a frame is 100 ms of points). Windows are aligned to multiples of the window length
 // in sensor time, so the same packets always give the same frames. Frames come from a fixed pool
 // and travel producer -> consumer and back through two SPSC queues, so an I/O thread can

@@ -1,5 +1,5 @@
 #pragma once
-// External odometry message (issue 10): what a LiDAR-inertial odometry process (Point-LIO on the
+// External odometry message: what a LiDAR-inertial odometry process (Point-LIO on the
 // real robots) sends to irbl-flight over UDP, one datagram per estimate. Our own format, defined
 // here; all fields little-endian, no padding, 172 bytes:
 //
