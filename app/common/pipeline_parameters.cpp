@@ -134,6 +134,8 @@ const std::array kEntries{
     IRBL_REAL("tracker.max_coast_s", tracker.max_coast_s, 0.05, 30.0, "drop a track unseen this long (s)"),
     IRBL_REAL("tracker.max_blind_coast_s", tracker.max_blind_coast_s, 0.05, 30.0,
               "same, while it is outside the LiDAR's window (s)"),
+    IRBL_FLAG("tracker.blind_coast_horizontal_velocity", tracker.blind_coast_horizontal_velocity,
+              "a blind track keeps its horizontal velocity"),
     IRBL_REAL("tracker.birth_exclusion", tracker.birth_exclusion, 0.0, 5.0, "no new track this close to one (m)"),
     IRBL_REAL("tracker.gate_max_dist", tracker.gate_max_dist, 0.01, 20.0, "association gate (m)"),
     IRBL_COUNT("tracker.confirm_hits", tracker.confirm_hits, 1.0, 100.0, "hits to confirm a track"),

@@ -529,6 +529,52 @@ TEST(NeighbourTracker, ATrackLostToTheBlindRegionHoldsItsPositionLonger) {
   }
 }
 
+TEST(NeighbourTracker, ABlindTrackCanKeepItsHorizontalVelocity) {
+  // The same sinking neighbour, now also crossing at 1 m/s in y. With
+  // blind_coast_horizontal_velocity the held track flies on in y at the fitted speed and holds
+  // its height (vertical velocity zeroed); without it, it holds still.
+  SensorCoverage cov;
+  cov.origin = Vec3(0, 0, 3);
+  cov.elevation_min_rad = -7.0 * std::numbers::pi / 180.0;
+  cov.elevation_max_rad = 52.0 * std::numbers::pi / 180.0;
+  const double r = 0.5;
+  for (const bool keep : {true, false}) {
+    TrackerConfig cfg;
+    cfg.max_blind_coast_s = 3.0;
+    cfg.blind_coast_horizontal_velocity = keep;
+    NeighbourTracker tr(cfg);
+    double t = 0.0;
+    Vec3 last = Vec3::Zero();
+    for (; t < 3.0 - 1e-9; t += 0.1) {  // 3 s crossing, sinking at 1.5 m/s in the last second
+      last = Vec3(3.0, -2.0 + 1.0 * t, 3.0 - (t > 2.0 ? 1.5 * (t - 2.0) : 0.0));
+      MarkerDetection d{};
+      d.position = last;
+      ASSERT_EQ(tr.update(t, std::span(&d, 1), cov, r), TrackerStatus::kOk);
+    }
+    ASSERT_TRUE(cov.hides(last, r));
+    const double t_lost = t - 0.1;
+    NeighbourEstimates est;
+    int checked = 0;
+    for (; t < t_lost + 1.5; t += 0.1) {
+      ASSERT_EQ(tr.update(t, {}, cov, r), TrackerStatus::kOk);
+      const double age = t - t_lost;
+      if (age < 0.15) continue;
+      tr.estimates(t, &est);
+      ASSERT_EQ(est.size(), 1u) << "age " << age;
+      EXPECT_EQ(est[0].velocity.z(), 0.0);
+      if (keep) {
+        EXPECT_NEAR(est[0].velocity.y(), 1.0, 0.25) << "age " << age;
+        EXPECT_NEAR(est[0].position.y(), last.y() + est[0].velocity.y() * age, 0.3) << "age " << age;
+      } else {
+        EXPECT_EQ(est[0].velocity.norm(), 0.0);
+        EXPECT_LT((est[0].position - last).head<2>().norm(), 0.3) << "age " << age;
+      }
+      ++checked;
+    }
+    EXPECT_GT(checked, 10);
+  }
+}
+
 TEST(Estimation, DetectAndTrackDoNotAllocate) {
   std::mt19937 rng(5);
   auto det = std::make_unique<MarkerDetector>();

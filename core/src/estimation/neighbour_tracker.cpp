@@ -97,9 +97,13 @@ TrackerStatus NeighbourTracker::update(double t_s, std::span<const MarkerDetecti
     ++tr.misses;
     const bool drop_tentative = !tr.confirmed && tr.misses > cfg_.max_tentative_misses;
     const bool blind = cfg_.max_blind_coast_s > cfg_.max_coast_s && tr.confirmed && coverage.hides(tr.p, neighbour_radius);
-    // A track lost to the blind region holds its last position: its last detections saw only the
-    // part of the marker inside the window (biased toward it), so their velocity is not trusted.
-    if (blind) tr.v.setZero();
+    // A track lost to the blind region: its last detections saw only the part of the marker inside
+    // the window (biased toward it), so their vertical velocity is not trusted; the horizontal one
+    // is kept only when configured.
+    if (blind) {
+      tr.v.z() = 0.0;
+      if (!cfg_.blind_coast_horizontal_velocity) tr.v.setZero();
+    }
     const bool drop_stale = t_s - tr.last_update > (blind ? cfg_.max_blind_coast_s : cfg_.max_coast_s);
     if (drop_tentative || drop_stale) (void)tracks_.swap_erase(k);
   }

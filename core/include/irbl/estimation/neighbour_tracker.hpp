@@ -46,6 +46,10 @@ struct TrackerConfig {
   /// off (the tracker's own default; pipeline::default_tracker() turns it on for flight, see
   /// docs/design-choices.md, "Neighbour blind cone").
   double max_blind_coast_s = 1.0;
+  /// While blind, a track keeps its horizontal velocity (true) or holds still (false). The last
+  /// views at the window's vertical edge bias the height, hence the vertical velocity, which is
+  /// zeroed either way; a neighbour that flies on below keeps moving in the track.
+  bool blind_coast_horizontal_velocity = false;
   /// No track is born closer than this to an existing track (a second patch of a marker that is
   /// already tracked); robots closer than this would be in collision.
   double birth_exclusion = 0.5;   ///< m
