@@ -253,6 +253,7 @@ std::string parse_table(const toml::table& root, FlightConfig& c) {
     Reader r(*t, "mission.", err);
     r.only({"goal"});
     r.vec3("goal", c.goal);
+    c.goal_set = t->contains("goal");
   }
   if (const toml::table* t = root["deploy"].as_table()) {  // preflight + systemd unit
     DeployConfig& d = c.deploy;

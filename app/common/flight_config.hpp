@@ -73,6 +73,7 @@ struct FlightConfig {
   EscConfig esc;
   pipeline::FailsafeConfig failsafe;
   Vec3 goal = Vec3(0.0, 0.0, 1.5);
+  bool goal_set = false;  ///< [mission] goal given: --hal linux flies to it when --goal is not
   DeployConfig deploy;
 };
 

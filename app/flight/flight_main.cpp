@@ -146,9 +146,14 @@ int main(int argc, char** argv) {
   } else if (hal_name == "linux") {
     LinuxBackendOptions lo;
     double gx = 0, gy = 0, gz = 0;
-    if (std::sscanf(goal_text.c_str(), "%lf,%lf,%lf", &gx, &gy, &gz) != 3) {
-      err = "--hal linux needs --goal X,Y,Z (got '" + goal_text + "')";
-    } else {
+    if (goal_text.empty() && fc.goal_set) {  // the config's [mission] goal, e.g. for the packaged unit
+      gx = fc.goal.x();
+      gy = fc.goal.y();
+      gz = fc.goal.z();
+    } else if (std::sscanf(goal_text.c_str(), "%lf,%lf,%lf", &gx, &gy, &gz) != 3) {
+      err = "--hal linux needs --goal X,Y,Z or [mission] goal in the config (got '" + goal_text + "')";
+    }
+    if (err.empty()) {
       lo.goal = Vec3(gx, gy, gz);
       lo.odom_bind = odom_bind;
       lo.odom_port = odom_port;

@@ -49,6 +49,10 @@ goal = [10.0, -5.0, 2.0]
   EXPECT_EQ(c.esc.esc_index[0], 3);
   EXPECT_EQ(c.failsafe.lidar_silence_ns, 250'000'000);
   EXPECT_DOUBLE_EQ(c.goal.y(), -5.0);
+  EXPECT_TRUE(c.goal_set);  // --hal linux flies to it without --goal
+  FlightConfig d;
+  ASSERT_EQ(parse_flight_config("[mission]\n", d), "");
+  EXPECT_FALSE(d.goal_set);  // the default goal is not a mission: --goal is then required
 }
 
 TEST(FlightConfig, MountAndNeighbourModelReachThePipeline) {
