@@ -134,14 +134,7 @@ void write_scale_table(const TableArgs& a, const ScaleArgs& sc, const std::vecto
   const std::string base = a.out + "/scale";
   std::ofstream(base + ".md") << md.str();
   std::ofstream(base + ".csv") << csv.str();
-  if (!a.results.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(a.results, ec);
-    const std::string pub = a.results + "/scale_" + sc.scenario;
-    std::ofstream(pub + ".md") << md.str();
-    std::ofstream(pub + ".csv") << csv.str();
-    std::printf("written: %s.md, %s.csv\n", pub.c_str(), pub.c_str());
-  }
+  publish_report(a, "scale_" + sc.scenario, md.str(), csv.str());
   std::printf("%s\nwritten: %s.md, %s.csv%s\n", md.str().c_str(), base.c_str(), base.c_str(),
               some_failed ? " (some runs failed: see their .log)" : "");
 }

@@ -130,14 +130,7 @@ void write_table(const TableArgs& a, const PaperTable& table, const std::vector<
   const std::string base = a.out + "/table" + std::to_string(table.number);
   std::ofstream(base + ".md") << md.str();
   std::ofstream(base + ".csv") << csv.str();
-  if (!a.results.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(a.results, ec);
-    const std::string pub = a.results + "/table" + std::to_string(table.number);
-    std::ofstream(pub + ".md") << md.str();
-    std::ofstream(pub + ".csv") << csv.str();
-    std::printf("written: %s.md, %s.csv\n", pub.c_str(), pub.c_str());
-  }
+  publish_report(a, "table" + std::to_string(table.number), md.str(), csv.str());
   std::printf("%s\nwritten: %s.md, %s.csv%s\n", md.str().c_str(), base.c_str(), base.c_str(),
               some_failed ? " (some runs failed: see their .log)" : "");
 }
@@ -164,6 +157,16 @@ std::string run_command_tail(const TableArgs& a) {
   for (const std::string& kv : a.sets) c << " --set '" << kv << "'";
   c << " --world-cache '" << (a.world_cache.empty() ? a.out + "/runs/worlds" : a.world_cache) << "'";
   return c.str();
+}
+
+void publish_report(const TableArgs& a, const std::string& stem, const std::string& md, const std::string& csv) {
+  if (a.results.empty()) return;
+  std::error_code ec;
+  std::filesystem::create_directories(a.results, ec);
+  const std::string pub = a.results + "/" + stem;
+  std::ofstream(pub + ".md") << md;
+  std::ofstream(pub + ".csv") << csv;
+  std::printf("written: %s.md, %s.csv\n", pub.c_str(), pub.c_str());
 }
 
 std::string settings_sentence(const std::vector<std::string>& sets) {

@@ -36,6 +36,8 @@ std::string paper_run_command(const TableArgs& a, const PaperTable& table, const
                               const std::string& dir);
 /// The `--set KEY=VALUE ...` and `--world-cache` tail of a run command for these args.
 std::string run_command_tail(const TableArgs& a);
+/// Writes a report's .md and .csv as a.results/STEM.{md,csv} too (nothing when a.results is "").
+void publish_report(const TableArgs& a, const std::string& stem, const std::string& md, const std::string& csv);
 /// " Settings: K=V, K=V." for a report's header, or "" when the runs use the defaults.
 std::string settings_sentence(const std::vector<std::string>& sets);
 

@@ -399,7 +399,7 @@ FarSeparation Ciri::separate_far(const Vec3& seed_a, std::span<const Vec3> far, 
   // Count what is still in: the points not loaded, and any whose face did not fit.
   fs.left = skipped;
   if (unseparated > 0 || n_bounds_ + fs.faces_added < faces_.size()) {
-    for (std::size_t i = 0; i < n_points_; ++i) fs.left += excluded(Vec3(px_[i], py_[i], pz_[i])) ? 0u : 1u;
+    fs.left += static_cast<std::uint32_t>(count_unseparated(out.polytope.faces().span(), delta));
   }
   return fs;
 }
