@@ -95,6 +95,8 @@ const std::array kEntries{
     IRBL_REAL("cell.blind_neighbour_lead_max", blind_neighbour_lead_max, 0.0, 10.0, "blind neighbour: lead cap (m)"),
     IRBL_REAL("cell.blind_neighbour_margin_deg", blind_neighbour_margin_deg, 0.0, 90.0,
               "blind only this far outside the band (deg)"),
+    IRBL_FLAG("cell.blind_track_level_face", blind_track_level_face, "a near track held outside our window is a floor/ceiling"),
+    IRBL_REAL("cell.blind_keep_reach", blind_keep_reach, 0.0, 20.0, "that holds within 2 delta + margin + this (m)"),
     // --- the pipeline around the cell ---
     IRBL_REAL("pipeline.goal_radius", goal_radius, 0.05, 10.0, "goal region radius (m)"),
     IRBL_REAL("pipeline.neighbour_sigma_margin", neighbour_sigma_margin, 0.0, 10.0,
@@ -136,6 +138,8 @@ const std::array kEntries{
               "same, while it is outside the LiDAR's window (s)"),
     IRBL_FLAG("tracker.blind_coast_horizontal_velocity", tracker.blind_coast_horizontal_velocity,
               "a blind track keeps its horizontal velocity"),
+    IRBL_REAL("tracker.max_blind_keep_s", tracker.max_blind_keep_s, 0.0, 300.0,
+              "a blind track this near horizontally is kept this long (s; the radius is cell.blind_keep_reach's)"),
     IRBL_REAL("tracker.birth_exclusion", tracker.birth_exclusion, 0.0, 5.0, "no new track this close to one (m)"),
     IRBL_REAL("tracker.gate_max_dist", tracker.gate_max_dist, 0.01, 20.0, "association gate (m)"),
     IRBL_COUNT("tracker.confirm_hits", tracker.confirm_hits, 1.0, 100.0, "hits to confirm a track"),

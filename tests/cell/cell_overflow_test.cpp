@@ -39,6 +39,13 @@ double min_distance(const Vec3& q, const std::vector<Vec3>& pts) {
   return d;
 }
 
+// The least distance from any sample of B to any of `pts`: the brute-force clearance.
+double worst_clearance(const Cell& cell, const std::vector<Vec3>& pts) {
+  double worst = std::numeric_limits<double>::infinity();
+  for (const Vec3& q : cell.samples()) worst = std::min(worst, min_distance(q, pts));
+  return worst;
+}
+
 // Points evenly on a sphere (Fibonacci lattice).
 std::vector<Vec3> sphere_points(const Vec3& c, double r, int n) {
   std::vector<Vec3> out;
@@ -70,9 +77,7 @@ TEST(CellOverflow, ObstacleCoverageShrinksSSoNoPointLeftOutIsWithinDelta) {
   in.obstacle_points = kept;
   CellOutput out;
   ASSERT_FALSE(irbl::cell::is_failure(cell->step(in, prm, out)));
-  double worst_blind = std::numeric_limits<double>::infinity();
-  for (const Vec3& q : cell->samples()) worst_blind = std::min(worst_blind, min_distance(q, all));
-  EXPECT_LT(worst_blind, prm.delta);
+  EXPECT_LT(worst_clearance(*cell, all), prm.delta);
 
   cell->reset();
   in.obstacle_coverage = coverage;
@@ -82,10 +87,8 @@ TEST(CellOverflow, ObstacleCoverageShrinksSSoNoPointLeftOutIsWithinDelta) {
   EXPECT_TRUE(out.diag.shrunk_for_obstacles);
   EXPECT_NEAR(out.diag.sensing_radius, coverage - prm.delta - prm.obstacle_margin, 1e-12);
   ASSERT_GT(cell->samples().size(), 10u);
-  for (const Vec3& q : cell->samples()) {
-    EXPECT_GE(min_distance(q, all), prm.delta - 1e-9);
-    EXPECT_LE((q - p).norm(), out.diag.sensing_radius + 1e-9);
-  }
+  EXPECT_GE(worst_clearance(*cell, all), prm.delta - 1e-9);
+  for (const Vec3& q : cell->samples()) EXPECT_LE((q - p).norm(), out.diag.sensing_radius + 1e-9);
   EXPECT_GE(min_distance(out.desired_position, all), prm.delta - 1e-9);
 }
 
@@ -111,9 +114,7 @@ TEST(CellOverflow, FarObstaclePointsAreKeptOutOfB) {
     CellOutput out;
     // The near points alone leave far ones inside B (not vacuous).
     ASSERT_FALSE(irbl::cell::is_failure(cell->step(in, m, out)));
-    double worst_blind = std::numeric_limits<double>::infinity();
-    for (const Vec3& q : cell->samples()) worst_blind = std::min(worst_blind, min_distance(q, all));
-    EXPECT_LT(worst_blind, m.delta);
+    EXPECT_LT(worst_clearance(*cell, all), m.delta);
 
     cell->reset();
     in.obstacle_points_far = far;
@@ -121,7 +122,7 @@ TEST(CellOverflow, FarObstaclePointsAreKeptOutOfB) {
     ASSERT_FALSE(irbl::cell::is_failure(st)) << irbl::cell::to_string(st);
     EXPECT_EQ(out.diag.far_points, far.size());
     ASSERT_GT(cell->samples().size(), 10u);
-    for (const Vec3& q : cell->samples()) EXPECT_GE(min_distance(q, all), m.delta - 1e-9);
+    EXPECT_GE(worst_clearance(*cell, all), m.delta - 1e-9);
     EXPECT_GE(min_distance(out.desired_position, all), m.delta - 1e-9);
     if (method == irbl::cell::ObstacleSetMethod::kCiri) {
       // CIRI separates them with extra faces: S keeps its radius.
@@ -223,7 +224,7 @@ TEST(CellOverflow, CiriOutOfFacesShrinksSToTheNearestUnexcludedPoint) {
   EXPECT_EQ(st, CellStatus::kCellShrunk);
   EXPECT_LE(out.diag.sensing_radius, 2.0 - prm.delta + 1e-9);
   ASSERT_GT(cell->samples().size(), 10u);
-  for (const Vec3& q : cell->samples()) EXPECT_GE(min_distance(q, shell), prm.delta - 1e-9);
+  EXPECT_GE(worst_clearance(*cell, shell), prm.delta - 1e-9);
 }
 
 TEST(CellOverflow, CiriOutOfFacesWithNoRoomLeftHolds) {

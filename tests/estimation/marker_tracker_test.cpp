@@ -443,7 +443,7 @@ TEST(SensorCoverage, HidesASphereExactlyWhenItsConeLeavesTheWindow) {
   std::mt19937 rng(8);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   const double lo = -7.0 * std::numbers::pi / 180.0, hi = 52.0 * std::numbers::pi / 180.0;
-  int hidden = 0, checked = 0;
+  int hidden = 0, below = 0, partly = 0, checked = 0;
   for (int trial = 0; trial < 600; ++trial) {
     SensorCoverage cov;
     cov.origin = Vec3(U(rng), U(rng), 2.0 + U(rng));
@@ -469,11 +469,23 @@ TEST(SensorCoverage, HidesASphereExactlyWhenItsConeLeavesTheWindow) {
     if (std::abs(emax - lo) < 2e-3 || std::abs(emin - hi) < 2e-3) continue;  // on the edge: sampling too coarse
     const bool brute = emax < lo || emin > hi;
     EXPECT_EQ(cov.hides(c, r), brute) << "trial " << trial;
+    // Blind coasting's wider test: the centre's elevation (the cone's axis) against the window
+    // moved in by half the cone's half-angle; it holds every hidden sphere.
+    const double axis = std::asin(std::clamp(w.z(), -1.0, 1.0));
+    const HiddenSide side = axis - 0.5 * a < lo ? HiddenSide::kBelow : axis + 0.5 * a > hi ? HiddenSide::kAbove : HiddenSide::kNone;
+    EXPECT_EQ(cov.out_of_window(c, r), side) << "trial " << trial;
+    if (emax < lo) { EXPECT_EQ(side, HiddenSide::kBelow) << "trial " << trial; }
+    if (emin > hi) { EXPECT_EQ(side, HiddenSide::kAbove) << "trial " << trial; }
+    below += emax < lo;
+    partly += !brute && side != HiddenSide::kNone;
     hidden += brute;
     ++checked;
   }
   EXPECT_GT(checked, 500);
   EXPECT_GT(hidden, 50);  // both outcomes exercised
+  EXPECT_GT(below, 10);
+  EXPECT_GT(hidden - below, 10);
+  EXPECT_GT(partly, 10);  // partly out of view: coasts, though not hidden
   EXPECT_FALSE(SensorCoverage{}.hides(Vec3(0, 0, -5), 0.5));  // default: sees everything
 }
 
@@ -521,6 +533,7 @@ TEST(NeighbourTracker, ATrackLostToTheBlindRegionHoldsItsPositionLonger) {
           EXPECT_LT((est[0].position - last).norm(), 0.3) << "age " << age;  // held, not flown on at 1.5 m/s
           EXPECT_EQ(est[0].velocity.norm(), 0.0);
         }
+        EXPECT_EQ(est[0].hidden, held ? HiddenSide::kBelow : HiddenSide::kNone) << "age " << age;
       } else if (age > limit + 0.05) {
         EXPECT_TRUE(tr.tracks().empty()) << "age " << age;
       }
@@ -573,6 +586,40 @@ TEST(NeighbourTracker, ABlindTrackCanKeepItsHorizontalVelocity) {
     }
     EXPECT_GT(checked, 10);
   }
+}
+
+// A robot lost 1 m under us, 1 m to the side: held max_blind_coast_s (2 s) as before, but kept
+// up to max_blind_keep_s (6 s) while it stays within blind_keep_radius horizontally; once we have
+// flown farther than that (and it is still hidden) the 2 s rule drops it.
+TEST(NeighbourTracker, ABlindTrackIsKeptWhileWeStayNearIt) {
+  const auto life = [](double keep_radius, double fly_away_at) {
+    TrackerConfig cfg;
+    cfg.max_blind_coast_s = 2.0;
+    cfg.blind_keep_radius = keep_radius;
+    cfg.max_blind_keep_s = 6.0;
+    NeighbourTracker tr(cfg);
+    SensorCoverage cov;
+    cov.origin = Vec3(0, 0, 3);
+    cov.elevation_min_rad = -7.0 * std::numbers::pi / 180.0;
+    cov.elevation_max_rad = 52.0 * std::numbers::pi / 180.0;
+    MarkerDetection d{};
+    d.position = Vec3(1.0, 0.0, 2.0);
+    double t = 0.0;
+    for (; t < 0.55; t += 0.1) EXPECT_EQ(tr.update(t, std::span(&d, 1), cov, 0.3), TrackerStatus::kOk);
+    const double lost = t - 0.1;
+    for (; t < lost + 10.0; t += 0.1) {
+      if (t > lost + fly_away_at) cov.origin.y() = 4.0;  // 4 m off sideways: still hidden (-13.6 deg)
+      EXPECT_TRUE(cov.hides(d.position, 0.3));
+      EXPECT_EQ(tr.update(t, {}, cov, 0.3), TrackerStatus::kOk);
+      if (tr.tracks().empty()) return t - lost;
+    }
+    return 1e9;
+  };
+  EXPECT_NEAR(life(0.0, 99.0), 2.0, 0.15);   // off: the 2 s hold
+  EXPECT_NEAR(life(0.5, 99.0), 2.0, 0.15);   // 1 m away is outside a 0.5 m radius
+  EXPECT_NEAR(life(1.5, 99.0), 6.0, 0.15);   // kept while we stay near, up to the cap
+  EXPECT_NEAR(life(1.5, 3.0), 3.0, 0.15);    // we left after 3 s: past 2 s, dropped at once
+  EXPECT_NEAR(life(1.5, 1.0), 2.0, 0.15);    // left after 1 s: the 2 s hold as usual
 }
 
 TEST(Estimation, DetectAndTrackDoNotAllocate) {

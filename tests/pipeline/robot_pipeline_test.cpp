@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <span>
@@ -199,6 +200,84 @@ TEST(RobotPipeline, ANeighbourThatCannotSeeUsGrowsByItsLead) {
   bad.blind_neighbour_lead_max = 2.0;
   bad.blind_neighbour_margin_deg = -1.0;
   EXPECT_NE(std::make_unique<RobotPipeline>(bad, SensorMount{})->configure_error(), nullptr);
+}
+
+// A neighbour approaches level from 6 m, stops 1.2 m away and sinks 0.5 m in 1 s: the MID-360
+// (-7..52 deg) loses it (returns outside the window are not produced) and the tracker holds it
+// below the window. With the level face its cell neighbour sits straight under us at its height
+// while we are within blind_keep_radius() of it, so the face is the floor z >= z_j + Delta_ij: B
+// never reaches down, and with the robot within Delta of it B lies wholly above p. Without it the held track stays where it was
+// lost and the face is nearly vertical. One that rises 2 m, lost over 52 deg, is a ceiling.
+struct HiddenFlight {
+  std::vector<Vec3> nb;      // the cell's neighbour relative to p, on frames with no return
+  std::vector<double> low_z;  // the lowest sample of B above p on those frames
+  std::vector<double> dh;    // the neighbour's true horizontal distance on those frames
+};
+HiddenFlight fly_past_hidden(bool level_face, double dz, double stop_x) {
+  HiddenFlight out;
+  PipelineConfig cfg;
+  cfg.blind_track_level_face = level_face;
+  cfg.goal = Vec3(10.0, 5.0, 1.5);
+  cfg.cell.sample_spacing = 0.35;
+  cfg.global_map.origin = Vec3(-30.0, -30.0, -1.0);
+  auto pipe = std::make_unique<RobotPipeline>(cfg, SensorMount{});
+  EXPECT_EQ(pipe->configure_error(), nullptr);
+  auto scan = std::make_unique<irbl::StaticVector<irbl::estimation::ScanPoint, irbl::cap::kMaxScanPoints>>();
+  PoseEstimate pose;
+  pose.p = Vec3(0.0, 0.0, 1.5);
+  const double lo = cfg.sensor_elevation_min_deg * M_PI / 180.0, hi = cfg.sensor_elevation_max_deg * M_PI / 180.0;
+  int hidden_frames = 0;
+  for (int s = 0; s < 100; ++s) {
+    const std::int64_t now = static_cast<std::int64_t>(s) * 100'000'000;
+    pose.stamp_ns = now;
+    // The neighbour approaches at 1 m/s, stops, then sinks (rises); once it is lost we drift
+    // sideways at 0.5 m/s (a robot flying over or under the one it can no longer see).
+    const double s_stop = (6.0 - stop_x) * 10.0;
+    const Vec3 c(std::max(stop_x, 6.0 - 0.1 * s), 0.0, 1.5 + dz * std::clamp((s - s_stop) / 10.0, 0.0, 1.0));
+    marker_scan(c, 0.2, pose.p, now, *scan);
+    std::size_t kept = 0;
+    for (const irbl::estimation::ScanPoint& q : *scan) {
+      const double el = std::asin(q.p.z() / q.p.norm());
+      if (el >= lo && el <= hi) (*scan)[kept++] = q;
+    }
+    scan->truncate(kept);
+    if (kept == 0) ++hidden_frames;
+    (void)pipe->step_map(now, scan->span(), pose);
+    (void)pipe->step_cell(now, pose);
+    if (kept == 0 && pipe->last_neighbours().size() == 1) {
+      out.nb.push_back(pipe->last_neighbours()[0].position - pose.p);
+      double lowest = 1e9;
+      for (const Vec3& q : pipe->cell().samples()) lowest = std::min(lowest, q.z());
+      out.low_z.push_back(lowest - pose.p.z());
+      out.dh.push_back((c - pose.p).head<2>().norm());
+    }
+    if (hidden_frames > 0) pose.p.y() += 0.05;
+  }
+  EXPECT_GT(hidden_frames, 10);
+  return out;
+}
+
+TEST(RobotPipeline, ANeighbourHeldOutsideOurWindowIsAFloorOrACeiling) {
+  const double keep = PipelineConfig{}.blind_keep_radius();
+  ASSERT_GT(keep, 1.3);
+  for (const auto& [dz, stop_x] : {std::pair{-0.5, 1.2}, std::pair{2.0, 1.0}}) {
+    const HiddenFlight on = fly_past_hidden(true, dz, stop_x);
+    const HiddenFlight off = fly_past_hidden(false, dz, stop_x);
+    ASSERT_GT(on.nb.size(), 5u) << dz;  // the held track reached the cell while hidden
+    ASSERT_GT(off.nb.size(), 5u) << dz;
+    int level = 0;
+    for (std::size_t k = 0; k < on.nb.size(); ++k) {
+      if (on.dh[k] > keep - 0.2) continue;  // the track (biased a little) may be outside the radius
+      ++level;
+      EXPECT_LT(on.nb[k].head<2>().norm(), 1e-9) << dz << " " << k;  // straight below / above us
+      // Held between where it was last seen and where it went.
+      EXPECT_GT(on.nb[k].z() * dz, 0.0) << dz << " " << k;
+      EXPECT_LT(std::abs(on.nb[k].z()), std::abs(dz) + 0.1) << dz << " " << k;
+      if (dz < 0.0) { EXPECT_GT(on.low_z[k], 0.0) << k; }  // within Delta_ij: B lies wholly above p
+    }
+    EXPECT_GT(level, 5) << dz;
+    EXPECT_GT(off.nb.back().head<2>().norm(), 0.5) << dz;  // held where it was lost
+  }
 }
 
 TEST(RobotPipeline, BadNeighbourMarginIsAConfigError) {

@@ -48,7 +48,7 @@ double unexcluded_reach(const Vec3& p, std::span<const Vec3> points, std::span<c
   for (const Vec3& o : points) {
     bool excluded = false;
     for (const geom::HalfSpace& h : faces) {
-      if (h.signed_distance(o) >= r * (1.0 - 1e-9)) {
+      if (h.excludes_ball(o, r)) {
         excluded = true;
         break;
       }

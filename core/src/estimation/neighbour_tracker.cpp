@@ -20,13 +20,30 @@ void NeighbourTracker::predict(NeighbourTrack& tr, double t) const {
   tr.t = t;
 }
 
-bool SensorCoverage::hides(const Vec3& c, double r) const {
-  const Vec3 d = q_ws.conjugate() * (c - origin);
+namespace {
+/// Elevation of a sphere's centre in the sensor frame and its angular radius; false when the
+/// sensor is inside it (nothing is "hidden" around the sensor).
+bool sphere_elevation(const SensorCoverage& cov, const Vec3& c, double r, double* elevation, double* half_angle) {
+  const Vec3 d = cov.q_ws.conjugate() * (c - cov.origin);
   const double dist = d.norm();
-  if (!(dist > r) || !std::isfinite(dist)) return false;  // around the sensor: not "hidden"
-  const double elevation = std::asin(std::clamp(d.z() / dist, -1.0, 1.0));
-  const double half_angle = std::asin(r / dist);  // the sphere's angular radius
-  return elevation + half_angle < elevation_min_rad || elevation - half_angle > elevation_max_rad;
+  if (!(dist > r) || !std::isfinite(dist)) return false;
+  *elevation = std::asin(std::clamp(d.z() / dist, -1.0, 1.0));
+  *half_angle = std::asin(r / dist);
+  return true;
+}
+}  // namespace
+
+bool SensorCoverage::hides(const Vec3& c, double r) const {
+  double e = 0.0, h = 0.0;
+  return sphere_elevation(*this, c, r, &e, &h) && (e + h < elevation_min_rad || e - h > elevation_max_rad);
+}
+
+HiddenSide SensorCoverage::out_of_window(const Vec3& c, double r) const {
+  double e = 0.0, h = 0.0;
+  if (!sphere_elevation(*this, c, r, &e, &h)) return HiddenSide::kNone;
+  if (e - 0.5 * h < elevation_min_rad) return HiddenSide::kBelow;
+  if (e + 0.5 * h > elevation_max_rad) return HiddenSide::kAbove;
+  return HiddenSide::kNone;
 }
 
 TrackerStatus NeighbourTracker::update(double t_s, std::span<const MarkerDetection> detections,
@@ -87,6 +104,7 @@ TrackerStatus NeighbourTracker::update(double t_s, std::span<const MarkerDetecti
     tr.last_update = t_s;
     ++tr.hits;
     tr.misses = 0;
+    tr.hidden = HiddenSide::kNone;
     if (tr.hits >= cfg_.confirm_hits) tr.confirmed = true;
   }
 
@@ -96,7 +114,9 @@ TrackerStatus NeighbourTracker::update(double t_s, std::span<const MarkerDetecti
     if (track_used[k]) continue;
     ++tr.misses;
     const bool drop_tentative = !tr.confirmed && tr.misses > cfg_.max_tentative_misses;
-    const bool blind = cfg_.max_blind_coast_s > cfg_.max_coast_s && tr.confirmed && coverage.hides(tr.p, neighbour_radius);
+    const bool coasting = cfg_.max_blind_coast_s > cfg_.max_coast_s && tr.confirmed;
+    tr.hidden = coasting ? coverage.out_of_window(tr.p, neighbour_radius) : HiddenSide::kNone;
+    const bool blind = tr.hidden != HiddenSide::kNone;
     // A track lost to the blind region: its last detections saw only the part of the marker inside
     // the window (biased toward it), so their vertical velocity is not trusted; the horizontal one
     // is kept only when configured.
@@ -104,7 +124,10 @@ TrackerStatus NeighbourTracker::update(double t_s, std::span<const MarkerDetecti
       tr.v.z() = 0.0;
       if (!cfg_.blind_coast_horizontal_velocity) tr.v.setZero();
     }
-    const bool drop_stale = t_s - tr.last_update > (blind ? cfg_.max_blind_coast_s : cfg_.max_coast_s);
+    double limit = blind ? cfg_.max_blind_coast_s : cfg_.max_coast_s;
+    if (blind && (tr.p - coverage.origin).head<2>().squaredNorm() < cfg_.blind_keep_radius * cfg_.blind_keep_radius)
+      limit = std::max(limit, cfg_.max_blind_keep_s);
+    const bool drop_stale = t_s - tr.last_update > limit;
     if (drop_tentative || drop_stale) (void)tracks_.swap_erase(k);
   }
 
@@ -159,7 +182,7 @@ void NeighbourTracker::estimates(double t_s, NeighbourEstimates* out) const {
     if (!tr.confirmed) continue;
     NeighbourTrack x = tr;
     predict(x, t_s);
-    (void)out->push_back({x.id, x.p, x.v, std::sqrt(std::max(0.0, x.P_pp))});
+    (void)out->push_back({x.id, x.p, x.v, std::sqrt(std::max(0.0, x.P_pp)), x.hidden});
   }
 }
 

@@ -159,7 +159,7 @@ std::size_t Ciri::count_unseparated(std::span<const HalfSpace> faces, double del
     const Vec3 o(px_[i], py_[i], pz_[i]);
     bool separated = false;
     for (const HalfSpace& h : faces) {
-      if (h.n.dot(o) - h.d >= delta * (1.0 - 1e-12)) {
+      if (h.excludes_ball(o, delta)) {
         separated = true;
         break;
       }
@@ -355,7 +355,7 @@ FarSeparation Ciri::separate_far(const Vec3& seed_a, std::span<const Vec3> far, 
                       out.status == CiriStatus::kFaceCapacity;
   const auto excluded = [&](const Vec3& o) {
     for (const HalfSpace& h : out.polytope.faces()) {
-      if (h.signed_distance(o) >= delta * (1.0 - 1e-12)) return true;
+      if (h.excludes_ball(o, delta)) return true;
     }
     return false;
   };

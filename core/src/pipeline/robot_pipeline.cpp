@@ -82,6 +82,15 @@ map::ReplanConfig planner_replan_config(const PipelineConfig& cfg, const SensorM
 
 }  // namespace
 
+namespace {
+// The tracker keeps a blind track while it is near enough to be a level face (blind_keep_radius).
+estimation::TrackerConfig tracker_config(const PipelineConfig& cfg) {
+  estimation::TrackerConfig t = cfg.tracker;
+  t.blind_keep_radius = std::max(t.blind_keep_radius, cfg.blind_keep_radius());
+  return t;
+}
+}  // namespace
+
 RobotPipeline::RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount)
     : cfg_(cfg),
       mount_(mount),
@@ -89,7 +98,7 @@ RobotPipeline::RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount
       global_(planner_map_config(cfg)),
       replanner_(planner_replan_config(cfg, mount)),
       detector_(cfg.markers),
-      tracker_(cfg.tracker) {
+      tracker_(tracker_config(cfg)) {
   cfg_.cell.obstacle_margin = cell_obstacle_margin(cfg);
   // What the sensor sees all round. The cell keeps to it (cell_within_sensor_window); a neighbour
   // with the same sensor and mount sees us iff we are inside it, widened by the margin (whether or
@@ -130,7 +139,10 @@ RobotPipeline::RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount
     config_error_ = "neighbour margin invalid";
   } else if (!(cfg_.sensor_elevation_min_deg >= -90.0 && cfg_.sensor_elevation_min_deg < cfg_.sensor_elevation_max_deg &&
                cfg_.sensor_elevation_max_deg <= 90.0) ||
-             !(cfg_.tracker.max_blind_coast_s >= cfg_.tracker.max_coast_s && cfg_.tracker.max_blind_coast_s <= 30.0)) {
+             !(cfg_.tracker.max_blind_coast_s >= cfg_.tracker.max_coast_s && cfg_.tracker.max_blind_coast_s <= 30.0) ||
+             !(cfg_.blind_keep_reach >= 0.0 && cfg_.blind_keep_reach <= 20.0) ||
+             !(cfg_.tracker.blind_keep_radius >= 0.0 && cfg_.tracker.blind_keep_radius <= 50.0) ||
+             !(cfg_.tracker.max_blind_keep_s >= 0.0 && cfg_.tracker.max_blind_keep_s <= 300.0)) {
     config_error_ = "sensor window or blind coast invalid";
   } else if (!(cfg_.planner_ceiling_margin >= 0.0) || !(cfg_.planner_floor_margin >= 0.0) ||
              !(cfg_.planner_ceiling_margin + cfg_.planner_floor_margin < cfg_.max_altitude - cfg_.min_altitude)) {
@@ -318,7 +330,12 @@ cell::CellStatus RobotPipeline::step_cell(std::int64_t now_ns, const PoseEstimat
     const bool planar = cfg_.cell.planar();
     for (const estimation::NeighbourEstimate& e : ns.tracks) {
       const double margin = std::min(cfg_.neighbour_margin_max, cfg_.neighbour_sigma_margin * e.position_sigma);
-      const Vec3 pj = e.position + e.velocity * dt;
+      Vec3 pj = e.position + e.velocity * dt;
+      // A robot held outside our window may be anywhere under (over) us by now: its face is level.
+      const bool below = e.hidden == estimation::HiddenSide::kBelow && pj.z() < pose.p.z();
+      const bool above = e.hidden == estimation::HiddenSide::kAbove && pj.z() > pose.p.z();
+      const double keep = cfg_.blind_keep_radius();
+      if (!planar && (below || above) && (pj - pose.p).head<2>().squaredNorm() < keep * keep) pj.head<2>() = pose.p.head<2>();
       // The neighbour carries the same sensor as we do (one team): it sees us iff our band would.
       // The planar RBL-2D baseline keeps the paper's cell: its robots share one height, and a
       // track's height error in a crowd (up to 0.5 m at the edge of a view) flagged level

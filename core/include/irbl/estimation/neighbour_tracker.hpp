@@ -15,13 +15,15 @@
 // after confirm_hits updates (none is born within birth_exclusion of a live track); tentative tracks die after max_tentative_misses consecutive misses,
 // any track when not updated for max_coast_s. A false positive thus needs confirm_hits
 // consistent returns to reach the cell; a missed frame only makes a track coast.
-// Blind coasting (off unless max_blind_coast_s > max_coast_s): a confirmed track whose sphere lies wholly outside the sensor's vertical window
-// (SensorCoverage; a MID-360 sees -7..52 deg, so a robot 1 m below is hidden within ~8 m) is
-// not evidence of absence: it holds its last position (velocity zeroed: the last detections saw
-// only the part of the marker inside the window, biased toward it) up to max_blind_coast_s, with
-// the covariance growing as usual (the cell widens its CWVD margin with sigma). A held track that
-// comes back into the window undetected is dropped by the max_coast_s rule. Seen in Table 4: a
-// robot's track of one below it drifted off at 0.6 m/s, died after 1 s, and it descended onto it.
+// Blind coasting (off unless max_blind_coast_s > max_coast_s): a confirmed track partly out of the
+// sensor's vertical window (SensorCoverage::out_of_window; a MID-360 sees -7..52 deg, so a robot
+// 1 m below is hidden within ~8 m) is not evidence of absence: it holds its last position
+// (velocity zeroed: the last detections saw only the part of the marker inside the window, biased
+// toward it) up to max_blind_coast_s, or up to max_blind_keep_s while it is within
+// blind_keep_radius of us horizontally, with the covariance growing as usual (the cell widens its
+// CWVD margin with sigma). A held track that comes back into the window undetected is dropped by
+// the max_coast_s rule. Seen in Table 4: a robot's track of one below it drifted off at 0.6 m/s,
+// died after 1 s, and it descended onto it.
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <span>
@@ -50,10 +52,19 @@ struct TrackerConfig {
   /// views at the window's vertical edge bias the height, hence the vertical velocity, which is
   /// zeroed either way; a neighbour that flies on below keeps moving in the track.
   bool blind_coast_horizontal_velocity = false;
+  /// A blind track within this horizontal distance of the sensor is kept past max_blind_coast_s
+  /// while it stays that near, up to max_blind_keep_s: a robot lost under (over) us that has not
+  /// come back into view is still there if it was slow, and one that moved away saw us go by
+  /// (docs/design-choices.md "Neighbour blind cone"). 0: off.
+  double blind_keep_radius = 0.0;  ///< m
+  double max_blind_keep_s = 30.0;
   /// No track is born closer than this to an existing track (a second patch of a marker that is
   /// already tracked); robots closer than this would be in collision.
   double birth_exclusion = 0.5;   ///< m
 };
+
+/// Which side of the sensor's vertical window a held (blind-coasting) track is on.
+enum class HiddenSide : std::int8_t { kBelow = -1, kNone = 0, kAbove = 1 };
 
 /// What the sensor can see this frame, for the blind-coasting test: its origin and orientation
 /// (sensor to world) and its vertical window in the sensor frame. A default-made coverage sees
@@ -65,6 +76,11 @@ struct SensorCoverage {
   double elevation_max_rad = 1e9;
   /// True when a sphere (centre c, radius r, world frame) lies wholly above or below the window.
   [[nodiscard]] bool hides(const Vec3& c, double r) const;
+  /// The blind-coasting test: kBelow (kAbove) when the sphere's centre is below (above) the
+  /// window's bottom (top) edge moved in by half the sphere's angular radius, so that a part of it
+  /// is out of view. The returns left are the part inside, so a track lost there sits too close to
+  /// the window: its robot may be lower (higher) than the track says. Includes every hidden sphere.
+  [[nodiscard]] HiddenSide out_of_window(const Vec3& c, double r) const;
 };
 
 struct NeighbourTrack {
@@ -77,6 +93,7 @@ struct NeighbourTrack {
   std::uint32_t hits = 0;
   std::uint32_t misses = 0;    ///< consecutive updates without a detection
   bool confirmed = false;
+  HiddenSide hidden = HiddenSide::kNone;  ///< held by blind coasting: where it went out of the window
 };
 
 struct NeighbourEstimate {
@@ -84,6 +101,9 @@ struct NeighbourEstimate {
   Vec3 position = Vec3::Zero();
   Vec3 velocity = Vec3::Zero();
   double position_sigma = 0.0;  ///< per-axis 1-sigma
+  /// Held by blind coasting outside our window: the robot may be anywhere under (over) us at
+  /// about that height (the pipeline's level face, docs/design-choices.md "Neighbour blind cone").
+  HiddenSide hidden = HiddenSide::kNone;
 };
 
 using NeighbourEstimates = StaticVector<NeighbourEstimate, cap::kMaxNeighbours>;

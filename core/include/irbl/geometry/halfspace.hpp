@@ -23,6 +23,12 @@ struct HalfSpace {
 
   [[nodiscard]] double signed_distance(const Vec3& q) const { return n.dot(q) - d; }
   [[nodiscard]] bool contains(const Vec3& q, double tol = 0.0) const { return signed_distance(q) <= tol; }
+  /// The ball of radius r about o lies outside: its centre is at least r beyond the plane. One
+  /// relative tolerance for every user (a face built tangent to the ball must count).
+  [[nodiscard]] bool excludes_ball(const Vec3& o, double r) const {
+    return signed_distance(o) >= r * (1.0 - kTangentTolerance);
+  }
+  static constexpr double kTangentTolerance = 1e-9;
 };
 
 }  // namespace irbl::geom

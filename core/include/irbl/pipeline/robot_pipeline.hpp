@@ -57,7 +57,7 @@ inline map::ReplanConfig default_replan() {
   return r;
 }
 
-/// Neighbour tracker for flight: a confirmed track whose marker lies wholly outside the sensor's
+/// Neighbour tracker for flight: a confirmed track whose marker is partly out of the sensor's
 /// vertical window is held (velocity zeroed) for 2 s instead of being dropped after 1 s (blind
 /// coasting, TrackerConfig::max_blind_coast_s). Two robots passing over each other, each outside
 /// the other's window, touched in 2 of the 310 iRBL runs of the 10-repeat paper evaluation without
@@ -139,6 +139,17 @@ struct PipelineConfig {
   /// apart; flagged as blind they left their cells to escape each other (one contact in 2 runs).
   /// The planar RBL-2D baseline flags no neighbour at all (the paper's cell).
   double blind_neighbour_margin_deg = kBlindNeighbourMarginDeg;
+  /// A track held outside our window (blind coasting) within blind_keep_radius() horizontally
+  /// enters the CWVD as if straight below (above) us, at its height: its face is a floor (ceiling)
+  /// Delta_ij from it, whatever either robot does sideways, and the tracker keeps it while we stay
+  /// that near (TrackerConfig::blind_keep_radius). Without it, a robot flying level less than
+  /// 2 delta over a slow one it had lost touched it (N = 50 swarm; docs/design-choices.md
+  /// "Neighbour blind cone").
+  bool blind_track_level_face = true;
+  double blind_keep_reach = 1.0;  ///< m: blind_keep_radius() = 2 neighbour_radius + neighbour_margin_max + this
+  [[nodiscard]] double blind_keep_radius() const {
+    return blind_track_level_face ? 2.0 * neighbour_radius + neighbour_margin_max + blind_keep_reach : 0.0;
+  }
   /// The LiDAR's vertical window in its own frame (MID-360: -7..52 deg, shared/specs
   /// lidar-and-can-protocols.md "FoV"). A track hidden outside it may coast longer
   /// (TrackerConfig::max_blind_coast_s: 2 s in default_tracker()).
@@ -335,6 +346,7 @@ class RobotPipeline {
   /// the cell's elevation window (robot_pipeline.cpp, planner_replan_config).
   [[nodiscard]] const map::ReplanConfig& replan_config() const { return replanner_.config(); }
   [[nodiscard]] const NeighbourList& last_neighbours() const { return cell_neighbours_; }
+  [[nodiscard]] const estimation::NeighbourTracker& tracker() const { return tracker_; }
   [[nodiscard]] bool goal_reached() const { return goal_reached_; }
   [[nodiscard]] std::uint64_t cell_failures() const { return cell_failures_; }
   /// Steps in which a safety-path capacity overflowed (and its safe-overflow rule fired), per
