@@ -97,6 +97,9 @@ const std::array kEntries{
               "blind only this far outside the band (deg)"),
     IRBL_FLAG("cell.blind_track_level_face", blind_track_level_face, "a near track held outside our window is a floor/ceiling"),
     IRBL_REAL("cell.blind_keep_reach", blind_keep_reach, 0.0, 20.0, "that holds within 2 delta + margin + this (m)"),
+    IRBL_REAL("cell.blind_level_drift_speed", blind_level_drift_speed, 0.0, 10.0,
+              "a level face's neighbour grows this fast while unseen (m/s)"),
+    IRBL_REAL("cell.blind_level_drift_max", blind_level_drift_max, 0.0, 10.0, "cap of that growth (m)"),
     // --- the pipeline around the cell ---
     IRBL_REAL("pipeline.goal_radius", goal_radius, 0.05, 10.0, "goal region radius (m)"),
     IRBL_REAL("pipeline.neighbour_sigma_margin", neighbour_sigma_margin, 0.0, 10.0,

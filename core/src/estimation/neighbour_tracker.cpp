@@ -182,7 +182,7 @@ void NeighbourTracker::estimates(double t_s, NeighbourEstimates* out) const {
     if (!tr.confirmed) continue;
     NeighbourTrack x = tr;
     predict(x, t_s);
-    (void)out->push_back({x.id, x.p, x.v, std::sqrt(std::max(0.0, x.P_pp)), x.hidden});
+    (void)out->push_back({x.id, x.p, x.v, std::sqrt(std::max(0.0, x.P_pp)), x.hidden, std::max(0.0, t_s - x.last_update)});
   }
 }
 

@@ -141,6 +141,8 @@ RobotPipeline::RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount
                cfg_.sensor_elevation_max_deg <= 90.0) ||
              !(cfg_.tracker.max_blind_coast_s >= cfg_.tracker.max_coast_s && cfg_.tracker.max_blind_coast_s <= 30.0) ||
              !(cfg_.blind_keep_reach >= 0.0 && cfg_.blind_keep_reach <= 20.0) ||
+             !(cfg_.blind_level_drift_speed >= 0.0 && cfg_.blind_level_drift_speed <= 10.0) ||
+             !(cfg_.blind_level_drift_max >= 0.0 && cfg_.blind_level_drift_max <= 10.0) ||
              !(cfg_.tracker.blind_keep_radius >= 0.0 && cfg_.tracker.blind_keep_radius <= 50.0) ||
              !(cfg_.tracker.max_blind_keep_s >= 0.0 && cfg_.tracker.max_blind_keep_s <= 300.0)) {
     config_error_ = "sensor window or blind coast invalid";
@@ -335,7 +337,11 @@ cell::CellStatus RobotPipeline::step_cell(std::int64_t now_ns, const PoseEstimat
       const bool below = e.hidden == estimation::HiddenSide::kBelow && pj.z() < pose.p.z();
       const bool above = e.hidden == estimation::HiddenSide::kAbove && pj.z() > pose.p.z();
       const double keep = cfg_.blind_keep_radius();
-      if (!planar && (below || above) && (pj - pose.p).head<2>().squaredNorm() < keep * keep) pj.head<2>() = pose.p.head<2>();
+      double drift = 0.0;
+      if (!planar && (below || above) && (pj - pose.p).head<2>().squaredNorm() < keep * keep) {
+        pj.head<2>() = pose.p.head<2>();
+        drift = std::min(cfg_.blind_level_drift_max, cfg_.blind_level_drift_speed * (e.unseen_s + std::max(0.0, dt)));
+      }
       // The neighbour carries the same sensor as we do (one team): it sees us iff our band would.
       // The planar RBL-2D baseline keeps the paper's cell: its robots share one height, and a
       // track's height error in a crowd (up to 0.5 m at the edge of a view) flagged level
@@ -344,7 +350,7 @@ cell::CellStatus RobotPipeline::step_cell(std::int64_t now_ns, const PoseEstimat
       const double lead =
           blind ? std::min(cfg_.blind_neighbour_lead_max, cfg_.blind_neighbour_lead_s * e.velocity.norm()) : 0.0;
       (void)cell_neighbours_.push_back(
-          cell::NeighbourEstimate{pj, cfg_.neighbour_radius + std::max(0.0, margin) + lead});
+          cell::NeighbourEstimate{pj, cfg_.neighbour_radius + std::max(0.0, margin) + lead + std::max(0.0, drift)});
       (void)cell_neighbour_blind_.push_back(blind ? std::uint8_t{1} : std::uint8_t{0});
     }
     neighbours = cell_neighbours_.span();

@@ -104,6 +104,7 @@ struct NeighbourEstimate {
   /// Held by blind coasting outside our window: the robot may be anywhere under (over) us at
   /// about that height (the pipeline's level face, docs/design-choices.md "Neighbour blind cone").
   HiddenSide hidden = HiddenSide::kNone;
+  double unseen_s = 0.0;  ///< time since the last detection (s)
 };
 
 using NeighbourEstimates = StaticVector<NeighbourEstimate, cap::kMaxNeighbours>;

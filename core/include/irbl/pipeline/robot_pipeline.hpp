@@ -147,6 +147,10 @@ struct PipelineConfig {
   /// "Neighbour blind cone").
   bool blind_track_level_face = true;
   double blind_keep_reach = 1.0;  ///< m: blind_keep_radius() = 2 neighbour_radius + neighbour_margin_max + this
+  /// A level face's neighbour grows by this speed times the time since it was last seen, up to
+  /// blind_level_drift_max: the held height goes stale while the robot climbs or descends unseen.
+  double blind_level_drift_speed = 0.2;  ///< m/s
+  double blind_level_drift_max = 1.0;    ///< m
   [[nodiscard]] double blind_keep_radius() const {
     return blind_track_level_face ? 2.0 * neighbour_radius + neighbour_margin_max + blind_keep_reach : 0.0;
   }
