@@ -212,11 +212,13 @@ struct HiddenFlight {
   std::vector<Vec3> nb;      // the cell's neighbour relative to p, on frames with no return
   std::vector<double> low_z;  // the lowest sample of B above p on those frames
   std::vector<double> dh;    // the neighbour's true horizontal distance on those frames
+  std::vector<double> r;     // the radius the cell got
 };
-HiddenFlight fly_past_hidden(bool level_face, double dz, double stop_x) {
+HiddenFlight fly_past_hidden(bool level_face, double dz, double stop_x, double drift_speed = 0.2) {
   HiddenFlight out;
   PipelineConfig cfg;
   cfg.blind_track_level_face = level_face;
+  cfg.blind_level_drift_speed = drift_speed;
   cfg.goal = Vec3(10.0, 5.0, 1.5);
   cfg.cell.sample_spacing = 0.35;
   cfg.global_map.origin = Vec3(-30.0, -30.0, -1.0);
@@ -250,6 +252,7 @@ HiddenFlight fly_past_hidden(bool level_face, double dz, double stop_x) {
       for (const Vec3& q : pipe->cell().samples()) lowest = std::min(lowest, q.z());
       out.low_z.push_back(lowest - pose.p.z());
       out.dh.push_back((c - pose.p).head<2>().norm());
+      out.r.push_back(pipe->last_neighbours()[0].radius);
     }
     if (hidden_frames > 0) pose.p.y() += 0.05;
   }
@@ -277,6 +280,20 @@ TEST(RobotPipeline, ANeighbourHeldOutsideOurWindowIsAFloorOrACeiling) {
     }
     EXPECT_GT(level, 5) << dz;
     EXPECT_GT(off.nb.back().head<2>().norm(), 0.5) << dz;  // held where it was lost
+    // The held height goes stale: the level face's neighbour grows 0.2 m/s while unseen (capped).
+    const HiddenFlight still = fly_past_hidden(true, dz, stop_x, 0.0);
+    ASSERT_EQ(still.r.size(), on.r.size());
+    double last_growth = 0.0;
+    int grew = 0;
+    for (std::size_t k = 0; k < on.r.size(); ++k) {
+      if (on.dh[k] > keep - 0.2) continue;
+      const double growth = on.r[k] - still.r[k];
+      EXPECT_GE(growth, last_growth - 1e-9) << k;
+      EXPECT_LE(growth, PipelineConfig{}.blind_level_drift_max + 1e-9) << k;
+      grew += growth > last_growth + 0.01;
+      last_growth = growth;
+    }
+    EXPECT_GT(grew, 3) << dz;
   }
 }
 
