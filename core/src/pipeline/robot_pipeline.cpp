@@ -80,9 +80,6 @@ map::ReplanConfig planner_replan_config(const PipelineConfig& cfg, const SensorM
   return r;
 }
 
-}  // namespace
-
-namespace {
 // The tracker keeps a blind track while it is near enough to be a level face (blind_keep_radius).
 estimation::TrackerConfig tracker_config(const PipelineConfig& cfg) {
   estimation::TrackerConfig t = cfg.tracker;
