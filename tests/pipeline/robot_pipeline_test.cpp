@@ -124,14 +124,20 @@ void marker_scan(const Vec3& c, double r, const Vec3& sensor, std::int64_t now_n
   }
 }
 
-// `scans` 10 Hz frames of a robot at (0, 0, 1.5) seeing a marker sphere that moves from `start` at
-// `velocity`: the neighbour its cell got on the last step (radius -1 when it got none).
-irbl::cell::NeighbourEstimate track_marker(PipelineConfig cfg, const Vec3& start, const Vec3& velocity, int scans) {
-  cfg.goal = Vec3(10.0, 0.0, 1.5);
+// A pipeline for the marker tests: coarse cell samples, a global map around the origin.
+std::unique_ptr<RobotPipeline> marker_test_pipeline(PipelineConfig cfg, const Vec3& goal) {
+  cfg.goal = goal;
   cfg.cell.sample_spacing = 0.35;
   cfg.global_map.origin = Vec3(-30.0, -30.0, -1.0);
   auto pipe = std::make_unique<RobotPipeline>(cfg, SensorMount{});
   EXPECT_EQ(pipe->configure_error(), nullptr);
+  return pipe;
+}
+
+// `scans` 10 Hz frames of a robot at (0, 0, 1.5) seeing a marker sphere that moves from `start` at
+// `velocity`: the neighbour its cell got on the last step (radius -1 when it got none).
+irbl::cell::NeighbourEstimate track_marker(const PipelineConfig& cfg, const Vec3& start, const Vec3& velocity, int scans) {
+  auto pipe = marker_test_pipeline(cfg, Vec3(10.0, 0.0, 1.5));
   auto scan = std::make_unique<irbl::StaticVector<irbl::estimation::ScanPoint, irbl::cap::kMaxScanPoints>>();
   PoseEstimate pose;
   pose.p = Vec3(0.0, 0.0, 1.5);
@@ -219,11 +225,7 @@ HiddenFlight fly_past_hidden(bool level_face, double dz, double stop_x, double d
   PipelineConfig cfg;
   cfg.blind_track_level_face = level_face;
   cfg.blind_level_drift_speed = drift_speed;
-  cfg.goal = Vec3(10.0, 5.0, 1.5);
-  cfg.cell.sample_spacing = 0.35;
-  cfg.global_map.origin = Vec3(-30.0, -30.0, -1.0);
-  auto pipe = std::make_unique<RobotPipeline>(cfg, SensorMount{});
-  EXPECT_EQ(pipe->configure_error(), nullptr);
+  auto pipe = marker_test_pipeline(cfg, Vec3(10.0, 5.0, 1.5));
   auto scan = std::make_unique<irbl::StaticVector<irbl::estimation::ScanPoint, irbl::cap::kMaxScanPoints>>();
   PoseEstimate pose;
   pose.p = Vec3(0.0, 0.0, 1.5);

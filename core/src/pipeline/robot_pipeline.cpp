@@ -327,14 +327,14 @@ cell::CellStatus RobotPipeline::step_cell(std::int64_t now_ns, const PoseEstimat
     // A robot left without a track may have come closer since the frame, and we moved.
     neighbour_coverage = ns.unseen_range - (pose.p - ns.origin).norm() - cfg_.closing_speed_bound * std::max(0.0, dt);
     const bool planar = cfg_.cell.planar();
+    const double keep = cfg_.blind_keep_radius();
     for (const estimation::NeighbourEstimate& e : ns.tracks) {
       const double margin = std::min(cfg_.neighbour_margin_max, cfg_.neighbour_sigma_margin * e.position_sigma);
       Vec3 pj = e.position + e.velocity * dt;
       // A robot held outside our window may be anywhere under (over) us by now: its face is level.
       const bool below = e.hidden == estimation::HiddenSide::kBelow && pj.z() < pose.p.z();
       const bool above = e.hidden == estimation::HiddenSide::kAbove && pj.z() > pose.p.z();
-      const double keep = cfg_.blind_keep_radius();
-      double drift = 0.0;
+      double drift = 0.0;  // >= 0: speed and cap validated at construction
       if (!planar && (below || above) && (pj - pose.p).head<2>().squaredNorm() < keep * keep) {
         pj.head<2>() = pose.p.head<2>();
         drift = std::min(cfg_.blind_level_drift_max, cfg_.blind_level_drift_speed * (e.unseen_s + std::max(0.0, dt)));
@@ -347,7 +347,7 @@ cell::CellStatus RobotPipeline::step_cell(std::int64_t now_ns, const PoseEstimat
       const double lead =
           blind ? std::min(cfg_.blind_neighbour_lead_max, cfg_.blind_neighbour_lead_s * e.velocity.norm()) : 0.0;
       (void)cell_neighbours_.push_back(
-          cell::NeighbourEstimate{pj, cfg_.neighbour_radius + std::max(0.0, margin) + lead + std::max(0.0, drift)});
+          cell::NeighbourEstimate{pj, cfg_.neighbour_radius + std::max(0.0, margin) + lead + drift});
       (void)cell_neighbour_blind_.push_back(blind ? std::uint8_t{1} : std::uint8_t{0});
     }
     neighbours = cell_neighbours_.span();
