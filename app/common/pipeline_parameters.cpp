@@ -100,6 +100,8 @@ const std::array kEntries{
     IRBL_REAL("cell.blind_level_drift_speed", blind_level_drift_speed, 0.0, 10.0,
               "a level face's neighbour grows this fast while unseen (m/s)"),
     IRBL_REAL("cell.blind_level_drift_max", blind_level_drift_max, 0.0, 10.0, "cap of that growth (m)"),
+    IRBL_REAL("cell.blind_hold_bias_radii", blind_hold_bias_radii, 0.0, 10.0,
+              "and by this many radii from the start (partial-view bias)"),
     // --- the pipeline around the cell ---
     IRBL_REAL("pipeline.goal_radius", goal_radius, 0.05, 10.0, "goal region radius (m)"),
     IRBL_REAL("pipeline.neighbour_sigma_margin", neighbour_sigma_margin, 0.0, 10.0,

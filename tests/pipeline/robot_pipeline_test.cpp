@@ -213,18 +213,21 @@ TEST(RobotPipeline, ANeighbourThatCannotSeeUsGrowsByItsLead) {
 // below the window. With the level face its cell neighbour sits straight under us at its height
 // while we are within blind_keep_radius() of it, so the face is the floor z >= z_j + Delta_ij: B
 // never reaches down, and with the robot within Delta of it B lies wholly above p. Without it the held track stays where it was
-// lost and the face is nearly vertical. One that rises 2 m, lost over 52 deg, is a ceiling.
+// lost and the face is nearly vertical. One that rises 2 m, lost over 52 deg, is a ceiling. Either
+// way the held neighbour grows by the partial-view bias and, while unseen, by the drift.
 struct HiddenFlight {
   std::vector<Vec3> nb;      // the cell's neighbour relative to p, on frames with no return
   std::vector<double> low_z;  // the lowest sample of B above p on those frames
   std::vector<double> dh;    // the neighbour's true horizontal distance on those frames
   std::vector<double> r;     // the radius the cell got
 };
-HiddenFlight fly_past_hidden(bool level_face, double dz, double stop_x, double drift_speed = 0.2) {
+HiddenFlight fly_past_hidden(bool level_face, double dz, double stop_x, double drift_speed = 0.2,
+                             double bias_radii = PipelineConfig{}.blind_hold_bias_radii) {
   HiddenFlight out;
   PipelineConfig cfg;
   cfg.blind_track_level_face = level_face;
   cfg.blind_level_drift_speed = drift_speed;
+  cfg.blind_hold_bias_radii = bias_radii;
   auto pipe = marker_test_pipeline(cfg, Vec3(10.0, 5.0, 1.5));
   auto scan = std::make_unique<irbl::StaticVector<irbl::estimation::ScanPoint, irbl::cap::kMaxScanPoints>>();
   PoseEstimate pose;
@@ -296,6 +299,27 @@ TEST(RobotPipeline, ANeighbourHeldOutsideOurWindowIsAFloorOrACeiling) {
       last_growth = growth;
     }
     EXPECT_GT(grew, 3) << dz;
+    // From the start it is larger by the partial-view bias, face level or not.
+    const HiddenFlight unbiased = fly_past_hidden(true, dz, stop_x, 0.0, 0.0);
+    const HiddenFlight off_still = fly_past_hidden(false, dz, stop_x, 0.0);
+    const HiddenFlight off_unbiased = fly_past_hidden(false, dz, stop_x, 0.0, 0.0);
+    ASSERT_EQ(unbiased.r.size(), still.r.size());
+    ASSERT_EQ(off_unbiased.r.size(), off_still.r.size());
+    const double bias = PipelineConfig{}.blind_hold_bias_radii * PipelineConfig{}.neighbour_radius;
+    ASSERT_GT(bias, 0.0);
+    int biased = 0, off_biased = 0;
+    for (std::size_t k = 0; k < still.r.size(); ++k) {
+      if (still.dh[k] > keep - 0.2) continue;
+      EXPECT_NEAR(still.r[k] - unbiased.r[k], bias, 1e-9) << k;
+      ++biased;
+    }
+    for (std::size_t k = 0; k < off_still.r.size(); ++k) {
+      if (off_still.dh[k] > keep - 0.2) continue;
+      EXPECT_NEAR(off_still.r[k] - off_unbiased.r[k], bias, 1e-9) << k;
+      ++off_biased;
+    }
+    EXPECT_GT(biased, 5) << dz;
+    EXPECT_GT(off_biased, 5) << dz;
   }
 }
 

@@ -80,7 +80,7 @@ map::ReplanConfig planner_replan_config(const PipelineConfig& cfg, const SensorM
   return r;
 }
 
-// The tracker keeps a blind track while it is near enough to be a level face (blind_keep_radius).
+// The tracker keeps a blind track while we are near enough to meet it (blind_keep_radius).
 estimation::TrackerConfig tracker_config(const PipelineConfig& cfg) {
   estimation::TrackerConfig t = cfg.tracker;
   t.blind_keep_radius = std::max(t.blind_keep_radius, cfg.blind_keep_radius());
@@ -134,12 +134,14 @@ RobotPipeline::RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount
              !(cfg_.blind_neighbour_margin_deg >= 0.0 && cfg_.blind_neighbour_margin_deg <= 90.0) ||
              !(cfg_.closing_speed_bound >= 0.0 && cfg_.closing_speed_bound <= 50.0)) {
     config_error_ = "neighbour margin invalid";
-  } else if (!(cfg_.sensor_elevation_min_deg >= -90.0 && cfg_.sensor_elevation_min_deg < cfg_.sensor_elevation_max_deg &&
+  } else if (!(cfg_.sensor_elevation_min_deg >= -90.0 &&
+               cfg_.sensor_elevation_min_deg < cfg_.sensor_elevation_max_deg &&
                cfg_.sensor_elevation_max_deg <= 90.0) ||
              !(cfg_.tracker.max_blind_coast_s >= cfg_.tracker.max_coast_s && cfg_.tracker.max_blind_coast_s <= 30.0) ||
              !(cfg_.blind_keep_reach >= 0.0 && cfg_.blind_keep_reach <= 20.0) ||
              !(cfg_.blind_level_drift_speed >= 0.0 && cfg_.blind_level_drift_speed <= 10.0) ||
              !(cfg_.blind_level_drift_max >= 0.0 && cfg_.blind_level_drift_max <= 10.0) ||
+             !(cfg_.blind_hold_bias_radii >= 0.0 && cfg_.blind_hold_bias_radii <= 10.0) ||
              !(cfg_.tracker.blind_keep_radius >= 0.0 && cfg_.tracker.blind_keep_radius <= 50.0) ||
              !(cfg_.tracker.max_blind_keep_s >= 0.0 && cfg_.tracker.max_blind_keep_s <= 300.0)) {
     config_error_ = "sensor window or blind coast invalid";
@@ -331,13 +333,15 @@ cell::CellStatus RobotPipeline::step_cell(std::int64_t now_ns, const PoseEstimat
     for (const estimation::NeighbourEstimate& e : ns.tracks) {
       const double margin = std::min(cfg_.neighbour_margin_max, cfg_.neighbour_sigma_margin * e.position_sigma);
       Vec3 pj = e.position + e.velocity * dt;
-      // A robot held outside our window may be anywhere under (over) us by now: its face is level.
+      // A robot held outside our window may be anywhere under (over) us by now: its face is level,
+      // and it grows by the partial-view bias and the drift since it was last seen.
       const bool below = e.hidden == estimation::HiddenSide::kBelow && pj.z() < pose.p.z();
       const bool above = e.hidden == estimation::HiddenSide::kAbove && pj.z() > pose.p.z();
       double drift = 0.0;  // >= 0: speed and cap validated at construction
       if (!planar && (below || above) && (pj - pose.p).head<2>().squaredNorm() < keep * keep) {
-        pj.head<2>() = pose.p.head<2>();
-        drift = std::min(cfg_.blind_level_drift_max, cfg_.blind_level_drift_speed * (e.unseen_s + std::max(0.0, dt)));
+        if (cfg_.blind_track_level_face) pj.head<2>() = pose.p.head<2>();
+        drift = cfg_.blind_hold_bias_radii * cfg_.neighbour_radius +
+                std::min(cfg_.blind_level_drift_max, cfg_.blind_level_drift_speed * (e.unseen_s + std::max(0.0, dt)));
       }
       // The neighbour carries the same sensor as we do (one team): it sees us iff our band would.
       // The planar RBL-2D baseline keeps the paper's cell: its robots share one height, and a

@@ -142,17 +142,23 @@ struct PipelineConfig {
   /// A track held outside our window (blind coasting) within blind_keep_radius() horizontally
   /// enters the CWVD as if straight below (above) us, at its height: its face is a floor (ceiling)
   /// Delta_ij from it, whatever either robot does sideways, and the tracker keeps it while we stay
-  /// that near (TrackerConfig::blind_keep_radius). Without it, a robot flying level less than
-  /// 2 delta over a slow one it had lost touched it (N = 50 swarm; docs/design-choices.md
-  /// "Neighbour blind cone").
+  /// that near (TrackerConfig::blind_keep_radius; kept with the face off too). Without it, a
+  /// robot flying level less than 2 delta over a slow one it had lost touched it (N = 50 swarm;
+  /// docs/design-choices.md "Neighbour blind cone").
   bool blind_track_level_face = true;
   double blind_keep_reach = 1.0;  ///< m: blind_keep_radius() = 2 neighbour_radius + neighbour_margin_max + this
-  /// A level face's neighbour grows by this speed times the time since it was last seen, up to
-  /// blind_level_drift_max: the held height goes stale while the robot climbs or descends unseen.
+  /// Such a held neighbour (level face or not) grows by this speed times the time since it was
+  /// last seen, up to blind_level_drift_max: the held height goes stale while the robot climbs or
+  /// descends unseen.
   double blind_level_drift_speed = 0.2;  ///< m/s
   double blind_level_drift_max = 1.0;    ///< m
+  /// ... and by this many robot radii from the start: the held centre was fitted to the part of
+  /// the marker still in view, so it sits toward the window (0.07-0.1 m for a 0.2 m marker lost
+  /// at the -7 deg edge in the marker tests). Without it, one robot in 10 N = 50 runs still flew
+  /// 0.55 m (< 2 delta) over one it held; none with it (docs/design-choices.md).
+  double blind_hold_bias_radii = 0.5;
   [[nodiscard]] double blind_keep_radius() const {
-    return blind_track_level_face ? 2.0 * neighbour_radius + neighbour_margin_max + blind_keep_reach : 0.0;
+    return 2.0 * neighbour_radius + neighbour_margin_max + blind_keep_reach;
   }
   /// The LiDAR's vertical window in its own frame (MID-360: -7..52 deg, shared/specs
   /// lidar-and-can-protocols.md "FoV"). A track hidden outside it may coast longer
