@@ -2,6 +2,7 @@
 
 #include <arpa/inet.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -142,6 +143,9 @@ class LinuxBackend final : public FlightBackend {
     hal::DroneCanEscBusConfig bc;
     bc.motor_count = static_cast<std::uint8_t>(fc.esc.motor_count);
     bc.node_id = static_cast<std::uint8_t>(fc.esc.node_id);
+    for (std::size_t m = 0; m < std::min(bc.esc_index.size(), fc.esc.esc_index.size()); ++m) {
+      bc.esc_index[m] = static_cast<std::uint8_t>(fc.esc.esc_index[m]);  // [0, 19]: validated with the config
+    }
     std::array<hal::SocketCanFilter, 3> kf{};
     {
       hal::SocketCanTransport probe(fc.esc.interface.c_str(), {});
@@ -151,6 +155,10 @@ class LinuxBackend final : public FlightBackend {
     }
     can_ = std::make_unique<hal::SocketCanTransport>(fc.esc.interface.c_str(), kf);
     bus_ = std::make_unique<hal::DroneCanEscBus>(*can_, bc);
+    if (bus_->config_error() != nullptr) {
+      err = std::string("[esc] ") + bus_->config_error();
+      return false;
+    }
     if (!bus_->start()) {
       err = "ESC bus " + fc.esc.interface + ": cannot open (interface missing or down; errno " +
             std::to_string(can_->last_errno()) + ")";

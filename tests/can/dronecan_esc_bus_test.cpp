@@ -132,6 +132,63 @@ TEST_F(EscBusTest, ClosedLoopTelemetryAndAccounting) {
   EXPECT_FALSE(esc.faults(bus.now).any());
 }
 
+// Motor i drives RawCommand slot esc_index[i] and reads the Status its ESC reports for that slot
+// (the fake ESC reports slot k with rpm = cmd[k]); a slot no motor uses gets 0 and its Status is
+// counted, not taken for a motor's.
+TEST(EscBusMap, MotorsDriveAndReadTheirMappedSlots) {
+  FakeCanBus bus;
+  FakeCanTransport flight_t{bus};
+  hal::DroneCanEscBusConfig cfg;
+  cfg.esc_index = {5, 0, 3, 1, 0, 0, 0, 0};
+  hal::DroneCanEscBus esc{flight_t, cfg};
+  ASSERT_EQ(esc.config_error(), nullptr);
+  FakeEscNode node(bus);
+  ASSERT_TRUE(esc.start());
+  const std::array<float, 4> th{0.1F, 0.2F, 0.3F, 0.4F};
+  ASSERT_EQ(esc.send(command(bus.now, th[0], th[1], th[2], th[3])), hal::EscSendStatus::kQueued);
+  esc.poll();
+  node.poll();
+  esc.poll();
+  ASSERT_EQ(node.commands.size(), 1U);
+  const dc::RawCommand& rc = node.commands[0];
+  ASSERT_EQ(rc.count, 6U);  // slots 0..5
+  const std::array<std::int16_t, 6> want{dc::throttle_to_raw(th[1]), dc::throttle_to_raw(th[3]), 0,
+                                         dc::throttle_to_raw(th[2]), 0, dc::throttle_to_raw(th[0])};
+  for (std::size_t k = 0; k < want.size(); ++k) EXPECT_EQ(rc.cmd[k], want[k]) << k;
+  for (std::uint8_t m = 0; m < 4; ++m) {
+    EXPECT_EQ(esc.telemetry(m).rpm, static_cast<float>(dc::throttle_to_raw(th[m]))) << int(m);
+  }
+  const auto s = esc.stats();
+  EXPECT_EQ(s.status_received, 4U);
+  EXPECT_EQ(s.status_unmapped, 2U);  // slots 2 and 4
+  EXPECT_EQ(s.status_bad, 0U);
+}
+
+TEST(EscBusMap, AMapThatCannotDriveTheMotorsIsAConfigError) {
+  FakeCanBus bus;
+  FakeCanTransport flight_t{bus};
+  const auto error = [&](std::array<std::uint8_t, 8> map, std::uint8_t motors) {
+    hal::DroneCanEscBusConfig cfg;
+    cfg.esc_index = map;
+    cfg.motor_count = motors;
+    hal::DroneCanEscBus esc{flight_t, cfg};
+    const bool started = esc.start();
+    EXPECT_EQ(started, esc.config_error() == nullptr);
+    if (!started) {
+      EXPECT_EQ(esc.send(command(bus.now, 0.1F, 0.1F, 0.1F, 0.1F)), hal::EscSendStatus::kBusDown);
+      bus.now += 1'000 * kMs;
+      esc.poll();  // never re-opened
+      EXPECT_FALSE(esc.up());
+    }
+    return esc.config_error() != nullptr;
+  };
+  EXPECT_FALSE(error({0, 1, 2, 3, 0, 0, 0, 0}, 4));
+  EXPECT_FALSE(error({19, 7, 2, 3, 3, 3, 3, 3}, 4));  // entries past motor_count are not used
+  EXPECT_TRUE(error({0, 1, 1, 3, 0, 0, 0, 0}, 4));    // one ESC for two motors
+  EXPECT_TRUE(error({0, 1, 20, 3, 0, 0, 0, 0}, 4));   // RawCommand has 20 slots
+  EXPECT_TRUE(error({0, 1, 2, 3, 4, 5, 6, 7}, 9));    // more motors than kMaxMotors
+}
+
 TEST_F(EscBusTest, StaleCommandsAreDroppedNeverSentLate) {
   ASSERT_TRUE(esc.start());
   ASSERT_EQ(esc.send(command(bus.now, 0.5F, 0.5F, 0.5F, 0.5F, 1)), hal::EscSendStatus::kQueued);

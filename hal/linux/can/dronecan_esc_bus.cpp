@@ -1,5 +1,7 @@
 #include "irbl/hal/linux/dronecan_esc_bus.hpp"
 
+#include <algorithm>
+
 #include "irbl/dronecan/can_id.hpp"
 #include "irbl/dronecan/transfer_encoder.hpp"
 
@@ -9,7 +11,23 @@ namespace dc = irbl::dronecan;
 
 DroneCanEscBus::DroneCanEscBus(CanTransport& t, const DroneCanEscBusConfig& cfg)
     : t_(t), cfg_(cfg), rx_(dc::ReassemblerConfig{}) {
-  if (cfg_.motor_count > cap::kMaxMotors) cfg_.motor_count = static_cast<std::uint8_t>(cap::kMaxMotors);
+  motor_of_slot_.fill(kNoMotor);
+  if (cfg_.motor_count > cap::kMaxMotors) {
+    config_error_ = "motor_count exceeds kMaxMotors";
+    cfg_.motor_count = 0;
+  }
+  for (std::size_t m = 0; m < cfg_.motor_count && config_error_ == nullptr; ++m) {
+    const std::uint8_t slot = cfg_.esc_index[m];
+    if (slot >= dc::kRawCommandMaxCmds) {
+      config_error_ = "esc_index entry beyond RawCommand's 20 slots";
+    } else if (motor_of_slot_[slot] != kNoMotor) {
+      config_error_ = "esc_index names one ESC for two motors";
+    } else {
+      motor_of_slot_[slot] = static_cast<std::uint8_t>(m);
+      slots_ = std::max<std::uint8_t>(slots_, static_cast<std::uint8_t>(slot + 1));
+    }
+  }
+  if (config_error_ != nullptr) cfg_.motor_count = 0;  // send() then commands nothing
   if (cfg_.max_in_flight < 1) cfg_.max_in_flight = 1;
   if (cfg_.max_in_flight > in_flight_.capacity()) cfg_.max_in_flight = in_flight_.capacity();
   (void)dc::encode_can_id(dc::CanId{cfg_.priority, dc::TransferKind::kMessage, dc::kRawCommandId, cfg_.node_id, 0, 0},
@@ -37,9 +55,12 @@ EscSendStatus DroneCanEscBus::send(const EscCommand& cmd) {
     rejected_stale_.fetch_add(1, std::memory_order_relaxed);
     return EscSendStatus::kStale;
   }
+  // Every slot up to the highest in use; a slot no motor drives, or one the command leaves out,
+  // gets 0: zero throttle.
   dc::RawCommand rc;
-  rc.count = static_cast<std::uint8_t>(cmd.motor_count < cfg_.motor_count ? cmd.motor_count : cfg_.motor_count);
-  for (std::size_t i = 0; i < rc.count; ++i) rc.cmd[i] = dc::throttle_to_raw(cmd.throttle[i]);
+  rc.count = slots_;
+  const std::size_t n = cmd.motor_count < cfg_.motor_count ? cmd.motor_count : cfg_.motor_count;
+  for (std::size_t i = 0; i < n; ++i) rc.cmd[cfg_.esc_index[i]] = dc::throttle_to_raw(cmd.throttle[i]);
   std::array<std::uint8_t, dc::kRawCommandMaxSize> payload{};
   std::size_t size = 0;
   CanTxEntry e;
@@ -98,6 +119,7 @@ std::int64_t DroneCanEscBus::oldest_motor_stamp_ns() const {
 
 // ---- I/O side ------------------------------------------------------------------------------------
 bool DroneCanEscBus::start() {
+  if (config_error_ != nullptr) return false;
   const std::int64_t now = t_.now_ns();
   if (t_.link_up() && t_.open() == CanIoStatus::kOk) {
     up_ = true;
@@ -198,11 +220,16 @@ void DroneCanEscBus::on_frame(const CanFrame& f, std::int64_t now) {
   const dc::RxTransfer& tr = rx_.transfer();
   if (tr.id.data_type_id == dc::kEscStatusId) {
     dc::EscStatus s;
-    if (dc::decode_esc_status(tr.payload, s) != dc::CodecError::kOk || s.esc_index >= cfg_.motor_count) {
+    if (dc::decode_esc_status(tr.payload, s) != dc::CodecError::kOk) {
       ++st_.status_bad;
       return;
     }
-    EscTelemetry& m = snap_.motor[s.esc_index];
+    const std::uint8_t motor = s.esc_index < motor_of_slot_.size() ? motor_of_slot_[s.esc_index] : kNoMotor;
+    if (motor == kNoMotor) {
+      ++st_.status_unmapped;
+      return;
+    }
+    EscTelemetry& m = snap_.motor[motor];
     m.stamp_ns = now;
     m.rpm = static_cast<float>(s.rpm);
     m.voltage = s.voltage;
@@ -255,7 +282,7 @@ void DroneCanEscBus::poll() {
   const std::int64_t now = t_.now_ns();
   if (!up_) {
     drain_handoff(now);
-    if (now >= next_reopen_ns_) {
+    if (now >= next_reopen_ns_ && config_error_ == nullptr) {  // a bad map never reaches the bus
       next_reopen_ns_ = now + cfg_.reopen_interval_ns;
       if (t_.link_up() && t_.open() == CanIoStatus::kOk) {
         up_ = true;

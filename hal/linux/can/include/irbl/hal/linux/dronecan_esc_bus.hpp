@@ -37,7 +37,10 @@ namespace irbl::hal {
 struct DroneCanEscBusConfig {
   std::uint8_t node_id = 10;     ///< our node ID (the spec's RawCommand vectors use 10, sec. B3)
   std::uint8_t priority = 16;    ///< RawCommand priority (the spec's vectors use 16)
-  std::uint8_t motor_count = 4;
+  std::uint8_t motor_count = 4;  ///< at most cap::kMaxMotors, else config_error()
+  /// RawCommand slot of motor i, the index its ESC reports in Status (sec. B1-B3): an airframe's
+  /// motor order need not be its ESCs'. Unique and < 20 over the motors in use, else config_error().
+  std::array<std::uint8_t, cap::kMaxMotors> esc_index{0, 1, 2, 3, 4, 5, 6, 7};
   std::int64_t telemetry_timeout_ns = 100'000'000;  ///< an ESC silent this long is a fault
   std::int64_t reopen_interval_ns = 100'000'000;    ///< re-open attempts while down
   std::int64_t link_check_interval_ns = 20'000'000; ///< IFF_UP/IFF_RUNNING check while up
@@ -59,6 +62,7 @@ struct EscBusStats {
                 dropped_queue_full = 0, failed_write = 0;
   std::uint64_t write_retries = 0, write_errors = 0, read_errors = 0, confirm_timeouts = 0, confirm_mismatch = 0;
   std::uint64_t rx_frames = 0, rx_rejected = 0, status_received = 0, status_bad = 0, node_status_received = 0;
+  std::uint64_t status_unmapped = 0;  ///< Status from an ESC index no motor is mapped to
   std::uint64_t bus_error_events = 0, bus_off_events = 0, error_passive_events = 0, tx_timeout_events = 0;
   std::uint64_t down_events = 0, reopen_ok = 0, reopen_failed = 0;
   std::uint64_t in_queue = 0;  ///< commands still queued or in the SPSC hand-off
@@ -76,6 +80,8 @@ struct EscFaults {
 class DroneCanEscBus final : public EscBus {
  public:
   DroneCanEscBus(CanTransport& t, const DroneCanEscBusConfig& cfg);
+  /// Why the configuration cannot drive the motors (start() then refuses), or nullptr.
+  [[nodiscard]] const char* config_error() const { return config_error_; }
 
   // ---- RT side ---------------------------------------------------------------------------------
   [[nodiscard]] EscSendStatus send(const EscCommand& cmd) override;
@@ -87,7 +93,7 @@ class DroneCanEscBus final : public EscBus {
   [[nodiscard]] std::int64_t oldest_motor_stamp_ns() const;
 
   // ---- I/O side (one thread) ---------------------------------------------------------------------
-  /// Opens the transport (false when down: poll() keeps retrying).
+  /// Opens the transport (false when down: poll() keeps retrying; false for good on a config error).
   bool start();
   /// One I/O cycle: drains the hand-off, drops stale commands, writes, reads, checks the link.
   void poll();
@@ -120,6 +126,10 @@ class DroneCanEscBus final : public EscBus {
   CanTransport& t_;
   DroneCanEscBusConfig cfg_;
   std::uint32_t raw_command_id_ = 0;
+  const char* config_error_ = nullptr;
+  std::uint8_t slots_ = 0;  // RawCommand length: the highest slot in use + 1
+  static constexpr std::uint8_t kNoMotor = 0xFF;
+  std::array<std::uint8_t, dronecan::kRawCommandMaxCmds> motor_of_slot_{};
 
   // RT -> I/O
   SpscQueue<CanTxEntry, 16> handoff_;
