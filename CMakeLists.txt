@@ -8,6 +8,8 @@ option(IRBL_WITH_REFERENCE "Build the NLopt-backed reference solvers (irbl_refer
 option(IRBL_BUILD_APPS "Build the executables under app/" ON)
 option(IRBL_SANITIZE "Build with ASan + UBSan" OFF)
 option(IRBL_EIGEN_NO_MALLOC_CHECK "Define EIGEN_RUNTIME_NO_MALLOC everywhere (tests can forbid Eigen heap use)" OFF)
+option(IRBL_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang only; make fuzz-build)" OFF)
+option(IRBL_FUZZ_COVERAGE "Build the fuzz corpus replays with llvm-cov instrumentation (clang; scripts/fuzz.sh)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -31,6 +33,10 @@ if(IRBL_EIGEN_NO_MALLOC_CHECK)
   add_compile_definitions(EIGEN_RUNTIME_NO_MALLOC)
 endif()
 
+if((IRBL_BUILD_FUZZERS OR IRBL_FUZZ_COVERAGE) AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "IRBL_BUILD_FUZZERS and IRBL_FUZZ_COVERAGE need clang (libFuzzer, llvm-cov)")
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 if(IRBL_WITH_REFERENCE)
   find_package(NLopt REQUIRED CONFIG)
@@ -45,7 +51,9 @@ endif()
 
 if(IRBL_BUILD_TESTS)
   enable_testing()
-  add_subdirectory(tests)
+  add_subdirectory(tests)  # includes tests/fuzz
+elseif(IRBL_BUILD_FUZZERS OR IRBL_FUZZ_COVERAGE)
+  add_subdirectory(tests/fuzz)  # the fuzz targets alone, without GoogleTest (build/fuzz)
 endif()
 
 # ---- install + package config (find_package(irbl) -> irbl::core) ---------------------------------

@@ -75,20 +75,19 @@ test-vm-sitl: package
 
 test-deploy: test-package test-vm-sitl
 
-# ---- Livox MID-360 parser fuzzing: libFuzzer, clang, build/fuzz ---------------------------------
+# ---- fuzzing: every decoder of outside bytes (tests/fuzz), libFuzzer, clang, build/fuzz -------------
+# fuzz-smoke: every target for FUZZ_RUNS executions (about a minute); fuzz: every target for
+# FUZZ_SECONDS (FUZZ_JOBS at a time), then the coverage table in build/fuzz/fuzz-report.md.
 FUZZ_RUNS ?= 20000
-FUZZ_SECONDS ?= 600
+FUZZ_SECONDS ?= 300
+FUZZ_JOBS ?= 2
 .PHONY: fuzz fuzz-smoke fuzz-build
 fuzz-build: deps
-	cmake -S . -B build/fuzz -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-	  -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIRBL_BUILD_FUZZERS=ON \
-	  -DIRBL_BUILD_TESTS=OFF -DIRBL_BUILD_BENCH=OFF -DIRBL_BUILD_APPS=OFF -DIRBL_WITH_REFERENCE=OFF >/dev/null
-	cmake --build build/fuzz -j $(JOBS) --target fuzz_livox_parser
-	mkdir -p build/fuzz/corpus
+	@JOBS=$(JOBS) scripts/fuzz.sh build
 fuzz-smoke: fuzz-build
-	build/fuzz/bin/fuzz_livox_parser -runs=$(FUZZ_RUNS) -max_len=1500 build/fuzz/corpus hal/livox/fuzz/corpus
+	@FUZZ_RUNS=$(FUZZ_RUNS) FUZZ_JOBS=$(FUZZ_JOBS) scripts/fuzz.sh smoke
 fuzz: fuzz-build
-	build/fuzz/bin/fuzz_livox_parser -max_total_time=$(FUZZ_SECONDS) -max_len=1500 build/fuzz/corpus hal/livox/fuzz/corpus
+	@JOBS=$(JOBS) FUZZ_SECONDS=$(FUZZ_SECONDS) FUZZ_JOBS=$(FUZZ_JOBS) scripts/fuzz.sh run
 
 # ---- benchmarks ---------------------------------------------------------------------------------
 bench: release

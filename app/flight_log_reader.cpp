@@ -2,32 +2,57 @@
 
 #include <cinttypes>
 #include <cstring>
-#include <memory>
+#include <fstream>
+#include <iterator>
+#include <utility>
 
 namespace irbl::app {
 
-std::string read_flight_log(const std::string& path, FlightLog& out) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!f) return path + ": cannot open";
-  char magic[8];
-  if (std::fread(magic, 1, 8, f.get()) != 8 || std::memcmp(magic, "IRBLLOG1", 8) != 0) {
-    return path + ": not an iRBL flight log (bad magic)";
+namespace {
+constexpr char kMagic[8] = {'I', 'R', 'B', 'L', 'L', 'O', 'G', '1'};
+
+// Reads a host-order u32 at `at`; false when the bytes end first.
+bool read_u32(std::span<const std::uint8_t> b, std::size_t at, std::uint32_t& v) {
+  if (b.size() < at || b.size() - at < sizeof v) return false;
+  std::memcpy(&v, b.data() + at, sizeof v);
+  return true;
+}
+}  // namespace
+
+std::string parse_flight_log(std::span<const std::uint8_t> b, FlightLog& out) {
+  if (b.size() < sizeof kMagic || std::memcmp(b.data(), kMagic, sizeof kMagic) != 0) {
+    return "not an iRBL flight log (bad magic)";
   }
+  std::size_t at = sizeof kMagic;
   std::uint32_t hlen = 0;
-  if (std::fread(&hlen, sizeof(hlen), 1, f.get()) != 1 || hlen > (1u << 20)) return path + ": bad header length";
-  out.header.resize(hlen);
-  if (hlen && std::fread(out.header.data(), 1, hlen, f.get()) != hlen) return path + ": truncated header";
+  if (!read_u32(b, at, hlen) || hlen > kMaxFlightLogHeader) return "bad header length";
+  at += sizeof hlen;
+  if (b.size() - at < hlen) return "truncated header";
+  FlightLog log;
+  log.header.assign(reinterpret_cast<const char*>(b.data() + at), hlen);
+  at += hlen;
   std::uint32_t rsize = 0;
-  if (std::fread(&rsize, sizeof(rsize), 1, f.get()) != 1) return path + ": truncated header";
+  if (!read_u32(b, at, rsize)) return "truncated header";
+  at += sizeof rsize;
   if (rsize != sizeof(hal::LogRecord)) {
-    return path + ": record size " + std::to_string(rsize) + " does not match this build (" +
+    return "record size " + std::to_string(rsize) + " does not match this build (" +
            std::to_string(sizeof(hal::LogRecord)) + ")";
   }
-  hal::LogRecord rec;
-  std::size_t got = 0;
-  while ((got = std::fread(&rec, 1, sizeof(rec), f.get())) == sizeof(rec)) out.records.push_back(rec);
-  out.truncated = got != 0;
+  const std::size_t n = (b.size() - at) / sizeof(hal::LogRecord);
+  log.records.resize(n);
+  if (n > 0) std::memcpy(log.records.data(), b.data() + at, n * sizeof(hal::LogRecord));
+  log.truncated = (b.size() - at) % sizeof(hal::LogRecord) != 0;
+  out = std::move(log);
   return {};
+}
+
+std::string read_flight_log(const std::string& path, FlightLog& out) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return path + ": cannot open";
+  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  if (f.bad()) return path + ": read error";
+  std::string e = parse_flight_log(bytes, out);
+  return e.empty() ? e : path + ": " + e;
 }
 
 void write_flight_log_csv(const FlightLog& log, std::FILE* out) {

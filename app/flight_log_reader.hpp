@@ -1,6 +1,9 @@
 #pragma once
-// Reader of the binary flight log written by hal/linux FileLogWriter.
+// Reader of the binary flight log written by hal/linux FileLogWriter: "IRBLLOG1", u32 header
+// length, header text, u32 record size, then whole hal::LogRecord records (host byte order).
+#include <cstdint>
 #include <cstdio>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -14,8 +17,13 @@ struct FlightLog {
   bool truncated = false;  ///< the file ended inside a record (the partial record is not returned)
 };
 
-/// Empty string on success, else why the file is not a flight log.
+/// Longest header text taken (the writer puts the build identity there, well under this).
+inline constexpr std::uint32_t kMaxFlightLogHeader = 1u << 20;
+
+/// Empty string on success, else why the file is not a flight log; `out` is only written on success.
 std::string read_flight_log(const std::string& path, FlightLog& out);
+/// Same on the file's bytes.
+std::string parse_flight_log(std::span<const std::uint8_t> bytes, FlightLog& out);
 /// Writes CSV: stamp_ns,kind,robot,seq,v0..v11.
 void write_flight_log_csv(const FlightLog& log, std::FILE* out);
 

@@ -15,6 +15,8 @@ packages=(
   liboctomap-dev
   # app side: command line, config, reports, captures, plots
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libpcap-dev python3 python3-matplotlib libsystemd-dev
+  # fuzzing (scripts/fuzz.sh): libFuzzer and the sanitizer runtimes, llvm-profdata-14 / llvm-cov-14
+  libclang-rt-14-dev llvm-14
   # Debian package checks (scripts/check-packages.sh)
   lintian
   # Livox MID-360 live test: replay captures into a veth inside a network namespace

@@ -5,12 +5,19 @@
 #include <toml++/toml.h>
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <initializer_list>
+#include <iterator>
+#include <limits>
 #include <numbers>
 #include <sstream>
+#include <string_view>
 
 namespace irbl::app {
 namespace {
+
+constexpr double kMaxDurationMs = 1e9;  // 11.6 days: far beyond any flight, far inside int64 ns
 
 // Reads typed values from one TOML table and records the first error with its full key.
 class Reader {
@@ -30,6 +37,10 @@ class Reader {
     const toml::node* n = t_.get(key);
     if (!n || !err_.empty()) return;
     if (auto i = n->value<std::int64_t>()) {
+      // No wrap-around: 4294967376 must not pass as priority 80.
+      if (*i < std::numeric_limits<int>::min() || *i > std::numeric_limits<int>::max()) {
+        return fail(key, "out of range");
+      }
       v = static_cast<int>(*i);
     } else {
       fail(key, "must be an integer");
@@ -78,6 +89,9 @@ class Reader {
   void ms(const char* key, std::int64_t& ns) {
     double v = static_cast<double>(ns) / 1e6;
     number(key, v);
+    if (!err_.empty()) return;
+    // Converted to int64 ns: NaN, infinities and values past the range must be refused first.
+    if (!(v >= 0.0 && v <= kMaxDurationMs)) return fail(key, "must be a duration in [0, 1e9] ms");
     ns = static_cast<std::int64_t>(v * 1e6);
   }
   /// Keys not in `allowed` are errors.
@@ -223,6 +237,10 @@ std::string parse_table(const toml::table& root, FlightConfig& c) {
             r.fail("esc_index", "must be an array of integers");
             break;
           }
+          if (*v < std::numeric_limits<int>::min() || *v > std::numeric_limits<int>::max()) {  // no wrap-around
+            r.fail("esc_index", "entry out of range");
+            break;
+          }
           e.esc_index[i] = static_cast<int>(*v);
         }
       }
@@ -283,6 +301,83 @@ std::string check_group(const char* name, const RateGroupSpec& g) {
     o << "rates." << name << ".cpu: must be -1 or a CPU index (got " << g.cpu << ")";
   }
   return o.str();
+}
+
+// toml++ 3.3.0 (Debian bookworm) reaches __builtin_unreachable() when it asks whether some
+// non-ASCII code points are whitespace (github.com/marzer/tomlplusplus/issues/190): undefined
+// behaviour on a stray character after a value. The config's keys and values are ASCII, so such
+// characters are refused outside comments before toml++ sees the text. Returns the 1-based line
+// of the first one, 0 when there is none.
+std::size_t first_non_ascii_line(std::string_view t) {
+  enum class In { kCode, kComment, kBasic, kLiteral, kMultiBasic, kMultiLiteral };
+  In in = In::kCode;
+  std::size_t line = 1;
+  auto at = [&](std::size_t i, std::string_view s) { return t.substr(i, s.size()) == s; };
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const char c = t[i];
+    if (static_cast<unsigned char>(c) >= 0x80) {
+      if (in != In::kComment) return line;
+      continue;
+    }
+    if (c == '\n') {
+      ++line;
+      if (in != In::kMultiBasic && in != In::kMultiLiteral) in = In::kCode;  // comments and one-line strings end
+      continue;
+    }
+    switch (in) {
+      case In::kCode:
+        if (c == '#') {
+          in = In::kComment;
+        } else if (at(i, "\"\"\"") || at(i, "'''")) {
+          in = c == '"' ? In::kMultiBasic : In::kMultiLiteral;
+          i += 2;
+        } else if (c == '"' || c == '\'') {
+          in = c == '"' ? In::kBasic : In::kLiteral;
+        }
+        break;
+      case In::kBasic:
+      case In::kMultiBasic:
+        if (c == '\\' && i + 1 < t.size() && static_cast<unsigned char>(t[i + 1]) < 0x80) {
+          if (t[++i] == '\n') ++line;  // an escaped character (a line-ending backslash included)
+        } else if (in == In::kBasic ? c == '"' : at(i, "\"\"\"")) {
+          i += in == In::kBasic ? 0 : 2;
+          in = In::kCode;
+        }
+        break;
+      case In::kLiteral:
+      case In::kMultiLiteral:
+        if (in == In::kLiteral ? c == '\'' : at(i, "'''")) {
+          i += in == In::kLiteral ? 0 : 2;
+          in = In::kCode;
+        }
+        break;
+      case In::kComment:
+        break;
+    }
+  }
+  return 0;
+}
+
+std::string non_ascii_error(std::size_t line) {
+  return "line " + std::to_string(line) + ": non-ASCII character outside a comment (keys and values are ASCII)";
+}
+
+// toml++ quotes the offending text in its description ("expected 'true', saw 't\n'"): escape
+// control characters, so the error stays the one line the header promises (logs, preflight rows).
+std::string one_line(std::string_view text) {
+  std::string s;
+  for (const char c : text) {
+    if (c == '\n') {
+      s += "\\n";
+    } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+      s += hex;
+    } else {
+      s += c;
+    }
+  }
+  return s;
 }
 
 }  // namespace
@@ -362,20 +457,26 @@ pipeline::PipelineConfig pipeline_config(const FlightConfig& fc, const Vec3& goa
 }
 
 std::string parse_flight_config(const std::string& toml_text, FlightConfig& out) {
+  if (const std::size_t line = first_non_ascii_line(toml_text)) return "config: " + non_ascii_error(line);
   toml::parse_result res = toml::parse(toml_text);
   if (!res) {
     std::ostringstream o;
-    o << "config: TOML syntax error at line " << res.error().source().begin.line << ": " << res.error().description();
+    o << "config: TOML syntax error at line " << res.error().source().begin.line << ": "
+      << one_line(res.error().description());
     return o.str();
   }
   return parse_table(res.table(), out);
 }
 
 std::string load_flight_config(const std::string& path, FlightConfig& out) {
-  toml::parse_result res = toml::parse_file(path);
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return path + ": cannot open";
+  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  if (const std::size_t line = first_non_ascii_line(text)) return path + ": " + non_ascii_error(line);
+  toml::parse_result res = toml::parse(text, path);
   if (!res) {
     std::ostringstream o;
-    o << path << ": " << res.error().description() << " (line " << res.error().source().begin.line << ")";
+    o << path << ": " << one_line(res.error().description()) << " (line " << res.error().source().begin.line << ")";
     return o.str();
   }
   std::string e = parse_table(res.table(), out);

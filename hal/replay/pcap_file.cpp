@@ -2,6 +2,8 @@
 
 #include <pcap/pcap.h>
 
+#include <cstdio>
+
 namespace irbl::hal::replay {
 
 PcapWriter::~PcapWriter() { close(); }
@@ -46,17 +48,40 @@ PcapReader::~PcapReader() {
 }
 
 bool PcapReader::open(const std::string& path, std::string* error) {
-  if (p_ != nullptr) pcap_close(p_);
   char err[PCAP_ERRBUF_SIZE] = {0};
   path_ = path;
-  p_ = pcap_open_offline_with_tstamp_precision(path.c_str(), PCAP_TSTAMP_PRECISION_NANO, err);
+  memory_ = {};
+  return open_handle(pcap_open_offline_with_tstamp_precision(path.c_str(), PCAP_TSTAMP_PRECISION_NANO, err), err, path,
+                     error);
+}
+
+bool PcapReader::open_memory(std::span<const std::uint8_t> capture, std::string* error) {
+  char err[PCAP_ERRBUF_SIZE] = {0};
+  path_.clear();
+  memory_ = capture;
+  // libpcap reads from a FILE*; fmemopen gives one over the bytes (read only: "rb" never writes
+  // through the pointer, whatever its constness). pcap_close() closes it.
+  std::FILE* f = capture.empty() ? nullptr : fmemopen(const_cast<std::uint8_t*>(capture.data()), capture.size(), "rb");
+  pcap* p = nullptr;
+  if (f == nullptr) {
+    std::snprintf(err, sizeof err, "%s", capture.empty() ? "empty capture" : "fmemopen failed");
+  } else {
+    p = pcap_fopen_offline_with_tstamp_precision(f, PCAP_TSTAMP_PRECISION_NANO, err);
+    if (p == nullptr) std::fclose(f);
+  }
+  return open_handle(p, err, "capture in memory", error);
+}
+
+bool PcapReader::open_handle(pcap* p, const char* err, const std::string& name, std::string* error) {
+  if (p_ != nullptr) pcap_close(p_);
+  p_ = p;
   if (p_ == nullptr) {
-    error_ = std::string("cannot read ") + path + ": " + err;
+    error_ = "cannot read " + name + ": " + err;
     if (error) *error = error_;
     return false;
   }
   if (pcap_datalink(p_) != DLT_EN10MB) {
-    error_ = path + ": not an Ethernet capture (link type " + std::to_string(pcap_datalink(p_)) + ")";
+    error_ = name + ": not an Ethernet capture (link type " + std::to_string(pcap_datalink(p_)) + ")";
     if (error) *error = error_;
     pcap_close(p_);
     p_ = nullptr;
@@ -76,7 +101,14 @@ bool PcapReader::next(std::int64_t& stamp_ns, std::span<const std::uint8_t>& fra
         ++truncated_;
         continue;
       }
-      stamp_ns = static_cast<std::int64_t>(h->ts.tv_sec) * 1'000'000'000 + static_cast<std::int64_t>(h->ts.tv_usec);
+      // The file holds unsigned 32-bit seconds (libpcap hands them over sign-extended from int32)
+      // and a fraction below one second; any other fraction is a corrupt record header.
+      const auto fraction_ns = static_cast<std::int64_t>(h->ts.tv_usec);
+      if (fraction_ns < 0 || fraction_ns >= 1'000'000'000) {
+        error_ = "corrupt record time stamp (fraction of a second: " + std::to_string(fraction_ns) + " ns)";
+        return false;
+      }
+      stamp_ns = static_cast<std::int64_t>(static_cast<std::uint32_t>(h->ts.tv_sec)) * 1'000'000'000 + fraction_ns;
       frame = std::span<const std::uint8_t>(data, h->caplen);
       return true;
     }
@@ -85,6 +117,6 @@ bool PcapReader::next(std::int64_t& stamp_ns, std::span<const std::uint8_t>& fra
   }
 }
 
-bool PcapReader::rewind() { return open(path_); }
+bool PcapReader::rewind() { return path_.empty() ? open_memory(memory_) : open(path_); }
 
 }  // namespace irbl::hal::replay

@@ -166,8 +166,9 @@ void World::clear_obstacles() {
   indexed_ = false;
 }
 
-void World::build_index(double cell) {
+bool World::build_index(double cell) {
   cell_ = cell > 0.0 ? cell : 2.0;
+  indexed_ = false;
   lo_ = Vec3::Constant(kInf);
   hi_ = Vec3::Constant(-kInf);
   for (const Obstacle& ob : obstacles_) {
@@ -178,7 +179,39 @@ void World::build_index(double cell) {
   }
   cell_start_.clear();
   cell_items_.clear();
+  c3_start_.clear();
+  c3_items_.clear();
   bound_.clear();
+  nx_ = ny_ = 0;
+  n3_[0] = n3_[1] = n3_[2] = 0;
+  if (obstacles_.empty()) {
+    indexed_ = true;
+    return true;
+  }
+  if (!lo_.allFinite() || !hi_.allFinite()) return false;
+  // Grid sizes in double first: a span of 1e300 m must be refused, not cast to long.
+  auto cells_along = [](double span, double edge) { return std::max(1.0, std::ceil(span / edge)); };
+  const double nx = cells_along(hi_.x() - lo_.x(), cell_), ny = cells_along(hi_.y() - lo_.y(), cell_);
+  const double edge3 = cell_ * 0.75;
+  double n3[3];
+  for (int k = 0; k < 3; ++k) n3[k] = cells_along(hi_[k] - lo_[k], edge3);
+  const auto max_cells = static_cast<double>(kMaxIndexCells);
+  if (!(nx * ny <= max_cells) || !(n3[0] * n3[1] * n3[2] <= max_cells)) return false;
+  // Entries: each obstacle is listed in every cell its bounds touch (at most the grid's cells along
+  // an axis), so the lists are bounded before they are filled.
+  auto touched = [](double a, double b, double edge, double n) {
+    return std::clamp(std::floor((b - a) / edge) + 2, 1.0, n);
+  };
+  double entries = 0, entries3 = 0;
+  for (const Obstacle& ob : obstacles_) {
+    Vec3 a, b;
+    ob.bounds(&a, &b);
+    entries += touched(a.x(), b.x(), cell_, nx) * touched(a.y(), b.y(), cell_, ny);
+    entries3 +=
+        touched(a.x(), b.x(), edge3, n3[0]) * touched(a.y(), b.y(), edge3, n3[1]) * touched(a.z(), b.z(), edge3, n3[2]);
+  }
+  const auto max_entries = static_cast<double>(kMaxIndexEntries);
+  if (!(entries <= max_entries) || !(entries3 <= max_entries)) return false;
   for (const Obstacle& ob : obstacles_) {
     Vec3 a, b;
     ob.bounds(&a, &b);
@@ -187,15 +220,10 @@ void World::build_index(double cell) {
     const double r = ob.kind == ObstacleKind::kBox ? 0.5 * std::hypot(b.x() - a.x(), b.y() - a.y()) : ob.radius;
     bound_.push_back({c.x(), c.y(), r * (1.0 + 1e-12) + 1e-12, a.z(), b.z()});
   }
-  if (obstacles_.empty()) {
-    nx_ = ny_ = 0;
-    indexed_ = true;
-    return;
-  }
   gx0_ = lo_.x();
   gy0_ = lo_.y();
-  nx_ = std::max(1L, static_cast<long>(std::ceil((hi_.x() - lo_.x()) / cell_)));
-  ny_ = std::max(1L, static_cast<long>(std::ceil((hi_.y() - lo_.y()) / cell_)));
+  nx_ = static_cast<long>(nx);
+  ny_ = static_cast<long>(ny);
   const auto ncells = static_cast<std::size_t>(nx_ * ny_);
   std::vector<std::uint32_t> count(ncells + 1, 0);
   auto range = [&](const Obstacle& ob, long* x0, long* x1, long* y0, long* y1) {
@@ -225,10 +253,9 @@ void World::build_index(double cell) {
       for (long x = x0; x <= x1; ++x) cell_items_[fill[static_cast<std::size_t>(y * nx_ + x)]++] = static_cast<std::uint32_t>(i);
   }
   // 3-D grid for ray casting (canopy and trunks land in different cells).
-  cell3_ = cell_ * 0.75;
+  cell3_ = edge3;
   g3_lo_ = lo_;
-  for (int k = 0; k < 3; ++k)
-    n3_[k] = std::max(1L, static_cast<long>(std::ceil((hi_[k] - lo_[k]) / cell3_)));
+  for (int k = 0; k < 3; ++k) n3_[k] = static_cast<long>(n3[k]);
   const auto n3cells = static_cast<std::size_t>(n3_[0] * n3_[1] * n3_[2]);
   auto range3 = [&](const Obstacle& ob, long* a0, long* a1) {
     Vec3 a, b;
@@ -259,6 +286,7 @@ void World::build_index(double cell) {
         for (long x = a0[0]; x <= a1[0]; ++x) c3_items_[fill3[index3(x, y, z)]++] = static_cast<std::uint32_t>(i);
   }
   indexed_ = true;
+  return true;
 }
 
 void World::cell_of(double x, double y, long* cx, long* cy) const {
@@ -409,15 +437,96 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 Json vec(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
-bool get_vec(const Json& j, Vec3* out) {
-  if (!j.is_array() || j.size() != 3) return false;
-  for (std::size_t k = 0; k < 3; ++k) {
-    if (!j[k].is_number()) return false;
-    (*out)[static_cast<Eigen::Index>(k)] = j[k].get<double>();
+
+// Typed reads of one JSON object's fields, for from_json. A missing key keeps the caller's default;
+// a present one must have the expected type (numbers finite), else the first error is kept, naming
+// the field. Nothing here throws (nlohmann's get<T>() would on a mismatch, and its number
+// conversions are undefined out of range).
+class Fields {
+ public:
+  Fields(const Json& obj, std::string where, std::string& err) : obj_(obj), where_(std::move(where)), err_(err) {}
+
+  const Json* get(const char* key) const {
+    if (!err_.empty() || !obj_.is_object()) return nullptr;
+    const auto it = obj_.find(key);
+    return it == obj_.end() ? nullptr : &*it;
   }
+  bool fail(const char* key, const char* why) {
+    if (err_.empty()) err_ = where_ + key + ": " + why;
+    return false;
+  }
+  void number(const char* key, double& v, double lo = -kInf, double hi = kInf) {
+    if (const Json* j = get(key)) {
+      if (!j->is_number()) return (void)fail(key, "must be a number");
+      const double d = j->get<double>();
+      if (!std::isfinite(d)) return (void)fail(key, "must be finite");
+      if (d < lo || d > hi) return (void)fail(key, "out of range");
+      v = d;
+    }
+  }
+  void unsigned_integer(const char* key, std::uint64_t& v) {
+    if (const Json* j = get(key)) {
+      if (!j->is_number_unsigned()) return (void)fail(key, "must be an integer >= 0");
+      v = j->get<std::uint64_t>();
+    }
+  }
+  void boolean(const char* key, bool& v) {
+    if (const Json* j = get(key)) {
+      if (!j->is_boolean()) return (void)fail(key, "must be true or false");
+      v = j->get<bool>();
+    }
+  }
+  void string(const char* key, std::string& v) {
+    if (const Json* j = get(key)) {
+      if (!j->is_string()) return (void)fail(key, "must be a string");
+      v = j->get<std::string>();
+    }
+  }
+  /// An array of `n` finite numbers into out[0..n).
+  bool numbers(const char* key, double* out, std::size_t n, bool required) {
+    const Json* j = get(key);
+    if (j == nullptr) return !required ? err_.empty() : fail(key, "missing");
+    if (!j->is_array() || j->size() != n) return fail(key, n == 3 ? "must be [x, y, z]" : "must be a pair of numbers");
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!(*j)[k].is_number() || !std::isfinite((*j)[k].get<double>())) return fail(key, "must hold finite numbers");
+      out[k] = (*j)[k].get<double>();
+    }
+    return true;
+  }
+  bool vec3(const char* key, Vec3& v, bool required = false) {
+    double d[3];
+    if (!numbers(key, d, 3, required)) return false;
+    if (get(key) != nullptr) v = Vec3(d[0], d[1], d[2]);
+    return true;
+  }
+  /// The field as an object or an array (nullptr when missing or of another type, the latter an error).
+  const Json* object(const char* key) { return typed(key, &Json::is_object, "must be an object"); }
+  const Json* array(const char* key) { return typed(key, &Json::is_array, "must be an array"); }
+
+ private:
+  const Json* typed(const char* key, bool (Json::*is)() const noexcept, const char* why) {
+    const Json* j = get(key);
+    if (j != nullptr && !(j->*is)()) {
+      fail(key, why);
+      return nullptr;
+    }
+    return j;
+  }
+  const Json& obj_;
+  std::string where_;
+  std::string& err_;
+};
+
+// Generator parameters are kept as text and dumped again (recursively): bound their nesting.
+bool nesting_within(const Json& j, int depth) {
+  if (!j.is_structured()) return true;
+  if (depth == 0) return false;
+  for (const Json& e : j)
+    if (!nesting_within(e, depth - 1)) return false;
   return true;
 }
-double number_or_nan(const Json& j) { return j.is_number() ? j.get<double>() : std::numeric_limits<double>::quiet_NaN(); }
+constexpr int kMaxParamsDepth = 32;
+constexpr double kMaxReflectivity = 255.0;  // Livox scale
 }  // namespace
 
 std::string World::to_json() const {
@@ -476,65 +585,91 @@ bool World::from_json(const std::string& text, std::string* error) {
   };
   const Json j = Json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) return fail("not a JSON object");
-  if (j.value("format", std::string()) != "irbl-world") return fail("format is not irbl-world");
-  if (j.value("version", 0) != 1) return fail("unsupported version");
-  World w;
-  w.generator = j.value("generator", std::string("manual"));
-  w.seed = j.value("seed", std::uint64_t{0});
-  w.params_json = j.contains("params") ? j["params"].dump() : std::string("{}");
-  if (j.contains("ground")) {
-    const Json& g = j["ground"];
-    w.set_ground(g.value("enabled", true), g.value("z", 0.0));
-    w.ground_reflectivity = g.value("reflectivity", w.ground_reflectivity);
+  const auto format = j.find("format");
+  if (format == j.end() || !format->is_string() || format->get<std::string>() != "irbl-world") {
+    return fail("format is not irbl-world");
   }
-  if (j.contains("tau") && j["tau"].is_object()) {
-    const Json& t = j["tau"];
-    w.tau.value = t.contains("value") ? number_or_nan(t["value"]) : std::numeric_limits<double>::quiet_NaN();
-    w.tau.delta = t.value("delta", 0.0);
-    w.tau.trials = t.value("trials", std::uint64_t{0});
-    w.tau.seed = t.value("seed", std::uint64_t{0});
-    w.tau.cap = t.value("cap", 0.0);
-    w.tau.method = t.value("method", std::string());
-    if (t.contains("region")) {
-      get_vec(t["region"].value("lo", Json()), &w.tau.region_lo);
-      get_vec(t["region"].value("hi", Json()), &w.tau.region_hi);
-      w.tau.disc_radius = t["region"].value("disc_radius", 0.0);
+  const auto version = j.find("version");
+  if (version == j.end() || !version->is_number_integer() || version->get<std::int64_t>() != 1) {
+    return fail("unsupported version");
+  }
+  World w;
+  std::string err;
+  Fields top(j, "", err);
+  top.string("generator", w.generator);
+  top.unsigned_integer("seed", w.seed);
+  if (const Json* p = top.get("params")) {
+    if (!nesting_within(*p, kMaxParamsDepth)) return fail("params: nested deeper than 32 levels");
+    w.params_json = p->dump();
+  }
+  if (const Json* g = top.object("ground")) {
+    Fields f(*g, "ground.", err);
+    bool enabled = true;
+    double z = 0.0;
+    f.boolean("enabled", enabled);
+    f.number("z", z);
+    f.number("reflectivity", w.ground_reflectivity, 0.0, kMaxReflectivity);
+    w.set_ground(enabled, z);
+  }
+  if (const Json* t = top.object("tau")) {
+    Fields f(*t, "tau.", err);
+    const Json* value = f.get("value");
+    if (value != nullptr && !value->is_null()) f.number("value", w.tau.value);  // null: not measured
+    f.number("delta", w.tau.delta);
+    f.unsigned_integer("trials", w.tau.trials);
+    f.unsigned_integer("seed", w.tau.seed);
+    f.number("cap", w.tau.cap);
+    f.string("method", w.tau.method);
+    if (const Json* r = f.object("region")) {
+      Fields rf(*r, "tau.region.", err);
+      rf.vec3("lo", w.tau.region_lo);
+      rf.vec3("hi", w.tau.region_hi);
+      rf.number("disc_radius", w.tau.disc_radius);
     }
   }
-  if (j.contains("robots")) {
-    for (const Json& r : j["robots"]) {
+  if (const Json* robots = top.array("robots")) {
+    for (std::size_t i = 0; i < robots->size() && err.empty(); ++i) {
+      const Json& r = (*robots)[i];
+      if (!r.is_object()) return fail("robot without start/goal");
+      Fields f(r, "robots[" + std::to_string(i) + "].", err);
       RobotTask task;
-      if (!get_vec(r.value("start", Json()), &task.start) || !get_vec(r.value("goal", Json()), &task.goal))
-        return fail("robot without start/goal");
+      if (!f.vec3("start", task.start, true) || !f.vec3("goal", task.goal, true)) break;
       w.tasks_.push_back(task);
     }
   }
-  if (j.contains("obstacles")) {
-    for (const Json& o : j["obstacles"]) {
-      const std::string type = o.value("type", std::string());
-      const double refl = o.value("reflectivity", 30.0);
+  if (const Json* obstacles = top.array("obstacles")) {
+    for (std::size_t i = 0; i < obstacles->size() && err.empty(); ++i) {
+      const Json& o = (*obstacles)[i];
+      const std::string where = "obstacles[" + std::to_string(i) + "]";
+      if (!o.is_object()) return fail(where + ": must be an object");
+      Fields f(o, where + ".", err);
+      std::string type;
+      double refl = 30.0, radius = 0.0;
+      f.string("type", type);
+      f.number("reflectivity", refl, 0.0, kMaxReflectivity);
+      f.number("radius", radius, 0.0);
+      if (!err.empty()) break;
       if (type == "cylinder") {
-        const Json& c = o.value("center", Json());
-        const Json& z = o.value("z", Json());
-        if (!c.is_array() || c.size() != 2 || !z.is_array() || z.size() != 2) return fail("bad cylinder");
-        w.add(Obstacle::cylinder(c[0].get<double>(), c[1].get<double>(), z[0].get<double>(), z[1].get<double>(),
-                                 o.value("radius", 0.0), refl));
+        double c[2], z[2];
+        if (f.numbers("center", c, 2, true) && f.numbers("z", z, 2, true))
+          w.add(Obstacle::cylinder(c[0], c[1], z[0], z[1], radius, refl));
       } else if (type == "sphere") {
         Vec3 c;
-        if (!get_vec(o.value("center", Json()), &c)) return fail("bad sphere");
-        w.add(Obstacle::sphere(c, o.value("radius", 0.0), refl));
+        if (f.vec3("center", c, true)) w.add(Obstacle::sphere(c, radius, refl));
       } else if (type == "box") {
         Vec3 lo, hi;
-        if (!get_vec(o.value("min", Json()), &lo) || !get_vec(o.value("max", Json()), &hi)) return fail("bad box");
-        w.add(Obstacle::box(lo, hi, refl));
+        if (f.vec3("min", lo, true) && f.vec3("max", hi, true)) w.add(Obstacle::box(lo, hi, refl));
       } else {
         return fail("unknown obstacle type '" + type + "'");
       }
     }
   }
-  const double cell = cell_;
+  if (!err.empty()) return fail(err);
+  if (!w.build_index(cell_)) {
+    return fail("obstacles too large or too far apart to index (more than " + std::to_string(kMaxIndexCells) +
+                " grid cells or " + std::to_string(kMaxIndexEntries) + " entries)");
+  }
   *this = std::move(w);
-  build_index(cell);
   return true;
 }
 

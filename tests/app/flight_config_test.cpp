@@ -162,4 +162,60 @@ TEST(FlightConfig, ErrorsNameTheKey) {
   }
 }
 
+TEST(FlightConfig, SyntaxErrorsStayOnOneLine) {
+  // toml++ quotes the text it choked on, here a newline: the error must still be one line.
+  FlightConfig c;
+  const std::string err = parse_flight_config("[lidar]\nrequire_crc = t\n", c);
+  EXPECT_NE(err.find("syntax error at line 2"), std::string::npos) << err;
+  EXPECT_EQ(err.find('\n'), std::string::npos) << err;
+  EXPECT_NE(err.find("\\n"), std::string::npos) << err;  // shown escaped
+}
+
+TEST(FlightConfig, NonAsciiOnlyInComments) {
+  // Debian's toml++ 3.3.0 hits __builtin_unreachable() on some non-ASCII code points after a value
+  // (as the fuzzer found: U+031B, U+FEE5): they are refused outside comments before it parses.
+  FlightConfig c;
+  EXPECT_EQ(parse_flight_config("# \u03b4 = 0.2 m\n[cell]\ndelta = 0.2  # \u03b4, the robot radius\n", c), "");
+  EXPECT_DOUBLE_EQ(c.cell_params.delta, 0.2);
+  const std::string found("l = [779-ml\0\0\0\xcc\x9binterfin_samp|es9-min_samples = .5]\n", 52);
+  const struct {
+    std::string text;
+    const char* error;
+  } cases[] = {
+      {found, "config: line 1: non-ASCII character outside a comment"},
+      {"\xef\xbb\xa5", "config: line 1: non-ASCII"},
+      {"[cell]\nd_u = 0.5\u031b\n", "config: line 2: non-ASCII"},
+      {"[deploy]\nlog_dir = \"/var/log/#\u00e9\"\n", "config: line 2: non-ASCII"},  // '#' in a string
+      {"[esc]\ninterface = '''\ncan\u00a7'''\n", "config: line 3: non-ASCII"},
+      {"s = \"\"\"\\\n\u00a7\"\"\"\n", "config: line 2: non-ASCII"},  // after a line-ending backslash
+  };
+  for (const auto& cs : cases) {
+    FlightConfig d;
+    EXPECT_EQ(parse_flight_config(cs.text, d).rfind(cs.error, 0), 0u) << cs.text;
+  }
+}
+
+TEST(FlightConfig, OutOfRangeNumbersAreRefusedNotConverted) {
+  // A duration becomes int64 ns and an integer an int: NaN, infinities and values past either
+  // range must be an error naming the key, never a conversion (undefined, or wrapping to a valid
+  // looking value such as 4294967376 -> priority 80).
+  const char* cases[][2] = {
+      {"[failsafe]\nlidar_silence_ms = 1e306\n", "failsafe.lidar_silence_ms"},
+      {"[failsafe]\nimu_silence_ms = nan\n", "failsafe.imu_silence_ms"},
+      {"[failsafe]\nesc_silence_ms = inf\n", "failsafe.esc_silence_ms"},
+      {"[failsafe]\nland_duration_ms = -1.0\n", "failsafe.land_duration_ms"},
+      {"[rates.attitude]\npriority = 4294967376\n", "rates.attitude.priority"},
+      {"[esc]\nnode_id = -4294967196\n", "esc.node_id"},
+      {"[esc]\nesc_index = [4294967296, 1, 2, 3]\n", "esc.esc_index"},
+  };
+  for (const auto& [text, key] : cases) {
+    FlightConfig c;
+    const std::string err = parse_flight_config(text, c);
+    EXPECT_NE(err.find(key), std::string::npos) << "input: " << text << " error: " << err;
+  }
+  FlightConfig c;
+  ASSERT_EQ(parse_flight_config("[failsafe]\nhover_before_land_ms = 0\nland_duration_ms = 1e9\n", c), "");
+  EXPECT_EQ(c.failsafe.land_duration_ns, 1'000'000'000'000'000);
+}
+
 }  // namespace

@@ -64,6 +64,16 @@ TEST(CandumpLog, RoundTripsEveryLength) {
   }
 }
 
+TEST(CandumpLog, StampsPastTheNanosecondRangeAreRefused) {
+  // The frame's stamp is in ns (int64): the last second that fits is 9223372036 (2262-04-11).
+  CandumpRecord r;
+  ASSERT_EQ(parse_candump_line("(9223372036.854775) can0 123#00", r), CandumpError::kOk);
+  EXPECT_EQ(r.frame.stamp_ns, 9223372036854775000);
+  EXPECT_EQ(parse_candump_line("(9223372036.854776) can0 123#00", r), CandumpError::kBadTimestamp);
+  EXPECT_EQ(parse_candump_line("(9223372037.000000) can0 123#00", r), CandumpError::kBadTimestamp);
+  EXPECT_EQ(parse_candump_line("(999999999999999999.999999) can0 123#00", r), CandumpError::kBadTimestamp);
+}
+
 TEST(CandumpLog, MalformedLinesAreTyped) {
   CandumpRecord r;
   EXPECT_EQ(parse_candump_line("", r), CandumpError::kEmpty);

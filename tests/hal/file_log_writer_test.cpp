@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <thread>
+#include <vector>
 
 #include "alloc_guard.hpp"
 #include "flight_log_reader.hpp"
@@ -77,6 +78,37 @@ TEST(FlightLogReader, RejectsForeignAndTruncatedFiles) {
   EXPECT_NE(irbl::app::read_flight_log(path, log).find("bad magic"), std::string::npos);
   EXPECT_NE(irbl::app::read_flight_log(path + ".missing", log).find("cannot open"), std::string::npos);
   std::filesystem::remove(path);
+}
+
+TEST(FlightLogReader, ParsesBytesAndFlagsAPartialLastRecord) {
+  // The layout FileLogWriter writes, built by hand: magic, header length, header, record size.
+  std::vector<std::uint8_t> b = {'I', 'R', 'B', 'L', 'L', 'O', 'G', '1'};
+  auto put = [&b](const void* p, std::size_t n) {
+    const auto* c = static_cast<const std::uint8_t*>(p);
+    b.insert(b.end(), c, c + n);
+  };
+  const std::string header = "hdr";
+  const auto hlen = static_cast<std::uint32_t>(header.size());
+  const auto rsize = static_cast<std::uint32_t>(sizeof(LogRecord));
+  put(&hlen, 4);
+  put(header.data(), header.size());
+  put(&rsize, 4);
+  LogRecord r;
+  r.stamp_ns = 42;
+  r.values[11] = 1.5;
+  put(&r, sizeof r);
+  put(&r, 10);  // the file ends inside the second record
+  irbl::app::FlightLog log;
+  ASSERT_EQ(irbl::app::parse_flight_log(b, log), "");
+  EXPECT_EQ(log.header, "hdr");
+  ASSERT_EQ(log.records.size(), 1u);
+  EXPECT_EQ(log.records[0].stamp_ns, 42);
+  EXPECT_EQ(log.records[0].values[11], 1.5);
+  EXPECT_TRUE(log.truncated);
+  // A refusal leaves `out` alone; a header cut short is named.
+  b.resize(14);
+  EXPECT_EQ(irbl::app::parse_flight_log(b, log), "truncated header");
+  EXPECT_EQ(log.records.size(), 1u);
 }
 
 }  // namespace

@@ -7,7 +7,7 @@ irbl_add_test(test_livox_roundtrip SOURCES roundtrip_property_test.cpp LIBS irbl
 irbl_add_test(test_livox_fuzz_corpus SOURCES fuzz_corpus_test.cpp LIBS irbl_hal_livox LABEL core)
 if(TARGET test_livox_fuzz_corpus)
   target_compile_definitions(test_livox_fuzz_corpus PRIVATE
-    IRBL_LIVOX_CORPUS_DIR="${PROJECT_SOURCE_DIR}/hal/livox/fuzz/corpus")
+    IRBL_LIVOX_CORPUS_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/livox_packet")
 endif()
 
 # pcap replay + synthesiser (host only: libpcap is not in the cross sysroots)

@@ -1,6 +1,7 @@
-// Replays the fuzzer's seed corpus (hal/livox/fuzz/corpus, made by gen_corpus.py with Python's
-// struct + zlib, an independent encoder) through the fuzz entry point, and checks the valid
-// seeds parse to what their file name says (the generator names them by type and point count).
+// The packet fuzzer's seed corpus (tests/fuzz/corpus/livox_packet, made by tests/fuzz/gen_corpus.py
+// with Python's struct + zlib, an independent encoder): the valid seeds parse to what their file
+// name says (the generator names them by type and point count), the bad ones are rejected. The
+// fuzz entry point itself replays the corpus in the ctest fuzz_livox_packet_corpus.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -10,7 +11,6 @@
 #include <string>
 #include <vector>
 
-#include "irbl/hal/livox/fuzz_entry.hpp"
 #include "irbl/hal/livox/packet_parser.hpp"
 
 namespace fs = std::filesystem;
@@ -23,14 +23,13 @@ std::vector<std::uint8_t> read_all(const fs::path& p) {
 }
 }  // namespace
 
-TEST(LivoxFuzzCorpus, EverySeedRunsAndValidSeedsParse) {
+TEST(LivoxFuzzCorpus, ValidSeedsParseAndBadSeedsAreRejected) {
   const fs::path dir = IRBL_LIVOX_CORPUS_DIR;
   ASSERT_TRUE(fs::is_directory(dir)) << dir;
   std::size_t files = 0, valid = 0;
   auto pkt = std::make_unique<ParsedPacket>();
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::vector<std::uint8_t> b = read_all(e.path());
-    EXPECT_EQ(fuzz_one_input(b.data(), b.size()), 0);
     ++files;
     const std::string name = e.path().filename().string();
     // valid_t<type>_n<count>_...: a well-formed packet with a correct CRC

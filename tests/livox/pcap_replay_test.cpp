@@ -4,13 +4,17 @@
 // identical frames; pacing follows capture time.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "irbl/hal/livox/point_checksum.hpp"
 #include "irbl/hal/replay/livox_pcap_replay.hpp"
+#include "irbl/hal/replay/pcap_file.hpp"
 #include "irbl/hal/replay/udp_frame.hpp"
 
 using namespace irbl::hal;
@@ -142,6 +146,64 @@ TEST(LivoxPcapReplay, MissingFileIsATypedError) {
   std::string err;
   EXPECT_FALSE(r.open(cfg, &err));
   EXPECT_NE(err.find("cannot read"), std::string::npos);
+}
+
+TEST(PcapReader, MemoryCaptureReadsLikeTheFile) {
+  // open_memory (what the fuzz target uses) gives the same records as open(), rewind included.
+  std::ifstream in(kCapture, std::ios::binary);
+  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  replay::PcapReader file, memory;
+  ASSERT_TRUE(file.open(kCapture));
+  ASSERT_TRUE(memory.open_memory(bytes));
+  std::int64_t ta = 0, tb = 0;
+  std::span<const std::uint8_t> a, b;
+  std::size_t records = 0;
+  while (file.next(ta, a)) {
+    ASSERT_TRUE(memory.next(tb, b)) << records;
+    ASSERT_EQ(ta, tb);
+    ASSERT_TRUE(std::equal(a.begin(), a.end(), b.begin(), b.end()));
+    ++records;
+  }
+  EXPECT_FALSE(memory.next(tb, b));
+  EXPECT_GT(records, 10u);
+  ASSERT_TRUE(memory.rewind());
+  ASSERT_TRUE(memory.next(tb, b));
+  std::string err;
+  EXPECT_FALSE(memory.open_memory({}, &err));
+  EXPECT_NE(err.find("empty capture"), std::string::npos) << err;
+  EXPECT_FALSE(memory.open_memory(std::span(bytes).first(10), &err));  // shorter than the file header
+}
+
+TEST(PcapReader, TimeStampsAreUnsignedSecondsAndASecondFraction) {
+  // libpcap reads the record seconds as int32: 2^31 s (year 2038) came out negative, and a
+  // fraction of a second of 2^31 ns was taken as it was (the fuzzer found both). Built here with
+  // the pcap layout: nanosecond magic, version 2.4, snaplen, Ethernet; then 16-byte record headers.
+  std::vector<std::uint8_t> b;
+  auto u32 = [&b](std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) b.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  };
+  u32(0xA1B23C4D);
+  u32(0x00040002);
+  u32(0);
+  u32(0);
+  u32(65535);
+  u32(1);
+  const std::uint8_t frame[14] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 0x08, 0x00};
+  for (const std::uint32_t fraction : {7u, 0x80000000u}) {
+    u32(0x80000000u);  // seconds
+    u32(fraction);
+    u32(sizeof frame);
+    u32(sizeof frame);
+    b.insert(b.end(), frame, frame + sizeof frame);
+  }
+  replay::PcapReader r;
+  ASSERT_TRUE(r.open_memory(b));
+  std::int64_t stamp = 0;
+  std::span<const std::uint8_t> f;
+  ASSERT_TRUE(r.next(stamp, f));
+  EXPECT_EQ(stamp, (std::int64_t{1} << 31) * 1'000'000'000 + 7);
+  EXPECT_FALSE(r.next(stamp, f));
+  EXPECT_NE(r.error().find("corrupt record time stamp"), std::string::npos) << r.error();
 }
 
 TEST(UdpFrame, BuildParseRoundTripAndRejects) {

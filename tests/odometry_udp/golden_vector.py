@@ -2,7 +2,8 @@
 """Independent encoder of the external odometry message (layout in
 hal/odometry_udp/include/irbl/hal/odometry_udp/odometry_message.hpp), written with Python's struct
 and zlib.crc32. Prints the C++ byte array used by odometry_message_test.cpp, and with --corpus DIR
-writes the fuzz seed corpus (valid messages and typical broken ones)."""
+writes the fuzz seed corpus, tests/fuzz/corpus/odometry_message (valid messages and typical broken
+ones)."""
 import struct
 import sys
 import zlib

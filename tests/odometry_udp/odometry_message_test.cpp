@@ -149,6 +149,17 @@ TEST(OdometryStream, StaleRejected) {
   EXPECT_EQ(c.on_message(at(2, t - 5 * kMs, 0), t + 1 * kMs), odo::OdometryFault::kStale);  // newer seq, older stamp
 }
 
+TEST(OdometryStream, StampsAtTheInt64EndsAreStaleNotOverflow) {
+  // The stamp is any int64 off the wire; the age check must not compute arrival - stamp.
+  odo::OdometryStreamCheck c;
+  const std::int64_t t = 1000 * kMs;
+  EXPECT_EQ(c.on_message(at(1, std::numeric_limits<std::int64_t>::min(), 0), t), odo::OdometryFault::kStale);
+  EXPECT_EQ(c.on_message(at(1, std::numeric_limits<std::int64_t>::max(), 0), t), odo::OdometryFault::kStale);
+  EXPECT_EQ(c.on_message(at(1, t - 100 * kMs, 0), t), odo::OdometryFault::kNone);  // exactly max_age: taken
+  EXPECT_EQ(c.on_message(at(2, t + 5 * kMs, 0), t), odo::OdometryFault::kNone);    // exactly max_future
+  EXPECT_EQ(c.count(odo::OdometryFault::kStale), 2u);
+}
+
 TEST(OdometryStream, PositionAndAttitudeJumpsRejected) {
   odo::OdometryStreamCheck c;
   const std::int64_t t = 1000 * kMs;

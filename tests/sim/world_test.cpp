@@ -1,5 +1,5 @@
 // World geometry: grid-accelerated queries against brute force over every primitive, ray
-// intersections against independent closed forms, JSON round trip.
+// intersections against independent closed forms, JSON round trip and refusals.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -228,6 +228,71 @@ TEST(WorldFile, JsonRoundTripIsExact) {
   EXPECT_TRUE(r.indexed());
   EXPECT_FALSE(r.from_json("{\"format\":\"other\"}", &err));
   EXPECT_FALSE(r.from_json("not json", &err));
+}
+
+TEST(WorldFile, WrongTypesAreTypedErrorsNotExceptions) {
+  // nlohmann's get<T>() throws on a type mismatch (and converts out-of-range numbers with undefined
+  // behaviour): every field is checked first and a bad one named.
+  const struct {
+    const char* json;
+    const char* error;
+  } cases[] = {
+      {R"({"format": "irbl-world", "version": "1"})", "unsupported version"},
+      {R"({"format": "irbl-world", "version": 1, "seed": -3})", "seed: must be an integer >= 0"},
+      {R"({"format": "irbl-world", "version": 1, "seed": 1e300})", "seed: must be an integer >= 0"},
+      {R"({"format": "irbl-world", "version": 1, "ground": {"z": "low"}})", "ground.z: must be a number"},
+      {R"({"format": "irbl-world", "version": 1, "tau": {"trials": 2.5}})", "tau.trials: must be an integer >= 0"},
+      {R"({"format": "irbl-world", "version": 1, "robots": [{"start": [0, 0, 0], "goal": [1, 2]}]})",
+       "robots[0].goal: must be [x, y, z]"},
+      {R"({"format": "irbl-world", "version": 1, "obstacles": 3})", "obstacles: must be an array"},
+      {R"({"format": "irbl-world", "version": 1, "obstacles": [{"type": "cylinder", "center": ["a", 0], "z": [0, 1]}]})",
+       "obstacles[0].center: must hold finite numbers"},
+      {R"({"format": "irbl-world", "version": 1, "obstacles": [{"type": "sphere", "center": [null, 0, 0]}]})",
+       "obstacles[0].center: must hold finite numbers"},
+      {R"({"format": "irbl-world", "version": 1, "seed": 1e400})", "not a JSON object"},  // nlohmann: beyond double
+      {R"({"format": "irbl-world", "version": 1, "obstacles": [{"type": "sphere", "center": [0, 0, 0], "radius": -1}]})",
+       "obstacles[0].radius: out of range"},
+      {R"({"format": "irbl-world", "version": 1, "obstacles": [{"type": "box", "min": [0, 0, 0], "max": [1, 1, 1], "reflectivity": 300}]})",
+       "obstacles[0].reflectivity: out of range"},
+  };
+  for (const auto& cs : cases) {
+    World w;
+    const std::string before = w.to_json();
+    std::string err;
+    EXPECT_FALSE(w.from_json(cs.json, &err)) << cs.json;
+    EXPECT_EQ(err, cs.error) << cs.json;
+    EXPECT_EQ(w.to_json(), before) << "a refused file leaves the world as it was";
+  }
+}
+
+TEST(WorldFile, IndexTooLargeIsRefused) {
+  // Two spheres 200 km apart: the grids would need ~10^10 cells. Refused before allocating.
+  World w;
+  std::string err;
+  const char* far_apart = R"({"format": "irbl-world", "version": 1, "obstacles": [
+      {"type": "sphere", "center": [-100000, 0, 0], "radius": 1},
+      {"type": "sphere", "center": [100000, 100000, 100000], "radius": 1}]})";
+  EXPECT_FALSE(w.from_json(far_apart, &err));
+  EXPECT_NE(err.find("too large or too far apart"), std::string::npos) << err;
+  // 17 boxes over a 2 km square: 10^6 grid cells, but each box is listed in all of them (more
+  // than 16 million entries). build_index() on a world made in code refuses it the same way.
+  World big;
+  for (int i = 0; i < 17; ++i) big.add(Obstacle::box(Vec3(-1000, -1000, 0), Vec3(1000, 1000, 1)));
+  EXPECT_FALSE(big.build_index(2.0));
+  EXPECT_FALSE(big.indexed());
+  EXPECT_TRUE(big.build_index(200.0));  // a coarse grid holds them
+  EXPECT_TRUE(big.indexed());
+}
+
+TEST(WorldFile, DeeplyNestedParamsAreRefused) {
+  // params are dumped again on save, recursively: their nesting is bounded.
+  std::string deep(40, '[');
+  deep += std::string(40, ']');
+  World w;
+  std::string err;
+  EXPECT_FALSE(w.from_json(R"({"format": "irbl-world", "version": 1, "params": )" + deep + "}", &err));
+  EXPECT_EQ(err, "params: nested deeper than 32 levels");
+  EXPECT_TRUE(w.from_json(R"({"format": "irbl-world", "version": 1, "params": [[[1]]]})", &err)) << err;
 }
 
 }  // namespace

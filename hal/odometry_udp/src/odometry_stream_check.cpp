@@ -38,7 +38,9 @@ OdometryFault OdometryStreamCheck::on_datagram(std::span<const std::uint8_t> dat
 }
 
 OdometryFault OdometryStreamCheck::on_message(const OdometryMessage& m, std::int64_t arrival_ns) {
-  if (arrival_ns - m.stamp_ns > lim_.max_age_ns || m.stamp_ns - arrival_ns > lim_.max_future_ns) {
+  // The stamp comes from the wire (any int64): compare it against the window around the arrival
+  // time, never subtract it (arrival - stamp overflows for a stamp near INT64_MIN).
+  if (m.stamp_ns < arrival_ns - lim_.max_age_ns || m.stamp_ns > arrival_ns + lim_.max_future_ns) {
     return record(OdometryFault::kStale);
   }
   if (have_last_) {

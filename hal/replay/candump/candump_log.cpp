@@ -1,5 +1,7 @@
 #include "irbl/hal/replay/candump_log.hpp"
 
+#include <limits>
+
 namespace irbl::hal {
 
 const char* to_string(CandumpError e) {
@@ -18,6 +20,8 @@ const char* to_string(CandumpError e) {
 
 namespace {
 constexpr std::uint32_t kErrFlag = 0x2000'0000U;  // CAN_ERR_FLAG as candump prints it (linux/can.h)
+// Latest stamp whose nanoseconds (CanFrame::stamp_ns) fit an int64: 2262-04-11.
+constexpr std::int64_t kMaxStampUs = std::numeric_limits<std::int64_t>::max() / 1000;
 
 int hex_value(char c) {
   if (c >= '0' && c <= '9') return c - '0';
@@ -50,6 +54,7 @@ CandumpError parse_candump_line(std::string_view line, CandumpRecord& out) {
   if (dot == std::string_view::npos || ts.size() - dot - 1 != 6 || !parse_uint(ts.substr(0, dot), sec) ||
       !parse_uint(ts.substr(dot + 1), usec))
     return CandumpError::kBadTimestamp;
+  if (sec > kMaxStampUs / 1'000'000 || sec * 1'000'000 + usec > kMaxStampUs) return CandumpError::kBadTimestamp;
   line.remove_prefix(close + 1);
   if (line.empty() || line.front() != ' ') return CandumpError::kBadInterface;
   line.remove_prefix(1);

@@ -7,6 +7,7 @@
 // traversability estimate (eq. 8).
 //
 // Heap use: building the world and its index allocates; raycast() and distance() do not.
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -100,8 +101,13 @@ class World {
   double ground_reflectivity = 20.0;  ///< Livox scale, like grass or soil
 
   // ---- index and queries ---------------------------------------------------------------------
-  /// Builds the x-y grid (cell edge `cell` metres). Queries before this see no obstacles.
-  void build_index(double cell = 2.0);
+  /// Builds the x-y grid (cell edge `cell` metres) and the 3-D ray grid. Queries before this see
+  /// no obstacles. Returns false, leaving the world unindexed, when the obstacles are not finite or
+  /// either grid would need more than kMaxIndexCells cells or kMaxIndexEntries obstacle entries
+  /// (obstacles kilometres apart, or a huge box over a fine grid: memory the index must not take).
+  bool build_index(double cell = 2.0);
+  static constexpr std::size_t kMaxIndexCells = std::size_t{1} << 22;
+  static constexpr std::size_t kMaxIndexEntries = std::size_t{1} << 24;
   [[nodiscard]] bool indexed() const { return indexed_; }
 
   /// Nearest hit of the ray o + t d, t in (t_min, t_max], d unit length; obstacles and ground.

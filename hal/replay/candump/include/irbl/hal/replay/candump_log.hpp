@@ -17,7 +17,7 @@ namespace irbl::hal {
 enum class CandumpError : std::uint8_t {
   kOk = 0,
   kEmpty,         ///< blank or comment line (skip)
-  kBadTimestamp,
+  kBadTimestamp,  ///< not "(sec.usec)" with 6 digits of usec, or later than 2262 (ns overflow int64)
   kBadInterface,
   kBadId,
   kBadData,       ///< odd digit count, non-hex, more than 8 bytes
