@@ -301,10 +301,9 @@ TEST(RobotPipeline, ANeighbourHeldOutsideOurWindowIsAFloorOrACeiling) {
     EXPECT_GT(grew, 3) << dz;
     // From the start it is larger by the partial-view bias, face level or not.
     const HiddenFlight unbiased = fly_past_hidden(true, dz, stop_x, 0.0, 0.0);
-    const HiddenFlight off_still = fly_past_hidden(false, dz, stop_x, 0.0);
-    const HiddenFlight off_unbiased = fly_past_hidden(false, dz, stop_x, 0.0, 0.0);
+    const HiddenFlight off_unbiased = fly_past_hidden(false, dz, stop_x, 0.2, 0.0);  // drift as `off`
     ASSERT_EQ(unbiased.r.size(), still.r.size());
-    ASSERT_EQ(off_unbiased.r.size(), off_still.r.size());
+    ASSERT_EQ(off_unbiased.r.size(), off.r.size());
     const double bias = PipelineConfig{}.blind_hold_bias_radii * PipelineConfig{}.neighbour_radius;
     ASSERT_GT(bias, 0.0);
     int biased = 0, off_biased = 0;
@@ -313,9 +312,9 @@ TEST(RobotPipeline, ANeighbourHeldOutsideOurWindowIsAFloorOrACeiling) {
       EXPECT_NEAR(still.r[k] - unbiased.r[k], bias, 1e-9) << k;
       ++biased;
     }
-    for (std::size_t k = 0; k < off_still.r.size(); ++k) {
-      if (off_still.dh[k] > keep - 0.2) continue;
-      EXPECT_NEAR(off_still.r[k] - off_unbiased.r[k], bias, 1e-9) << k;
+    for (std::size_t k = 0; k < off.r.size(); ++k) {
+      if (off.dh[k] > keep - 0.2) continue;
+      EXPECT_NEAR(off.r[k] - off_unbiased.r[k], bias, 1e-9) << k;
       ++off_biased;
     }
     EXPECT_GT(biased, 5) << dz;

@@ -12,10 +12,7 @@ namespace dc = irbl::dronecan;
 DroneCanEscBus::DroneCanEscBus(CanTransport& t, const DroneCanEscBusConfig& cfg)
     : t_(t), cfg_(cfg), rx_(dc::ReassemblerConfig{}) {
   motor_of_slot_.fill(kNoMotor);
-  if (cfg_.motor_count > cap::kMaxMotors) {
-    config_error_ = "motor_count exceeds kMaxMotors";
-    cfg_.motor_count = 0;
-  }
+  if (cfg_.motor_count > cap::kMaxMotors) config_error_ = "motor_count exceeds kMaxMotors";
   for (std::size_t m = 0; m < cfg_.motor_count && config_error_ == nullptr; ++m) {
     const std::uint8_t slot = cfg_.esc_index[m];
     if (slot >= dc::kRawCommandMaxCmds) {
