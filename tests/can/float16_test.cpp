@@ -1,5 +1,6 @@
 // float16 conversion against brute force: every one of the 65,536 halves round-trips, and
-// float -> half agrees with an exhaustive nearest-value search (ties to even) over the finite halves.
+// float -> half agrees with an exhaustive nearest-value search (ties to even) over the finite halves,
+// and out-of-range values follow DSDL's saturated cast.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -29,11 +30,6 @@ TEST(Float16, EveryHalfRoundTrips) {
 TEST(Float16, KnownValues) {  // IEEE 754 binary16 reference values
   EXPECT_EQ(float_to_half(1.0F), 0x3C00);
   EXPECT_EQ(float_to_half(-2.0F), 0xC000);
-  EXPECT_EQ(float_to_half(65504.0F), 0x7BFF);               // largest finite
-  EXPECT_EQ(float_to_half(65519.0F), 0x7BFF);               // rounds down
-  EXPECT_EQ(float_to_half(65520.0F), 0x7C00);               // ties to even -> infinity
-  EXPECT_EQ(float_to_half(1e9F), 0x7C00);
-  EXPECT_EQ(float_to_half(-std::numeric_limits<float>::infinity()), 0xFC00);
   EXPECT_EQ(float_to_half(std::ldexp(1.0F, -24)), 0x0001);  // smallest subnormal
   EXPECT_EQ(float_to_half(std::ldexp(1.0F, -25)), 0x0000);  // tie -> even (zero)
   EXPECT_EQ(float_to_half(std::ldexp(3.0F, -26)), 0x0001);  // above the tie
@@ -44,13 +40,32 @@ TEST(Float16, KnownValues) {  // IEEE 754 binary16 reference values
   EXPECT_NE(nan & 0x3FF, 0);
 }
 
+// DSDL's default cast mode is saturated: a finite value beyond the range becomes the largest finite
+// half of its sign; only infinity encodes as infinity, and NaN stays NaN.
+TEST(Float16, SaturatedCast) {
+  const float inf = std::numeric_limits<float>::infinity();
+  EXPECT_EQ(float_to_half(65504.0F), 0x7BFF);   // largest finite
+  EXPECT_EQ(float_to_half(65519.0F), 0x7BFF);   // below the rounding midpoint
+  EXPECT_EQ(float_to_half(65520.0F), 0x7BFF);   // the midpoint IEEE rounds to infinity: saturates
+  EXPECT_EQ(float_to_half(1e6F), 0x7BFF);
+  EXPECT_EQ(float_to_half(-1e6F), 0xFBFF);
+  EXPECT_EQ(float_to_half(-65520.0F), 0xFBFF);
+  EXPECT_EQ(float_to_half(std::numeric_limits<float>::max()), 0x7BFF);
+  EXPECT_EQ(float_to_half(std::numeric_limits<float>::lowest()), 0xFBFF);
+  EXPECT_EQ(float_to_half(inf), 0x7C00);
+  EXPECT_EQ(float_to_half(-inf), 0xFC00);
+  const std::uint16_t nan = float_to_half(std::numeric_limits<float>::quiet_NaN());
+  EXPECT_EQ(nan & 0x7C00, 0x7C00);
+  EXPECT_NE(nan & 0x3FF, 0);
+  EXPECT_TRUE(std::isnan(half_to_float(nan)));
+}
+
 // Positive finite halves 0x0000..0x7BFF are ordered by value: binary search for the nearest.
 std::uint16_t nearest_half_brute(float f) {
   const double x = std::fabs(static_cast<double>(f));
   const std::uint16_t sign = std::signbit(f) ? 0x8000 : 0;
-  const double max_finite = 65504.0, overflow_tie = 65520.0;
-  if (x >= overflow_tie) return static_cast<std::uint16_t>(sign | 0x7C00);
-  if (x >= max_finite) return static_cast<std::uint16_t>(sign | 0x7BFF);
+  const double max_finite = 65504.0;
+  if (x >= max_finite) return static_cast<std::uint16_t>(sign | 0x7BFF);  // saturated cast
   std::uint32_t lo = 0, hi = 0x7BFF;
   while (hi - lo > 1) {
     const std::uint32_t mid = (lo + hi) / 2;

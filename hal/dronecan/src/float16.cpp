@@ -4,6 +4,10 @@
 
 namespace irbl::dronecan {
 
+namespace {
+constexpr std::uint32_t kMaxFinite = 0x7BFFU;  // 65504, the largest finite half
+}  // namespace
+
 std::uint16_t float_to_half(float f) {
   const auto x = std::bit_cast<std::uint32_t>(f);
   const auto sign = static_cast<std::uint32_t>((x >> 16) & 0x8000U);
@@ -13,7 +17,8 @@ std::uint16_t float_to_half(float f) {
     return static_cast<std::uint16_t>(sign | 0x7C00U | (mant != 0 ? (0x200U | (mant >> 13)) : 0U));
   }
   const int e = static_cast<int>(exp) - 127 + 15;
-  if (e >= 31) return static_cast<std::uint16_t>(sign | 0x7C00U);  // too large: infinity
+  // DSDL's default (saturated) cast: a finite value beyond the largest half becomes +-65504.
+  if (e >= 31) return static_cast<std::uint16_t>(sign | kMaxFinite);
   if (e <= 0) {
     // Subnormal half (or zero): shift the full significand, round to nearest even.
     if (e < -10) return static_cast<std::uint16_t>(sign);
@@ -27,7 +32,8 @@ std::uint16_t float_to_half(float f) {
   }
   std::uint32_t h = (static_cast<std::uint32_t>(e) << 10) | (mant >> 13);
   const std::uint32_t rem = mant & 0x1FFFU;
-  if (rem > 0x1000U || (rem == 0x1000U && (h & 1U) != 0)) ++h;  // a carry to exponent 31 is infinity
+  if (rem > 0x1000U || (rem == 0x1000U && (h & 1U) != 0)) ++h;
+  if (h > kMaxFinite) h = kMaxFinite;  // a rounding carry into exponent 31 saturates too
   return static_cast<std::uint16_t>(sign | h);
 }
 

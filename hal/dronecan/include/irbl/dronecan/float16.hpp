@@ -1,7 +1,8 @@
 #pragma once
 // IEEE 754 binary16 (spec: lidar-and-can-protocols.md sec. B, "float16 is IEEE754 binary16"), used
 // by uavcan.equipment.esc.Status. Conversion by bit manipulation: round to nearest, ties to even;
-// overflow gives infinity; NaN stays NaN (quiet).
+// DSDL's saturated cast: a finite value beyond +-65504 gives +-65504, only +-inf gives +-inf;
+// NaN stays NaN (quiet).
 #include <cstdint>
 
 namespace irbl::dronecan {
