@@ -42,6 +42,8 @@ int main(int argc, char** argv) {
   app.add_option("--sensor-ip", sensor, "accept only this source (0.0.0.0 = any)");
   app.add_option("--point-port", rc.point_port);
   app.add_option("--imu-port", rc.imu_port);
+  app.add_option("--sensor-point-port", rc.sensor_point_port, "accept points only from this source port (0 = any)");
+  app.add_option("--sensor-imu-port", rc.sensor_imu_port, "accept IMU only from this source port (0 = any)");
   app.add_option("--truth", truth_path, "ground truth JSON of the capture being sent");
   app.add_option("--idle", idle_s, "stop this long after the last datagram (s)");
   app.add_option("--timeout", timeout_s, "give up when nothing arrives for this long (s)");
@@ -135,6 +137,7 @@ int main(int argc, char** argv) {
   j["datagrams"] = rx.counters().datagrams.load();
   j["batches"] = rx.counters().batches.load();
   j["foreign_sensor"] = rx.counters().foreign_sensor.load();
+  j["wrong_port"] = rx.counters().wrong_port.load();
   j["truncated"] = rx.counters().truncated.load();
   j["rejected"] = rx.counters().rejected.load();
   j["frames"] = frames;
@@ -144,7 +147,7 @@ int main(int argc, char** argv) {
   j["sum_y_mm"] = got.sum_y_mm;
   j["sum_z_mm"] = got.sum_z_mm;
   const auto& d = rx.decoder();
-  j["parser"] = {{"accepted", d.accepted}, {"bad_length", d.bad_length}, {"bad_crc", d.bad_crc},
+  j["parser"] = {{"accepted", d.accepted}, {"bad_length", d.bad_length}, {"bad_version", d.bad_version}, {"bad_crc", d.bad_crc},
                  {"bad_timestamp", d.bad_timestamp}, {"zero_crc", d.zero_crc},
                  {"unknown_type", d.unknown_type}, {"bad_dot_num", d.bad_dot_num}, {"out_of_order", d.out_of_order},
                  {"gaps", d.gaps}, {"lost_packets", d.lost_packets}};

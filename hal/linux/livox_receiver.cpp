@@ -85,10 +85,15 @@ bool LivoxReceiver::open(const LivoxReceiverConfig& cfg, const Clock& clock, std
   return true;
 }
 
-void LivoxReceiver::handle(const std::uint8_t* data, std::size_t len, std::uint32_t src_ip, bool truncated) {
+void LivoxReceiver::handle(const std::uint8_t* data, std::size_t len, std::uint32_t src_ip, std::uint16_t src_port,
+                           std::uint16_t want_port, bool truncated) {
   counters_.datagrams.fetch_add(1, std::memory_order_relaxed);
   if (cfg_.sensor_ip != 0 && src_ip != cfg_.sensor_ip) {
     counters_.foreign_sensor.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  if (want_port != 0 && src_port != want_port) {  // e.g. a point packet on the IMU socket, or a stray sender
+    counters_.wrong_port.fetch_add(1, std::memory_order_relaxed);
     return;
   }
   if (truncated) {
@@ -117,7 +122,7 @@ void LivoxReceiver::handle(const std::uint8_t* data, std::size_t len, std::uint3
   }
 }
 
-int LivoxReceiver::drain(int fd) {
+int LivoxReceiver::drain(int fd, std::uint16_t want_port) {
   int total = 0;
   Batch& b = *batch_;
   for (;;) {
@@ -146,7 +151,8 @@ int LivoxReceiver::drain(int fd) {
                                                std::memory_order_relaxed);
         }
       }
-      handle(b.data[i], b.msgs[i].msg_len, ntohl(b.from[i].sin_addr.s_addr), (h.msg_flags & MSG_TRUNC) != 0);
+      handle(b.data[i], b.msgs[i].msg_len, ntohl(b.from[i].sin_addr.s_addr), ntohs(b.from[i].sin_port), want_port,
+             (h.msg_flags & MSG_TRUNC) != 0);
     }
     total += n;
     if (n < kBatch) return total;
@@ -157,12 +163,14 @@ int LivoxReceiver::poll_once(int timeout_ms) {
   pollfd p[2] = {{fd_points_, POLLIN, 0}, {fd_imu_, POLLIN, 0}};
   if (::poll(p, 2, timeout_ms) <= 0) return 0;
   int n = 0;
-  if (p[1].revents & POLLIN) n += drain(fd_imu_);  // IMU first: de-skew wants it before the frame closes
-  if (p[0].revents & POLLIN) n += drain(fd_points_);
+  if (p[1].revents & POLLIN) n += drain(fd_imu_, cfg_.sensor_imu_port);  // IMU first: de-skew wants it before the frame closes
+  if (p[0].revents & POLLIN) n += drain(fd_points_, cfg_.sensor_point_port);
   return n;
 }
 
-int LivoxReceiver::drain_all() { return drain(fd_imu_) + drain(fd_points_); }
+int LivoxReceiver::drain_all() {
+  return drain(fd_imu_, cfg_.sensor_imu_port) + drain(fd_points_, cfg_.sensor_point_port);
+}
 
 void LivoxReceiver::run() {
   if (cfg_.batch_period_ns <= 0) {

@@ -48,6 +48,8 @@ class LivoxControlClient {
   /// Key 0x001A (work mode) = 0x01 sampling.
   ControlError start_sampling(std::uint32_t sensor_ip, int timeout_ms, std::string* message);
   [[nodiscard]] std::uint64_t bad_replies() const { return bad_replies_; }
+  /// Replies from the sensor's address but not from its command port (dropped, as SDK2 does).
+  [[nodiscard]] std::uint64_t wrong_port_replies() const { return wrong_port_replies_; }
 
  private:
   ControlError request(std::uint32_t sensor_ip, std::uint16_t cmd_id, const std::uint8_t* data, std::size_t len,
@@ -56,6 +58,7 @@ class LivoxControlClient {
   ControlPorts ports_{};
   std::uint32_t seq_ = 1;
   std::uint64_t bad_replies_ = 0;
+  std::uint64_t wrong_port_replies_ = 0;
 };
 
 }  // namespace irbl::hal::linux_backend

@@ -1,7 +1,8 @@
 #pragma once
 // Live MID-360 receiver: non-blocking UDP sockets bound to the host address and the
 // point/IMU ports (fact sheet A1), recvmmsg batches, kernel receive stamps (SO_TIMESTAMPNS),
-// datagrams accepted only from the configured sensor address (others counted and dropped), then
+// datagrams accepted only from the configured sensor address and, per socket, the sensor's point
+// (56300) or IMU (56400) source port as Livox-SDK2 does (others counted per cause and dropped), then
 // the same hal/livox parser and frame assembler as the replay. Runs its own I/O thread; frames go
 // to the RT side through the assembler's fixed pool and SPSC queues, IMU samples through an
 // SpscQueue. After open() nothing allocates.
@@ -16,6 +17,7 @@
 #include "irbl/hal/lidar_source.hpp"
 #include "irbl/hal/livox/frame_assembler.hpp"
 #include "irbl/hal/livox/packet_parser.hpp"
+#include "irbl/hal/livox/protocol.hpp"
 #include "irbl/support/spsc_queue.hpp"
 
 namespace irbl::hal::linux_backend {
@@ -25,6 +27,9 @@ struct LivoxReceiverConfig {
   std::uint16_t point_port = 56301;  ///< A1 host point-cloud port
   std::uint16_t imu_port = 56401;    ///< A1 host IMU port
   std::uint32_t sensor_ip = 0;       ///< accepted source, host order; 0 = any
+  /// Accepted source ports on the point / IMU socket (A1 LiDAR side); 0 = any.
+  std::uint16_t sensor_point_port = livox::kLidarPointPort;
+  std::uint16_t sensor_imu_port = livox::kLidarImuPort;
   livox::CrcMode crc = livox::CrcMode::kAllowZero;
   std::int64_t window_ns = 100'000'000;
   bool deskew = false;
@@ -40,6 +45,7 @@ struct ReceiverCounters {
   std::atomic<std::uint64_t> datagrams{0};
   std::atomic<std::uint64_t> batches{0};          ///< recvmmsg calls that returned data
   std::atomic<std::uint64_t> foreign_sensor{0};   ///< from another source address
+  std::atomic<std::uint64_t> wrong_port{0};       ///< sensor's address, not its point/IMU source port
   std::atomic<std::uint64_t> truncated{0};        ///< larger than the receive buffer (MSG_TRUNC)
   std::atomic<std::uint64_t> rejected{0};         ///< by the parser
   std::atomic<std::uint64_t> imu_queue_full{0};
@@ -84,8 +90,9 @@ class LivoxReceiver final : public LidarSource, public ImuSource {
  private:
   static constexpr int kBatch = 32;
   static constexpr std::size_t kBuf = 2048;  // > 1380 (A2 largest packet); bigger ones are truncated
-  void handle(const std::uint8_t* data, std::size_t len, std::uint32_t src_ip, bool truncated);
-  int drain(int fd);
+  void handle(const std::uint8_t* data, std::size_t len, std::uint32_t src_ip, std::uint16_t src_port,
+              std::uint16_t want_port, bool truncated);
+  int drain(int fd, std::uint16_t want_port);
   void run();
 
   LivoxReceiverConfig cfg_;
