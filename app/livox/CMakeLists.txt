@@ -1,4 +1,12 @@
 # Livox MID-360 tools: capture synthesiser, capture recorder, fake sensor.
+# The fake sensor's control-port state machine and point re-encoding are pure (no sockets).
+if(TARGET irbl_hal_livox)
+  add_library(irbl_livox_fake_control STATIC fake_sensor_control.cpp fake_sensor_points.cpp)
+  target_include_directories(irbl_livox_fake_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(irbl_livox_fake_control PUBLIC irbl_hal_livox)
+  irbl_warnings(irbl_livox_fake_control)
+endif()
+
 if(TARGET irbl_hal_replay_pcap AND TARGET irbl_hal_sim)
   add_library(irbl_livox_synth STATIC lidar_synth.cpp trajectory_csv.cpp)
   target_include_directories(irbl_livox_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -15,7 +23,8 @@ endif()
 if(TARGET irbl_hal_replay_pcap AND TARGET irbl_hal_linux_livox)
   add_library(irbl_livox_fake_sensor STATIC fake_sensor.cpp)
   target_include_directories(irbl_livox_fake_sensor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(irbl_livox_fake_sensor PUBLIC irbl_hal_linux_livox irbl_hal_replay_pcap Threads::Threads)
+  target_link_libraries(irbl_livox_fake_sensor PUBLIC irbl_livox_fake_control irbl_hal_linux_livox irbl_hal_replay_pcap
+                                               Threads::Threads)
   irbl_warnings(irbl_livox_fake_sensor)
 
   add_executable(irbl-livox-fake-sensor fake_sensor_main.cpp)

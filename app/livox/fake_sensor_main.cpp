@@ -1,6 +1,8 @@
 // irbl-livox-fake-sensor --ip A.B.C.D --pcap FILE [--speed 1] [--stream-now] [--host-ip H] [--duration S]
-// A stand-in MID-360 (see fake_sensor.hpp): answers discovery and parameter commands, streams the
-// capture once sampling is started (or at once with --stream-now), exits when done or after --duration.
+//                        [--sn SERIAL] [--push-period-ms 1000]
+// A stand-in MID-360 (see fake_sensor.hpp): answers discovery, parameter configuration and queries,
+// pushes its state, streams the capture while sampling (or at once with --stream-now) in the
+// configured point data type, exits when done or after --duration.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -20,6 +22,8 @@ int main(int argc, char** argv) {
   app.add_option("--host-ip", host, "where to stream before a host IP is configured");
   app.add_option("--duration", duration, "exit after this many seconds (0 = when the stream is done)");
   app.add_flag("--stream-now", cfg.stream_immediately, "stream without waiting for the start command");
+  app.add_option("--sn", cfg.sn, "serial number in the discovery ACK and key 0x8000 (15 characters at most)");
+  app.add_option("--push-period-ms", cfg.push_period_ms, "0x0102 push period (0 = no pushes)");
   CLI11_PARSE(app, argc, argv);
   if (!irbl::hal::replay::parse_ipv4(ip.c_str(), cfg.ip) || !irbl::hal::replay::parse_ipv4(host.c_str(), cfg.host_ip)) {
     std::fprintf(stderr, "irbl-livox-fake-sensor: bad IPv4 address\n");
@@ -37,8 +41,10 @@ int main(int argc, char** argv) {
     ::usleep(10000);
   }
   fs.stop();
-  std::printf("discovery %llu, commands %llu, bad frames %llu, datagrams sent %llu\n",
-              static_cast<unsigned long long>(fs.stats().discovery.load()), static_cast<unsigned long long>(fs.stats().commands.load()),
-              static_cast<unsigned long long>(fs.stats().bad_frames.load()), static_cast<unsigned long long>(fs.stats().sent.load()));
+  const auto& st = fs.stats();
+  std::printf("discovery %llu, commands %llu, queries %llu, pushes %llu, bad frames %llu, datagrams sent %llu\n",
+              static_cast<unsigned long long>(st.discovery.load()), static_cast<unsigned long long>(st.commands.load()),
+              static_cast<unsigned long long>(st.queries.load()), static_cast<unsigned long long>(st.pushes.load()),
+              static_cast<unsigned long long>(st.bad_frames.load()), static_cast<unsigned long long>(st.sent.load()));
   return 0;
 }

@@ -112,9 +112,18 @@ ControlError LivoxControlClient::discover(std::uint32_t target, int timeout_ms, 
       any = true;
       continue;
     }
+    out = DiscoveredSensor{};
     out.ip = ntohl(from.sin_addr.s_addr);
-    out.cmd_port = ntohs(from.sin_port);
     out.ret_code = ack.data.empty() ? 0 : ack.data[0];
+    if (ack.data.size() >= 24) {  // DetectionData: ret_code, dev_type, sn[16], lidar_ip[4], cmd_port
+      const std::uint8_t* d = ack.data.data();
+      out.dev_type = d[1];
+      const auto* sn = reinterpret_cast<const char*>(d + 2);
+      out.sn.assign(sn, ::strnlen(sn, 16));
+      out.lidar_ip = static_cast<std::uint32_t>(d[18]) << 24 | static_cast<std::uint32_t>(d[19]) << 16 |
+                     static_cast<std::uint32_t>(d[20]) << 8 | d[21];
+      out.cmd_port = static_cast<std::uint16_t>(d[22] | d[23] << 8);
+    }
     return ControlError::kOk;
   }
   if (message) *message = "no discovery ACK from a MID-360 within " + std::to_string(timeout_ms) + " ms (sent to " +

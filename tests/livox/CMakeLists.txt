@@ -10,6 +10,15 @@ if(TARGET test_livox_fuzz_corpus)
     IRBL_LIVOX_CORPUS_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/livox_packet")
 endif()
 
+# The fake MID-360's control port against Livox-SDK2's recorded requests, and its point re-encoding.
+if(TARGET irbl_livox_fake_control)
+  irbl_add_test(test_livox_fake_sensor_control SOURCES fake_sensor_control_test.cpp LIBS irbl_livox_fake_control LABEL unit)
+  if(TARGET test_livox_fake_sensor_control)
+    target_compile_definitions(test_livox_fake_sensor_control PRIVATE
+      IRBL_SDK2_FRAMES="${CMAKE_CURRENT_SOURCE_DIR}/data/sdk2_handshake_frames.txt")
+  endif()
+endif()
+
 # pcap replay + synthesiser (host only: libpcap is not in the cross sysroots)
 find_package(nlohmann_json 3 QUIET CONFIG)
 if(TARGET irbl_hal_replay_pcap AND TARGET nlohmann_json::nlohmann_json AND NOT CMAKE_CROSSCOMPILING)

@@ -12,15 +12,18 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <vector>
 
 #include "fake_sensor.hpp"
 #include "irbl/hal/linux/livox_control_client.hpp"
 #include "irbl/hal/linux/livox_receiver.hpp"
 #include "irbl/hal/linux/monotonic_clock.hpp"
+#include "irbl/hal/livox/byte_io.hpp"
 #include "irbl/hal/livox/control_frame.hpp"
 #include "irbl/hal/livox/packet_encoder.hpp"
 #include "irbl/hal/livox/point_checksum.hpp"
@@ -58,6 +61,7 @@ TEST(LivoxLiveLoopback, ControlThenEveryPointOfTheCaptureArrives) {
   fc.speed = 2.0;
   fc.src_point_port = 46300;
   fc.src_imu_port = 46400;
+  fc.push_period_ms = 0;
   app::FakeSensor fake;
   std::string err;
   ASSERT_TRUE(fake.open(fc, &err)) << err;
@@ -82,6 +86,10 @@ TEST(LivoxLiveLoopback, ControlThenEveryPointOfTheCaptureArrives) {
   ASSERT_EQ(cc.discover(kLo, 2000, found, &err), ControlError::kOk) << err;
   EXPECT_EQ(found.ip, kLo);
   EXPECT_EQ(found.ret_code, 0);
+  EXPECT_EQ(found.dev_type, 9);
+  EXPECT_EQ(found.sn, fc.sn);
+  EXPECT_EQ(found.lidar_ip, kLo);
+  EXPECT_EQ(found.cmd_port, fc.ports.lidar_cmd);
   ASSERT_EQ(cc.set_host(found.ip, kLo, rc.point_port, rc.imu_port, 1000, &err), ControlError::kOk) << err;
   EXPECT_FALSE(fake.stats().sampling.load());
   ASSERT_EQ(cc.start_sampling(found.ip, 1000, &err), ControlError::kOk) << err;
@@ -284,4 +292,194 @@ TEST(LivoxReceiver, BindFailureIsReported) {
   std::string err;
   EXPECT_FALSE(rx.open(rc, clock, &err));
   EXPECT_NE(err.find("bind 10.11.12.13"), std::string::npos) << err;
+}
+
+namespace {
+using Bytes = std::vector<std::uint8_t>;
+Bytes from_hex(const std::string& h) {
+  Bytes b;
+  for (std::size_t i = 0; i + 1 < h.size(); i += 2) b.push_back(static_cast<std::uint8_t>(std::stoul(h.substr(i, 2), nullptr, 16)));
+  return b;
+}
+// One datagram on fd within timeout_ms (empty on timeout).
+Bytes recv_frame(int fd, int timeout_ms, sockaddr_in* from = nullptr) {
+  pollfd pf{fd, POLLIN, 0};
+  if (::poll(&pf, 1, timeout_ms) <= 0) return {};
+  Bytes b(2048);
+  sockaddr_in f{};
+  socklen_t fl = sizeof f;
+  const ssize_t r = ::recvfrom(fd, b.data(), b.size(), 0, reinterpret_cast<sockaddr*>(&f), &fl);
+  b.resize(r > 0 ? static_cast<std::size_t>(r) : 0);
+  if (from) *from = f;
+  return b;
+}
+Bytes frame(std::uint32_t seq, std::uint16_t cmd, std::uint8_t type, std::uint8_t sender, const Bytes& data) {
+  livox::CommandFrame f;
+  f.seq = seq;
+  f.cmd_id = cmd;
+  f.cmd_type = type;
+  f.sender = sender;
+  f.data = data;
+  Bytes out(livox::kCmdMaxLength);
+  out.resize(livox::encode_command(f, out));
+  return out;
+}
+}  // namespace
+
+// The sensor's side played against our client with Livox-SDK2's recorded frames
+// (tests/livox/data/sdk2_handshake_frames.txt): the recorded test sensor's complete discovery ACK,
+// the ACK layout of 0x0100, a push arriving on the command port; and our requests checked byte for
+// byte against what SDK2 sends for the same settings.
+TEST(LivoxControlClient, AgainstTheSensorSideOfTheSdk2Exchange) {
+  // Recorded: 192.168.1.12:56000 -> 192.168.1.5:56000, DetectionData with sn SHIM0000000001.
+  const Bytes detection = from_hex(
+      "aa0030000000000000000101000000000000ebccc945b3b200095348494d303030303030303030310000c0a8010c24db");
+  // Recorded SDK2 requests: 0x0100 {0x0006, 0x0007} items and 0x0100 {0x001a = 1}.
+  const Bytes sdk_point_item = from_hex("06000800e0010105eddbecdb"), sdk_imu_item = from_hex("07000800e001010551dc50dc");
+  const Bytes sdk_work_mode = from_hex("aa002100120000000001000000000000000061636fd5e7ad010000001a00010001");
+  livox::CommandFrame sdk_wm;
+  ASSERT_EQ(livox::parse_command(sdk_work_mode, sdk_wm), livox::CommandStatus::kOk);
+
+  const ControlPorts ports{46800, 46802, 46801, 46803};
+  const int s_disc = udp_from(ports.discovery), s_cmd = udp_from(ports.lidar_cmd);
+  std::atomic<int> step{0};
+  std::string sensor_error;
+  std::thread sensor([&] {
+    sockaddr_in host{};
+    Bytes req = recv_frame(s_disc, 2000, &host);
+    livox::CommandFrame f;
+    if (livox::parse_command(req, f) != livox::CommandStatus::kOk || f.cmd_id != 0 || f.cmd_type != 0 || f.sender != 0 ||
+        !f.data.empty() || req.size() != 24) {
+      sensor_error = "discovery request differs from SDK2's";
+      return;
+    }
+    (void)::sendto(s_disc, detection.data(), detection.size(), 0, reinterpret_cast<sockaddr*>(&host), sizeof host);
+    step = 1;
+    req = recv_frame(s_cmd, 2000, &host);  // set_host
+    if (livox::parse_command(req, f) != livox::CommandStatus::kOk || f.cmd_id != 0x0100) {
+      sensor_error = "no 0x0100 after discovery";
+      return;
+    }
+    const Bytes body(f.data.begin(), f.data.end());
+    Bytes want = from_hex("02000000");
+    want.insert(want.end(), sdk_point_item.begin(), sdk_point_item.end());
+    want.insert(want.end(), sdk_imu_item.begin(), sdk_imu_item.end());
+    if (body != want) {
+      sensor_error = "0x0100 host addresses differ from SDK2's layout";
+      return;
+    }
+    // A push (REQ from the LiDAR) on the command port first: not the ACK, the client keeps waiting.
+    const Bytes push = frame(0, 0x0102, 0, 1, from_hex("00000000"));
+    (void)::sendto(s_cmd, push.data(), push.size(), 0, reinterpret_cast<sockaddr*>(&host), sizeof host);
+    const Bytes ack = frame(f.seq, 0x0100, 1, 1, from_hex("000000"));  // ret_code 0, error_key 0
+    (void)::sendto(s_cmd, ack.data(), ack.size(), 0, reinterpret_cast<sockaddr*>(&host), sizeof host);
+    step = 2;
+    req = recv_frame(s_cmd, 2000, &host);  // start_sampling
+    if (livox::parse_command(req, f) != livox::CommandStatus::kOk || f.cmd_id != 0x0100 ||
+        Bytes(f.data.begin(), f.data.end()) != Bytes(sdk_wm.data.begin(), sdk_wm.data.end())) {
+      sensor_error = "0x0100 work mode differs from SDK2's";
+      return;
+    }
+    const Bytes refuse = frame(f.seq, 0x0100, 1, 1, from_hex("011a00"));  // ret_code 1, error_key 0x001A
+    (void)::sendto(s_cmd, refuse.data(), refuse.size(), 0, reinterpret_cast<sockaddr*>(&host), sizeof host);
+    step = 3;
+  });
+
+  LivoxControlClient c;
+  std::string msg;
+  ASSERT_EQ(c.open(kLo, ports, &msg), ControlError::kOk) << msg;
+  DiscoveredSensor found;
+  EXPECT_EQ(c.discover(kLo, 2000, found, &msg), ControlError::kOk) << msg;
+  EXPECT_EQ(found.ip, kLo);
+  EXPECT_EQ(found.ret_code, 0);
+  EXPECT_EQ(found.dev_type, 9);
+  EXPECT_EQ(found.sn, "SHIM0000000001");
+  EXPECT_EQ(found.lidar_ip, 0xC0A8010Cu);
+  EXPECT_EQ(found.cmd_port, 56100);
+  EXPECT_EQ(c.set_host(kLo, 0xE0010105, 56301, 56401, 1000, &msg), ControlError::kOk) << msg;
+  EXPECT_EQ(c.bad_replies(), 1u) << "the push on the command port";
+  EXPECT_EQ(c.start_sampling(kLo, 1000, &msg), ControlError::kRefused);
+  EXPECT_NE(msg.find("ret_code 1"), std::string::npos) << msg;
+  sensor.join();
+  ::close(s_disc);
+  ::close(s_cmd);
+  EXPECT_EQ(step.load(), 3) << sensor_error;
+  EXPECT_TRUE(sensor_error.empty()) << sensor_error;
+}
+
+// The fake as SDK2 configures it (0x0100 as in the recorded bring-up, on loopback): points in
+// dual-return packets to the configured point address, IMU to the IMU address, pushes to the push
+// address from the push port.
+TEST(LivoxLiveLoopback, FakeStreamsWhatTheHostConfigured) {
+  std::ifstream in(std::string(IRBL_HIL_CAPTURES) + "/forest_flight.truth.json");
+  const nlohmann::json truth = nlohmann::json::parse(in);
+  app::FakeSensorConfig fc;
+  fc.ip = kLo;
+  fc.ports = ControlPorts{46900, 46901, 46910, 46911};
+  fc.pcap = std::string(IRBL_HIL_CAPTURES) + "/forest_flight.pcap";
+  fc.speed = 1.0;
+  fc.src_point_port = 46920;
+  fc.src_imu_port = 46921;
+  fc.src_push_port = 46922;
+  fc.push_period_ms = 100;
+  app::FakeSensor fake;
+  std::string err;
+  ASSERT_TRUE(fake.open(fc, &err)) << err;
+  const int host_cmd = udp_from(46911), pts = udp_from(46931), imu = udp_from(46932), push = udp_from(46933);
+  const int big = 16 << 20;
+  for (int fd : {pts, imu})
+    if (::setsockopt(fd, SOL_SOCKET, SO_RCVBUFFORCE, &big, sizeof big) != 0)
+      (void)::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &big, sizeof big);
+  fake.start();
+  // {0x0000 = 0x11, 0x0005/6/7 = 127.0.0.1 and our ports, 0x001A = 1}
+  const Bytes body = from_hex("05000000" "00000100" "11"
+                              "05000800" "7f000001" "55b7" "4ab7"  // pushes to 46933 from 46922
+                              "06000800" "7f000001" "53b7" "48b7"  // points to 46931 from 46920
+                              "07000800" "7f000001" "54b7" "49b7"  // IMU to 46932 from 46921
+                              "1a000100" "01");
+  const Bytes req = frame(42, 0x0100, 0, 0, body);
+  send_lo(host_cmd, fc.ports.lidar_cmd, req);
+  livox::CommandFrame ack;
+  const Bytes ack_bytes = recv_frame(host_cmd, 2000);
+  ASSERT_EQ(livox::parse_command(ack_bytes, ack), livox::CommandStatus::kOk);
+  EXPECT_EQ(ack.seq, 42u);
+  EXPECT_EQ(Bytes(ack.data.begin(), ack.data.end()), from_hex("000000"));
+
+  std::uint64_t point_datagrams = 0, imu_datagrams = 0, pushes = 0, bad = 0, points = 0;
+  auto drain = [&](int wait_ms) {
+    pollfd pf[3] = {{pts, POLLIN, 0}, {imu, POLLIN, 0}, {push, POLLIN, 0}};
+    if (::poll(pf, 3, wait_ms) <= 0) return;
+    for (;;) {
+      std::uint8_t b[2048];
+      sockaddr_in from{};
+      socklen_t fl = sizeof from;
+      ssize_t r = ::recvfrom(pts, b, sizeof b, MSG_DONTWAIT, reinterpret_cast<sockaddr*>(&from), &fl);
+      if (r <= 0) break;
+      ++point_datagrams;
+      if (r != 1380 || b[10] != 0x11 || livox::le::u16(b + 5) != 48 || ntohs(from.sin_port) != fc.src_point_port) ++bad;
+      for (std::size_t i = 0; i < 48; ++i)  // count shots with a return, as the capture's truth does
+        if (livox::le::i32(b + 36 + 28 * i) != 0 || livox::le::i32(b + 40 + 28 * i) != 0 || livox::le::i32(b + 44 + 28 * i) != 0)
+          ++points;
+    }
+    for (std::uint8_t b[2048]; ::recv(imu, b, sizeof b, MSG_DONTWAIT) > 0;) ++imu_datagrams;
+    for (std::uint8_t b[2048]; ::recv(push, b, sizeof b, MSG_DONTWAIT) > 0;) {
+      livox::CommandFrame f;
+      if (livox::parse_command(std::span<const std::uint8_t>(b, 1400).first(livox::le::u16(b + 2)), f) ==
+              livox::CommandStatus::kOk && f.cmd_id == 0x0102 && f.cmd_type == 0 && f.sender == 1)
+        ++pushes;
+    }
+  };
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!fake.stats().done_streaming && std::chrono::steady_clock::now() < deadline) drain(5);
+  for (int i = 0; i < 20; ++i) drain(10);  // the last datagrams in flight
+  fake.stop();
+  for (int fd : {host_cmd, pts, imu, push}) ::close(fd);
+  EXPECT_EQ(point_datagrams, 2 * truth["point_packets"].get<std::uint64_t>());
+  EXPECT_EQ(bad, 0u);
+  EXPECT_EQ(points, truth["points"].get<std::uint64_t>());
+  EXPECT_EQ(imu_datagrams, truth["imu_packets"].get<std::uint64_t>());
+  EXPECT_GE(pushes, 5u);
+  const app::FakeSensorParams p = fake.params();
+  EXPECT_EQ(p.pcl_data_type, 0x11);
+  EXPECT_EQ(p.point.host_port, 46931);
 }

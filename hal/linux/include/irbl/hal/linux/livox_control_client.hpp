@@ -17,10 +17,15 @@ enum class ControlError : std::uint8_t {
 };
 const char* to_string(ControlError e);
 
+/// A discovery ACK: its source address, and its DetectionData {ret_code u8, dev_type u8, sn[16],
+/// lidar_ip[4], cmd_port u16} (Livox-SDK2 sdk_core/comm/define.h).
 struct DiscoveredSensor {
-  std::uint32_t ip = 0;       ///< source address of the discovery ACK (host order)
-  std::uint16_t cmd_port = 0; ///< its source port
+  std::uint32_t ip = 0;        ///< source address of the discovery ACK (host order)
   std::uint8_t ret_code = 0xFF;
+  std::uint8_t dev_type = 0;   ///< 9 = MID-360
+  std::string sn;              ///< serial number (up to the first NUL)
+  std::uint32_t lidar_ip = 0;  ///< the address the sensor reports (host order)
+  std::uint16_t cmd_port = 0;  ///< the command port it reports (SDK2 sends its configuration there)
 };
 
 struct ControlPorts {             ///< fact sheet A1 defaults; tests move them
