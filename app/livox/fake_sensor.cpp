@@ -127,7 +127,8 @@ void FakeSensor::control_loop() {
   std::array<std::uint8_t, 1500> rx{};
   std::array<std::uint8_t, lv::kCmdMaxLength> tx{};
   const std::int64_t boot = mono_ns();
-  std::int64_t next_push = boot;
+  const std::int64_t ready = boot + static_cast<std::int64_t>(cfg_.boot_delay_ms) * 1'000'000;
+  std::int64_t next_push = ready;
   std::uint64_t wrong_port = 0;  // a command on 56000 or a discovery on the command port
   while (running_) {
     const auto now = static_cast<std::uint64_t>(mono_ns() - boot);  // sensor time: since power-on
@@ -150,7 +151,7 @@ void FakeSensor::control_loop() {
       h.msg_control = ctrl;
       h.msg_controllen = sizeof ctrl;
       const ssize_t r = ::recvmsg(p[k].fd, &h, 0);
-      if (r <= 0) continue;
+      if (r <= 0 || mono_ns() < ready) continue;  // still booting: requests go unanswered
       const std::span<const std::uint8_t> req(rx.data(), static_cast<std::size_t>(r));
       // 56000 takes only discovery, the command port everything else (MID-360 protocol, port table).
       lv::CommandFrame peek;

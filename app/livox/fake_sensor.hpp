@@ -29,6 +29,7 @@ struct FakeSensorConfig {
   bool stream_immediately = false;
   std::string sn = "IRBLFAKE000001";        ///< serial number (at most 15 characters are sent)
   int push_period_ms = 1000;                ///< 0x0102 period; 0 = no pushes
+  int boot_delay_ms = 0;                    ///< silent this long after start() (a MID-360 takes seconds to boot)
 };
 
 struct FakeSensorStats {

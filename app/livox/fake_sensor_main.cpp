@@ -1,5 +1,5 @@
 // irbl-livox-fake-sensor --ip A.B.C.D --pcap FILE [--speed 1] [--stream-now] [--host-ip H] [--duration S]
-//                        [--sn SERIAL] [--push-period-ms 1000]
+//                        [--sn SERIAL] [--push-period-ms 1000] [--boot-delay S]
 // A stand-in MID-360 (see fake_sensor.hpp): answers discovery, parameter configuration and queries,
 // pushes its state, streams the capture while sampling (or at once with --stream-now) in the
 // configured point data type, exits when done or after --duration.
@@ -24,7 +24,10 @@ int main(int argc, char** argv) {
   app.add_flag("--stream-now", cfg.stream_immediately, "stream without waiting for the start command");
   app.add_option("--sn", cfg.sn, "serial number in the discovery ACK and key 0x8000 (15 characters at most)");
   app.add_option("--push-period-ms", cfg.push_period_ms, "0x0102 push period (0 = no pushes)");
+  double boot_delay_s = 0;
+  app.add_option("--boot-delay", boot_delay_s, "answer nothing for this many seconds after start, as a booting MID-360");
   CLI11_PARSE(app, argc, argv);
+  cfg.boot_delay_ms = static_cast<int>(boot_delay_s * 1000);
   if (!irbl::hal::replay::parse_ipv4(ip.c_str(), cfg.ip) || !irbl::hal::replay::parse_ipv4(host.c_str(), cfg.host_ip)) {
     std::fprintf(stderr, "irbl-livox-fake-sensor: bad IPv4 address\n");
     return 1;

@@ -4,7 +4,8 @@
 // the share of one core over the streaming interval). With --truth, exits 0 only when every
 // point of the ground truth arrived unchanged, 2 otherwise (the loss is in the report).
 //   irbl-livox-listen --host-ip 192.168.1.5 --sensor-ip 192.168.1.12 [--truth T.json] [--idle 1.0]
-//                     [--timeout 30] [--report FILE] [--control] [--ready-file FILE]
+//                     [--timeout 30] [--report FILE] [--control [--discovery-timeout 10] [--interface IF]]
+//                     [--ready-file FILE]
 #include <sys/resource.h>
 #include <time.h>
 
@@ -51,6 +52,10 @@ int main(int argc, char** argv) {
   app.add_option("--ready-file", ready_file, "touch this file once the sockets are bound");
   app.add_option("--batch-ms", batch_ms, "wake every this many ms and drain (0 = wake per datagram)");
   app.add_flag("--control", control, "discover the sensor, set host IP/ports, start sampling first");
+  double discovery_timeout_s = 10.0;
+  std::string interface;
+  app.add_option("--discovery-timeout", discovery_timeout_s, "with --control: give up discovery after this long (s)");
+  app.add_option("--interface", interface, "with --control: bind the control sockets to this interface too");
   CLI11_PARSE(app, argc, argv);
   if (!hal::replay::parse_ipv4(host.c_str(), rc.host_ip) || !hal::replay::parse_ipv4(sensor.c_str(), rc.sensor_ip)) {
     std::fprintf(stderr, "irbl-livox-listen: bad IPv4 address\n");
@@ -63,11 +68,20 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "irbl-livox-listen: %s\n", err.c_str());
     return 1;
   }
+  int discovery_ms = -1, discovery_requests = 0;
   if (control) {
     hal::linux_backend::LivoxControlClient cc;
     hal::linux_backend::DiscoveredSensor found;
-    hal::linux_backend::ControlError e = cc.open(rc.host_ip, {}, &err);
-    if (e == hal::linux_backend::ControlError::kOk) e = cc.discover(rc.sensor_ip ? rc.sensor_ip : 0xFFFFFFFFu, 2000, found, &err);
+    hal::linux_backend::ControlError e = cc.open(rc.host_ip, {}, &err, interface);
+    // As SDK2: broadcast every second until the sensor (or, without --sensor-ip, any) answers.
+    if (e == hal::linux_backend::ControlError::kOk)
+      e = cc.discover(0xFFFFFFFFu, static_cast<int>(discovery_timeout_s * 1000), found, &err, rc.sensor_ip);
+    discovery_ms = found.waited_ms;
+    discovery_requests = found.requests;
+    if (e == hal::linux_backend::ControlError::kOk)
+      std::fprintf(stderr, "irbl-livox-listen: sensor %u.%u.%u.%u (sn %s) answered discovery after %d ms, %d requests\n",
+                   found.ip >> 24, (found.ip >> 16) & 0xFF, (found.ip >> 8) & 0xFF, found.ip & 0xFF, found.sn.c_str(),
+                   found.waited_ms, found.requests);
     if (e == hal::linux_backend::ControlError::kOk) e = cc.set_host(found.ip, rc.host_ip, rc.point_port, rc.imu_port, 1000, &err);
     if (e == hal::linux_backend::ControlError::kOk) e = cc.start_sampling(found.ip, 1000, &err);
     if (e != hal::linux_backend::ControlError::kOk) {
@@ -162,6 +176,10 @@ int main(int argc, char** argv) {
   // fact sheet A4 "Derived"), in case the sender ran slower than the capture's timing.
   j["cpu_share_at_sensor_rate"] = dgrams_in_span > 0 ? cpu / dgrams_in_span * (200000.0 / 96.0 + 200.0) : 0.0;
   j["batch_ms"] = batch_ms;
+  if (control) {
+    j["discovery_ms"] = discovery_ms;
+    j["discovery_requests"] = discovery_requests;
+  }
   int rc_exit = first_ns == 0 ? 3 : 0;
   if (!truth_path.empty()) {
     std::ifstream in(truth_path);

@@ -7,6 +7,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cstring>
@@ -40,7 +41,7 @@ std::string ip_text(std::uint32_t ip) {
   ::inet_ntop(AF_INET, &a, b, sizeof b);
   return b;
 }
-int bind_udp(std::uint32_t ip, std::uint16_t port, bool broadcast, std::string* message) {
+int bind_udp(std::uint32_t ip, std::uint16_t port, bool broadcast, const std::string& ifname, std::string* message) {
   const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (fd < 0) {
     if (message) *message = std::string("socket: ") + std::strerror(errno);
@@ -49,6 +50,12 @@ int bind_udp(std::uint32_t ip, std::uint16_t port, bool broadcast, std::string* 
   const int one = 1;
   (void)::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
   if (broadcast) (void)::setsockopt(fd, SOL_SOCKET, SO_BROADCAST, &one, sizeof one);
+  if (!ifname.empty() &&
+      ::setsockopt(fd, SOL_SOCKET, SO_BINDTODEVICE, ifname.c_str(), static_cast<socklen_t>(ifname.size())) != 0) {
+    if (message) *message = "SO_BINDTODEVICE " + ifname + ": " + std::strerror(errno);
+    ::close(fd);
+    return -1;
+  }
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_port = htons(port);
@@ -74,60 +81,105 @@ bool send_to(int fd, std::uint32_t ip, std::uint16_t port, const std::uint8_t* b
 }  // namespace
 
 LivoxControlClient::~LivoxControlClient() {
-  if (fd_cmd_ >= 0) ::close(fd_cmd_);
-  if (fd_disc_ >= 0) ::close(fd_disc_);
+  for (int fd : {fd_cmd_, fd_disc_, fd_bcast_})
+    if (fd >= 0) ::close(fd);
 }
 
-ControlError LivoxControlClient::open(std::uint32_t host_ip, const ControlPorts& ports, std::string* message) {
+ControlError LivoxControlClient::open(std::uint32_t host_ip, const ControlPorts& ports, std::string* message,
+                                      const std::string& interface) {
   ports_ = ports;
-  fd_cmd_ = bind_udp(host_ip, ports.host_cmd, false, message);
+  fd_cmd_ = bind_udp(host_ip, ports.host_cmd, false, interface, message);
   if (fd_cmd_ < 0) return ControlError::kSocket;
-  // The discovery ACK is broadcast (A1), so this socket listens on the wildcard address.
-  fd_disc_ = bind_udp(0, ports.discovery_host, true, message);
-  return fd_disc_ < 0 ? ControlError::kSocket : ControlError::kOk;
+  // As SDK2: discovery goes out from host_ip, so the kernel sends the limited broadcast on that
+  // address's interface without a route to it; unicast ACKs come back to this socket.
+  fd_disc_ = bind_udp(host_ip, ports.discovery_host, true, interface, message);
+  if (fd_disc_ < 0) return ControlError::kSocket;
+  // A socket bound to host_ip gets no broadcasts: the MID-360 broadcasts its ACK, so a second one
+  // listens on 255.255.255.255 (the wildcard socket above already does when host_ip is 0).
+  if (host_ip != 0) {
+    fd_bcast_ = bind_udp(INADDR_BROADCAST, ports.discovery_host, true, interface, message);
+    if (fd_bcast_ < 0) return ControlError::kSocket;
+  }
+  return ControlError::kOk;
 }
 
 ControlError LivoxControlClient::discover(std::uint32_t target, int timeout_ms, DiscoveredSensor& out,
-                                          std::string* message) {
+                                          std::string* message, std::uint32_t expect_ip, int resend_ms) {
   std::array<std::uint8_t, 64> buf{};
-  lv::CommandFrame req;
-  req.seq = seq_++;
-  req.cmd_id = lv::kCmdDiscovery;
-  const std::size_t n = lv::encode_command(req, buf);
-  if (!send_to(fd_disc_, target, ports_.discovery, buf.data(), n, message)) return ControlError::kSocket;
-  const std::int64_t deadline = mono_ms() + timeout_ms;
+  const std::int64_t t0 = mono_ms(), deadline = t0 + timeout_ms;
+  std::int64_t next_send = t0;
+  int sent = 0, send_failures = 0;
+  std::string send_error;
   bool any = false;
   std::array<std::uint8_t, 1500> rx{};
-  for (std::int64_t left; (left = deadline - mono_ms()) > 0;) {
-    pollfd p{fd_disc_, POLLIN, 0};
-    if (::poll(&p, 1, static_cast<int>(left)) <= 0) continue;
-    sockaddr_in from{};
-    socklen_t fl = sizeof from;
-    const ssize_t r = ::recvfrom(fd_disc_, rx.data(), rx.size(), 0, reinterpret_cast<sockaddr*>(&from), &fl);
-    if (r <= 0) continue;
-    lv::CommandFrame ack;
-    if (lv::parse_command(std::span<const std::uint8_t>(rx.data(), static_cast<std::size_t>(r)), ack) != lv::CommandStatus::kOk ||
-        ack.cmd_id != lv::kCmdDiscovery || ack.cmd_type != lv::kCmdTypeAck || ack.sender != lv::kSenderLidar) {
-      ++bad_replies_;  // includes our own broadcast looping back
-      any = true;
-      continue;
+  for (std::int64_t now; (now = mono_ms()) < deadline;) {
+    if (now >= next_send) {  // SDK2 broadcasts once a second until a sensor answers
+      lv::CommandFrame req;
+      req.seq = seq_++;
+      req.cmd_id = lv::kCmdDiscovery;
+      const std::size_t n = lv::encode_command(req, buf);
+      if (send_to(fd_disc_, target, ports_.discovery, buf.data(), n, &send_error)) {
+        ++sent;
+      } else {
+        ++send_failures;  // e.g. the interface is not up yet: try again at the next period
+      }
+      next_send = now + (resend_ms > 0 ? resend_ms : timeout_ms);
     }
-    out = DiscoveredSensor{};
-    out.ip = ntohl(from.sin_addr.s_addr);
-    out.ret_code = ack.data.empty() ? 0 : ack.data[0];
-    if (ack.data.size() >= 24) {  // DetectionData: ret_code, dev_type, sn[16], lidar_ip[4], cmd_port
-      const std::uint8_t* d = ack.data.data();
-      out.dev_type = d[1];
-      const auto* sn = reinterpret_cast<const char*>(d + 2);
-      out.sn.assign(sn, ::strnlen(sn, 16));
-      out.lidar_ip = static_cast<std::uint32_t>(d[18]) << 24 | static_cast<std::uint32_t>(d[19]) << 16 |
-                     static_cast<std::uint32_t>(d[20]) << 8 | d[21];
-      out.cmd_port = static_cast<std::uint16_t>(d[22] | d[23] << 8);
+    pollfd p[2] = {{fd_disc_, POLLIN, 0}, {fd_bcast_, POLLIN, 0}};
+    const auto wait = static_cast<int>(std::max<std::int64_t>(0, std::min(next_send, deadline) - mono_ms()));
+    if (::poll(p, fd_bcast_ >= 0 ? 2 : 1, wait) <= 0) continue;
+    for (const pollfd& pf : p) {
+      if (pf.fd < 0 || !(pf.revents & POLLIN)) continue;
+      sockaddr_in from{};
+      socklen_t fl = sizeof from;
+      const ssize_t r = ::recvfrom(pf.fd, rx.data(), rx.size(), 0, reinterpret_cast<sockaddr*>(&from), &fl);
+      if (r <= 0) continue;
+      lv::CommandFrame ack;
+      const bool parsed =
+          lv::parse_command(std::span<const std::uint8_t>(rx.data(), static_cast<std::size_t>(r)), ack) == lv::CommandStatus::kOk;
+      if (parsed && ack.cmd_type == lv::kCmdTypeReq && ack.sender == lv::kSenderHost) continue;  // a broadcast of ours
+      if (!parsed || ack.cmd_id != lv::kCmdDiscovery || ack.cmd_type != lv::kCmdTypeAck || ack.sender != lv::kSenderLidar) {
+        ++bad_replies_;
+        any = true;
+        continue;
+      }
+      if (ntohs(from.sin_port) != ports_.discovery) {  // A1: a sensor answers discovery from 56000
+        ++wrong_port_replies_;
+        any = true;
+        continue;
+      }
+      if (expect_ip != 0 && ntohl(from.sin_addr.s_addr) != expect_ip) {
+        ++other_sensors_;
+        any = true;
+        continue;
+      }
+      out = DiscoveredSensor{};
+      out.ip = ntohl(from.sin_addr.s_addr);
+      out.requests = sent;
+      out.waited_ms = static_cast<int>(mono_ms() - t0);
+      out.ret_code = ack.data.empty() ? 0 : ack.data[0];
+      if (ack.data.size() >= 24) {  // DetectionData: ret_code, dev_type, sn[16], lidar_ip[4], cmd_port
+        const std::uint8_t* d = ack.data.data();
+        out.dev_type = d[1];
+        const auto* sn = reinterpret_cast<const char*>(d + 2);
+        out.sn.assign(sn, ::strnlen(sn, 16));
+        out.lidar_ip = static_cast<std::uint32_t>(d[18]) << 24 | static_cast<std::uint32_t>(d[19]) << 16 |
+                       static_cast<std::uint32_t>(d[20]) << 8 | d[21];
+        out.cmd_port = static_cast<std::uint16_t>(d[22] | d[23] << 8);
+      }
+      return ControlError::kOk;
     }
-    return ControlError::kOk;
   }
-  if (message) *message = "no discovery ACK from a MID-360 within " + std::to_string(timeout_ms) + " ms (sent to " +
-                          ip_text(target) + ":" + std::to_string(ports_.discovery) + ")";
+  if (sent == 0) {
+    if (message) *message = send_error + " (" + std::to_string(send_failures) + " discovery sends failed)";
+    return ControlError::kSocket;
+  }
+  if (message) {
+    *message = "no discovery ACK from " + std::string(expect_ip ? "MID-360 " + ip_text(expect_ip) : "a MID-360") +
+               " within " + std::to_string(timeout_ms) + " ms (" + std::to_string(sent) + " requests to " +
+               ip_text(target) + ":" + std::to_string(ports_.discovery) + ")";
+    if (send_failures > 0) *message += "; " + std::to_string(send_failures) + " sends failed: " + send_error;
+  }
   return any ? ControlError::kBadReply : ControlError::kNoAnswer;
 }
 

@@ -62,6 +62,16 @@ if(TARGET irbl-livox-listen AND NOT CMAKE_CROSSCOMPILING)
   endforeach()
 endif()
 
+# Discovery without a default route, against a fake sensor that boots 5 s late (needs root).
+if(TARGET irbl-livox-listen AND TARGET irbl-livox-fake-sensor AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME livox_netns_discovery_late_sensor
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns_discovery_test.sh $<TARGET_FILE:irbl-livox-fake-sensor>
+                   $<TARGET_FILE:irbl-livox-listen> ${PROJECT_SOURCE_DIR}/hil/captures/forest_flight.pcap
+                   ${PROJECT_SOURCE_DIR}/hil/captures/forest_flight.truth.json 5 ${CMAKE_BINARY_DIR}/livox_netns_discovery.json)
+  set_tests_properties(livox_netns_discovery_late_sensor PROPERTIES LABELS "e2e;netns" SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+                       TIMEOUT 120)
+endif()
+
 # irbl-flight --hal replay end to end (real-time executive, ~2 s)
 if(TARGET irbl-flight AND TARGET irbl_hal_replay_pcap AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME livox_flight_replay

@@ -14,6 +14,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -482,4 +483,60 @@ TEST(LivoxLiveLoopback, FakeStreamsWhatTheHostConfigured) {
   const app::FakeSensorParams p = fake.params();
   EXPECT_EQ(p.pcl_data_type, 0x11);
   EXPECT_EQ(p.point.host_port, 46931);
+}
+
+// Discovery as SDK2 does it: the request is repeated every period until the sensor answers, so a
+// sensor still booting (here silent for 1.2 s) is found; broadcast from the bound host address.
+TEST(LivoxControlClient, DiscoveryRepeatsUntilALateSensorAnswers) {
+  app::FakeSensorConfig fc;
+  fc.ip = kLo;
+  fc.ports = ControlPorts{47000, 47001, 47002, 47003};
+  fc.push_period_ms = 0;
+  fc.boot_delay_ms = 1200;
+  app::FakeSensor fake;
+  std::string err;
+  ASSERT_TRUE(fake.open(fc, &err)) << err;
+  fake.start();
+  LivoxControlClient c;
+  ASSERT_EQ(c.open(kLo, fc.ports, &err), ControlError::kOk) << err;
+  DiscoveredSensor found;
+  EXPECT_EQ(c.discover(0xFFFFFFFF, 5000, found, &err, kLo, 300), ControlError::kOk) << err;
+  fake.stop();
+  EXPECT_EQ(found.ip, kLo);
+  EXPECT_EQ(found.sn, fc.sn);
+  EXPECT_GE(found.requests, 4) << "requests 0, 300, 600, 900 ms went unanswered";
+  EXPECT_LE(found.requests, 7);
+  EXPECT_GE(found.waited_ms, 900);
+  EXPECT_LT(found.waited_ms, 3000);
+  EXPECT_EQ(fake.stats().discovery.load(), 1u) << "the fake answered the first request after its boot";
+}
+
+// A discovery ACK counts only from port 56000 (here the test's discovery port) of the sensor
+// asked for; others are counted and the client keeps waiting.
+TEST(LivoxControlClient, DiscoveryAckFromAnotherPortOrSensorIsNotTaken) {
+  const ControlPorts ports{47100, 47101, 47102, 47103};
+  LivoxControlClient c;
+  std::string msg;
+  ASSERT_EQ(c.open(kLo, ports, &msg), ControlError::kOk) << msg;
+  const int sensor = udp_from(ports.discovery), other = udp_from(0);
+  std::thread answer([&] {
+    sockaddr_in host{};
+    const Bytes req = recv_frame(sensor, 2000, &host);
+    livox::CommandFrame f;
+    if (livox::parse_command(req, f) != livox::CommandStatus::kOk) return;
+    Bytes det(24, 0);
+    det[1] = 9;
+    std::memcpy(det.data() + 2, "X", 1);
+    const Bytes ack = frame(f.seq, 0, 1, 1, det);
+    (void)::sendto(other, ack.data(), ack.size(), 0, reinterpret_cast<sockaddr*>(&host), sizeof host);   // wrong port
+    (void)::sendto(sensor, ack.data(), ack.size(), 0, reinterpret_cast<sockaddr*>(&host), sizeof host);  // not 127.0.0.2
+  });
+  DiscoveredSensor found;
+  EXPECT_EQ(c.discover(kLo, 400, found, &msg, 0x7F000002, 1000), ControlError::kBadReply) << msg;
+  answer.join();
+  ::close(sensor);
+  ::close(other);
+  EXPECT_EQ(c.wrong_port_replies(), 1u);
+  EXPECT_EQ(c.other_sensors(), 1u);
+  EXPECT_NE(msg.find("127.0.0.2"), std::string::npos) << msg;
 }

@@ -1,5 +1,6 @@
 #pragma once
-// MID-360 control client: discovery broadcast to port 56000, then the parameter
+// MID-360 control client: discovery to port 56000 as Livox-SDK2 does it (from the host address's
+// port 56000, repeated every second until a sensor answers or the timeout), then the parameter
 // commands (cmd 0x0100) that set the host address/ports of the point and IMU streams and start
 // sampling. Control frames per fact sheet A2c (hal/livox/control_frame.hpp). Init-time only
 // (blocking with a timeout); every failure is a typed ControlError, never a hang.
@@ -26,11 +27,13 @@ struct DiscoveredSensor {
   std::string sn;              ///< serial number (up to the first NUL)
   std::uint32_t lidar_ip = 0;  ///< the address the sensor reports (host order)
   std::uint16_t cmd_port = 0;  ///< the command port it reports (SDK2 sends its configuration there)
+  int requests = 0;            ///< discovery requests sent before it answered
+  int waited_ms = 0;           ///< from the first request to the ACK
 };
 
 struct ControlPorts {             ///< fact sheet A1 defaults; tests move them
   std::uint16_t discovery = 56000;       ///< LiDAR side
-  std::uint16_t discovery_host = 56001;  ///< host side (SDK kDetectionListenPort)
+  std::uint16_t discovery_host = 56000;  ///< host side: SDK2 sends and listens on kDetectionPort
   std::uint16_t lidar_cmd = 56100;
   std::uint16_t host_cmd = 56101;
 };
@@ -42,11 +45,18 @@ class LivoxControlClient {
   LivoxControlClient(const LivoxControlClient&) = delete;
   LivoxControlClient& operator=(const LivoxControlClient&) = delete;
 
-  /// Binds the host command and discovery sockets on host_ip (host order, 0 = any).
-  ControlError open(std::uint32_t host_ip, const ControlPorts& ports, std::string* message);
+  /// Binds the host command and discovery sockets on host_ip (host order, 0 = any) and, when
+  /// `interface` is given, to that interface (SO_BINDTODEVICE, needs CAP_NET_RAW); plus a socket
+  /// on 255.255.255.255 for broadcast ACKs. No route is needed: a limited broadcast from a bound
+  /// address leaves on that address's interface.
+  ControlError open(std::uint32_t host_ip, const ControlPorts& ports, std::string* message,
+                    const std::string& interface = {});
   /// Sends discovery to `target` (255.255.255.255 or a subnet broadcast, or a unicast address)
-  /// and waits for the first ACK from a LiDAR.
-  ControlError discover(std::uint32_t target, int timeout_ms, DiscoveredSensor& out, std::string* message);
+  /// every `resend_ms` until a LiDAR answers (from `expect_ip` when not 0; others are counted in
+  /// other_sensors()) or `timeout_ms` passes. A send that fails (interface down) is retried at
+  /// the next period; kSocket only when none went out.
+  ControlError discover(std::uint32_t target, int timeout_ms, DiscoveredSensor& out, std::string* message,
+                        std::uint32_t expect_ip = 0, int resend_ms = 1000);
   /// Keys 0x0006 / 0x0007: where the sensor sends points and IMU.
   ControlError set_host(std::uint32_t sensor_ip, std::uint32_t host_ip, std::uint16_t point_port, std::uint16_t imu_port,
                         int timeout_ms, std::string* message);
@@ -55,15 +65,18 @@ class LivoxControlClient {
   [[nodiscard]] std::uint64_t bad_replies() const { return bad_replies_; }
   /// Replies from the sensor's address but not from its command port (dropped, as SDK2 does).
   [[nodiscard]] std::uint64_t wrong_port_replies() const { return wrong_port_replies_; }
+  /// Discovery ACKs from a sensor other than the one asked for.
+  [[nodiscard]] std::uint64_t other_sensors() const { return other_sensors_; }
 
  private:
   ControlError request(std::uint32_t sensor_ip, std::uint16_t cmd_id, const std::uint8_t* data, std::size_t len,
                        int timeout_ms, std::string* message);
-  int fd_cmd_ = -1, fd_disc_ = -1;
+  int fd_cmd_ = -1, fd_disc_ = -1, fd_bcast_ = -1;
   ControlPorts ports_{};
   std::uint32_t seq_ = 1;
   std::uint64_t bad_replies_ = 0;
   std::uint64_t wrong_port_replies_ = 0;
+  std::uint64_t other_sensors_ = 0;
 };
 
 }  // namespace irbl::hal::linux_backend

@@ -8,7 +8,7 @@ namespace irbl::hal::livox {
 
 // --- A1: ports ------------------------------------------------------------------------------------
 inline constexpr std::uint16_t kDiscoveryPort = 56000;       ///< A1: LiDAR listens for discovery
-inline constexpr std::uint16_t kDiscoveryHostPort = 56001;   ///< A1: SDK kDetectionListenPort
+inline constexpr std::uint16_t kDiscoveryHostPort = 56001;   ///< A1: SDK2 kDetectionListenPort, defined but unused (SDK2 sends and listens on 56000)
 inline constexpr std::uint16_t kLidarCmdPort = 56100;        ///< A1: control, LiDAR side
 inline constexpr std::uint16_t kHostCmdPort = 56101;         ///< A1: control, host side
 inline constexpr std::uint16_t kLidarPointPort = 56300;      ///< A1: point cloud, LiDAR side
