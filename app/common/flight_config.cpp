@@ -205,7 +205,7 @@ std::string parse_table(const toml::table& root, FlightConfig& c) {
     LidarConfig& l = c.lidar;
     Reader r(*t, "lidar.", err);
     r.only({"pitch_deg", "roll_deg", "window_min_deg", "window_max_deg", "cell_within_window", "offset", "host_ip",
-            "sensor_ip", "point_port", "imu_port", "control_port", "require_crc"});
+            "sensor_ip", "point_port", "imu_port", "control_port", "require_crc", "discovery_timeout_s"});
     r.number("pitch_deg", l.pitch_deg);
     r.number("roll_deg", l.roll_deg);
     r.number("window_min_deg", l.window_min_deg);
@@ -218,6 +218,7 @@ std::string parse_table(const toml::table& root, FlightConfig& c) {
     r.integer("imu_port", l.imu_port);
     r.integer("control_port", l.control_port);
     r.boolean("require_crc", l.require_crc);
+    r.number("discovery_timeout_s", l.discovery_timeout_s);
   }
   if (const toml::table* t = root["esc"].as_table()) {
     EscConfig& e = c.esc;
@@ -405,6 +406,9 @@ std::string validate_flight_config(const FlightConfig& c) {
   for (auto [name, port] : {std::pair{"point_port", c.lidar.point_port}, std::pair{"imu_port", c.lidar.imu_port},
                             std::pair{"control_port", c.lidar.control_port}}) {
     if (port < 1 || port > 65535) return std::string("lidar.") + name + ": must be a UDP port in [1, 65535]";
+  }
+  if (!(c.lidar.discovery_timeout_s > 0 && c.lidar.discovery_timeout_s <= 120)) {
+    return "lidar.discovery_timeout_s: must be in (0, 120]";
   }
   if (!std::isfinite(c.lidar.pitch_deg) || std::abs(c.lidar.pitch_deg) > 90) return "lidar.pitch_deg: must be in [-90, 90]";
   if (!std::isfinite(c.lidar.roll_deg) || std::abs(c.lidar.roll_deg) > 180) return "lidar.roll_deg: must be in [-180, 180]";

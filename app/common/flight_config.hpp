@@ -34,6 +34,9 @@ struct LidarConfig {
   int imu_port = 56400;
   int control_port = 56100;
   bool require_crc = true;
+  /// irbl-flight --hal linux: how long discovery is repeated (once a second) before the start is
+  /// refused; a MID-360 powered with the computer answers only after its boot.
+  double discovery_timeout_s = 10.0;
 };
 
 struct EscConfig {

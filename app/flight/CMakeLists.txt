@@ -9,9 +9,10 @@ install(TARGETS irbl-flight RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # ---- preflight self-test (--preflight) and systemd notify/watchdog --------------------------------
 add_library(irbl_flight_deploy STATIC preflight/preflight.cpp preflight/preflight_rt.cpp preflight/preflight_lidar.cpp
                                       preflight/preflight_can.cpp preflight/preflight_system.cpp
-                                      preflight/livox_discovery.cpp preflight/net_link.cpp sd_notify.cpp)
+                                      preflight/net_link.cpp sd_notify.cpp)
 target_include_directories(irbl_flight_deploy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(irbl_flight_deploy PUBLIC irbl_flight_config Threads::Threads)
+# The LiDAR discovery row uses the flight binary's own control client.
+target_link_libraries(irbl_flight_deploy PUBLIC irbl_flight_config irbl_hal_linux_livox Threads::Threads)
 irbl_warnings(irbl_flight_deploy)
 target_link_libraries(irbl-flight PRIVATE irbl_flight_deploy)
 # --hal replay: MID-360 capture + ground-truth trajectory, open loop.
@@ -29,7 +30,12 @@ if(TARGET irbl_hal_ros_io)
 endif()
 # --hal linux: the real drivers (Livox receiver, UDP odometry, DroneCAN over SocketCAN).
 if(TARGET irbl_hal_linux_livox AND TARGET irbl_hal_linux_odometry AND TARGET irbl_hal_linux_can)
+  # The LiDAR link (config -> control client + receiver, bring-up, report) on its own for tests.
+  add_library(irbl_flight_lidar STATIC lidar_link.cpp)
+  target_include_directories(irbl_flight_lidar PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(irbl_flight_lidar PUBLIC irbl_flight_config irbl_hal_linux_livox nlohmann_json::nlohmann_json)
+  irbl_warnings(irbl_flight_lidar)
   target_sources(irbl-flight PRIVATE linux_backend.cpp)
-  target_link_libraries(irbl-flight PRIVATE irbl_hal_linux_livox irbl_hal_linux_odometry irbl_hal_linux_can)
+  target_link_libraries(irbl-flight PRIVATE irbl_flight_lidar irbl_hal_linux_livox irbl_hal_linux_odometry irbl_hal_linux_can)
   target_compile_definitions(irbl-flight PRIVATE IRBL_FLIGHT_HAS_LINUX_DRIVERS=1)
 endif()

@@ -1,7 +1,5 @@
 #include "linux_backend.hpp"
 
-#include <arpa/inet.h>
-
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -9,23 +7,15 @@
 #include <thread>
 
 #include "irbl/hal/linux/dronecan_esc_bus.hpp"
-#include "irbl/hal/linux/livox_control_client.hpp"
-#include "irbl/hal/linux/livox_receiver.hpp"
 #include "irbl/hal/linux/socketcan_transport.hpp"
 #include "irbl/hal/linux/udp_odometry_source.hpp"
 #include "irbl/support/triple_buffer.hpp"
+#include "lidar_link.hpp"
 
 namespace irbl::app {
 namespace {
 
 namespace lx = hal::linux_backend;
-
-bool parse_ipv4(const std::string& text, std::uint32_t& host_order) {
-  in_addr a{};
-  if (inet_pton(AF_INET, text.c_str(), &a) != 1) return false;
-  host_order = ntohl(a.s_addr);
-  return true;
-}
 
 /// One odometry reader per rate group, fed by the odometry thread.
 class OdometryFanout final : public hal::OdometrySource {
@@ -70,39 +60,23 @@ class LinuxBackend final : public FlightBackend {
 
   bool init(const FlightConfig& fc, std::string& err) {
     // ---- LiDAR: control client (configure the sensor), then the receiver -------------------------
-    std::uint32_t host_ip = 0, sensor_ip = 0;
-    if (!parse_ipv4(fc.lidar.host_ip, host_ip) || !parse_ipv4(fc.lidar.sensor_ip, sensor_ip)) {
-      err = "lidar.host_ip / lidar.sensor_ip: not an IPv4 address";
+    LidarLink link;
+    if (const std::string e = lidar_link_from_config(fc, link); !e.empty()) {
+      err = e;
       return false;
     }
-    // Host ports are the LiDAR's ports + 1 (Livox SDK2 convention, fact sheet A1: 56301, 56401).
-    const auto host_point = static_cast<std::uint16_t>(fc.lidar.point_port + 1);
-    const auto host_imu = static_cast<std::uint16_t>(fc.lidar.imu_port + 1);
     if (opt_.setup_lidar) {
-      lx::LivoxControlClient ctl;
-      lx::ControlPorts ports;
-      ports.lidar_cmd = static_cast<std::uint16_t>(fc.lidar.control_port);
-      ports.host_cmd = static_cast<std::uint16_t>(fc.lidar.control_port + 1);
       std::string msg;
-      lx::ControlError e = ctl.open(host_ip, ports, &msg);
-      lx::DiscoveredSensor found;
-      if (e == lx::ControlError::kOk) e = ctl.discover(sensor_ip, 1000, found, &msg);
-      if (e == lx::ControlError::kOk) e = ctl.set_host(sensor_ip, host_ip, host_point, host_imu, 1000, &msg);
-      if (e == lx::ControlError::kOk) e = ctl.start_sampling(sensor_ip, 1000, &msg);
+      const lx::ControlError e = bring_up_lidar(link, discovered_, msg);
       if (e != lx::ControlError::kOk) {
         err = "LiDAR " + fc.lidar.sensor_ip + ": " + lx::to_string(e) + (msg.empty() ? "" : ": " + msg) +
-              " (check the cable, lidar.host_ip on the LiDAR port, or run irbl-flight --preflight)";
+              " (check the cable, lidar.host_ip on the LiDAR port, lidar.discovery_timeout_s, or run irbl-flight "
+              "--preflight)";
         return false;
       }
     }
-    lx::LivoxReceiverConfig rc;
-    rc.host_ip = host_ip;
-    rc.sensor_ip = sensor_ip;
-    rc.point_port = host_point;
-    rc.imu_port = host_imu;
-    rc.crc = fc.lidar.require_crc ? hal::livox::CrcMode::kRequire : hal::livox::CrcMode::kAllowZero;
     receiver_ = std::make_unique<lx::LivoxReceiver>();
-    if (std::string m; !receiver_->open(rc, clock_, &m)) {
+    if (std::string m; !receiver_->open(link.receiver, clock_, &m)) {
       err = "LiDAR receiver: " + m;
       return false;
     }
@@ -204,18 +178,11 @@ class LinuxBackend final : public FlightBackend {
     receiver_->stop();
   }
   void report(nlohmann::json& rep) const override {
-    const auto& rc = receiver_->counters();
-    const auto& pc = receiver_->decoder();
-    rep["lidar"] = {{"datagrams", rc.datagrams.load()},
-                    {"foreign_sensor", rc.foreign_sensor.load()},
-                    {"truncated", rc.truncated.load()},
-                    {"rejected", rc.rejected.load()},
-                    {"points", pc.points},
-                    {"bad_crc", pc.bad_crc},
-                    {"bad_timestamp", pc.bad_timestamp},
-                    {"zero_crc", pc.zero_crc},
-                    {"gaps", pc.gaps},
-                    {"imu_queue_full", rc.imu_queue_full.load()}};
+    rep["lidar"] = lidar_report(*receiver_);
+    if (opt_.setup_lidar) {
+      rep["lidar"]["discovery"] = {{"sn", discovered_.sn}, {"requests", discovered_.requests},
+                                   {"waited_ms", discovered_.waited_ms}};
+    }
     const hal::EscBusStats es = bus_->stats();
     rep["esc"] = {{"accepted", es.accepted},
                   {"sent", es.sent},
@@ -233,6 +200,7 @@ class LinuxBackend final : public FlightBackend {
   const hal::Clock& clock_;
   LinuxBackendOptions opt_;
   FlightMission mission_;
+  lx::DiscoveredSensor discovered_;
   std::unique_ptr<lx::LivoxReceiver> receiver_;
   std::unique_ptr<lx::UdpOdometrySource> odom_;
   std::array<OdometryFanout, kOdometryReaders> fanout_;

@@ -82,7 +82,11 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "irbl-livox-listen: sensor %u.%u.%u.%u (sn %s) answered discovery after %d ms, %d requests\n",
                    found.ip >> 24, (found.ip >> 16) & 0xFF, (found.ip >> 8) & 0xFF, found.ip & 0xFF, found.sn.c_str(),
                    found.waited_ms, found.requests);
-    if (e == hal::linux_backend::ControlError::kOk) e = cc.set_host(found.ip, rc.host_ip, rc.point_port, rc.imu_port, 1000, &err);
+    // The sensor sends from the source ports the receiver accepts (A1 when those are "any").
+    const auto src_point = rc.sensor_point_port != 0 ? rc.sensor_point_port : hal::livox::kLidarPointPort;
+    const auto src_imu = rc.sensor_imu_port != 0 ? rc.sensor_imu_port : hal::livox::kLidarImuPort;
+    if (e == hal::linux_backend::ControlError::kOk)
+      e = cc.set_host(found.ip, rc.host_ip, rc.point_port, rc.imu_port, 1000, &err, src_point, src_imu);
     if (e == hal::linux_backend::ControlError::kOk) e = cc.start_sampling(found.ip, 1000, &err);
     if (e != hal::linux_backend::ControlError::kOk) {
       std::fprintf(stderr, "irbl-livox-listen: control: %s: %s\n", hal::linux_backend::to_string(e), err.c_str());

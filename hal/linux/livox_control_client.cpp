@@ -80,13 +80,18 @@ bool send_to(int fd, std::uint32_t ip, std::uint16_t port, const std::uint8_t* b
 }
 }  // namespace
 
-LivoxControlClient::~LivoxControlClient() {
-  for (int fd : {fd_cmd_, fd_disc_, fd_bcast_})
-    if (fd >= 0) ::close(fd);
+LivoxControlClient::~LivoxControlClient() { close(); }
+
+void LivoxControlClient::close() {
+  for (int* fd : {&fd_cmd_, &fd_disc_, &fd_bcast_}) {
+    if (*fd >= 0) ::close(*fd);
+    *fd = -1;
+  }
 }
 
 ControlError LivoxControlClient::open(std::uint32_t host_ip, const ControlPorts& ports, std::string* message,
                                       const std::string& interface) {
+  close();
   ports_ = ports;
   fd_cmd_ = bind_udp(host_ip, ports.host_cmd, false, interface, message);
   if (fd_cmd_ < 0) return ControlError::kSocket;
@@ -150,6 +155,14 @@ ControlError LivoxControlClient::discover(std::uint32_t target, int timeout_ms, 
       }
       if (expect_ip != 0 && ntohl(from.sin_addr.s_addr) != expect_ip) {
         ++other_sensors_;
+        const std::uint32_t ip = ntohl(from.sin_addr.s_addr);
+        for (std::uint32_t& slot : other_ips_) {
+          if (slot == ip) break;
+          if (slot == 0) {
+            slot = ip;
+            break;
+          }
+        }
         any = true;
         continue;
       }
@@ -179,6 +192,10 @@ ControlError LivoxControlClient::discover(std::uint32_t target, int timeout_ms, 
                " within " + std::to_string(timeout_ms) + " ms (" + std::to_string(sent) + " requests to " +
                ip_text(target) + ":" + std::to_string(ports_.discovery) + ")";
     if (send_failures > 0) *message += "; " + std::to_string(send_failures) + " sends failed: " + send_error;
+    std::string others;
+    for (std::uint32_t ip : other_ips_)
+      if (ip != 0) others += (others.empty() ? "" : ",") + ip_text(ip);
+    if (!others.empty()) *message += "; ACKs came from " + others;
   }
   return any ? ControlError::kBadReply : ControlError::kNoAnswer;
 }
@@ -233,13 +250,14 @@ ControlError LivoxControlClient::request(std::uint32_t sensor_ip, std::uint16_t 
 }
 
 ControlError LivoxControlClient::set_host(std::uint32_t sensor_ip, std::uint32_t host_ip, std::uint16_t point_port,
-                                          std::uint16_t imu_port, int timeout_ms, std::string* message) {
+                                          std::uint16_t imu_port, int timeout_ms, std::string* message,
+                                          std::uint16_t lidar_point_port, std::uint16_t lidar_imu_port) {
   std::array<std::uint8_t, 64> body{};
   lv::KeyValueWriter kv(body);
   const std::uint8_t ip[4] = {static_cast<std::uint8_t>(host_ip >> 24), static_cast<std::uint8_t>(host_ip >> 16),
                               static_cast<std::uint8_t>(host_ip >> 8), static_cast<std::uint8_t>(host_ip)};
-  (void)kv.add_host_ip(lv::kKeyPointHostIpCfg, ip, point_port, lv::kLidarPointPort);
-  (void)kv.add_host_ip(lv::kKeyImuHostIpCfg, ip, imu_port, lv::kLidarImuPort);
+  (void)kv.add_host_ip(lv::kKeyPointHostIpCfg, ip, point_port, lidar_point_port);
+  (void)kv.add_host_ip(lv::kKeyImuHostIpCfg, ip, imu_port, lidar_imu_port);
   return request(sensor_ip, lv::kCmdParamConfig, kv.bytes().data(), kv.bytes().size(), timeout_ms, message);
 }
 

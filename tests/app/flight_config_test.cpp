@@ -48,6 +48,7 @@ goal = [10.0, -5.0, 2.0]
   EXPECT_DOUBLE_EQ(c.lidar.offset.x(), 0.1);
   EXPECT_EQ(c.esc.esc_index[0], 3);
   EXPECT_EQ(c.failsafe.lidar_silence_ns, 250'000'000);
+  EXPECT_DOUBLE_EQ(c.lidar.discovery_timeout_s, 10.0);  // default: room for a MID-360 still booting
   EXPECT_DOUBLE_EQ(c.goal.y(), -5.0);
   EXPECT_TRUE(c.goal_set);  // --hal linux flies to it without --goal
   FlightConfig d;
@@ -147,6 +148,8 @@ TEST(FlightConfig, ErrorsNameTheKey) {
       {"[esc]\nmotor_count = 12\n", "esc.motor_count"},
       {"[lidar]\npoint_port = 70000\n", "lidar.point_port"},
       {"[lidar]\nroll_deg = 200\n", "lidar.roll_deg"},
+      {"[lidar]\ndiscovery_timeout_s = 0\n", "lidar.discovery_timeout_s: must be in (0, 120]"},
+      {"[lidar]\ndiscovery_timeout_s = nan\n", "lidar.discovery_timeout_s"},
       {"[map]\nearly_stop = true\n", "map.early_stop: unknown key"},
       {"[lidar]\nwindow_min_deg = 10\nwindow_max_deg = 5\n", "lidar.window_min_deg"},
       {"[lidar]\npitch_deg = 20\nwindow_max_deg = 10\n", "lidar.cell_within_window"},

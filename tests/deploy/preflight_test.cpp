@@ -1,5 +1,5 @@
-// Preflight checks against fake sysfs trees (Environment::sys_root) and the Livox discovery
-// frames against the CRC check values of shared/specs/lidar-and-can-protocols.md A2b.
+// Preflight checks against fake sysfs trees (Environment::sys_root), and the LiDAR discovery row
+// against the fake MID-360 on loopback (ports moved off the real ones).
 #include "preflight/preflight.hpp"
 
 #include <gtest/gtest.h>
@@ -10,73 +10,18 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 
 #include "flight_config.hpp"
-#include "preflight/livox_discovery.hpp"
+#ifdef IRBL_HAVE_FAKE_SENSOR
+#include "fake_sensor.hpp"
+#endif
 
 namespace fs = std::filesystem;
 using namespace irbl::app;
 using namespace irbl::app::preflight;
 
 namespace {
-
-const std::uint8_t kCheck[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
-
-TEST(LivoxDiscovery, CrcCheckValuesFromSpec) {
-  EXPECT_EQ(livox::crc16_ccitt_false(kCheck), 0x29B1);  // A2b CRC-16/CCITT-FALSE check
-  EXPECT_EQ(livox::crc32_ieee(kCheck), 0xCBF43926u);    // A2b CRC-32 check
-}
-
-TEST(LivoxDiscovery, RequestLayout) {
-  std::array<std::uint8_t, livox::kHeaderSize> f{};
-  livox::build_discovery_request(0x01020304u, f);
-  EXPECT_EQ(f[0], 0xAA);
-  EXPECT_EQ(f[2] | (f[3] << 8), 24);
-  EXPECT_EQ(f[4], 0x04);
-  EXPECT_EQ(f[7], 0x01);
-  EXPECT_EQ(f[8] | (f[9] << 8), 0x0000);
-  EXPECT_EQ(f[10], 0);  // REQ
-  EXPECT_EQ(f[18] | (f[19] << 8), livox::crc16_ccitt_false(std::span<const std::uint8_t>(f.data(), 18)));
-  livox::DiscoveryAck ack;
-  EXPECT_EQ(livox::parse_discovery_ack(f, ack), livox::AckError::kNotAck);  // our own request echoed back
-}
-
-std::vector<std::uint8_t> make_ack(std::size_t data_len) {
-  std::vector<std::uint8_t> f(livox::kHeaderSize + data_len, 0);
-  f[0] = 0xAA;
-  f[2] = static_cast<std::uint8_t>(f.size());
-  f[3] = static_cast<std::uint8_t>(f.size() >> 8);
-  f[4] = 7;
-  f[10] = 1;  // ACK
-  f[11] = 1;  // lidar
-  for (std::size_t i = 0; i < data_len; ++i) f[24 + i] = static_cast<std::uint8_t>(i * 37 + 1);
-  const std::uint16_t c16 = livox::crc16_ccitt_false(std::span<const std::uint8_t>(f.data(), 18));
-  f[18] = static_cast<std::uint8_t>(c16);
-  f[19] = static_cast<std::uint8_t>(c16 >> 8);
-  const std::uint32_t c32 = data_len ? livox::crc32_ieee(std::span<const std::uint8_t>(f.data() + 24, data_len)) : 0;
-  for (int i = 0; i < 4; ++i) f[20 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(c32 >> (8 * i));
-  return f;
-}
-
-TEST(LivoxDiscovery, AckAcceptedAndEveryCorruptionRejected) {
-  std::vector<std::uint8_t> f = make_ack(24);
-  livox::DiscoveryAck ack;
-  ASSERT_EQ(livox::parse_discovery_ack(f, ack), livox::AckError::kOk);
-  EXPECT_EQ(ack.seq, 7u);
-  EXPECT_EQ(ack.data_len, 24u);
-  // Any single flipped bit anywhere is caught (a CRC field, a checked field or the length; the
-  // reserved bytes 12..17 are covered by the header CRC).
-  for (std::size_t byte = 0; byte < f.size(); ++byte) {
-    for (int bit = 0; bit < 8; ++bit) {
-      std::vector<std::uint8_t> g = f;
-      g[byte] = static_cast<std::uint8_t>(g[byte] ^ (1u << bit));
-      EXPECT_NE(livox::parse_discovery_ack(g, ack), livox::AckError::kOk) << "byte " << byte << " bit " << bit;
-    }
-  }
-  for (std::size_t n = 0; n < f.size(); ++n) {
-    EXPECT_NE(livox::parse_discovery_ack(std::span<const std::uint8_t>(f.data(), n), ack), livox::AckError::kOk);
-  }
-}
 
 // ---- fake sysfs trees ------------------------------------------------------------------------
 struct FakeRoot {
@@ -106,7 +51,11 @@ struct FakeRoot {
     put("sys/class/net/" + name + "/flags", flags);
     put("sys/class/net/" + name + "/operstate", oper);
   }
-  [[nodiscard]] Environment env() const { return Environment{root.string(), ""}; }
+  [[nodiscard]] Environment env() const {
+    Environment e;
+    e.sys_root = root.string();
+    return e;
+  }
 };
 
 const CheckResult& row(const std::vector<CheckResult>& rows, const std::string& name) {
@@ -232,6 +181,76 @@ TEST(Preflight, LidarLinkFromSysfs) {
   c.lidar.host_ip = "203.0.113.77";  // TEST-NET-3: on no interface of this machine
   EXPECT_NE(row(check_lidar(c, r.env()), "lidar_link").detail.find("nothing holds"), std::string::npos);
 }
+
+#ifdef IRBL_HAVE_FAKE_SENSOR
+// lidar_discovery is the flight binary's discovery (LivoxControlClient): broadcast from
+// lidar.host_ip once a second until lidar.sensor_ip answers from the discovery port. On loopback
+// ("lo" in the fake tree, 127.0.0.1 on the real one), against the fake sensor booting late.
+struct LoopbackSensor {
+  static constexpr std::uint16_t kDisc = 47300, kCmd = 47310;
+  FakeRoot root;
+  FlightConfig cfg;
+  Environment env;
+  LoopbackSensor() {
+    root.link("lo", 772, "0x9", "unknown");
+    cfg.deploy.lidar_interface = "lo";
+    cfg.lidar.host_ip = "127.0.0.1";
+    cfg.lidar.sensor_ip = "127.0.0.1";
+    cfg.lidar.control_port = kCmd;
+    env = root.env();
+    env.livox_discovery_port = kDisc;
+  }
+  static irbl::app::FakeSensorConfig sensor(int boot_delay_ms) {
+    irbl::app::FakeSensorConfig fc;
+    fc.ip = 0x7F000001;
+    fc.ports = {kDisc, kDisc, kCmd, kCmd + 1};
+    fc.push_period_ms = 0;
+    fc.boot_delay_ms = boot_delay_ms;
+    fc.sn = "PREFLIGHT0001";
+    return fc;
+  }
+};
+
+TEST(Preflight, LidarDiscoveryFindsALateSensor) {
+  LoopbackSensor t;
+  t.cfg.deploy.discovery_timeout_s = 5.0;
+  irbl::app::FakeSensor fake;
+  std::string err;
+  ASSERT_TRUE(fake.open(LoopbackSensor::sensor(1500), &err)) << err;
+  fake.start();
+  const auto rows = check_lidar(t.cfg, t.env);
+  fake.stop();
+  ASSERT_EQ(row(rows, "lidar_link").status, Status::kPass) << row(rows, "lidar_link").detail;
+  const CheckResult& d = row(rows, "lidar_discovery");
+  EXPECT_EQ(d.status, Status::kPass) << d.detail;
+  // Requests at 0 and 1 s fall in the sensor's boot; the one at 2 s is answered.
+  EXPECT_NE(d.detail.find("(3 requests, sn PREFLIGHT0001)"), std::string::npos) << d.detail;
+  EXPECT_EQ(d.detail.find("56001"), std::string::npos) << d.detail;
+}
+
+TEST(Preflight, LidarDiscoveryNamesSilenceAndOtherSensors) {
+  LoopbackSensor t;
+  t.cfg.deploy.discovery_timeout_s = 0.3;
+  const auto silent = check_lidar(t.cfg, t.env);
+  const CheckResult& s = row(silent, "lidar_discovery");
+  EXPECT_EQ(s.status, Status::kFail);
+  EXPECT_NE(s.detail.find("no discovery answer within 0.3 s (sent from 127.0.0.1:47300 to 255.255.255.255:47300 on lo"),
+            std::string::npos)
+      << s.detail;
+
+  irbl::app::FakeSensor fake;
+  std::string err;
+  ASSERT_TRUE(fake.open(LoopbackSensor::sensor(0), &err)) << err;
+  fake.start();
+  t.cfg.lidar.sensor_ip = "127.0.0.9";  // the sensor answering is 127.0.0.1
+  const auto other = check_lidar(t.cfg, t.env);
+  fake.stop();
+  const CheckResult& o = row(other, "lidar_discovery");
+  EXPECT_EQ(o.status, Status::kFail);
+  EXPECT_NE(o.detail.find("no answer from lidar.sensor_ip 127.0.0.9; answers came from 127.0.0.1"), std::string::npos)
+      << o.detail;
+}
+#endif
 
 TEST(Preflight, ConfigRowAndTable) {
   const fs::path bad = fs::temp_directory_path() / ("irbl-bad-" + std::to_string(getpid()) + ".toml");

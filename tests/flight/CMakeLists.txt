@@ -13,3 +13,11 @@ if(TARGET irbl-flight AND TARGET irbl-odom-send)
             $<TARGET_FILE:irbl-odom-send>)
   set_tests_properties(flight_linux_refuses_start PROPERTIES LABELS e2e TIMEOUT 150)
 endif()
+# The LiDAR link of --hal linux (config -> control client + receiver, bring-up, report) on loopback
+# against the fake MID-360.
+if(TARGET irbl_flight_lidar AND TARGET irbl_livox_fake_sensor)
+  irbl_add_test(test_flight_lidar_link SOURCES lidar_link_test.cpp LIBS irbl_flight_lidar irbl_livox_fake_sensor irbl_hal_linux LABEL unit)
+  if(TARGET test_flight_lidar_link)
+    target_compile_definitions(test_flight_lidar_link PRIVATE IRBL_HIL_CAPTURES="${PROJECT_SOURCE_DIR}/hil/captures")
+  endif()
+endif()

@@ -4,7 +4,8 @@ sensor that does not answer is a typed refusal at init, never a half-started veh
 
 Oracle: the reason printed names the device that is missing, checked step by step on loopback:
   1. no --goal                          -> names --goal
-  2. MID-360 does not answer discovery  -> names the LiDAR and "no answer"
+  2. MID-360 does not answer discovery  -> names the LiDAR, "no answer" and lidar.discovery_timeout_s
+                                           (repeated once a second, given up after that timeout)
   3. LiDAR preconfigured, no odometry   -> names the odometry port
   4. odometry streaming (irbl-odom-send), and this kernel has no CAN (or no can0)
                                         -> names the ESC bus
@@ -23,6 +24,7 @@ sensor_ip = "127.0.0.2"
 point_port = 46300
 imu_port = 46400
 control_port = 46100
+discovery_timeout_s = 2.0
 [esc]
 interface = "can9"
 """
@@ -43,7 +45,7 @@ with tempfile.TemporaryDirectory() as d:
             bad.append(f"{extra}: reason does not name {expect}: {last}")
 
     run([], ["--goal"])
-    run(["--goal", "5,0,2"], ["LiDAR", "127.0.0.2", "answer"])
+    run(["--goal", "5,0,2"], ["LiDAR", "127.0.0.2", "answer", "within 2000 ms (2 requests", "discovery_timeout_s"])
     run(["--goal", "5,0,2", "--no-lidar-setup", "--odom-port", "46600"], ["odometry", "46600"])
     sender = subprocess.Popen([odom_send, "--to", "127.0.0.1:46601", "--rate", "100", "--count", "2000"],
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)

@@ -3,6 +3,7 @@
 // prints one PASS/WARN/FAIL row per check and exits non-zero when any row FAILs. Every check
 // reads the machine through an Environment, so tests point it at fake sysfs trees and network
 // namespaces instead of real hardware.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,8 @@ struct Environment {
   /// Log file the flight will write (--log); its directory is checked for free space. Empty:
   /// the config's deploy.log_dir.
   std::string log_path;
+  /// Livox discovery port, on both sides (A1: 56000); tests move it off the real one.
+  std::uint16_t livox_discovery_port = 56000;
 };
 
 struct Request {

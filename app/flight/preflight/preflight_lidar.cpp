@@ -1,32 +1,30 @@
 // Preflight rows for the LiDAR port: the configured interface is up and holds lidar.host_ip, and
-// a Livox sensor answers discovery (broadcast to UDP 56000, answer broadcast to 56001:
-// shared/specs/lidar-and-can-protocols.md A1, frames A2c) from lidar.sensor_ip within
-// deploy.discovery_timeout_s.
+// the Livox sensor at lidar.sensor_ip answers discovery within deploy.discovery_timeout_s. The
+// discovery is the flight binary's own (hal/linux LivoxControlClient, as Livox-SDK2 does it: from
+// lidar.host_ip:56000 to 255.255.255.255:56000 once a second, the ACK from the sensor's port 56000;
+// shared/specs/lidar-and-can-protocols.md A1, frames A2c).
 #include <arpa/inet.h>
 #include <ifaddrs.h>
 #include <net/if.h>
 #include <netinet/in.h>
-#include <poll.h>
-#include <sys/socket.h>
-#include <unistd.h>
 
-#include <array>
-#include <cerrno>
-#include <chrono>
-#include <cstring>
+#include <cmath>
+#include <cstdio>
 #include <string>
 
-#include "livox_discovery.hpp"
+#include "irbl/hal/linux/livox_control_client.hpp"
 #include "net_link.hpp"
 #include "preflight.hpp"
 
 namespace irbl::app::preflight {
 namespace {
 
+namespace lx = hal::linux_backend;
+
 struct Addr {
   bool found = false;
-  std::string ifname;  ///< interface holding the address
-  in_addr broadcast{};
+  std::string ifname;    ///< interface holding the address
+  std::uint32_t ip = 0;  ///< host order
 };
 
 Addr find_address(const std::string& ip) {
@@ -41,101 +39,68 @@ Addr find_address(const std::string& ip) {
     if (sin->sin_addr.s_addr != want.s_addr) continue;
     a.found = true;
     a.ifname = i->ifa_name;
-    if ((i->ifa_flags & IFF_BROADCAST) && i->ifa_broadaddr) {
-      a.broadcast = reinterpret_cast<const sockaddr_in*>(i->ifa_broadaddr)->sin_addr;
-    } else {
-      a.broadcast.s_addr = htonl(INADDR_BROADCAST);
-    }
+    a.ip = ntohl(want.s_addr);
     break;
   }
   freeifaddrs(list);
   return a;
 }
 
-class Fd {
- public:
-  explicit Fd(int fd) : fd_(fd) {}
-  ~Fd() {
-    if (fd_ >= 0) close(fd_);
-  }
-  Fd(const Fd&) = delete;
-  Fd& operator=(const Fd&) = delete;
-  [[nodiscard]] int get() const { return fd_; }
+std::string ip_text(std::uint32_t host_order) {
+  in_addr a{htonl(host_order)};
+  char b[INET_ADDRSTRLEN] = {};
+  inet_ntop(AF_INET, &a, b, sizeof b);
+  return b;
+}
 
- private:
-  int fd_;
-};
-
-CheckResult probe(const FlightConfig& cfg, const Addr& host) {
+CheckResult probe(const FlightConfig& cfg, const Environment& env, const Addr& host) {
   const std::string& ifname = cfg.deploy.lidar_interface;
-  Fd s(socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0));
-  if (s.get() < 0) return {"lidar_discovery", Status::kFail, std::string("socket: ") + std::strerror(errno)};
-  const int one = 1;
-  setsockopt(s.get(), SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-  setsockopt(s.get(), SOL_SOCKET, SO_BROADCAST, &one, sizeof one);
-  // Keep the broadcast on the LiDAR port (needs CAP_NET_RAW on old kernels; the address check
-  // below still filters answers when this is refused).
-  (void)setsockopt(s.get(), SOL_SOCKET, SO_BINDTODEVICE, ifname.c_str(), static_cast<socklen_t>(ifname.size()));
-  sockaddr_in local{};
-  local.sin_family = AF_INET;
-  local.sin_port = htons(livox::kDiscoveryListenPort);
-  local.sin_addr.s_addr = htonl(INADDR_ANY);  // the answer is broadcast: bind the wildcard
-  if (bind(s.get(), reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0) {
-    return {"lidar_discovery", Status::kFail,
-            std::string("bind UDP ") + std::to_string(livox::kDiscoveryListenPort) + ": " + std::strerror(errno) +
-                " (another Livox client running?)"};
+  std::uint32_t sensor_ip = 0;
+  {
+    in_addr a{};
+    if (inet_pton(AF_INET, cfg.lidar.sensor_ip.c_str(), &a) != 1) {
+      return {"lidar_discovery", Status::kFail, "lidar.sensor_ip " + cfg.lidar.sensor_ip + " is not an IPv4 address"};
+    }
+    sensor_ip = ntohl(a.s_addr);
   }
-  std::array<std::uint8_t, livox::kHeaderSize> req{};
-  const std::uint32_t seq = 0x1B10u;
-  livox::build_discovery_request(seq, req);
-  sockaddr_in dst{};
-  dst.sin_family = AF_INET;
-  dst.sin_port = htons(livox::kDiscoveryPort);
-  dst.sin_addr = host.broadcast;
-  if (sendto(s.get(), req.data(), req.size(), 0, reinterpret_cast<const sockaddr*>(&dst), sizeof dst) < 0) {
-    return {"lidar_discovery", Status::kFail, std::string("send discovery: ") + std::strerror(errno)};
+  lx::ControlPorts ports;
+  ports.discovery = env.livox_discovery_port;
+  ports.discovery_host = env.livox_discovery_port;
+  ports.lidar_cmd = static_cast<std::uint16_t>(cfg.lidar.control_port);
+  ports.host_cmd = static_cast<std::uint16_t>(cfg.lidar.control_port + 1);
+  lx::LivoxControlClient ctl;
+  std::string msg;
+  // Bound to the LiDAR port when permitted (SO_BINDTODEVICE may need CAP_NET_RAW); bound to
+  // lidar.host_ip alone, the broadcast still leaves on the interface holding that address.
+  lx::ControlError e = ctl.open(host.ip, ports, &msg, ifname);
+  if (e != lx::ControlError::kOk) e = ctl.open(host.ip, ports, &msg);
+  if (e != lx::ControlError::kOk) {
+    return {"lidar_discovery", Status::kFail, msg + " (another Livox client running?)"};
   }
-  char bcast[INET_ADDRSTRLEN] = {};
-  inet_ntop(AF_INET, &host.broadcast, bcast, sizeof bcast);
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto deadline = t0 + std::chrono::duration<double>(cfg.deploy.discovery_timeout_s);
+  lx::DiscoveredSensor found;
+  const int timeout_ms = static_cast<int>(std::lround(cfg.deploy.discovery_timeout_s * 1000.0));
+  e = ctl.discover(0xFFFFFFFFu, timeout_ms, found, &msg, sensor_ip);
+  if (e == lx::ControlError::kOk) {
+    return {"lidar_discovery", Status::kPass,
+            "sensor " + cfg.lidar.sensor_ip + " answered discovery in " + std::to_string(found.waited_ms) + " ms (" +
+                std::to_string(found.requests) + " request" + (found.requests == 1 ? "" : "s") +
+                (found.sn.empty() ? "" : ", sn " + found.sn) + ")"};
+  }
+  if (e == lx::ControlError::kSocket) return {"lidar_discovery", Status::kFail, "send discovery: " + msg};
   std::string others;
-  int bad = 0;
-  std::array<std::uint8_t, livox::kMaxFrame> buf{};
-  for (;;) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-    if (left.count() <= 0) break;
-    pollfd p{s.get(), POLLIN, 0};
-    if (poll(&p, 1, static_cast<int>(left.count())) <= 0) continue;
-    sockaddr_in from{};
-    socklen_t fl = sizeof from;
-    const ssize_t n = recvfrom(s.get(), buf.data(), buf.size(), 0, reinterpret_cast<sockaddr*>(&from), &fl);
-    if (n <= 0) continue;
-    livox::DiscoveryAck ack;
-    const livox::AckError e = livox::parse_discovery_ack(std::span<const std::uint8_t>(buf.data(), static_cast<std::size_t>(n)), ack);
-    if (e != livox::AckError::kOk) {
-      ++bad;  // our own request comes back on the broadcast too: not an ACK
-      continue;
-    }
-    char ip[INET_ADDRSTRLEN] = {};
-    inet_ntop(AF_INET, &from.sin_addr, ip, sizeof ip);
-    if (cfg.lidar.sensor_ip == ip) {
-      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      char t[32];
-      std::snprintf(t, sizeof t, "%.1f", ms);
-      return {"lidar_discovery", Status::kPass, std::string("sensor ") + cfg.lidar.sensor_ip + " answered discovery in " + t + " ms"};
-    }
-    append_item(others, ip);
-  }
+  for (std::uint32_t ip : ctl.other_sensor_ips())
+    if (ip != 0) append_item(others, ip_text(ip));
   if (!others.empty()) {
     return {"lidar_discovery", Status::kFail,
-            std::string("no answer from lidar.sensor_ip ") + cfg.lidar.sensor_ip + "; answers came from " + others};
+            "no answer from lidar.sensor_ip " + cfg.lidar.sensor_ip + "; answers came from " + others};
   }
   char t[32];
   std::snprintf(t, sizeof t, "%.1f", cfg.deploy.discovery_timeout_s);
+  const std::uint64_t bad = ctl.bad_replies() + ctl.wrong_port_replies();
   return {"lidar_discovery", Status::kFail,
-          std::string("no discovery answer within ") + t + " s (sent to " + bcast + ":56000 on " + ifname +
-              (bad ? std::string(", ") + std::to_string(bad) + " non-ACK frames ignored)" : ")")};
+          std::string("no discovery answer within ") + t + " s (sent from " + cfg.lidar.host_ip + ":" +
+              std::to_string(ports.discovery_host) + " to 255.255.255.255:" + std::to_string(ports.discovery) + " on " +
+              ifname + (bad ? ", " + std::to_string(bad) + " malformed or misdirected replies ignored)" : ")")};
 }
 
 }  // namespace
@@ -148,7 +113,8 @@ std::vector<CheckResult> check_lidar(const FlightConfig& cfg, const Environment&
   if (!l.exists) {
     link.detail = ifname + ": no such interface";
   } else if (!l.usable()) {
-    link.detail = ifname + " is " + (l.admin_up() ? std::string("up without carrier (") + l.operstate + ")" : std::string("down"));
+    link.detail = ifname + " is " +
+                  (l.admin_up() ? std::string("up without carrier (") + l.operstate + ")" : std::string("down"));
   } else if (!a.found) {
     link.detail = ifname + " up but nothing holds lidar.host_ip " + cfg.lidar.host_ip;
   } else if (a.ifname != ifname) {
@@ -156,8 +122,9 @@ std::vector<CheckResult> check_lidar(const FlightConfig& cfg, const Environment&
   } else {
     link = {"lidar_link", Status::kPass, ifname + " up (" + l.operstate + ") with " + cfg.lidar.host_ip};
   }
-  if (link.status == Status::kFail) return {link, {"lidar_discovery", Status::kFail, "not probed: LiDAR link not ready"}};
-  return {link, probe(cfg, a)};
+  if (link.status == Status::kFail)
+    return {link, {"lidar_discovery", Status::kFail, "not probed: LiDAR link not ready"}};
+  return {link, probe(cfg, env, a)};
 }
 
 }  // namespace irbl::app::preflight

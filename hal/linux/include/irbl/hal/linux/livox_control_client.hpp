@@ -4,8 +4,11 @@
 // commands (cmd 0x0100) that set the host address/ports of the point and IMU streams and start
 // sampling. Control frames per fact sheet A2c (hal/livox/control_frame.hpp). Init-time only
 // (blocking with a timeout); every failure is a typed ControlError, never a hang.
+#include <array>
 #include <cstdint>
 #include <string>
+
+#include "irbl/hal/livox/protocol.hpp"
 
 namespace irbl::hal::linux_backend {
 
@@ -48,18 +51,21 @@ class LivoxControlClient {
   /// Binds the host command and discovery sockets on host_ip (host order, 0 = any) and, when
   /// `interface` is given, to that interface (SO_BINDTODEVICE, needs CAP_NET_RAW); plus a socket
   /// on 255.255.255.255 for broadcast ACKs. No route is needed: a limited broadcast from a bound
-  /// address leaves on that address's interface.
+  /// address leaves on that address's interface. A second open() closes the first one's sockets.
   ControlError open(std::uint32_t host_ip, const ControlPorts& ports, std::string* message,
                     const std::string& interface = {});
+  void close();
   /// Sends discovery to `target` (255.255.255.255 or a subnet broadcast, or a unicast address)
   /// every `resend_ms` until a LiDAR answers (from `expect_ip` when not 0; others are counted in
   /// other_sensors()) or `timeout_ms` passes. A send that fails (interface down) is retried at
   /// the next period; kSocket only when none went out.
   ControlError discover(std::uint32_t target, int timeout_ms, DiscoveredSensor& out, std::string* message,
                         std::uint32_t expect_ip = 0, int resend_ms = 1000);
-  /// Keys 0x0006 / 0x0007: where the sensor sends points and IMU.
+  /// Keys 0x0006 / 0x0007: where the sensor sends points and IMU (host ports), and from which of
+  /// its ports (the receiver accepts only those).
   ControlError set_host(std::uint32_t sensor_ip, std::uint32_t host_ip, std::uint16_t point_port, std::uint16_t imu_port,
-                        int timeout_ms, std::string* message);
+                        int timeout_ms, std::string* message, std::uint16_t lidar_point_port = livox::kLidarPointPort,
+                        std::uint16_t lidar_imu_port = livox::kLidarImuPort);
   /// Key 0x001A (work mode) = 0x01 sampling.
   ControlError start_sampling(std::uint32_t sensor_ip, int timeout_ms, std::string* message);
   [[nodiscard]] std::uint64_t bad_replies() const { return bad_replies_; }
@@ -67,6 +73,8 @@ class LivoxControlClient {
   [[nodiscard]] std::uint64_t wrong_port_replies() const { return wrong_port_replies_; }
   /// Discovery ACKs from a sensor other than the one asked for.
   [[nodiscard]] std::uint64_t other_sensors() const { return other_sensors_; }
+  /// The first distinct addresses of those sensors (host order; 0 = unused slot).
+  [[nodiscard]] const std::array<std::uint32_t, 4>& other_sensor_ips() const { return other_ips_; }
 
  private:
   ControlError request(std::uint32_t sensor_ip, std::uint16_t cmd_id, const std::uint8_t* data, std::size_t len,
@@ -77,6 +85,7 @@ class LivoxControlClient {
   std::uint64_t bad_replies_ = 0;
   std::uint64_t wrong_port_replies_ = 0;
   std::uint64_t other_sensors_ = 0;
+  std::array<std::uint32_t, 4> other_ips_{};
 };
 
 }  // namespace irbl::hal::linux_backend
