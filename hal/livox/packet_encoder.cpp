@@ -35,6 +35,14 @@ std::size_t finish(const EncodeHeader& h, std::span<std::uint8_t> out, std::size
   return len;
 }
 
+void put_cartesian_high(std::uint8_t* d, const CartesianHighRaw& p) {
+  le::put32(d, static_cast<std::uint32_t>(p.x));
+  le::put32(d + 4, static_cast<std::uint32_t>(p.y));
+  le::put32(d + 8, static_cast<std::uint32_t>(p.z));
+  d[12] = p.reflectivity;
+  d[13] = p.tag;
+}
+
 }  // namespace
 
 std::size_t encode_cartesian_high(const EncodeHeader& h, std::span<const CartesianHighRaw> pts, std::span<std::uint8_t> out) {
@@ -43,12 +51,21 @@ std::size_t encode_cartesian_high(const EncodeHeader& h, std::span<const Cartesi
   if (len == 0) return 0;
   std::uint8_t* d = out.data() + kHeaderSize;
   for (const CartesianHighRaw& p : pts) {
-    le::put32(d, static_cast<std::uint32_t>(p.x));
-    le::put32(d + 4, static_cast<std::uint32_t>(p.y));
-    le::put32(d + 8, static_cast<std::uint32_t>(p.z));
-    d[12] = p.reflectivity;
-    d[13] = p.tag;
+    put_cartesian_high(d, p);
     d += kCartesianHighSize;
+  }
+  return finish(h, out, len);
+}
+
+std::size_t encode_dual_return(const EncodeHeader& h, std::span<const DualReturnRaw> shots, std::span<std::uint8_t> out) {
+  if (shots.empty() || shots.size() > kDualReturnShotsPerPacket) return 0;
+  const std::size_t len = begin(h, DataType::kDualReturn, shots.size(), kDualReturnSize, out);
+  if (len == 0) return 0;
+  std::uint8_t* d = out.data() + kHeaderSize;
+  for (const DualReturnRaw& s : shots) {
+    put_cartesian_high(d, s.first);
+    put_cartesian_high(d + kCartesianHighSize, s.second);
+    d += kDualReturnSize;
   }
   return finish(h, out, len);
 }

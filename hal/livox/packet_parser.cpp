@@ -48,6 +48,25 @@ void decode_cartesian_low(const std::uint8_t* d, const PacketHeader& h, Point* o
       d, h, out, [](const std::uint8_t* b) { return le::i16(b); }, kCm);
 }
 
+// 0x11: each 28-byte shot is two type-1 records (LivoxLidarDoubleEchoRawPoint), both at the shot's time.
+void decode_dual_return(const std::uint8_t* d, const PacketHeader& h, Point* out) {
+  static_assert(kDualReturnSize == 2 * kCartesianHighSize);
+  const std::int64_t t0 = static_cast<std::int64_t>(h.timestamp_ns);
+  const std::int64_t dt = static_cast<std::int64_t>(h.time_interval) * kTimeIntervalUnitNs;
+  for (std::uint32_t i = 0; i < h.dot_num; ++i, d += kDualReturnSize) {
+    for (std::uint32_t r = 0; r < 2; ++r) {
+      const std::uint8_t* e = d + r * kCartesianHighSize;
+      Point& p = out[2 * i + r];
+      p.x = static_cast<float>(le::i32(e)) * kMm;
+      p.y = static_cast<float>(le::i32(e + 4)) * kMm;
+      p.z = static_cast<float>(le::i32(e + 8)) * kMm;
+      p.reflectivity = e[12];
+      p.tag = e[13];
+      p.t_ns = point_time(t0, dt, i, h.dot_num);
+    }
+  }
+}
+
 // A3: theta is the zenith angle (from +z), phi the azimuth (from +x towards +y).
 void decode_spherical(const std::uint8_t* d, const PacketHeader& h, Point* out) {
   const std::int64_t t0 = static_cast<std::int64_t>(h.timestamp_ns);
@@ -120,7 +139,9 @@ ParseStatus parse_packet(std::span<const std::uint8_t> dg, CrcMode crc, ParsedPa
   if (h.data_type == static_cast<std::uint8_t>(DataType::kImu)) {
     // A3: one 24-byte record ("1 (implied)"); dot_num 0 is tolerated (unverified, fact-sheet gap).
     if (payload != kImuRecordSize || h.dot_num > 1) return ParseStatus::kBadDotNum;
-  } else if (h.dot_num == 0 || h.dot_num > kPointsPerPacket || payload != h.dot_num * psize) {
+  } else if (h.dot_num == 0 || payload != h.dot_num * psize ||
+             h.dot_num > (h.data_type == static_cast<std::uint8_t>(DataType::kDualReturn) ? kDualReturnShotsPerPacket
+                                                                                        : kPointsPerPacket)) {
     return ParseStatus::kBadDotNum;
   }
   // A2: CRC-32 over timestamp + data, i.e. bytes [28, length).
@@ -156,8 +177,14 @@ ParseStatus parse_packet(std::span<const std::uint8_t> dg, CrcMode crc, ParsedPa
     case DataType::kSpherical:
       decode_spherical(d, h, out.points.data());
       break;
+    case DataType::kDualReturn:
+      decode_dual_return(d, h, out.points.data());
+      break;
   }
-  if (!out.is_imu()) out.count = h.dot_num;
+  if (!out.is_imu()) {
+    out.count = h.data_type == static_cast<std::uint8_t>(DataType::kDualReturn) ? static_cast<std::uint16_t>(2 * h.dot_num)
+                                                                                 : h.dot_num;
+  }
   return ParseStatus::kOk;
 }
 

@@ -3,8 +3,8 @@
 // that does not fit), so one captured datagram is an input as it is.
 // The whole input as one datagram, in every CRC mode:
 //  - the CRC mode changes nothing but the CRC verdict;
-//  - an accepted packet holds exactly the points its bytes carry (36 + n * size = length, n <= 96),
-//    timed from the packet stamp across time_interval;
+//  - an accepted packet holds exactly the points its bytes carry (36 + n * size = length, n <= 96;
+//    dual return: n <= 48 shots, two points each), timed from the packet stamp across time_interval;
 //  - its records, re-encoded by packet_encoder, parse (CRC required) to the same packet.
 // The datagrams as a stream, through PacketDecoder and FrameAssembler as in the receiver:
 //  - every datagram is counted once: accepted, or under one reject reason;
@@ -91,6 +91,14 @@ std::size_t reencode(std::span<const std::uint8_t> dg, const lv::PacketHeader& h
         p[i] = {lv::le::u32(d), lv::le::u16(d + 4), lv::le::u16(d + 6), d[8], d[9]};
       return lv::encode_spherical(eh, std::span(p.data(), n), out);
     }
+    case lv::DataType::kDualReturn: {
+      std::array<lv::DualReturnRaw, lv::kDualReturnShotsPerPacket> p{};
+      for (std::size_t i = 0; i < n; ++i, d += lv::kDualReturnSize) {
+        p[i].first = {lv::le::i32(d), lv::le::i32(d + 4), lv::le::i32(d + 8), d[12], d[13]};
+        p[i].second = {lv::le::i32(d + 14), lv::le::i32(d + 18), lv::le::i32(d + 22), d[26], d[27]};
+      }
+      return lv::encode_dual_return(eh, std::span(p.data(), n), out);
+    }
   }
   return 0;
 }
@@ -109,8 +117,9 @@ void check_one_datagram(std::span<const std::uint8_t> dg, State& s) {
   if (s.ref.is_imu()) {
     IRBL_FUZZ_CHECK(s.ref.count == 0 && dg.size() == lv::kImuPacketSize);
   } else {
-    IRBL_FUZZ_CHECK(s.ref.count == h.dot_num && s.ref.count >= 1 && s.ref.count <= lv::kPointsPerPacket);
-    IRBL_FUZZ_CHECK(lv::kHeaderSize + s.ref.count * lv::point_size(h.data_type) == dg.size());
+    const bool dual = h.data_type == static_cast<std::uint8_t>(lv::DataType::kDualReturn);
+    IRBL_FUZZ_CHECK(s.ref.count == (dual ? 2 : 1) * h.dot_num && s.ref.count >= 1 && s.ref.count <= lv::kPointsPerPacket);
+    IRBL_FUZZ_CHECK(lv::kHeaderSize + h.dot_num * lv::point_size(h.data_type) == dg.size());
     const auto t0 = static_cast<std::int64_t>(h.timestamp_ns);
     const std::int64_t span_ns = static_cast<std::int64_t>(h.time_interval) * lv::kTimeIntervalUnitNs;
     for (std::size_t i = 0; i < s.ref.count; ++i) {

@@ -6,7 +6,7 @@ the headers they name. Deterministic; rerun to refresh (files not written here a
     python3 tests/fuzz/gen_corpus.py [tests/fuzz/corpus]
 Names: valid_* / stream_* are well-formed inputs, bad_* must be refused, edge_* sit on a limit.
 The MID-360 packet names are read by tests/livox/fuzz_corpus_test.cpp: valid_t<type>_n<points>_<tag>
-parses with a correct CRC, bad_<why> is rejected."""
+(type in decimal, 17 = 0x11) parses with a correct CRC, bad_<why> is rejected."""
 import os, random, struct, sys, zlib
 
 # ---- MID-360 point/IMU packets (A2, A3) and control frames (A2c) -----------------------------
@@ -44,7 +44,7 @@ def livox_packet(rnd):
     s['bad_oversized'] = good + b'\0\0'
     s['bad_crc'] = good[:40] + bytes([good[40] ^ 1]) + good[41:]
     s['bad_version'] = bytes([1]) + good[1:]
-    s['bad_type'] = good[:10] + bytes([0x11]) + good[11:]
+    s['bad_type'] = good[:10] + bytes([0x12]) + good[11:]
     s['bad_dotnum'] = good[:5] + struct.pack('<H', 18) + good[7:]
     s['bad_header_only'] = good[:36]
     s['bad_garbage'] = bytes(rnd.randint(0, 255) for _ in range(300))
@@ -60,6 +60,11 @@ def livox_packet(rnd):
         packet(1, cartesian_high(rnd, 8), 8, udp=k, ts=t0 + k * 5_000_000) for k in range(6))
     s['stream_time_reset'] = (packet(1, cartesian_high(rnd, 4), 4, udp=0, ts=5 * t0) +
                               packet(1, cartesian_high(rnd, 4), 4, udp=1, ts=t0))
+    # Dual return (0x11, LivoxLidarDoubleEchoRawPoint): per shot two type-1 records; the name
+    # counts returns (2 per shot). 49 shots is more than a packet carries.
+    for shots in (1, 48):
+        s[f'valid_t17_n{2 * shots}_a'] = packet(0x11, cartesian_high(rnd, 2 * shots), shots, udp=shots)
+    s['bad_dual_dotnum'] = packet(0x11, cartesian_high(rnd, 98), 49)
     return s
 
 def livox_control(rnd):

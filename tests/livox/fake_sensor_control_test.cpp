@@ -410,6 +410,23 @@ TEST(FakeSensorPoints, ReencodedPerPclDataType) {
       }
     }
   }
+  // Our parser reads the fake's dual-return packets back: 48 shots x 2 returns, each the source
+  // point, at the source point's time (the fake's encoder and the parser are written apart).
+  for (std::size_t k = 0; k < 2; ++k) {
+    lv::PacketDecoder d2(lv::CrcMode::kRequire);
+    ASSERT_EQ(d2.decode(std::span<const std::uint8_t>(out.buf[k].data(), out.len[k]), conv), lv::ParseStatus::kOk);
+    ASSERT_EQ(conv.count, 96);
+    for (std::size_t i = 0; i < 96; ++i) {
+      const lv::Point& o = orig.points[48 * k + i / 2];
+      const lv::Point& c = conv.points[i];
+      EXPECT_EQ(c.x, o.x);
+      EXPECT_EQ(c.y, o.y);
+      EXPECT_EQ(c.z, o.z);
+      EXPECT_EQ(c.reflectivity, o.reflectivity);
+      EXPECT_EQ(c.tag, o.tag);
+      EXPECT_EQ(c.t_ns, o.t_ns) << k << " " << i;
+    }
+  }
   // Not a type-1 packet, or a data type the sensor does not have: nothing to send.
   EXPECT_EQ(reencode_points(std::span<const std::uint8_t>(out.buf[0].data(), out.len[0]), 1, out), 0);
   EXPECT_EQ(reencode_points(in, 7, out), 0);

@@ -36,8 +36,10 @@ TEST(LivoxFuzzCorpus, ValidSeedsParseAndBadSeedsAreRejected) {
     if (name.rfind("valid_t", 0) == 0) {
       ++valid;
       ASSERT_EQ(parse_packet(b, CrcMode::kRequire, *pkt), ParseStatus::kOk) << name;
-      EXPECT_EQ(pkt->header.data_type, name[7] - '0') << name;
-      const std::size_t n = std::stoul(name.substr(10));
+      std::size_t end = 0;
+      const unsigned long type = std::stoul(name.substr(7), &end);  // decimal: 17 is 0x11
+      EXPECT_EQ(pkt->header.data_type, type) << name;
+      const std::size_t n = std::stoul(name.substr(7 + end + 2));
       EXPECT_EQ(pkt->count, pkt->is_imu() ? 0u : n) << name;
     } else if (name.rfind("bad_", 0) == 0) {
       EXPECT_NE(parse_packet(b, CrcMode::kRequire, *pkt), ParseStatus::kOk) << name;

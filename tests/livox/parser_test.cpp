@@ -45,6 +45,22 @@ std::vector<std::uint8_t> type3_packet(std::uint32_t depth, std::uint16_t theta,
   return p.b;
 }
 
+// Type 0x11 (dual return), LivoxLidarDoubleEchoRawPoint per shot: x1, y1, z1 int32 mm, refl1,
+// tag1, then x2, y2, z2, refl2, tag2 (28 bytes). Two shots, the second with no second return;
+// time_interval 1000 (100 us), udp_cnt 4, ts 2 s. python: zlib.crc32(hdr[28:] + data) == 0xa7bb5cb4
+std::vector<std::uint8_t> dual_packet(std::uint16_t shots = 2, std::uint32_t crc = 0xa7bb5cb4u) {
+  Bytes d;
+  d.i32(1000), d.i32(-2000), d.i32(3000), d.u8(10), d.u8(1);
+  d.i32(1100), d.i32(-2100), d.i32(3150), d.u8(11), d.u8(2);
+  d.i32(-5), d.i32(7), d.i32(123456), d.u8(255), d.u8(0x30);
+  d.i32(0), d.i32(0), d.i32(0), d.u8(0), d.u8(0);
+  for (std::uint16_t k = 2; k < shots; ++k)
+    for (int r = 0; r < 2; ++r) d.i32(k), d.i32(r), d.i32(1), d.u8(0), d.u8(0);
+  Bytes p = livox_test::header(static_cast<std::uint16_t>(36 + d.b.size()), 1000, shots, 4, 0x11, 0, crc, 2'000'000'000);
+  p.b.insert(p.b.end(), d.b.begin(), d.b.end());
+  return p.b;
+}
+
 std::vector<std::uint8_t> imu_packet(std::uint16_t udp) {
   Bytes d;
   d.f32(0.1f), d.f32(-0.2f), d.f32(0.3f), d.f32(0.0f), d.f32(0.5f), d.f32(-1.0f);
@@ -110,6 +126,60 @@ TEST(LivoxParser, SphericalAnalyticDirections) {
   EXPECT_NEAR(out->points[0].z, 5.0, 1e-5);
 }
 
+TEST(LivoxParser, DualReturnKnownContentsAndCrc) {
+  auto out = std::make_unique<ParsedPacket>();
+  const auto pkt = dual_packet();
+  ASSERT_EQ(pkt.size(), 36u + 2 * 28u);
+  ASSERT_EQ(parse(pkt, CrcMode::kRequire, *out), ParseStatus::kOk);
+  EXPECT_EQ(out->crc, CrcOutcome::kVerified);
+  EXPECT_EQ(out->header.data_type, 0x11);
+  EXPECT_EQ(out->header.dot_num, 2);
+  EXPECT_FALSE(out->is_imu());
+  ASSERT_EQ(out->count, 4);  // shot 0 first, shot 0 second, shot 1 first, shot 1 second
+  const Point& a = out->points[0];
+  EXPECT_FLOAT_EQ(a.x, 1.0f);
+  EXPECT_FLOAT_EQ(a.y, -2.0f);
+  EXPECT_FLOAT_EQ(a.z, 3.0f);
+  EXPECT_EQ(a.reflectivity, 10);
+  EXPECT_EQ(a.tag, 1);
+  const Point& b = out->points[1];
+  EXPECT_FLOAT_EQ(b.x, 1.1f);
+  EXPECT_FLOAT_EQ(b.y, -2.1f);
+  EXPECT_FLOAT_EQ(b.z, 3.15f);
+  EXPECT_EQ(b.reflectivity, 11);
+  EXPECT_EQ(b.tag, 2);
+  EXPECT_FLOAT_EQ(out->points[2].x, -0.005f);
+  EXPECT_FLOAT_EQ(out->points[2].z, 123.456f);
+  EXPECT_EQ(out->points[2].reflectivity, 255);
+  EXPECT_EQ(out->points[2].tag, 0x30);
+  EXPECT_EQ(out->points[3].x, 0.0f);
+  // Both returns of a shot at the shot's time: shot i at ts + i * 100 us / 2.
+  EXPECT_EQ(out->points[0].t_ns, 2'000'000'000);
+  EXPECT_EQ(out->points[1].t_ns, 2'000'000'000);
+  EXPECT_EQ(out->points[2].t_ns, 2'000'050'000);
+  EXPECT_EQ(out->points[3].t_ns, 2'000'050'000);
+  EXPECT_EQ(parse(dual_packet(2, 0xa7bb5cb5u), CrcMode::kRequire, *out), ParseStatus::kBadCrc);
+
+  // The assembler takes the three returns and skips shot 1's empty second one.
+  auto fa = std::make_unique<FrameAssembler>();
+  ASSERT_EQ(parse(pkt, CrcMode::kRequire, *out), ParseStatus::kOk);
+  fa->add_packet(*out);
+  fa->flush();
+  const irbl::hal::LidarFrame* f = fa->acquire_next_frame();
+  ASSERT_NE(f, nullptr);
+  EXPECT_EQ(f->count, 3u);
+  EXPECT_EQ(fa->counters().points_no_return, 1u);
+  EXPECT_EQ(f->points[1].dt_ns, f->points[0].dt_ns);
+  fa->release_frame(f);
+
+  // 48 shots (1380 bytes, 96 returns) is the most a packet carries; 49 is a typed reject.
+  ASSERT_EQ(parse(dual_packet(48), CrcMode::kIgnore, *out), ParseStatus::kOk);
+  EXPECT_EQ(dual_packet(48).size(), kMaxPacketSize);
+  EXPECT_EQ(out->count, 96);
+  EXPECT_EQ(out->points[95].t_ns, 2'000'000'000 + 47 * 100'000 / 48);
+  EXPECT_EQ(parse(dual_packet(49), CrcMode::kIgnore, *out), ParseStatus::kBadDotNum);
+}
+
 TEST(LivoxParser, ImuRecordUnits) {
   auto out = std::make_unique<ParsedPacket>();
   ASSERT_EQ(parse(imu_packet(0), CrcMode::kAllowZero, *out), ParseStatus::kOk);
@@ -153,8 +223,10 @@ TEST(LivoxParser, TruncatedOversizedAndGarbageAreTypedRejects) {
   ver[0] = 1;
   EXPECT_EQ(parse(ver, CrcMode::kRequire, *out), ParseStatus::kBadVersion);
   auto type = good;
-  type[10] = 0x11;  // double echo: SDK-only, not supported
-  EXPECT_EQ(parse(type, CrcMode::kRequire, *out), ParseStatus::kUnknownType);
+  type[10] = 0x12;  // no such data type (A3: 0..3 and 0x11)
+  EXPECT_EQ(parse(type, CrcMode::kIgnore, *out), ParseStatus::kUnknownType);
+  type[10] = 0x11;  // dual return: 28 bytes a shot, so 28 data bytes are one shot, not two
+  EXPECT_EQ(parse(type, CrcMode::kIgnore, *out), ParseStatus::kBadDotNum);
   auto dot = good;
   dot[5] = 3;  // dot_num 3 but 2 points of data
   EXPECT_EQ(parse(dot, CrcMode::kRequire, *out), ParseStatus::kBadDotNum);

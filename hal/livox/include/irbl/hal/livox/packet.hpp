@@ -1,6 +1,7 @@
 #pragma once
 // Decoded MID-360 point/IMU packets (fact sheet A2, A3) and the raw on-wire point records the
-// encoder takes. Plain data, fixed size: a ParsedPacket holds at most one packet's 96 points.
+// encoder takes. Plain data, fixed size: a ParsedPacket holds at most one packet's 96 points (or
+// 48 dual-return shots, two returns each).
 #include <array>
 #include <cstdint>
 
@@ -43,7 +44,7 @@ enum class CrcOutcome : std::uint8_t { kVerified = 0, kZeroAccepted, kNotChecked
 struct ParsedPacket {
   PacketHeader header;
   CrcOutcome crc = CrcOutcome::kNotChecked;
-  std::uint16_t count = 0;  ///< points in `points` (0 for IMU packets)
+  std::uint16_t count = 0;  ///< points in `points` (0 for IMU packets; 2 x dot_num for dual return)
   std::array<Point, kPointsPerPacket> points{};
   ImuRecord imu{};          ///< valid when header.data_type == 0
   [[nodiscard]] bool is_imu() const { return header.data_type == static_cast<std::uint8_t>(DataType::kImu); }
@@ -62,6 +63,9 @@ struct SphericalRaw {  ///< data_type 3: depth mm, theta zenith / phi azimuth in
   std::uint32_t depth = 0;
   std::uint16_t theta = 0, phi = 0;
   std::uint8_t reflectivity = 0, tag = 0;
+};
+struct DualReturnRaw {  ///< data_type 0x11: the shot's two returns, each laid out as type 1
+  CartesianHighRaw first, second;
 };
 struct ImuRaw {  ///< data_type 0: gyro rad/s, accel g
   std::array<float, 3> gyro{};

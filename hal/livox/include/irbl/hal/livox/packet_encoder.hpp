@@ -25,6 +25,8 @@ std::size_t encode_cartesian_high(const EncodeHeader& h, std::span<const Cartesi
 std::size_t encode_cartesian_low(const EncodeHeader& h, std::span<const CartesianLowRaw> pts, std::span<std::uint8_t> out);
 std::size_t encode_spherical(const EncodeHeader& h, std::span<const SphericalRaw> pts, std::span<std::uint8_t> out);
 std::size_t encode_imu(const EncodeHeader& h, const ImuRaw& imu, std::span<std::uint8_t> out);
+/// Dual return (0x11): 1 to 48 shots (kDualReturnShotsPerPacket), else 0.
+std::size_t encode_dual_return(const EncodeHeader& h, std::span<const DualReturnRaw> shots, std::span<std::uint8_t> out);
 
 /// Metres to the type-1 record (round to the nearest mm, saturating at the int32 range).
 CartesianHighRaw to_cartesian_high(double x, double y, double z, std::uint8_t reflectivity, std::uint8_t tag);

@@ -14,8 +14,8 @@ enum class ParseStatus : std::uint8_t {
   kOk = 0,
   kBadLength,     ///< shorter than the header, or `length` != datagram size (truncated/oversized)
   kBadVersion,    ///< version != 0 (A2)
-  kUnknownType,   ///< data_type not 0..3 (A2/A3; 0x11 double echo is not supported)
-  kBadDotNum,     ///< dot_num does not match data_type and length (A3: N <= 96, IMU 1)
+  kUnknownType,   ///< data_type not 0..3 or 0x11 (A2/A3)
+  kBadDotNum,     ///< dot_num does not match data_type and length (A3: N <= 96, IMU 1; 0x11: N <= 48 shots)
   kBadCrc,        ///< CRC-32 over timestamp + data does not match (A2)
   kOutOfOrder,    ///< udp_cnt went backwards or repeated (PacketDecoder only)
   kBadTimestamp,  ///< timestamp >= kMaxTimestampNs: no clock (the per-point and frame times would overflow)
@@ -35,7 +35,8 @@ enum class CrcMode : std::uint8_t {
 };
 
 /// Parses one UDP payload. On kOk `out` holds the header and the converted points / IMU record.
-/// Point i gets t = timestamp + i * time_interval * 100 ns / dot_num (A2: equally spaced).
+/// Point i gets t = timestamp + i * time_interval * 100 ns / dot_num (A2: equally spaced). A
+/// dual-return shot i gives two points, first then second return, both at shot i's time.
 [[nodiscard]] ParseStatus parse_packet(std::span<const std::uint8_t> datagram, CrcMode crc, ParsedPacket& out);
 
 /// Header fields only (no length/CRC validation beyond the 36 bytes being present).
@@ -44,7 +45,7 @@ enum class CrcMode : std::uint8_t {
 struct ParserCounters {
   std::uint64_t datagrams = 0;
   std::uint64_t accepted = 0;
-  std::uint64_t points = 0;        ///< points in accepted packets
+  std::uint64_t points = 0;        ///< points in accepted packets (both returns of a dual-return shot)
   std::uint64_t imu_records = 0;
   std::uint64_t bad_length = 0;
   std::uint64_t bad_version = 0;

@@ -32,8 +32,8 @@ inline constexpr std::size_t kOffCrc32 = 24;                 ///< CRC-32 over ti
 inline constexpr std::size_t kOffTimestamp = 28;             ///< uint64 ns of the first point
 inline constexpr std::int64_t kTimeIntervalUnitNs = 100;     ///< A2: time_interval unit 0.1 us
 
-/// A2/A3 data_type values (0x11 double echo is SDK-only and not handled: counted as unknown).
-enum class DataType : std::uint8_t { kImu = 0, kCartesianHigh = 1, kCartesianLow = 2, kSpherical = 3 };
+/// A2/A3 data_type values; 0x11 is dual return (A3 "double echo", Livox-SDK2 kLivoxLidarDoubleEchoData).
+enum class DataType : std::uint8_t { kImu = 0, kCartesianHigh = 1, kCartesianLow = 2, kSpherical = 3, kDualReturn = 0x11 };
 
 // --- A3: point formats ----------------------------------------------------------------------------
 inline constexpr std::size_t kImuRecordSize = 24;            ///< A3: 6 x float32
@@ -41,17 +41,23 @@ inline constexpr std::size_t kCartesianHighSize = 14;        ///< A3: 3 x int32 
 inline constexpr std::size_t kCartesianLowSize = 8;          ///< A3: 3 x int16 10 mm + refl + tag
 inline constexpr std::size_t kSphericalSize = 10;            ///< A3: u32 mm, u16, u16 0.01 deg, refl, tag
 inline constexpr std::size_t kPointsPerPacket = 96;          ///< A3: N = 96
+/// A3 0x11 (LivoxLidarDoubleEchoRawPoint): per shot two {x, y, z int32 mm, refl, tag} returns.
+inline constexpr std::size_t kDualReturnSize = 28;
+/// Dual-return shots taken per packet: their 96 returns fill one ParsedPacket, and 48 shots make
+/// the largest packet of the single-return types (36 + 48 * 28 = 1380 bytes). A3 gives no N for 0x11.
+inline constexpr std::size_t kDualReturnShotsPerPacket = kPointsPerPacket / 2;
 /// Largest valid datagram: 36 + 96 * 14 = 1380 bytes (A2 "Derived").
 inline constexpr std::size_t kMaxPacketSize = kHeaderSize + kPointsPerPacket * kCartesianHighSize;
 inline constexpr std::size_t kImuPacketSize = kHeaderSize + kImuRecordSize;  ///< A2 "Derived": 60
 
-/// Bytes per point of a data type, 0 for an unknown type (A3 table).
+/// Bytes per point (per shot for 0x11) of a data type, 0 for an unknown type (A3 table).
 constexpr std::size_t point_size(std::uint8_t data_type) {
   switch (data_type) {
     case 0: return kImuRecordSize;
     case 1: return kCartesianHighSize;
     case 2: return kCartesianLowSize;
     case 3: return kSphericalSize;
+    case 0x11: return kDualReturnSize;
     default: return 0;
   }
 }
