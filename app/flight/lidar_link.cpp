@@ -72,6 +72,8 @@ nlohmann::json lidar_report(const lx::LivoxReceiver& rx) {
           {"zero_crc", pc.zero_crc},
           {"gaps", pc.gaps},
           {"imu_queue_full", rc.imu_queue_full.load()},
+          {"kernel_dropped", rc.kernel_dropped.load()},
+          {"held_for_room", rc.held_for_room.load()},
           {"frames", ac.frames_published},
           {"frames_no_buffer", ac.frames_no_buffer},
           {"points_no_buffer", ac.points_no_buffer}};

@@ -158,6 +158,12 @@ int main(int argc, char** argv) {
   j["wrong_port"] = rx.counters().wrong_port.load();
   j["truncated"] = rx.counters().truncated.load();
   j["rejected"] = rx.counters().rejected.load();
+  j["kernel_dropped"] = rx.counters().kernel_dropped.load();
+  j["held_for_room"] = rx.counters().held_for_room.load();
+  j["imu_queue_full"] = rx.counters().imu_queue_full.load();
+  const auto& bc = rx.burst();
+  j["burst"] = {{"rcvbuf_bytes", bc.rcvbuf_bytes}, {"datagrams", bc.datagrams},
+                {"datagrams_per_window", bc.datagrams_per_window}, {"frames", bc.frames}, {"pool", bc.pool}};
   j["frames"] = frames;
   j["imu_samples"] = imu;
   j["points"] = got.count;
@@ -165,12 +171,13 @@ int main(int argc, char** argv) {
   j["sum_y_mm"] = got.sum_y_mm;
   j["sum_z_mm"] = got.sum_z_mm;
   const auto& d = rx.decoder();
-  j["parser"] = {{"accepted", d.accepted}, {"bad_length", d.bad_length}, {"bad_version", d.bad_version}, {"bad_crc", d.bad_crc},
+  j["parser"] = {{"accepted", d.accepted}, {"points", d.points}, {"bad_length", d.bad_length}, {"bad_version", d.bad_version}, {"bad_crc", d.bad_crc},
                  {"bad_timestamp", d.bad_timestamp}, {"zero_crc", d.zero_crc},
                  {"unknown_type", d.unknown_type}, {"bad_dot_num", d.bad_dot_num}, {"out_of_order", d.out_of_order},
                  {"gaps", d.gaps}, {"lost_packets", d.lost_packets}};
   const auto& a = rx.assembler();
-  j["assembler"] = {{"frames", a.frames_published}, {"points_late", a.points_late}, {"points_no_buffer", a.points_no_buffer},
+  j["assembler"] = {{"frames", a.frames_published}, {"frames_no_buffer", a.frames_no_buffer},
+                    {"points_late", a.points_late}, {"points_no_buffer", a.points_no_buffer},
                     {"points_frame_full", a.points_frame_full}, {"points_no_return", a.points_no_return}};
   j["stream_seconds"] = span;
   j["cpu_seconds"] = cpu;

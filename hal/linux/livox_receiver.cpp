@@ -19,7 +19,7 @@ struct LivoxReceiver::Batch {
   mmsghdr msgs[kBatch];
   iovec iov[kBatch];
   sockaddr_in from[kBatch];
-  alignas(cmsghdr) char ctrl[kBatch][CMSG_SPACE(sizeof(timespec))];
+  alignas(cmsghdr) char ctrl[kBatch][CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))];
   std::uint8_t data[kBatch][kBuf];
 };
 
@@ -48,6 +48,7 @@ int open_socket(std::uint32_t host_ip, std::uint16_t port, int rcvbuf, std::stri
     ::close(fd);
     return -1;
   }
+  (void)::setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &one, sizeof one);  // kernel drops, counted
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_port = htons(port);
@@ -74,8 +75,19 @@ bool LivoxReceiver::open(const LivoxReceiverConfig& cfg, const Clock& clock, std
   assembler_ = std::make_unique<livox::FrameAssembler>(cfg.window_ns, deskew_.get());
   mapped_ = false;
   published_seen_ = 0;
+  ovfl_points_ = ovfl_imu_ = 0;
   fd_points_ = open_socket(cfg.host_ip, cfg.point_port, cfg.rcvbuf_bytes, error);
   if (fd_points_ < 0) return false;
+  int rcvbuf = 0;
+  socklen_t rl = sizeof rcvbuf;
+  (void)::getsockopt(fd_points_, SOL_SOCKET, SO_RCVBUF, &rcvbuf, &rl);
+  burst_ = BurstCapacity{};
+  burst_.rcvbuf_bytes = rcvbuf;
+  burst_.datagrams = static_cast<std::size_t>(rcvbuf > 0 ? rcvbuf : 0) / kMinPointDatagramTruesize + 1;
+  burst_.datagrams_per_window = point_datagrams_per_window(assembler_->window_ns());
+  burst_.frames = (burst_.datagrams + burst_.datagrams_per_window - 1) / burst_.datagrams_per_window + 1 +
+                  (kWindowsPerBatch - 1) + 1;
+  burst_.pool = livox::FrameAssembler::kPool;
   fd_imu_ = open_socket(cfg.host_ip, cfg.imu_port, cfg.rcvbuf_bytes, error);
   if (fd_imu_ < 0) {
     ::close(fd_points_);
@@ -122,11 +134,28 @@ void LivoxReceiver::handle(const std::uint8_t* data, std::size_t len, std::uint3
   }
 }
 
-int LivoxReceiver::drain(int fd, std::uint16_t want_port) {
+std::size_t LivoxReceiver::room(bool points) const {
+  if (!points) {
+    const std::size_t queued = imu_.size_approx();
+    return queued < imu_.capacity() ? imu_.capacity() - queued : 0;
+  }
+  // A batch of up to kBatch (< a window's) point datagrams opens at most one window as time goes
+  // on, and one more at a time reset: read one only while two frames beyond the open one are free.
+  return assembler_->windows_available() >= kWindowsPerBatch ? static_cast<std::size_t>(kBatch) : 0;
+}
+
+int LivoxReceiver::drain(int fd, std::uint16_t want_port, bool points, std::uint32_t& ovfl) {
   int total = 0;
   Batch& b = *batch_;
   for (;;) {
-    for (int i = 0; i < kBatch; ++i) {
+    const std::size_t space = room(points);
+    if (space == 0) {  // data may be waiting: it stays in the kernel buffer until the consumer makes room
+      pollfd p{fd, POLLIN, 0};
+      if (::poll(&p, 1, 0) > 0 && (p.revents & POLLIN)) counters_.held_for_room.fetch_add(1, std::memory_order_relaxed);
+      return total;
+    }
+    const int want = static_cast<int>(space < static_cast<std::size_t>(kBatch) ? space : kBatch);
+    for (int i = 0; i < want; ++i) {
       b.iov[i] = {b.data[i], kBuf};
       msghdr& h = b.msgs[i].msg_hdr;
       h = msghdr{};
@@ -138,7 +167,7 @@ int LivoxReceiver::drain(int fd, std::uint16_t want_port) {
       h.msg_controllen = sizeof b.ctrl[i];
       b.msgs[i].msg_len = 0;
     }
-    const int n = ::recvmmsg(fd, b.msgs, kBatch, MSG_DONTWAIT, nullptr);
+    const int n = ::recvmmsg(fd, b.msgs, static_cast<unsigned>(want), MSG_DONTWAIT, nullptr);
     if (n <= 0) return total;  // EAGAIN (drained) or an error: poll again later
     counters_.batches.fetch_add(1, std::memory_order_relaxed);
     for (int i = 0; i < n; ++i) {
@@ -149,28 +178,39 @@ int LivoxReceiver::drain(int fd, std::uint16_t want_port) {
           std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
           counters_.last_kernel_stamp_ns.store(static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec,
                                                std::memory_order_relaxed);
+        } else if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
+          std::uint32_t dropped = 0;  // the socket's running total of datagrams dropped when full
+          std::memcpy(&dropped, CMSG_DATA(c), sizeof dropped);
+          if (dropped != ovfl) {
+            counters_.kernel_dropped.fetch_add(static_cast<std::uint32_t>(dropped - ovfl), std::memory_order_relaxed);
+            ovfl = dropped;
+          }
         }
       }
       handle(b.data[i], b.msgs[i].msg_len, ntohl(b.from[i].sin_addr.s_addr), ntohs(b.from[i].sin_port), want_port,
              (h.msg_flags & MSG_TRUNC) != 0);
     }
     total += n;
-    if (n < kBatch) return total;
+    if (n < want) return total;
   }
 }
 
+int LivoxReceiver::drain_points() { return drain(fd_points_, cfg_.sensor_point_port, true, ovfl_points_); }
+
+int LivoxReceiver::drain_imu() { return drain(fd_imu_, cfg_.sensor_imu_port, false, ovfl_imu_); }
+
 int LivoxReceiver::poll_once(int timeout_ms) {
-  pollfd p[2] = {{fd_points_, POLLIN, 0}, {fd_imu_, POLLIN, 0}};
+  // A socket whose data has nowhere to go (frame pool or IMU queue full) is not waited on: its
+  // datagrams stay queued in the kernel until the consumer makes room.
+  pollfd p[2] = {{room(true) > 0 ? fd_points_ : -1, POLLIN, 0}, {room(false) > 0 ? fd_imu_ : -1, POLLIN, 0}};
   if (::poll(p, 2, timeout_ms) <= 0) return 0;
   int n = 0;
-  if (p[1].revents & POLLIN) n += drain(fd_imu_, cfg_.sensor_imu_port);  // IMU first: de-skew wants it before the frame closes
-  if (p[0].revents & POLLIN) n += drain(fd_points_, cfg_.sensor_point_port);
+  if (p[1].revents & POLLIN) n += drain_imu();  // IMU first: de-skew wants it before the frame closes
+  if (p[0].revents & POLLIN) n += drain_points();
   return n;
 }
 
-int LivoxReceiver::drain_all() {
-  return drain(fd_imu_, cfg_.sensor_imu_port) + drain(fd_points_, cfg_.sensor_point_port);
-}
+int LivoxReceiver::drain_all() { return drain_imu() + drain_points(); }
 
 void LivoxReceiver::run() {
   if (cfg_.batch_period_ns <= 0) {

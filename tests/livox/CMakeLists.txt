@@ -47,12 +47,16 @@ if(TARGET irbl_livox_fake_sensor AND TARGET nlohmann_json::nlohmann_json AND NOT
   irbl_add_test(test_livox_live_loopback SOURCES live_loopback_test.cpp
                 LIBS irbl_livox_fake_sensor irbl_hal_linux nlohmann_json::nlohmann_json LABEL unit)
   target_compile_definitions(test_livox_live_loopback PRIVATE IRBL_HIL_CAPTURES="${PROJECT_SOURCE_DIR}/hil/captures")
+  # The capture at full speed, once and ten times, into the receiver: nothing the kernel delivered is lost.
+  irbl_add_test(test_livox_burst SOURCES burst_test.cpp
+                LIBS irbl_hal_linux_livox irbl_hal_linux irbl_hal_replay_pcap nlohmann_json::nlohmann_json LABEL unit)
+  target_compile_definitions(test_livox_burst PRIVATE IRBL_HIL_CAPTURES="${PROJECT_SOURCE_DIR}/hil/captures")
 endif()
 
 # tcpreplay -> veth -> network namespace -> live receiver (needs root; skipped otherwise).
 # Labels e2e (make test-release runs it) and netns (ctest -L netns runs only these).
 if(TARGET irbl-livox-listen AND NOT CMAKE_CROSSCOMPILING)
-  foreach(mult 1 10)
+  foreach(mult 1 10 top)  # top: tcpreplay --topspeed
     add_test(NAME livox_netns_tcpreplay_${mult}x
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns_tcpreplay_test.sh $<TARGET_FILE:irbl-livox-listen>
                      ${PROJECT_SOURCE_DIR}/hil/captures/forest_flight.pcap ${PROJECT_SOURCE_DIR}/hil/captures/forest_flight.truth.json
@@ -60,6 +64,13 @@ if(TARGET irbl-livox-listen AND NOT CMAKE_CROSSCOMPILING)
     set_tests_properties(livox_netns_tcpreplay_${mult}x PROPERTIES LABELS "e2e;netns" SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
                          TIMEOUT 120)
   endforeach()
+  # Ten passes as one stream at top speed: the kernel may drop (counted), the receiver loses nothing it got.
+  add_test(NAME livox_netns_tcpreplay_top_10_passes
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns_tcpreplay_test.sh $<TARGET_FILE:irbl-livox-listen>
+                   ${PROJECT_SOURCE_DIR}/hil/captures/forest_flight.pcap ${PROJECT_SOURCE_DIR}/hil/captures/forest_flight.truth.json
+                   top ${CMAKE_BINARY_DIR}/livox_netns_top_10_passes.json 10)
+  set_tests_properties(livox_netns_tcpreplay_top_10_passes PROPERTIES LABELS "e2e;netns" SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+                       TIMEOUT 120)
 endif()
 
 # Discovery without a default route, against a fake sensor that boots 5 s late (needs root).

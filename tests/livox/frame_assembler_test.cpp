@@ -75,7 +75,8 @@ TEST(LivoxFrameAssembler, PoolExhaustionAndLatePointsAreCounted) {
   fa->release_frame(f);
   const Point next[1] = {pt(static_cast<std::int64_t>(FrameAssembler::kPool + 3) * 100 * kMs)};
   fa->add_points(next);
-  const Point late[1] = {pt(0)};  // 0.7 s behind the open window: late, not a reset
+  // 0.5 s behind the open window: late, not a reset (that takes more than 1 s)
+  const Point late[1] = {pt(static_cast<std::int64_t>(FrameAssembler::kPool + 3) * 100 * kMs - 500 * kMs)};
   fa->add_points(late);
   EXPECT_EQ(c.points_late, 1u);
   fa->flush();

@@ -104,7 +104,10 @@ inline constexpr std::size_t kMaxMotors = 8;
 // --- HAL hand-off ---------------------------------------------------------------------------------
 /// Depth of the lock-free SPSC queues between I/O threads and rate groups.
 inline constexpr std::size_t kHandoffQueueDepth = 64;
-/// Frame buffers in the LiDAR frame pool.
-inline constexpr std::size_t kLidarFramePool = 4;
+/// Frame buffers in the LiDAR frame pool: room for the worst burst the live receiver's kernel
+/// buffer holds. Its 4 MiB SO_RCVBUF request becomes 8 MiB, at least 2,304 bytes a point
+/// datagram: 3,641 datagrams, at 208 a 100 ms window 18 windows, +1 at the burst's start, +2 kept
+/// free while reading, +1 the consumer holds = 22 (hal/linux LivoxReceiver::burst(); 480 KB each).
+inline constexpr std::size_t kLidarFramePool = 22;
 
 }  // namespace irbl::cap

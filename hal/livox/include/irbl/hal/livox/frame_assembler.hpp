@@ -48,6 +48,11 @@ class FrameAssembler {
   /// (our reading of the stream; the fact sheet does not say), and it is no obstacle.
   void set_skip_no_return(bool skip) { skip_no_return_ = skip; }
   [[nodiscard]] std::int64_t time_offset() const { return offset_ns_; }
+  /// Windows the producer can still fill before a point finds no buffer: the open window's frame
+  /// and the free ones (a lower bound: the consumer only adds frames back).
+  [[nodiscard]] std::size_t windows_available() const {
+    return free_.size_approx() + (open_ && cur_ != nullptr ? 1 : 0);
+  }
 
   // ---- consumer side ----
   /// Newest complete frame or nullptr; older complete frames are recycled (frames_superseded).
