@@ -86,7 +86,7 @@ int run_ablation(const AblationArgs& a) {
   for (const int n : a.table.papers) {
     const PaperTable* t = paper_table(n);
     if (!t) {
-      std::fprintf(stderr, "irbl-sim ablate: no table %d (1..4)\n", n);
+      std::fprintf(stderr, "irbl-sim ablate: no table %d (1..%d)\n", n, kPaperTables);
       return 2;
     }
     for (std::size_t r = 0; r < t->rows.size(); ++r) {

@@ -61,6 +61,7 @@ struct RunArgs {
   std::string method = "irbl";
   std::uint64_t seed = 1;
   double tau = std::nan("");
+  double path_length = std::nan("");  ///< single/forest start-to-goal distance (NaN: the generator's 35 m)
   std::string world_file;
   std::string world_cache;  ///< directory of generated worlds shared by runs (see world_cache_path)
   std::string out = "build/sim/run";
@@ -102,6 +103,8 @@ void add_run_options(CLI::App* c, RunArgs& a) {
   c->add_option("--method", a.method, "irbl | rbl")->check(CLI::IsMember({"irbl", "rbl"}));
   c->add_option("--seed", a.seed, "seed of the world, sensors and noise");
   c->add_option("--tau", a.tau, "target traversability tau (m); default: the scenario's paper value");
+  c->add_option("--path-length", a.path_length, "single, forest: start-to-goal distance (m); default 35")
+      ->check(CLI::Range(5.0, 90.0));
   c->add_option("--world", a.world_file, "load the world from this JSON instead of generating it");
   c->add_option("--world-cache", a.world_cache,
                 "reuse the generated world from this directory (same scenario, robots, seed, delta, tau), else "
@@ -147,8 +150,10 @@ void add_run_options(CLI::App* c, RunArgs& a) {
 std::string world_cache_path(const RunArgs& a) {
   if (a.world_cache.empty()) return "";
   char key[256];
-  std::snprintf(key, sizeof(key), "%s_n%d_s%llu_d%.6g_t%.6g.json", a.scenario.c_str(), a.robots,
-                static_cast<unsigned long long>(a.seed), a.delta, a.tau);
+  char length[32] = "";
+  if (std::isfinite(a.path_length)) std::snprintf(length, sizeof(length), "_L%.6g", a.path_length);
+  std::snprintf(key, sizeof(key), "%s_n%d_s%llu_d%.6g_t%.6g%s.json", a.scenario.c_str(), a.robots,
+                static_cast<unsigned long long>(a.seed), a.delta, a.tau, length);
   return a.world_cache + "/" + key;
 }
 
@@ -214,6 +219,7 @@ int do_run(const RunArgs& a) {
     gp.seed = a.seed;
     gp.delta = a.delta;
     gp.target_tau = a.tau;
+    if (std::isfinite(a.path_length)) gp.path_length = a.path_length;
     hal::sim::GeneratorInfo info;
     world = hal::sim::generate_world(gp, &info);
     if (!info.ok) {
@@ -336,7 +342,7 @@ int main(int argc, char** argv) {
   CLI::App* table = cli.add_subcommand(
       "table", "reproduce a table of the paper's section V (--paper), or run the scale sweep (--scale)");
   std::string table_list;
-  auto* paper = table->add_option("--paper", table_list, "table number 1..4, or several in one pool: 1..4 or 1,3")
+  auto* paper = table->add_option("--paper", table_list, "table number 1..5 (5: the field experiments), or several in one pool: 1..4 or 1,3")
                     ->check([](const std::string& s) {
                       std::vector<int> v;
                       std::string err;
@@ -405,7 +411,7 @@ int main(int argc, char** argv) {
   CLI::App* ablate = cli.add_subcommand(
       "ablate", "judge one change on many seeds: the paper rows flown with and without it, paired differences");
   std::string ablate_list;
-  ablate->add_option("--paper", ablate_list, "table number 1..4, or several: 1..4 or 1,3")
+  ablate->add_option("--paper", ablate_list, "table number 1..5, or several: 1..4 or 1,3")
       ->required()
       ->check([](const std::string& s) {
         std::vector<int> v;

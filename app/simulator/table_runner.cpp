@@ -42,6 +42,14 @@ double num(const nlohmann::json& j, const char* key) {
 }
 
 /// Sum of an "overflows" object of metrics.json (0 when absent).
+// Mean over the run's robots of their v_max (NaN without robots).
+double mean_v_max(const nlohmann::json& m) {
+  if (!m.contains("per_robot") || !m["per_robot"].is_array() || m["per_robot"].empty()) return std::nan("");
+  double sum = 0.0;
+  for (const nlohmann::json& r : m["per_robot"]) sum += num(r, "v_max");
+  return sum / static_cast<double>(m["per_robot"].size());
+}
+
 std::uint64_t overflow_sum(const nlohmann::json& j) {
   std::uint64_t n = 0;
   if (j.contains("overflows") && j["overflows"].is_object()) {
@@ -58,7 +66,7 @@ std::string fmt(double v, int prec = 2) {
 }
 
 struct Agg {
-  double sum_l = 0, sum_t = 0, sum_v = 0, sum_d = 0;
+  double sum_l = 0, sum_t = 0, sum_v = 0, sum_d = 0, sum_vmax = 0;
   int n_reached_runs = 0, runs = 0, n_d = 0;
   double sr[3] = {0, 0, 0};
   std::uint64_t collisions = 0, overflows = 0;
@@ -94,6 +102,7 @@ void write_table(const TableArgs& a, const PaperTable& table, const std::vector<
       g.sum_l += num(s, "l");
       g.sum_t += num(s, "t");
       g.sum_v += num(s, "v_mean");
+      g.sum_vmax += mean_v_max(m);
       ++g.n_reached_runs;
     }
   }
@@ -101,13 +110,22 @@ void write_table(const TableArgs& a, const PaperTable& table, const std::vector<
   std::ostringstream md, csv;
   const char* dname = table.number == 1 ? "d^o_min" : "d_min";
   md << "# Table " << table.number << ": " << table.title << "\n\n"
-     << app::provenance_line() << settings_sentence(a.sets) << " Each cell: ours / paper. " << a.repeats << " run(s) per row (seeds 1.." << a.repeats
+     << app::provenance_line() << settings_sentence(a.sets) << " Each cell: ours / paper. " << a.repeats
+     << " run(s) per row (seeds 1.." << a.repeats
      << "); l, t, v_mean are means over the runs where every robot reached its goal (radius 0.5 m); SR = "
         "[no acceleration-limit violation | reached goal | d^o_min >= delta and no robot contact] over robot-runs; "
         "overflows: steps with a capacity overflow, summed over robots and runs.\n\n";
-  md << "| method | FoV | delta (m) | tau target (m) | tau ours (m) | l (m) | t (s) | v_mean (m/s) | " << dname
-     << " (m) | SR | collisions | overflows |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  csv << "method,fov,delta,tau_target,tau_ours,l,l_paper,t,t_paper,v_mean,v_mean_paper," << "d,d_paper,sr_acc,sr_goal,sr_safe,sr_paper,runs,collisions,overflows\n";
+  const bool field = table.number == 5;  // Table V: one row per experiment, v_max, no published d_min
+  if (field) {
+    md << "| scenario | N | tau target (m) | tau ours (m) | l (m) | t (s) | v_mean (m/s) | v_max (m/s) | d_min (m) "
+          "| SR | collisions | overflows |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  } else {
+    md << "| method | FoV | delta (m) | tau target (m) | tau ours (m) | l (m) | t (s) | v_mean (m/s) | " << dname
+       << " (m) | SR | collisions | overflows |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  }
+  csv << "method,fov,delta,tau_target,tau_ours,l,l_paper,t,t_paper,v_mean,v_mean_paper,"
+      << "d,d_paper,sr_acc,sr_goal,sr_safe,sr_paper,runs,collisions,overflows"
+      << (field ? ",robots,v_max,v_max_paper\n" : "\n");
   for (std::size_t r = 0; r < table.rows.size(); ++r) {
     const PaperRow& p = table.rows[r];
     const Agg& g = agg[r];
@@ -117,15 +135,25 @@ void write_table(const TableArgs& a, const PaperTable& table, const std::vector<
     const double tau_ours = g.tau_n ? g.tau_sum / g.tau_n : std::nan("");
     const double runs = g.runs ? g.runs : std::nan("");
     const double sr0 = g.sr[0] / runs, sr1 = g.sr[1] / runs, sr2 = g.sr[2] / runs;
-    md << "| " << (p.method == "rbl" ? "RBL" : "iRBL") << " | " << p.fov << " | " << fmt(p.delta, 1) << " | "
-       << fmt(p.tau, 3) << " | " << fmt(tau_ours, 3) << " | " << fmt(l) << " / " << fmt(p.l) << " | " << fmt(t)
-       << " / " << fmt(p.t) << " | " << fmt(v) << " / " << fmt(p.v_mean) << " | " << fmt(d, 3) << " / "
-       << fmt(p.d_min, 3) << " | " << fmt(sr0, 1) << "\\|" << fmt(sr1, 1) << "\\|" << fmt(sr2, 1)
-       << (p.sr.empty() ? "" : " / " + md_cell(p.sr)) << " | " << g.collisions << " | " << g.overflows << " |\n";
+    const double vmax = g.sum_vmax / n;
+    if (field) {
+      md << "| " << p.label << " | " << row_robots(table, p) << " | " << fmt(p.tau, 3) << " | " << fmt(tau_ours, 3)
+         << " | " << fmt(l) << " / " << fmt(p.l) << " | " << fmt(t) << " / " << fmt(p.t) << " | " << fmt(v) << " / "
+         << fmt(p.v_mean) << " | " << fmt(vmax) << " / " << fmt(p.v_max) << " | " << fmt(d, 3) << " | " << fmt(sr0, 1)
+         << "\\|" << fmt(sr1, 1) << "\\|" << fmt(sr2, 1) << " | " << g.collisions << " | " << g.overflows << " |\n";
+    } else {
+      md << "| " << (p.method == "rbl" ? "RBL" : "iRBL") << " | " << p.fov << " | " << fmt(p.delta, 1) << " | "
+         << fmt(p.tau, 3) << " | " << fmt(tau_ours, 3) << " | " << fmt(l) << " / " << fmt(p.l) << " | " << fmt(t)
+         << " / " << fmt(p.t) << " | " << fmt(v) << " / " << fmt(p.v_mean) << " | " << fmt(d, 3) << " / "
+         << fmt(p.d_min, 3) << " | " << fmt(sr0, 1) << "\\|" << fmt(sr1, 1) << "\\|" << fmt(sr2, 1)
+         << (p.sr.empty() ? "" : " / " + md_cell(p.sr)) << " | " << g.collisions << " | " << g.overflows << " |\n";
+    }
     csv << p.method << "," << p.fov << "," << p.delta << "," << fmt(p.tau, 3) << "," << fmt(tau_ours, 3) << ","
-        << fmt(l) << "," << fmt(p.l) << "," << fmt(t) << "," << fmt(p.t) << "," << fmt(v) << "," << fmt(p.v_mean)
-        << "," << fmt(d, 3) << "," << fmt(p.d_min, 3) << "," << fmt(sr0, 2) << "," << fmt(sr1, 2) << ","
-        << fmt(sr2, 2) << "," << p.sr << "," << g.runs << "," << g.collisions << "," << g.overflows << "\n";
+        << fmt(l) << "," << fmt(p.l) << "," << fmt(t) << "," << fmt(p.t) << "," << fmt(v) << "," << fmt(p.v_mean) << ","
+        << fmt(d, 3) << "," << fmt(p.d_min, 3) << "," << fmt(sr0, 2) << "," << fmt(sr1, 2) << "," << fmt(sr2, 2) << ","
+        << p.sr << "," << g.runs << "," << g.collisions << "," << g.overflows;
+    if (field) csv << "," << row_robots(table, p) << "," << fmt(vmax) << "," << fmt(p.v_max);
+    csv << "\n";
   }
   const std::string base = a.out + "/table" + std::to_string(table.number);
   std::ofstream(base + ".md") << md.str();
@@ -140,12 +168,16 @@ void write_table(const TableArgs& a, const PaperTable& table, const std::vector<
 std::string paper_run_command(const TableArgs& a, const PaperTable& table, const PaperRow& row, int k,
                               const std::string& dir) {
   std::ostringstream c;
-  c << "'" << a.self << "' run --scenario " << table.scenario << " --robots " << table.robots << " --fov " << row.fov
-    << " --delta " << row.delta << " --method " << row.method << " --seed " << (k + 1);
+  c << "'" << a.self << "' run --scenario " << table.scenario << " --robots " << row_robots(table, row) << " --fov "
+    << row.fov << " --delta " << row.delta << " --method " << row.method << " --seed " << (k + 1);
   if (std::isfinite(row.tau)) c << " --tau " << row.tau;
+  if (std::isfinite(row.path_length)) c << " --path-length " << row.path_length;
+  if (!row.run_options.empty()) c << " " << row.run_options;
   c << " --max-time " << a.max_time << " --threads 1 --quiet --no-plot --deterministic";
   if (a.perfect_sensing) c << " --perfect-sensing";
-  if (a.lidar_mount != "upright") c << " --lidar-mount " << a.lidar_mount;
+  if (a.lidar_mount != "upright" && row.run_options.find("--lidar-mount") == std::string::npos) {
+    c << " --lidar-mount " << a.lidar_mount;  // a row's platform (Table V) keeps its own mount
+  }
   if (!a.sensor_band) c << " --no-sensor-band";
   // The rows of one delta and seed (every FoV, both methods) fly the same world: tune it once.
   c << run_command_tail(a) << " --out '" << dir << "'";
@@ -214,7 +246,7 @@ bool parse_int_list(const std::string& text, int lo, int hi, std::vector<int>* o
 }
 
 bool parse_table_list(const std::string& text, std::vector<int>* out, std::string* err) {
-  return parse_int_list(text, 1, 4, out, err);
+  return parse_int_list(text, 1, kPaperTables, out, err);
 }
 
 double estimated_run_cost(const PaperTable& table, const PaperRow& row, double max_time) {
@@ -229,7 +261,8 @@ double estimated_run_cost(const PaperTable& table, const PaperRow& row, double m
   if (table.scenario != "crossing") sim += 25.0;
   if (row.method == "rbl" && table.scenario != "crossing" && (row.delta >= 0.5 || table.robots == 1)) sim = max_time;
   // Plus the start (maps and planner tables per robot, about 3 simulated seconds' worth).
-  return static_cast<double>(table.robots) * per_robot * (std::min(sim, max_time) + 3.0);
+  if (std::isfinite(row.path_length)) sim *= row.path_length / 35.0;
+  return static_cast<double>(row_robots(table, row)) * per_robot * (std::min(sim, max_time) + 3.0);
 }
 
 std::vector<std::size_t> longest_first(std::span<const double> costs) {
@@ -266,7 +299,7 @@ int run_table(const TableArgs& a) {
   for (const int k : a.papers) {
     const PaperTable* t = paper_table(k);
     if (!t) {
-      std::fprintf(stderr, "irbl-sim table: no table %d (1..4)\n", k);
+      std::fprintf(stderr, "irbl-sim table: no table %d (1..%d)\n", k, kPaperTables);
       return 2;
     }
     tables.push_back(t);
@@ -334,8 +367,7 @@ std::string summary_table_from_metrics(const std::string& text) {
     << " m/s, d_min " << fmt(num(s, "d_min"), 3) << " m, d_obs_min " << fmt(num(s, "d_obs_min"), 3) << " m, SR "
     << fmt(s["sr"][0].get<double>(), 2) << "|" << fmt(s["sr"][1].get<double>(), 2) << "|"
     << fmt(s["sr"][2].get<double>(), 2) << ", collisions " << s.value("collisions", 0ull) << ", overflows "
-    << overflow_sum(s) << ", sim/wall "
-    << fmt(num(m, "realtime_factor"), 1) << "x";
+    << overflow_sum(s) << ", sim/wall " << fmt(num(m, "realtime_factor"), 1) << "x";
   return o.str();
 }
 

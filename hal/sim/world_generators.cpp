@@ -70,10 +70,13 @@ Field field_of(const GeneratorParams& p) {
       f.disc = true;
       f.disc_r = 9.0;
       break;
-    case Scenario::kForest:
-      f.lo = Vec3(-15.0, -15.0, z0);
-      f.hi = Vec3(15.0, 15.0, z1);
+    case Scenario::kForest: {
+      // The forest ends 2.5 m short of the starts and goals (15 m at the paper's 35 m path).
+      const double hx = std::max(1.0, 0.5 * p.path_length - 2.5);
+      f.lo = Vec3(-hx, -15.0, z0);
+      f.hi = Vec3(hx, 15.0, z1);
       break;
+    }
     case Scenario::kSwarm:
     case Scenario::kSwarmForest: {
       const double r = swarm_radius(p.robots, p.scale_spacing);

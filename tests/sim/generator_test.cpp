@@ -227,6 +227,31 @@ TEST(Generators, LowTauTargetsForLargeRobotsAreReached) {
   }
 }
 
+TEST(Generators, ForestSpansThePathLength) {
+  // The forest ends 2.5 m short of the column of starts and of goals: 15 m at the paper's 35 m
+  // (Table IV's worlds), 37.5 m for the 80 m field mission of Table V.
+  for (const double length : {35.0, 80.0}) {
+    GeneratorParams p = params(Scenario::kForest, 3, std::numeric_limits<double>::quiet_NaN());
+    p.robots = 3;
+    p.path_length = length;
+    p.final_trials = 300;
+    const TauConfig tc = tau_config_for(p, 300);
+    EXPECT_DOUBLE_EQ(tc.region_lo.x(), -(0.5 * length - 2.5));
+    EXPECT_DOUBLE_EQ(tc.region_hi.x(), 0.5 * length - 2.5);
+    EXPECT_DOUBLE_EQ(tc.region_hi.y(), 15.0);
+    const World w = generate_world(p);
+    ASSERT_EQ(w.tasks().size(), 3u);
+    for (const RobotTask& t : w.tasks()) {
+      EXPECT_DOUBLE_EQ(t.start.x(), -0.5 * length);
+      EXPECT_DOUBLE_EQ(t.goal.x(), 0.5 * length);
+    }
+    double reach = 0.0;  // farthest obstacle anchor (axis, centre or min corner) along x
+    for (const auto& o : w.obstacles()) reach = std::max(reach, std::abs(o.p0.x()));
+    EXPECT_GT(reach, 0.5 * length - 5.0) << "the forest fills the mission, not only its middle";
+    EXPECT_LT(reach, 0.5 * length) << "no obstacle beyond the starts and goals";
+  }
+}
+
 TEST(Generators, StartsAndGoalsAreClearAndPlaced) {
   for (Scenario s : {Scenario::kSingle, Scenario::kCrossing, Scenario::kCrossingObstacles, Scenario::kForest}) {
     GeneratorParams p = params(s, 8, std::numeric_limits<double>::quiet_NaN());

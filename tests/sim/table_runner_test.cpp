@@ -15,6 +15,7 @@ namespace {
 
 using irbl::simulator::estimated_run_cost;
 using irbl::simulator::longest_first;
+using irbl::simulator::paper_run_command;
 using irbl::simulator::paper_table;
 using irbl::simulator::parse_table_list;
 
@@ -29,7 +30,9 @@ TEST(TableRunner, PaperListTakesOneTableARangeOrAList) {
   EXPECT_EQ(v, (std::vector<int>{2}));
   ASSERT_TRUE(parse_table_list("4,1,3", &v, &err)) << err;
   EXPECT_EQ(v, (std::vector<int>{4, 1, 3}));
-  for (const char* bad : {"", "0", "5", "12", "a", "1..", "..4", "4..1", "1..5", "1,1", "1,", ",2", "1,,2", "1-4"}) {
+  ASSERT_TRUE(parse_table_list("1..5", &v, &err)) << err;  // 5: the field experiments
+  EXPECT_EQ(v, (std::vector<int>{1, 2, 3, 4, 5}));
+  for (const char* bad : {"", "0", "6", "12", "a", "1..", "..4", "4..1", "1..6", "1,1", "1,", ",2", "1,,2", "1-4"}) {
     std::vector<int> keep{7};
     err.clear();
     EXPECT_FALSE(parse_table_list(bad, &keep, &err)) << bad;
@@ -109,6 +112,40 @@ TEST(TableRunner, CostModelRanksTheTablesAsTheirRunsMeasured) {
   const auto& rbl = t3->rows.back();
   ASSERT_EQ(rbl.method, "rbl");
   EXPECT_LT(estimated_run_cost(*t3, rbl, 60.0), estimated_run_cost(*t3, rbl, 150.0));
+}
+
+TEST(TableRunner, FieldRowsFlyTheirOwnTeamMissionAndPlatform) {
+  // Table V (sec. VI): #1 forest 2 UAVs 40 m tau 3.10, #2 open 3 UAVs 80 m tau 16.02, #3 mixed
+  // 3 UAVs 40 m tau 6.73; every platform delta 0.7, d_u 0.5, FoV {180, 59, -20}, LiDAR upside down.
+  const auto* t5 = paper_table(5);
+  ASSERT_NE(t5, nullptr);
+  ASSERT_EQ(t5->rows.size(), 3u);
+  const int robots[3] = {2, 3, 3};
+  const double lengths[3] = {40.0, 80.0, 40.0};
+  const double taus[3] = {3.10, 16.02, 6.73};
+  irbl::simulator::TableArgs a;
+  a.self = "irbl-sim";
+  a.lidar_mount = "inverted";  // asked of the whole table as well: the option must not appear twice
+  for (std::size_t r = 0; r < 3; ++r) {
+    const auto& row = t5->rows[r];
+    EXPECT_DOUBLE_EQ(row.tau, taus[r]);
+    const std::string cmd = paper_run_command(a, *t5, row, 0, "out");
+    const std::string want[] = {"--robots " + std::to_string(robots[r]),
+                                "--path-length " + std::to_string(static_cast<int>(lengths[r])),
+                                "--delta 0.7",
+                                "--fov lim",
+                                "--method irbl",
+                                "'cell.d_u=0.5'"};
+    for (const std::string& w : want) EXPECT_NE(cmd.find(w), std::string::npos) << w << " in " << cmd;
+    const std::size_t mount = cmd.find("--lidar-mount inverted");
+    ASSERT_NE(mount, std::string::npos) << cmd;
+    EXPECT_EQ(cmd.find("--lidar-mount", mount + 1), std::string::npos) << "once: " << cmd;
+  }
+  // The published cells are the means of the UAVs' rows (scenario #2: 86.97, 91.02, 94.34 m).
+  EXPECT_NEAR(t5->rows[1].l, (86.97 + 91.02 + 94.34) / 3.0, 1e-9);
+  EXPECT_NEAR(t5->rows[1].v_max, (2.79 + 2.69 + 2.81) / 3.0, 1e-9);
+  // The 80 m mission costs more than the 40 m one of the same team.
+  EXPECT_GT(estimated_run_cost(*t5, t5->rows[1], 150.0), estimated_run_cost(*t5, t5->rows[2], 150.0));
 }
 
 }  // namespace

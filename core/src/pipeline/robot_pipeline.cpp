@@ -39,7 +39,8 @@ map::GlobalMapConfig planner_map_config(const PipelineConfig& cfg) {
   // was 8-bit: at delta = 1 m (room 1.4 m) the Table 4 forest (seed 1) then had 0-1 of 5 robots at
   // the goal per FoV, with 1.4 m 2-4 of 5 (and at delta = 0.5 m, room 1.0 m, 5 of 5 in every FoV).
   const double margin = cell_obstacle_margin(cfg);
-  const double room = cfg.cell.delta + margin + cfg.cell.d_u;
+  const double clearance = cfg.planner_clearance >= 0.0 ? cfg.planner_clearance : cfg.cell.d_u;
+  const double room = cfg.cell.delta + margin + clearance;
   const double wanted = std::max(g.inflation_radius, std::ceil(room / g.resolution - 1e-9) * g.resolution);
   g.inflation_radius = std::min(wanted, kMaxPlannerInflationVoxels * g.resolution);
   return g;

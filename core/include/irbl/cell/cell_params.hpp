@@ -106,6 +106,7 @@ struct CellParams {
   ObstacleSetMethod obstacle_set = ObstacleSetMethod::kCiri;
   std::size_t ciri_max_iterations = 4;  ///< CIRI outer iterations (<= cap::kMaxCiriIterations)
   double ciri_min_volume_gain = 0.01;   ///< CIRI stops when the MVIE volume grows less than this
+  double ciri_initial_radius = 0.05;    ///< minor half-axis of CIRI's first ellipsoid around the seeds (m)
   /// How far behind p, against the direction to p_bar, CIRI may inflate (m; >= r_s: no limit, the
   /// plain box of half-size r_s). Measured in the Table 1 clutter: with the box alone the MVIE grows
   /// into the open space the robot came from (its centre 2.3 m behind p), and FIRI's faces through

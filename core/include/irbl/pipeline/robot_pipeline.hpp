@@ -190,6 +190,10 @@ struct PipelineConfig {
   /// d_u of room below it. Table 1 (seed 3, tau 0.98): a path at 0.9 m under a branch held the robot
   /// hovering 60 s above it with c_B at p.
   double planner_floor_margin = 0.3;
+  /// A* keeps its path this far beyond delta + the cell's obstacle margin from occupied voxel
+  /// centres (m), rounded up to whole voxels; a negative value means cell.d_u (eq. (6) keeps c_B
+  /// d_u inside B, so a path with that room is one the centroid can follow).
+  double planner_clearance = -1.0;
   /// Option, off: the cell's geofence slab is cut to p.z +- a, a = the smaller of p's distances to
   /// the floor and the ceiling (at least cell_slab_min_half_height). With the plain geofence
   /// (0.8..5 m) a robot at 2 m has 1.2 m of B below it and 3 m above, so whenever eq. (6) or a

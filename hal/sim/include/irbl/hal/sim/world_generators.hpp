@@ -10,8 +10,8 @@
 //  crossing           N robots on a circle of radius R = 17 m (paths ~34 m), each to the
 //                     antipodal point; no obstacles (tau not defined: NaN).
 //  crossing-obstacles the same with poles, trees and boxes in the disc |p| <= 9 m.
-//  forest             N robots in a column at x = -17.5 m crossing a forest (|x|, |y| <= 15 m:
-//                     trunks, branch spheres, canopy spheres) to x = +17.5 m.
+//  forest             N robots in a column at x = -L/2 crossing a forest (|x| <= L/2 - 2.5 m,
+//                     |y| <= 15 m: trunks, branch spheres, canopy spheres) to x = +L/2.
 // Scale scenarios (scale_layout.hpp: starts `scale_spacing` apart whatever N):
 //  swarm              N robots on a circle of radius N spacing / (2 pi), each to the antipodal
 //                     point; no obstacles.
