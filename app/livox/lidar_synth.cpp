@@ -14,6 +14,7 @@
 #include "irbl/hal/replay/pcap_file.hpp"
 #include "irbl/hal/sim/lidar_sim.hpp"
 #include "irbl/hal/sim/world.hpp"
+#include "smooth_trajectory.hpp"
 #include "trajectory_csv.hpp"
 
 namespace irbl::app {
@@ -55,6 +56,8 @@ bool synthesize(const SynthConfig& cfg, SynthResult* res, std::string* error) {
   if (!world.indexed()) world.build_index();
   Trajectory traj;
   if (!traj.load(cfg.trajectory_path, error)) return false;
+  SmoothTrajectory smooth;
+  if (!smooth.build(traj, error)) return false;
   if (cfg.points_per_second <= 0 || cfg.imu_rate_hz <= 0) {
     if (error) *error = "rates must be positive";
     return false;
@@ -85,9 +88,12 @@ bool synthesize(const SynthConfig& cfg, SynthResult* res, std::string* error) {
     out.push_back({t_send, order++, std::vector<std::uint8_t>(frame_buf.begin(), frame_buf.begin() + static_cast<std::ptrdiff_t>(n))});
   };
 
-  // Point stream: every ray of the pattern, 96 per packet, equally spaced (A2/A3).
+  // Point stream: every ray of the pattern, 96 per packet, equally spaced (A2/A3). udp_cnt is
+  // +1 per packet and 0 again in the packet that holds a 100 ms frame's first ray (A2: "reset
+  // to 0 at start of a frame"); packets run on across frames.
   std::vector<lv::CartesianHighRaw> pending;
   std::int64_t pending_t0 = 0;
+  bool pending_starts_frame = false;
   auto flush_points = [&]() {
     if (pending.empty()) return;
     lv::EncodeHeader h;
@@ -95,7 +101,9 @@ bool synthesize(const SynthConfig& cfg, SynthResult* res, std::string* error) {
     // time_interval = n * ray spacing, so t_i = ts + i * interval / n is every ray's own time
     // (the parser's per-point formula, not A2's "last minus first" wording).
     h.time_interval = static_cast<std::uint16_t>(static_cast<std::int64_t>(pending.size()) * ray_ns / lv::kTimeIntervalUnitNs);
-    h.udp_cnt = udp_point++;
+    udp_point = pending_starts_frame ? std::uint16_t{0} : static_cast<std::uint16_t>(udp_point + 1);
+    pending_starts_frame = false;
+    h.udp_cnt = udp_point;
     h.write_crc = cfg.crc;
     const std::size_t len = lv::encode_cartesian_high(h, pending, pkt);
     emit(cfg.point_ep, pending_t0 + static_cast<std::int64_t>(pending.size()) * ray_ns, len);
@@ -122,6 +130,7 @@ bool synthesize(const SynthConfig& cfg, SynthResult* res, std::string* error) {
     for (std::size_t k = 0; k < rays; ++k) {
       const std::int64_t t = tf + static_cast<std::int64_t>(k) * ray_ns;
       if (pending.empty()) pending_t0 = t;
+      if (k == 0) pending_starts_frame = true;
       const lv::CartesianHighRaw& r = rays_of_frame[k];
       pending.push_back(r);
       if (r.x != 0 || r.y != 0 || r.z != 0) {
@@ -135,17 +144,14 @@ bool synthesize(const SynthConfig& cfg, SynthResult* res, std::string* error) {
   }
   flush_points();
 
-  // IMU stream (A3 record): body rates from the attitude, specific force from the position.
+  // IMU stream (A3 record), from the smooth trajectory's analytic derivatives: body rates, and
+  // the specific force (acceleration minus gravity) in the body frame. IMU packets have no
+  // frames: their udp_cnt runs on.
   const std::int64_t imu_dt = static_cast<std::int64_t>(std::llround(1e9 / cfg.imu_rate_hz));
-  const double h = 0.005;
   for (std::int64_t t = t0; t <= t1; t += imu_dt) {
-    const double ts = static_cast<double>(t) * 1e-9;
-    const TrajectorySample a = traj.at(ts - h), b = traj.at(ts), c = traj.at(ts + h);
-    const Eigen::Quaterniond dq = a.q.conjugate() * c.q;
-    const Eigen::AngleAxisd aa(dq.normalized());
-    const Eigen::Vector3d w = aa.axis() * (aa.angle() / (2 * h));
-    const Eigen::Vector3d acc = (c.p - 2 * b.p + a.p) / (h * h);
-    const Eigen::Vector3d f = b.q.conjugate() * (acc + Eigen::Vector3d(0, 0, lv::kStandardGravity));
+    const SmoothState st = smooth.at(static_cast<double>(t) * 1e-9);
+    const Eigen::Vector3d& w = st.w_body;
+    const Eigen::Vector3d f = st.q.conjugate() * (st.a + Eigen::Vector3d(0, 0, lv::kStandardGravity));
     lv::ImuRaw imu;
     for (int k = 0; k < 3; ++k) {
       imu.gyro[static_cast<std::size_t>(k)] = static_cast<float>(std::isfinite(w[k]) ? w[k] : 0.0);

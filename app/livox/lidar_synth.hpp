@@ -1,7 +1,8 @@
 #pragma once
 // Capture synthesiser: a simulated flight (hal/sim LidarSim in a world, along a trajectory) as
 // the byte stream a MID-360 would put on the wire: type-1 point packets of 96 points at the
-// sensor's 200,000 points/s (every ray, (0,0,0) when it has no return), IMU packets at 200 Hz,
+// sensor's 200,000 points/s (every ray, (0,0,0) when it has no return; udp_cnt back to 0 at each
+// 100 ms frame), IMU packets at 200 Hz from the trajectory's smooth fit (smooth_trajectory.hpp),
 // framed as Ethernet/IPv4/UDP from the sensor's address to the host's, written to a pcap with
 // the send time of every packet. Deterministic: same inputs, same bytes.
 #include <cstdint>

@@ -217,9 +217,12 @@ ParseStatus PacketDecoder::decode(std::span<const std::uint8_t> dg, ParsedPacket
       return st;
   }
   // udp_cnt: +1 per packet, back to 0 at a frame start (A2). Forward jumps of less than half the
-  // 16-bit range are gaps, the rest (including repeats) are stale or duplicated packets.
+  // 16-bit range are gaps. A step back is a new frame whose first packets were lost when the
+  // packet is newer than the last one (its cnt packets counted lost), or when the sensor's clock
+  // went back more than a second (a restart); otherwise it is a stale or duplicated packet.
   Sequence& s = seq_[out.is_imu() ? 1 : 0];
   const std::uint16_t cnt = out.header.udp_cnt;
+  const std::uint64_t ts = out.header.timestamp_ns;
   if (s.seen) {
     const std::uint16_t expected = static_cast<std::uint16_t>(s.last + 1);
     if (cnt != expected) {
@@ -229,6 +232,12 @@ ParseStatus PacketDecoder::decode(std::span<const std::uint8_t> dg, ParsedPacket
       } else if (ahead < 0x8000u) {
         ++counters_.gaps;
         counters_.lost_packets += ahead;
+      } else if (ts > s.last_ts) {
+        ++counters_.restarts;
+        ++counters_.gaps;
+        counters_.lost_packets += cnt;
+      } else if (ts + kClockRestartNs < s.last_ts) {
+        ++counters_.restarts;
       } else {
         ++counters_.out_of_order;
         return ParseStatus::kOutOfOrder;
@@ -237,6 +246,7 @@ ParseStatus PacketDecoder::decode(std::span<const std::uint8_t> dg, ParsedPacket
   }
   s.seen = true;
   s.last = cnt;
+  s.last_ts = ts;
   ++counters_.accepted;
   if (out.crc == CrcOutcome::kZeroAccepted) ++counters_.zero_crc;
   if (out.is_imu()) {

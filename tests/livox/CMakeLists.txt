@@ -25,6 +25,13 @@ if(TARGET irbl_hal_replay_pcap AND TARGET nlohmann_json::nlohmann_json AND NOT C
   irbl_add_test(test_livox_pcap_replay SOURCES pcap_replay_test.cpp
                 LIBS irbl_hal_replay_pcap nlohmann_json::nlohmann_json LABEL unit)
   target_compile_definitions(test_livox_pcap_replay PRIVATE IRBL_HIL_CAPTURES="${PROJECT_SOURCE_DIR}/hil/captures")
+  # The capture's IMU integrates to its ground-truth trajectory; its udp_cnt starts again at every frame.
+  irbl_add_test(test_livox_capture_imu SOURCES capture_imu_test.cpp
+                LIBS irbl_hal_replay_pcap nlohmann_json::nlohmann_json LABEL unit)
+  target_compile_definitions(test_livox_capture_imu PRIVATE IRBL_HIL_CAPTURES="${PROJECT_SOURCE_DIR}/hil/captures")
+  if(TARGET irbl_livox_synth)
+    irbl_add_test(test_livox_smooth_trajectory SOURCES smooth_trajectory_test.cpp LIBS irbl_livox_synth LABEL unit)
+  endif()
   find_package(Python3 COMPONENTS Interpreter)
   if(Python3_FOUND)
     # Independent oracle: the committed capture checked with Python struct + zlib only.

@@ -3,8 +3,8 @@
 // the worst burst the point socket's buffer can hold, and the receiver takes no more datagrams
 // than the free frames can assemble, so whatever the kernel delivers reaches a frame: once (the
 // capture fits the buffer: every point of its ground truth), and ten times back to back (more
-// than the buffer: the kernel drops some, counted by SO_RXQ_OVFL and seen as udp_cnt gaps, and
-// the receiver itself drops nothing).
+// than the buffer: the kernel may drop some, counted by SO_RXQ_OVFL and seen as udp_cnt gaps,
+// and the receiver itself drops nothing).
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
@@ -59,13 +59,15 @@ Capture load_capture() {
   return c;
 }
 
-// Pass k of a continuous stream: timestamps k x 1.3 s later, udp_cnt going on, CRC redone.
+// Pass k of a continuous stream: timestamps k x 1.3 s later, CRC redone. Point udp_cnt starts
+// again at each 100 ms frame (a pass starts with one); IMU udp_cnt runs on across passes.
 Payload shifted(const Payload& p, std::size_t k, std::size_t per_pass) {
   Payload q = p;
   const std::uint64_t ts = livox::le::u64(q.data() + livox::kOffTimestamp) + k * 1'300'000'000ull;
   livox::le::put64(q.data() + livox::kOffTimestamp, ts);
-  livox::le::put16(q.data() + livox::kOffUdpCnt,
-                   static_cast<std::uint16_t>(livox::le::u16(q.data() + livox::kOffUdpCnt) + k * per_pass));
+  if (q[livox::kOffDataType] == 0)
+    livox::le::put16(q.data() + livox::kOffUdpCnt,
+                     static_cast<std::uint16_t>(livox::le::u16(q.data() + livox::kOffUdpCnt) + k * per_pass));
   if (livox::le::u32(q.data() + livox::kOffCrc32) != 0)
     livox::le::put32(
         q.data() + livox::kOffCrc32,
@@ -188,7 +190,10 @@ void expect_nothing_lost_after_the_kernel(const BurstRun& r, const LivoxReceiver
   const auto& a = rx.assembler();
   EXPECT_EQ(c.datagrams.load() + c.kernel_dropped.load(), r.sent)
       << "every datagram sent is delivered or a counted kernel drop";
-  EXPECT_EQ(d.lost_packets, c.kernel_dropped.load()) << "the udp_cnt gaps are the kernel's drops";
+  // The udp_cnt gaps are the kernel's drops, but for the end of a frame lost with the next
+  // frame's start (udp_cnt cannot tell how many that frame still had).
+  EXPECT_LE(d.lost_packets, c.kernel_dropped.load());
+  EXPECT_EQ(d.gaps == 0, c.kernel_dropped.load() == 0);
   EXPECT_EQ(d.accepted, c.datagrams.load());
   EXPECT_EQ(d.rejected(), 0u);
   EXPECT_EQ(c.foreign_sensor.load() + c.wrong_port.load() + c.truncated.load() + c.rejected.load(), 0u);

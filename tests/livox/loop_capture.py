@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Writes N passes of a MID-360 capture back to back as one continuous stream, for burst tests
-with tcpreplay: pass k has its record times and packet timestamps 1.3 s x k later and udp_cnt
-going on (per stream), with the packet CRC-32 redone (fact sheet A2: over bytes 28..length) and
+with tcpreplay: pass k has its record times and packet timestamps 1.3 s x k later, IMU udp_cnt
+going on (point udp_cnt starts again at every 100 ms frame, so at every pass), with the packet
+CRC-32 redone (fact sheet A2: over bytes 28..length) and
 the UDP checksum set to 0 ("none", RFC 768). Standard library only.
     loop_capture.py IN.pcap OUT.pcap N"""
 import struct, sys, zlib
@@ -28,9 +29,9 @@ def main(src, dst, passes):
             f = bytearray(f)
             p = 42  # Ethernet 14 + IPv4 20 (no options in these captures) + UDP 8
             assert f[12:14] == b'\x08\x00' and f[14] == 0x45 and f[23] == 17
-            imu = f[p + 10] == 0
-            cnt = (struct.unpack_from('<H', f, p + 7)[0] + k * per_stream[imu]) & 0xFFFF
-            struct.pack_into('<H', f, p + 7, cnt)
+            if f[p + 10] == 0:
+                cnt = (struct.unpack_from('<H', f, p + 7)[0] + k * per_stream[True]) & 0xFFFF
+                struct.pack_into('<H', f, p + 7, cnt)
             ts = struct.unpack_from('<Q', f, p + 28)[0] + k * SHIFT_NS
             struct.pack_into('<Q', f, p + 28, ts)
             if struct.unpack_from('<I', f, p + 24)[0] != 0:

@@ -71,6 +71,15 @@ std::vector<std::uint8_t> imu_packet(std::uint16_t udp) {
 
 ParseStatus parse(const std::vector<std::uint8_t>& b, CrcMode m, ParsedPacket& out) { return parse_packet(b, m, out); }
 
+// An IMU packet with its own udp_cnt and timestamp (crc32 left 0: decode with kAllowZero).
+std::vector<std::uint8_t> imu_at(std::uint16_t udp, std::uint64_t ts) {
+  Bytes d;
+  for (int k = 0; k < 6; ++k) d.f32(0.0f);
+  Bytes p = livox_test::header(60, 0, 1, udp, 0, 0, 0, ts);
+  p.b.insert(p.b.end(), d.b.begin(), d.b.end());
+  return p.b;
+}
+
 }  // namespace
 
 TEST(LivoxParser, CartesianHighKnownContentsAndCrc) {
@@ -290,6 +299,28 @@ TEST(LivoxParser, DecoderCountsEveryRejectAndTheSequence) {
   EXPECT_EQ(c.imu_records, 5u);
   EXPECT_EQ(c.points, 2u);
   EXPECT_EQ(c.accepted + c.rejected(), c.datagrams);
+}
+
+// udp_cnt starts again at every frame (A2): when a frame's first packets are lost, the next one
+// has a lower udp_cnt but a newer timestamp, and starts the new frame; a lower udp_cnt with a
+// timestamp not newer is a stale or duplicated packet; a clock more than 1 s back is a restart.
+TEST(LivoxParser, FrameRestartWithItsFirstPacketsLost) {
+  auto out = std::make_unique<ParsedPacket>();
+  PacketDecoder dec(CrcMode::kAllowZero);
+  const std::uint64_t t0 = 10'000'000'000, dt = 5'000'000;
+  EXPECT_EQ(dec.decode(imu_at(206, t0), *out), ParseStatus::kOk);
+  EXPECT_EQ(dec.decode(imu_at(207, t0 + dt), *out), ParseStatus::kOk);
+  EXPECT_EQ(dec.decode(imu_at(3, t0 + 5 * dt), *out), ParseStatus::kOk);  // 0, 1, 2 of the next frame lost
+  EXPECT_EQ(dec.counters().restarts, 1u);
+  EXPECT_EQ(dec.counters().gaps, 1u);
+  EXPECT_EQ(dec.counters().lost_packets, 3u);
+  EXPECT_EQ(dec.decode(imu_at(4, t0 + 6 * dt), *out), ParseStatus::kOk);  // and the frame goes on
+  EXPECT_EQ(dec.decode(imu_at(2, t0 + 6 * dt), *out), ParseStatus::kOutOfOrder) << "late, not newer";
+  EXPECT_EQ(dec.decode(imu_at(4, t0 + 6 * dt), *out), ParseStatus::kOutOfOrder) << "a duplicate";
+  EXPECT_EQ(dec.decode(imu_at(1, t0 - 2'000'000'000), *out), ParseStatus::kOk) << "the sensor's clock restarted";
+  EXPECT_EQ(dec.counters().restarts, 2u);
+  EXPECT_EQ(dec.counters().out_of_order, 2u);
+  EXPECT_EQ(dec.counters().accepted, 5u);
 }
 
 TEST(LivoxParser, TimestampsBeyondAnyClockAreTypedRejects) {

@@ -54,18 +54,21 @@ struct ParserCounters {
   std::uint64_t bad_crc = 0;
   std::uint64_t bad_timestamp = 0;  ///< rejected: timestamp >= kMaxTimestampNs
   std::uint64_t zero_crc = 0;      ///< accepted with a zero CRC field (CrcMode::kAllowZero)
-  std::uint64_t out_of_order = 0;  ///< rejected: udp_cnt behind or equal to the last one
-  std::uint64_t gaps = 0;          ///< accepted after a jump forward in udp_cnt
-  std::uint64_t lost_packets = 0;  ///< sum of the jumps (packets never seen)
-  std::uint64_t restarts = 0;      ///< udp_cnt back to 0 (A2: "reset to 0 at start of a frame")
+  std::uint64_t out_of_order = 0;  ///< rejected: udp_cnt behind or equal to the last one, and not newer
+  std::uint64_t gaps = 0;          ///< accepted after packets were missed (udp_cnt jumped)
+  /// Packets never seen: the forward jumps, and the first packets of a frame whose udp_cnt 0 was
+  /// missed (the lost end of the frame before cannot be counted from udp_cnt: a lower bound).
+  std::uint64_t lost_packets = 0;
+  std::uint64_t restarts = 0;      ///< udp_cnt back to 0 or below the last (A2: "reset to 0 at start of a frame")
   [[nodiscard]] std::uint64_t rejected() const {
     return bad_length + bad_version + unknown_type + bad_dot_num + bad_crc + bad_timestamp + out_of_order;
   }
 };
 
 /// parse_packet + udp_cnt tracking (separately for the point and the IMU stream) + counters.
-/// A jump forward is a gap (the packet is kept, the missing ones counted); a step back or a
-/// repeat is out of order (rejected: duplicates and stale packets never reach a frame).
+/// A jump forward is a gap (the packet is kept, the missing ones counted); back to 0, or back
+/// with a newer timestamp, is a new frame (kept); any other step back or a repeat is out of
+/// order (rejected: duplicates and stale packets never reach a frame).
 class PacketDecoder {
  public:
   explicit PacketDecoder(CrcMode crc = CrcMode::kAllowZero) : crc_(crc) {}
@@ -78,7 +81,9 @@ class PacketDecoder {
   struct Sequence {
     bool seen = false;
     std::uint16_t last = 0;
+    std::uint64_t last_ts = 0;  ///< timestamp of the last accepted packet
   };
+  static constexpr std::uint64_t kClockRestartNs = 1'000'000'000;  ///< as the assembler's time reset
   CrcMode crc_;
   ParserCounters counters_{};
   Sequence seq_[2]{};  // [0] points, [1] IMU
