@@ -123,6 +123,9 @@ const std::array kEntries{
     IRBL_REAL("pipeline.cell_slab_min_half_height", cell_slab_min_half_height, 0.01, 50.0, "that slab's least half height (m)"),
     IRBL_FLAG("pipeline.cell_within_sensor_window", cell_within_sensor_window, "W stays inside the LiDAR's window"),
     IRBL_FLAG("pipeline.mpc_norm_bounds", mpc_norm_bounds, "bound the horizontal norm of v, a, j"),
+    IRBL_FLAG("pipeline.mpc_cell_check", mpc_cell_check, "the MPC's plan stays in B (target pulled back)"),
+    IRBL_REAL("pipeline.mpc_cell_check_horizon", mpc_cell_check_horizon, 0.0, 8.0, "s of the plan checked against B"),
+    IRBL_REAL("pipeline.mpc_cell_check_tolerance", mpc_cell_check_tolerance, 0.0, 1.0, "m a node may leave B by"),
     // --- moving waypoint and replanner ---
     IRBL_REAL("waypoint.lookahead", waypoint.lookahead, 0.1, 20.0, "wp this far beyond the projection on the path (m)"),
     IRBL_REAL("waypoint.corner_lookahead", waypoint.corner_lookahead, 0.0, 20.0, "corner cap (m); 0: off"),

@@ -7,6 +7,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
 
 #include "build_info.hpp"
 #include "paired_difference.hpp"
@@ -110,7 +111,20 @@ int run_ablation(const AblationArgs& a) {
     return 0;
   }
   std::error_code ec;
-  fs::remove_all(base.world_cache, ec);  // never a world of an older build
+  if (a.resume) {
+    std::vector<PoolJob> left;
+    std::vector<double> left_costs;
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+      if (fs::exists(jobs[j].dir + "/metrics.json")) continue;
+      left.push_back(jobs[j]);
+      left_costs.push_back(costs[j]);
+    }
+    std::printf("irbl-sim ablate: resuming, %zu of %zu runs left\n", left.size(), jobs.size());
+    jobs = std::move(left);
+    costs = std::move(left_costs);
+  } else {
+    fs::remove_all(base.world_cache, ec);  // never a world of an older build
+  }
   for (const std::string& d : {base.out + "/runs", variant.out + "/runs", base.world_cache}) {
     fs::create_directories(d, ec);
     if (ec) {

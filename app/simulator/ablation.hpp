@@ -16,6 +16,9 @@ struct AblationArgs {
   std::vector<std::string> change;     ///< KEY=VALUE of the variant
   std::vector<std::string> base;       ///< KEY=VALUE of the base (empty: the defaults)
   bool all_methods = false;            ///< false: iRBL rows only (the baseline's rows run only when asked)
+  /// Runs whose directory already holds metrics.json are not flown again, and the world cache is
+  /// kept: an interrupted ablation continues (same binary and settings: the caller's promise).
+  bool resume = false;
 };
 
 int run_ablation(const AblationArgs& args);

@@ -430,6 +430,8 @@ int main(int argc, char** argv) {
   ablate->add_option("--out", ablate_args.table.out, "output directory (DIR/ablation.md, .csv; runs in DIR/base, DIR/variant)");
   ablate->add_option("--max-time", ablate_args.table.max_time, "simulated time limit per run (s)");
   ablate->add_flag("--all-methods", ablate_args.all_methods, "the RBL-2D rows too (default: iRBL rows only)");
+  ablate->add_flag("--resume", ablate_args.resume,
+                   "continue an interrupted ablation in --out: runs that wrote metrics.json are kept, the worlds too");
   ablate->add_flag("--list", ablate_args.table.list, "print the run commands and exit");
 
   CLI::App* params = cli.add_subcommand("params", "list the pipeline parameters --set takes, with defaults and ranges");

@@ -286,6 +286,7 @@ TEST(DeployConfig, PackagedDefaultConfigLoads) {
   EXPECT_EQ(c.attitude.cpu, 1);
   EXPECT_EQ(c.deploy.lidar_interface, "eth0");
   EXPECT_EQ(c.esc.interface, "can0");
+  EXPECT_DOUBLE_EQ(c.deploy.discovery_timeout_s, 10.0);  // room for a MID-360 booting with the computer
 }
 
 TEST(DeployConfig, BadDeployValuesNamed) {

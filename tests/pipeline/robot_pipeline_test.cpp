@@ -8,7 +8,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
+#include <random>
 #include <span>
 #include <tuple>
 #include <utility>
@@ -16,6 +18,7 @@
 
 #include "alloc_guard.hpp"
 #include "irbl/map/global_map.hpp"
+#include "irbl/pipeline/mpc_cell_check.hpp"
 #include "eigen_no_malloc.hpp"
 
 namespace {
@@ -106,6 +109,100 @@ TEST(RobotPipeline, FliesThroughTrunksSafelyWithoutHeapAfterInit) {
   EXPECT_GE(min_clear, cfg.cell.delta) << "came closer than delta to a trunk";
   EXPECT_GE(reached_at, 0) << "did not reach the goal in 60 s; final " << pose.p.transpose();
   EXPECT_EQ(pipe->cell_failures(), 0u);
+}
+
+// The plan test against brute force: a node leaves B iff B (CellRegion::contains, the ball and
+// every face) does not hold it within the allowed excess.
+TEST(MpcCellCheck, APlanLeavesBIffANodeInTheHorizonIsOutsideByMoreThanAllowed) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int leaving = 0, staying = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    irbl::cell::CellRegion b;
+    b.center = Vec3(u(rng), u(rng), u(rng));
+    b.radius = 2.0 + u(rng);
+    const int faces = 1 + static_cast<int>(std::uniform_int_distribution<int>(0, 6)(rng));
+    for (int f = 0; f < faces; ++f) {
+      irbl::geom::HalfSpace h;
+      h.n = Vec3(u(rng), u(rng), u(rng)).normalized();
+      h.d = h.n.dot(b.center) + 0.3 + 1.5 * (u(rng) + 1.0);
+      (void)b.faces.push_back(h);
+    }
+    irbl::control::MpcCommand<irbl::cap::kMpcHorizon> plan;
+    Vec3 q = b.center;
+    double t = 0.0;
+    const Vec3 step = 0.15 * Vec3(u(rng), u(rng), u(rng));
+    for (std::size_t k = 0; k < irbl::cap::kMpcHorizon; ++k) {
+      t += k == 0 ? 0.01 : 0.2;
+      q += step;
+      plan.t[k] = t;
+      for (std::size_t c = 0; c < 3; ++c) plan.node[c][k].p = q[static_cast<Eigen::Index>(c)];
+    }
+    const Vec3 ref = b.center + 0.5 * Vec3(u(rng), u(rng), u(rng));
+    const double horizon = 2.0 * (u(rng) + 1.0), tol = 0.05;
+    // Oracle: the reference's own excess from the per-constraint definition, then contains().
+    double ref_out = (ref - b.center).norm() - b.radius;
+    for (const auto& h : b.faces) ref_out = std::max(ref_out, h.n.dot(ref) - h.d);
+    const double allowed = std::max(tol, ref_out) + 1e-9;
+    bool want = false;
+    for (std::size_t k = 0; k < irbl::cap::kMpcHorizon && plan.t[k] <= horizon; ++k) {
+      const Vec3 n(plan.node[0][k].p, plan.node[1][k].p, plan.node[2][k].p);
+      want = want || !b.contains(n, allowed);
+    }
+    ASSERT_EQ(irbl::pipeline::plan_leaves_cell(b, plan, ref, horizon, tol), want) << "trial " << trial;
+    (want ? leaving : staying) += 1;
+  }
+  EXPECT_GT(leaving, 200);  // both answers are exercised
+  EXPECT_GT(staying, 200);
+}
+
+// The pipeline's wiring: with the check off no target is pulled back; on, the flight at a wall of
+// trunks (goal behind it, aggressive MPC) pulls targets back and stays delta clear of every trunk.
+std::pair<std::uint64_t, double> fly_at_a_wall(bool check) {
+  std::vector<Trunk> trunks;
+  for (int i = -8; i <= 8; ++i) trunks.push_back({6.0, 0.45 * i, 0.15});  // 0.6 m gaps: closed for delta 0.2
+  PipelineConfig cfg;
+  cfg.goal = Vec3(14.0, 0.0, 1.5);
+  cfg.cell.fov = irbl::cell::FieldOfView::full();
+  cfg.cell.sample_spacing = 0.35;
+  cfg.external_neighbours = true;
+  cfg.global_map.origin = Vec3(-10.0, -30.0, -1.0);
+  cfg.use_replanner = false;  // wp = goal: the cell drives at the wall
+  for (std::size_t c = 0; c < 3; ++c) cfg.mpc.channel[c].weights.q_v = 0.02;
+  cfg.mpc_cell_check = check;
+  auto pipe = std::make_unique<RobotPipeline>(cfg, SensorMount{});
+  EXPECT_EQ(pipe->configure_error(), nullptr);
+  auto scan = std::make_unique<irbl::StaticVector<irbl::estimation::ScanPoint, irbl::cap::kMaxScanPoints>>();
+  PoseEstimate pose;
+  pose.p = Vec3(0.0, 0.0, 1.5);
+  constexpr std::int64_t kTick = 2'500'000;
+  double min_clear = 1e9;
+  for (std::int64_t k = 0; k < 400 * 12; ++k) {
+    const std::int64_t now = k * kTick;
+    if (k % 40 == 0) {
+      sample_scan(trunks, pose.p, pose.q, 12.0, *scan);
+      (void)pipe->step_map(now, scan->span(), pose);
+    }
+    if (k % 20 == 0) (void)pipe->step_cell(now, pose);
+    if (k % 4 == 0) (void)pipe->step_position(now, pose, VehicleMode::kNominal);
+    const auto& ref = pipe->latest_reference();
+    if (ref.valid) {
+      pose.p = ref.p;
+      pose.v = ref.v;
+    }
+    min_clear = std::min(min_clear, clearance(trunks, pose.p));
+  }
+  return {pipe->mpc_cell_cuts(), min_clear};
+}
+
+TEST(RobotPipeline, TheCellCheckPullsTargetsBackOnlyWhenOn) {
+  const auto [cuts_off, clear_off] = fly_at_a_wall(false);
+  const auto [cuts_on, clear_on] = fly_at_a_wall(true);
+  std::printf("targets pulled back: %llu (check on), clearance %.3f / %.3f m (off / on)\n",
+              static_cast<unsigned long long>(cuts_on), clear_off, clear_on);
+  EXPECT_EQ(cuts_off, 0u);
+  EXPECT_GT(cuts_on, 0u);
+  EXPECT_GE(clear_on, PipelineConfig{}.cell.delta);
 }
 
 // Returns of a retro-reflective marker sphere (radius r, centre c) seen from `sensor`: the visible

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "irbl/map/altitude_band_map.hpp"
+#include "irbl/pipeline/mpc_cell_check.hpp"
 
 namespace irbl::pipeline {
 namespace {
@@ -404,6 +405,8 @@ cell::CellStatus RobotPipeline::step_cell(std::int64_t now_ns, const PoseEstimat
   // On failure the cell's output already is the safe hold (p^D = p): pass it on either way.
   target.valid = true;
   target.desired_position = cell_out_.desired_position;
+  target.region_valid = !cell::is_failure(st);
+  if (target.region_valid) target.region = cell_.region();
   const Vec3& hd = cell_out_.desired_heading;
   target.desired_heading = (hd.head<2>().norm() > 1e-6) ? std::atan2(hd.y(), hd.x()) : yaw;
   cell_target_.publish();
@@ -444,10 +447,26 @@ control::MpcStatus RobotPipeline::step_position(std::int64_t now_ns, const PoseE
     target.p = hold_position_;
     target.heading = hold_heading_;
   }
-  if (cfg_.mpc_norm_bounds) {
-    mpc_.set_horizontal_direction(target.p.x() - mpc_state_.p.x(), target.p.y() - mpc_state_.p.y());
+  const auto solve = [&]() {
+    if (cfg_.mpc_norm_bounds) {
+      mpc_.set_horizontal_direction(target.p.x() - mpc_state_.p.x(), target.p.y() - mpc_state_.p.y());
+    }
+    return mpc_.solve(mpc_state_, target, mpc_cmd_);
+  };
+  control::MpcStatus st = solve();
+  if (cfg_.mpc_cell_check && !config_error_ && mode == VehicleMode::kNominal && ct.valid && ct.region_valid) {
+    const Vec3 from = mpc_state_.p;
+    const Vec3 to = target.p;
+    constexpr int kHalvings = 3;
+    const auto leaves = [&]() {
+      return plan_leaves_cell(ct.region, mpc_cmd_, from, cfg_.mpc_cell_check_horizon, cfg_.mpc_cell_check_tolerance);
+    };
+    for (int i = 1; i <= kHalvings + 1 && leaves(); ++i) {
+      target.p = i <= kHalvings ? Vec3(from + std::ldexp(1.0, -i) * (to - from)) : from;
+      st = solve();
+      if (i == 1) ++mpc_cell_cuts_;
+    }
   }
-  const control::MpcStatus st = mpc_.solve(mpc_state_, target, mpc_cmd_);
   mpc_state_ = mpc_cmd_.next_state();
 
   PositionReference& ref = ref_out_.write_slot();

@@ -172,6 +172,15 @@ struct PipelineConfig {
   /// Bound the horizontal norm of v, a, j (the paper's |a| limit), not each axis: the MPC's x/y
   /// limits are scaled along the direction to the target (MpcTracker::set_horizontal_direction).
   bool mpc_norm_bounds = true;
+  /// Option, off: the MPC's plan must stay in B. When a node of the predicted reference within
+  /// mpc_cell_check_horizon leaves B (the cell of the last cell step: obstacle and neighbour faces,
+  /// the ball, the geofence) by more than the tolerance and more than the reference already is,
+  /// the target is pulled back toward the reference (halved up to three times, then the reference
+  /// itself: brake). The paper's cost J(x, c_B, W) names W; eq. (6)'s d_u alone does not bound an
+  /// overshoot that grows with the square of the speed.
+  bool mpc_cell_check = false;
+  double mpc_cell_check_horizon = 2.0;    ///< s of predicted nodes checked
+  double mpc_cell_check_tolerance = 0.05; ///< m a node may leave B by
   /// Fastest two robots close on each other (m/s): an unseen robot's range (tracker full) is taken
   /// this much nearer per second since the frame that saw it.
   double closing_speed_bound = 6.0;
@@ -260,6 +269,8 @@ struct CellTarget {
   bool valid = false;
   Vec3 desired_position = Vec3::Zero();
   double desired_heading = 0.0;  ///< rad, atan2 of h^D
+  bool region_valid = false;     ///< the step built B (PipelineConfig::mpc_cell_check reads it)
+  cell::CellRegion region;       ///< B of that step
 };
 /// The position group's reference for the attitude group.
 struct PositionReference {
@@ -363,6 +374,10 @@ class RobotPipeline {
   [[nodiscard]] const estimation::NeighbourTracker& tracker() const { return tracker_; }
   [[nodiscard]] bool goal_reached() const { return goal_reached_; }
   [[nodiscard]] std::uint64_t cell_failures() const { return cell_failures_; }
+  /// Position steps whose target mpc_cell_check pulled back (position group's counter).
+  [[nodiscard]] std::uint64_t mpc_cell_cuts() const { return mpc_cell_cuts_; }
+  /// The MPC's last plan (position group's state).
+  [[nodiscard]] const control::MpcCommand<cap::kMpcHorizon>& last_mpc_command() const { return mpc_cmd_; }
   /// Steps in which a safety-path capacity overflowed (and its safe-overflow rule fired), per
   /// capacity; safe to call from any thread.
   [[nodiscard]] OverflowSnapshot overflows() const { return overflows_.snapshot(); }
@@ -401,6 +416,7 @@ class RobotPipeline {
   // Position thread state.
   Mpc mpc_;
   control::MpcCommand<cap::kMpcHorizon> mpc_cmd_;
+  std::uint64_t mpc_cell_cuts_ = 0;
   control::MpcState mpc_state_;
   bool mpc_started_ = false;
   VehicleMode last_mode_ = VehicleMode::kNominal;
