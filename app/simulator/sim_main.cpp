@@ -394,6 +394,8 @@ int main(int argc, char** argv) {
       "--max-time", table_args.max_time,
       "simulated time limit per run (s); --scale default: max(150, 60 + longest start-goal distance / 1 m/s)");
   table->add_flag("--list", table_args.list, "print the run commands (for GNU parallel / Slurm) and exit");
+  table->add_flag("--resume", table_args.resume,
+                  "continue an interrupted table in --out: runs that wrote metrics.json are kept, the worlds too");
   table->add_option("--results", table_args.results,
                     "also write the tables (.md, .csv) into this directory, e.g. docs/results");
   table->add_flag("--perfect-sensing", table_args.perfect_sensing, "ground-truth sensing in every run");

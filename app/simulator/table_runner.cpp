@@ -324,7 +324,7 @@ int run_table(const TableArgs& a) {
     return 0;
   }
   std::error_code ec;
-  fs::remove_all(a.out + "/runs/worlds", ec);  // never a world of an older build
+  if (!a.resume) fs::remove_all(a.out + "/runs/worlds", ec);  // never a world of an older build
   fs::create_directories(a.out + "/runs", ec);
   if (ec) {
     std::fprintf(stderr, "irbl-sim table: cannot create %s/runs: %s\n", a.out.c_str(), ec.message().c_str());
@@ -333,8 +333,18 @@ int run_table(const TableArgs& a) {
   // One pool for every table, longest runs first: the last runs are short, so no worker idles
   // behind a long one at a table's end (10-repeat tables 1-4 in one call: see the README).
   std::vector<PoolJob> pool_jobs;
-  for (const Job& j : jobs) pool_jobs.push_back({j.cmd, j.dir, "table " + std::to_string(j.table->number)});
-  const std::vector<char> failed = run_pool(pool_jobs, costs, a.jobs);
+  std::vector<double> pool_costs;
+  std::vector<std::size_t> pool_of;  // pool index -> job index
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (a.resume && fs::exists(jobs[i].dir + "/metrics.json")) continue;
+    pool_jobs.push_back({jobs[i].cmd, jobs[i].dir, "table " + std::to_string(jobs[i].table->number)});
+    pool_costs.push_back(costs[i]);
+    pool_of.push_back(i);
+  }
+  if (a.resume) std::printf("irbl-sim table: resuming, %zu of %zu runs left\n", pool_jobs.size(), jobs.size());
+  const std::vector<char> pool_failed = run_pool(pool_jobs, pool_costs, a.jobs);
+  std::vector<char> failed(jobs.size(), 0);
+  for (std::size_t k = 0; k < pool_of.size(); ++k) failed[pool_of[k]] = pool_failed[k];
 
   bool any_failed = false;
   for (const PaperTable* table : tables) {

@@ -19,6 +19,9 @@ struct TableArgs {
   std::string out = "build/tables";
   double max_time = 150.0;
   bool list = false;
+  /// Runs whose directory already holds metrics.json are not flown again and the world cache is
+  /// kept: an interrupted table continues (same binary and settings: the caller's promise).
+  bool resume = false;
   bool perfect_sensing = false;
   std::string lidar_mount = "upright";  ///< passed to every run (--lidar-mount)
   bool sensor_band = true;              ///< false: every run gets --no-sensor-band (ablation)

@@ -405,7 +405,7 @@ cell::CellStatus RobotPipeline::step_cell(std::int64_t now_ns, const PoseEstimat
   // On failure the cell's output already is the safe hold (p^D = p): pass it on either way.
   target.valid = true;
   target.desired_position = cell_out_.desired_position;
-  target.region_valid = !cell::is_failure(st);
+  target.region_valid = cfg_.mpc_cell_check && !cell::is_failure(st);  // the copy only when it is read
   if (target.region_valid) target.region = cell_.region();
   const Vec3& hd = cell_out_.desired_heading;
   target.desired_heading = (hd.head<2>().norm() > 1e-6) ? std::atan2(hd.y(), hd.x()) : yaw;
