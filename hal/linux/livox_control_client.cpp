@@ -193,8 +193,11 @@ ControlError LivoxControlClient::discover(std::uint32_t target, int timeout_ms, 
                ip_text(target) + ":" + std::to_string(ports_.discovery) + ")";
     if (send_failures > 0) *message += "; " + std::to_string(send_failures) + " sends failed: " + send_error;
     std::string others;
-    for (std::uint32_t ip : other_ips_)
-      if (ip != 0) others += (others.empty() ? "" : ",") + ip_text(ip);
+    for (std::uint32_t ip : other_ips_) {
+      if (ip == 0) continue;
+      if (!others.empty()) others += ',';
+      others += ip_text(ip);  // appended, not "," + string: GCC 12's -Wrestrict misfires on that at -O3
+    }
     if (!others.empty()) *message += "; ACKs came from " + others;
   }
   return any ? ControlError::kBadReply : ControlError::kNoAnswer;
