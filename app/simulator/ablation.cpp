@@ -7,7 +7,6 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <utility>
 
 #include "build_info.hpp"
 #include "paired_difference.hpp"
@@ -112,16 +111,9 @@ int run_ablation(const AblationArgs& a) {
   }
   std::error_code ec;
   if (a.resume) {
-    std::vector<PoolJob> left;
-    std::vector<double> left_costs;
-    for (std::size_t j = 0; j < jobs.size(); ++j) {
-      if (fs::exists(jobs[j].dir + "/metrics.json")) continue;
-      left.push_back(jobs[j]);
-      left_costs.push_back(costs[j]);
-    }
-    std::printf("irbl-sim ablate: resuming, %zu of %zu runs left\n", left.size(), jobs.size());
-    jobs = std::move(left);
-    costs = std::move(left_costs);
+    const std::size_t all = jobs.size();
+    (void)drop_finished_runs(jobs, costs);
+    std::printf("irbl-sim ablate: resuming, %zu of %zu runs left\n", jobs.size(), all);
   } else {
     fs::remove_all(base.world_cache, ec);  // never a world of an older build
   }

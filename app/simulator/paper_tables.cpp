@@ -1,6 +1,8 @@
 #include "paper_tables.hpp"
 
+#include <array>
 #include <limits>
+#include <vector>
 
 namespace irbl::simulator {
 namespace {
@@ -93,29 +95,34 @@ PaperTable table4() {
 // paper's values are the means of its UAVs' rows (l, t, v_mean, v_max); its d_v = 0.1 m has no
 // counterpart here. What the simulated worlds cannot reproduce: the real scenes' layout (an open
 // area beside a forest, a backyard by a house), wind and Point-LIO's drift.
+// One experiment of Table V: its mission and the paper's row per UAV (l, t, v_mean, v_max).
+struct FieldExperiment {
+  const char* label;
+  double length, tau;
+  std::vector<std::array<double, 4>> uavs;
+};
+
 PaperTable table5() {
   PaperTable t{5, "forest", 3, "Field experiments in simulation (delta = 0.7 m, lim FoV, LiDAR upside down)", {}};
-  const char* options = "--lidar-mount inverted --set 'cell.d_u=0.5'";
-  PaperRow r1 = row("irbl", "lim", 0.7, 3.10, (45.77 + 41.98) / 2, (23.00 + 23.45) / 2, (1.99 + 1.79) / 2, kNaN, "");
-  r1.robots = 2;
-  r1.path_length = 40.0;
-  r1.v_max = (2.60 + 2.85) / 2;
-  r1.label = "#1 forest (40 m)";
-  PaperRow r2 = row("irbl", "lim", 0.7, 16.02, (86.97 + 91.02 + 94.34) / 3, (35.07 + 45.51 + 53.00) / 3,
-                    (2.48 + 2.00 + 1.78) / 3, kNaN, "");
-  r2.robots = 3;
-  r2.path_length = 80.0;
-  r2.v_max = (2.79 + 2.69 + 2.81) / 3;
-  r2.label = "#2 open (80 m)";
-  PaperRow r3 = row("irbl", "lim", 0.7, 6.73, (46.06 + 41.83 + 46.21) / 3, (23.03 + 29.25 + 32.54) / 3,
-                    (2.00 + 1.43 + 1.42) / 3, kNaN, "");
-  r3.robots = 3;
-  r3.path_length = 40.0;
-  r3.v_max = (3.32 + 2.90 + 2.79) / 3;
-  r3.label = "#3 mixed (40 m)";
-  for (PaperRow* r : {&r1, &r2, &r3}) {
-    r->run_options = options;
-    t.rows.push_back(*r);
+  for (const FieldExperiment& e : {FieldExperiment{"#1 forest (40 m)", 40.0, 3.10, {{45.77, 23.00, 1.99, 2.60},
+                                                                                   {41.98, 23.45, 1.79, 2.85}}},
+                                    FieldExperiment{"#2 open (80 m)", 80.0, 16.02, {{86.97, 35.07, 2.48, 2.79},
+                                                                                 {91.02, 45.51, 2.00, 2.69},
+                                                                                 {94.34, 53.00, 1.78, 2.81}}},
+                                    FieldExperiment{"#3 mixed (40 m)", 40.0, 6.73, {{46.06, 23.03, 2.00, 3.32},
+                                                                                  {41.83, 29.25, 1.43, 2.90},
+                                                                                  {46.21, 32.54, 1.42, 2.79}}}}) {
+    double mean[4] = {0, 0, 0, 0};
+    for (const auto& uav : e.uavs) {
+      for (int m = 0; m < 4; ++m) mean[m] += uav[static_cast<std::size_t>(m)] / static_cast<double>(e.uavs.size());
+    }
+    PaperRow r = row("irbl", "lim", 0.7, e.tau, mean[0], mean[1], mean[2], kNaN, "");
+    r.robots = static_cast<int>(e.uavs.size());
+    r.path_length = e.length;
+    r.v_max = mean[3];
+    r.label = e.label;
+    r.run_options = "--lidar-mount inverted --set 'cell.d_u=0.5'";
+    t.rows.push_back(r);
   }
   return t;
 }

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "build_info.hpp"
@@ -265,6 +266,21 @@ double estimated_run_cost(const PaperTable& table, const PaperRow& row, double m
   return static_cast<double>(row_robots(table, row)) * per_robot * (std::min(sim, max_time) + 3.0);
 }
 
+std::vector<std::size_t> drop_finished_runs(std::vector<PoolJob>& jobs, std::vector<double>& costs) {
+  std::vector<std::size_t> kept;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (fs::exists(jobs[i].dir + "/metrics.json")) continue;
+    jobs[n] = std::move(jobs[i]);
+    costs[n] = costs[i];
+    ++n;
+    kept.push_back(i);
+  }
+  jobs.resize(n);
+  costs.resize(n);
+  return kept;
+}
+
 std::vector<std::size_t> longest_first(std::span<const double> costs) {
   std::vector<std::size_t> order(costs.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -333,15 +349,14 @@ int run_table(const TableArgs& a) {
   // One pool for every table, longest runs first: the last runs are short, so no worker idles
   // behind a long one at a table's end (10-repeat tables 1-4 in one call: see the README).
   std::vector<PoolJob> pool_jobs;
-  std::vector<double> pool_costs;
-  std::vector<std::size_t> pool_of;  // pool index -> job index
-  for (std::size_t i = 0; i < jobs.size(); ++i) {
-    if (a.resume && fs::exists(jobs[i].dir + "/metrics.json")) continue;
-    pool_jobs.push_back({jobs[i].cmd, jobs[i].dir, "table " + std::to_string(jobs[i].table->number)});
-    pool_costs.push_back(costs[i]);
-    pool_of.push_back(i);
+  for (const Job& j : jobs) pool_jobs.push_back({j.cmd, j.dir, "table " + std::to_string(j.table->number)});
+  std::vector<double> pool_costs = costs;
+  std::vector<std::size_t> pool_of(jobs.size());  // pool index -> job index
+  for (std::size_t i = 0; i < pool_of.size(); ++i) pool_of[i] = i;
+  if (a.resume) {
+    pool_of = drop_finished_runs(pool_jobs, pool_costs);
+    std::printf("irbl-sim table: resuming, %zu of %zu runs left\n", pool_jobs.size(), jobs.size());
   }
-  if (a.resume) std::printf("irbl-sim table: resuming, %zu of %zu runs left\n", pool_jobs.size(), jobs.size());
   const std::vector<char> pool_failed = run_pool(pool_jobs, pool_costs, a.jobs);
   std::vector<char> failed(jobs.size(), 0);
   for (std::size_t k = 0; k < pool_of.size(); ++k) failed[pool_of[k]] = pool_failed[k];

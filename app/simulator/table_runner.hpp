@@ -65,6 +65,9 @@ std::vector<std::size_t> longest_first(std::span<const double> costs);
 struct PoolJob {
   std::string cmd, dir, label;
 };
+/// --resume: drops the jobs whose directory already holds metrics.json, with their costs, and
+/// returns the original index of each job kept.
+std::vector<std::size_t> drop_finished_runs(std::vector<PoolJob>& jobs, std::vector<double>& costs);
 /// Runs the jobs on `workers` threads, longest first by `costs` (longest_first); returns, per job,
 /// whether it failed (non-zero exit).
 std::vector<char> run_pool(std::span<const PoolJob> jobs, std::span<const double> costs, int workers);
