@@ -4,8 +4,10 @@
 // any error names the offending key (unknown keys are errors too: a typo must not fly silently).
 #include <array>
 #include <string>
+#include <string_view>
 
 #include "irbl/cell/cell_params.hpp"
+#include "irbl/config/rate_groups.hpp"
 #include "irbl/geometry/types.hpp"
 #include "irbl/pipeline/failsafe_monitor.hpp"
 #include "irbl/pipeline/robot_pipeline.hpp"
@@ -18,6 +20,14 @@ struct RateGroupSpec {
   int priority = 0;  ///< SCHED_FIFO priority when permitted (0 = normal scheduling)
   int cpu = -1;      ///< pinned CPU, -1 = any
 };
+
+/// The [rates] default of a task: its row of the rate-group table (config/rate_groups.hpp); a task
+/// sharing its group's thread (the planner) has the group's priority.
+constexpr RateGroupSpec default_rates(std::string_view task) {
+  const rates::TaskEntry& t = rates::task_entry(task);
+  return {1e9 / static_cast<double>(rates::task_period_ns(task)), static_cast<double>(t.budget_ns) / 1e3,
+          rates::group(t.group).priority, -1};
+}
 
 struct LidarConfig {
   double pitch_deg = 0.0;               ///< sensor pitch in the body frame (f_a of the paper's FoV)
@@ -57,11 +67,11 @@ struct DeployConfig {
 };
 
 struct FlightConfig {
-  RateGroupSpec attitude{400, 1000, 80, -1};
-  RateGroupSpec position{100, 3000, 70, -1};
-  RateGroupSpec cell{20, 25000, 60, -1};
-  RateGroupSpec map{10, 50000, 50, -1};
-  RateGroupSpec planner{2, 200000, 0, -1};  ///< runs in the map thread (both touch the global map)
+  RateGroupSpec attitude = default_rates("attitude");
+  RateGroupSpec position = default_rates("position");
+  RateGroupSpec cell = default_rates("cell");
+  RateGroupSpec map = default_rates("map");
+  RateGroupSpec planner = default_rates("planner");  ///< runs in the map thread (both touch the global map)
   cell::CellParams cell_params;
   LidarConfig lidar;
   /// map.early_stop_free_beams (map::LocalMapConfig): a 20,000-point MID-360 frame inserts 2.9x

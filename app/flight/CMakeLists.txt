@@ -1,8 +1,15 @@
-# irbl-flight: the flight binary (RT executive + per-robot pipeline on a HAL backend).
-add_executable(irbl-flight flight_main.cpp sim_backend.cpp sitl_world.cpp rt_alloc_counter.cpp)
-target_include_directories(irbl-flight PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/app/simulator)
-target_link_libraries(irbl-flight PRIVATE irbl_flight_config irbl_app_common irbl_hal_linux irbl_hal_sim irbl_core
-                                  nlohmann_json::nlohmann_json Threads::Threads)
+# The flight stack (pipeline + rate-group tasks on any hal::Scheduler), the fault specs and the
+# SITL backend: the flight binary and the lockstep failsafe tests link the same code.
+add_library(irbl_flight_stack STATIC flight_stack.cpp fault_spec.cpp lockstep_flight.cpp sim_backend.cpp sitl_world.cpp)
+target_include_directories(irbl_flight_stack PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/app/simulator)
+target_link_libraries(irbl_flight_stack PUBLIC irbl_flight_config irbl_app_common irbl_hal_sim irbl_core
+                                        nlohmann_json::nlohmann_json Threads::Threads)
+irbl_warnings(irbl_flight_stack)
+
+# irbl-flight: the flight binary (RT or lockstep executive + per-robot pipeline on a HAL backend).
+add_executable(irbl-flight flight_main.cpp rt_alloc_counter.cpp)
+target_include_directories(irbl-flight PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(irbl-flight PRIVATE irbl_flight_stack irbl_hal_linux nlohmann_json::nlohmann_json Threads::Threads)
 irbl_warnings(irbl-flight)
 install(TARGETS irbl-flight RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

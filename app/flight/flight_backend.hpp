@@ -9,17 +9,20 @@
 //  - lidar(): acquired and released by the map group only;
 //  - imu(), esc(): used by the attitude group only;
 //  - command_reference(): called by the attitude group only (reference-vehicle backends);
-//  - start()/stop()/finished()/report(): the main thread, outside the RT groups.
+//  - start()/stop()/finished()/report(): the main thread, outside the RT groups;
+//  - set_fault(): the main thread (real time) or the lockstep executive's thread.
 #include <cstddef>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "fault_spec.hpp"
 #include "irbl/geometry/types.hpp"
 #include "irbl/hal/esc_bus.hpp"
 #include "irbl/hal/imu_source.hpp"
 #include "irbl/hal/lidar_source.hpp"
 #include "irbl/hal/odometry_source.hpp"
+#include "irbl/hal/scheduler.hpp"
 #include "irbl/pipeline/robot_pipeline.hpp"
 
 namespace irbl::app {
@@ -59,12 +62,19 @@ class FlightBackend {
   virtual void stop() = 0;
   /// True when the backend has nothing more to give (a replayed capture reached its end).
   [[nodiscard]] virtual bool finished() const { return false; }
-  /// Test hook: the LiDAR goes silent from now on (the failsafe must notice). False if unsupported.
-  virtual bool silence_lidar() { return false; }
-  /// Test hook: the ESCs stop reporting (a dead ESC bus). False if unsupported.
-  virtual bool silence_esc() { return false; }
-  /// Test hook (SITL): report one odometry integrity fault, as a diverged estimator would.
-  virtual bool inject_odometry_fault() { return false; }
+  /// Fault injection (SITL, --fault): switches a sensor fault on or off. False when this backend
+  /// cannot inject it (real hardware, or a fault of the executive such as an overrun).
+  virtual bool set_fault(const FaultSpec& fault, bool active) {
+    (void)fault;
+    (void)active;
+    return false;
+  }
+  /// Lockstep: the backend's world (physics, sensors) becomes tasks of `sched`, added before the
+  /// flight groups, instead of start()'s threads. False when the backend is real hardware.
+  virtual bool add_lockstep_tasks(hal::Scheduler& sched) {
+    (void)sched;
+    return false;
+  }
   /// Backend-specific figures for the timing report (truth, drops, parser counters, ...).
   virtual void report(nlohmann::json& rep) const { (void)rep; }
 };

@@ -1,7 +1,9 @@
 // irbl-flight: the flight binary. Wires a HAL backend to the per-robot pipeline under the RT
-// executive (one periodic thread per rate group), watches deadlines and sensors with the failsafe
-// monitor, and writes a timing report.
-//   irbl-flight --hal sim --scenario forest --robots 1 --duration 20 --timing-report FILE
+// executive (one periodic thread per rate group), or under the lockstep executive on simulated time
+// (--hal sim --lockstep), watches deadlines and sensors with the failsafe monitor, and writes a
+// timing report.
+//   irbl-flight --hal sim --scenario forest --duration 20 --timing-report FILE
+//   irbl-flight --hal sim --lockstep --duration 20 --fault lidar-silent@5 --timing-report FILE
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <array>
@@ -17,7 +19,12 @@
 #include "build_info.hpp"
 #include "flight_backend.hpp"
 #include "flight_config.hpp"
-#include "flight_tasks.hpp"
+#include "fault_injector.hpp"
+#include "fault_spec.hpp"
+#include "flight_stack.hpp"
+#include "irbl/hal/sim/lockstep_executive.hpp"
+#include "lockstep_flight.hpp"
+#include "irbl/hal/sim/sim_clock.hpp"
 #include "irbl/hal/linux/file_log_writer.hpp"
 #include "irbl/hal/linux/monotonic_clock.hpp"
 #include "irbl/hal/linux/rt_executive.hpp"
@@ -54,6 +61,8 @@ nlohmann::json perf_json(const PerfCounter& pc) {
           {"mean_us", static_cast<double>(pc.mean_ns()) / 1e3},
           {"overruns", pc.overruns()},
           {"missed_wakeups", pc.missed_wakeups()},
+          {"wake_p50_us", static_cast<double>(pc.wake_percentile_ns(0.5)) / 1e3},
+          {"wake_p99_us", static_cast<double>(pc.wake_percentile_ns(0.99)) / 1e3},
           {"max_jitter_us", static_cast<double>(pc.max_jitter_ns()) / 1e3}};
 }
 
@@ -63,7 +72,9 @@ int main(int argc, char** argv) {
   CLI::App cli{"irbl-flight: the iRBL flight binary (RT executive + pipeline on a HAL backend)"};
   std::string hal_name = "sim", config_path, scenario = "forest", report_path, log_path, world_file;
   int robots = 1;
-  double duration = 20.0, stop_lidar_at = -1.0, stop_esc_at = -1.0, odometry_fault_at = -1.0;
+  double duration = 20.0;
+  bool lockstep = false;
+  std::vector<std::string> fault_texts;
   std::uint64_t seed = 1;
   bool version = false;
   std::string vehicle = "quadrotor";
@@ -80,10 +91,11 @@ int main(int argc, char** argv) {
   cli.add_option("--duration", duration, "seconds to run")->check(CLI::Range(0.5, 86400.0));
   cli.add_option("--timing-report", report_path, "write the JSON timing report here");
   cli.add_option("--log", log_path, "binary flight log (convert with irbl-logconv)");
-  cli.add_option("--stop-lidar-at", stop_lidar_at, "sim: silence the LiDAR after this many seconds (failsafe test)");
-  cli.add_option("--stop-esc-at", stop_esc_at, "sim: the ESCs stop reporting after this many seconds (failsafe test)");
-  cli.add_option("--odometry-fault-at", odometry_fault_at,
-                 "sim: the odometry reports an integrity fault (NaN/jump) after this many seconds (failsafe test)");
+  cli.add_flag("--lockstep", lockstep,
+               "sim: run on simulated time under the lockstep executive (deterministic, as fast as it computes)");
+  cli.add_option("--fault", fault_texts,
+                 "sim: inject KIND@START[+DURATION][/RATE], repeatable (kinds: lidar-silent, lidar-loss/R, imu-silent, "
+                 "odometry-silent, odometry-fault, esc-silent, overrun-GROUP[/PERIODS] with --lockstep)");
   // ---- preflight self-test ----
   bool preflight = false;
   std::string preflight_only, sys_root;
@@ -125,8 +137,30 @@ int main(int argc, char** argv) {
     }
   }
 
+  std::vector<FaultSpec> faults;
+  for (const std::string& t : fault_texts) {
+    FaultSpec f;
+    if (std::string e = parse_fault_spec(t, f); !e.empty()) {
+      std::fprintf(stderr, "irbl-flight: %s\n", e.c_str());
+      return 2;
+    }
+    if (f.kind == FaultKind::kOverrun && !lockstep) {
+      std::fprintf(stderr, "irbl-flight: --fault %s: overruns are injected by the lockstep executive (--lockstep)\n",
+                   t.c_str());
+      return 2;
+    }
+    faults.push_back(std::move(f));
+  }
+  if ((lockstep || !faults.empty()) && hal_name != "sim") {
+    std::fprintf(stderr, "irbl-flight: --lockstep and --fault need --hal sim\n");
+    return 2;
+  }
+
   // ---- init: everything is allocated here, before the executive starts -----------------------
-  hal::linux_backend::MonotonicClock clock;
+  hal::linux_backend::MonotonicClock wall_clock;
+  hal::sim::SimClock sim_clock;
+  (void)sim_clock.advance(1'000'000'000);  // simulated time starts at 1 s: a stamp of 0 means "never"
+  const hal::Clock& clock = lockstep ? static_cast<const hal::Clock&>(sim_clock) : wall_clock;
   std::string err;
   std::unique_ptr<FlightBackend> backend;
   if (hal_name == "sim") {
@@ -180,114 +214,82 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "irbl-flight: %s\n", err.c_str());
     return 2;
   }
-  const FlightMission mission = backend->mission();
-  pipeline::PipelineConfig pc = pipeline_config(fc, mission.goal);
-  pc.external_neighbours = mission.external_neighbours;
-  pc.global_map.origin = mission.global_map_origin;
-  auto pipe = std::make_unique<pipeline::RobotPipeline>(pc, sensor_mount(fc.lidar));
-  if (const char* e = pipe->configure_error()) {
-    std::fprintf(stderr, "irbl-flight: pipeline: %s\n", e);
-    return 2;
-  }
-  pipe->commit_memory();  // every page written before the RT groups start, mlockall() or not
-
   hal::linux_backend::FileLogWriter logw;
-  hal::LogSink* log_map = nullptr;
-  hal::LogSink* log_cell = nullptr;
-  hal::LogSink* log_att = nullptr;
+  FlightLogSinks log_sinks;
   if (!log_path.empty()) {
     err = logw.open(log_path, identity);
     if (!err.empty()) {
       std::fprintf(stderr, "irbl-flight: log: %s\n", err.c_str());
       return 1;
     }
-    log_map = logw.add_channel();
-    log_cell = logw.add_channel();
-    log_att = logw.add_channel();
+    log_sinks.map = logw.add_channel();
+    log_sinks.cell = logw.add_channel();
+    log_sinks.attitude = logw.add_channel();
+  }
+  auto stack = std::make_unique<FlightStack>();
+  if (err = stack->init(*backend, fc, log_sinks); !err.empty()) {
+    std::fprintf(stderr, "irbl-flight: %s\n", err.c_str());
+    return 2;
   }
 
-  pipeline::FailsafeMonitor failsafe(fc.failsafe);
-  FlightState fs;
-  RtExecutive exec;
-  auto ns = [](double us) { return static_cast<std::int64_t>(us * 1e3); };
-  auto period = [](const app::RateGroupSpec& g) { return static_cast<std::int64_t>(1e9 / g.rate_hz); };
-  const int g_att = exec.add_group(
-      {"attitude", period(fc.attitude), ns(fc.attitude.budget_us), fc.attitude.priority, fc.attitude.cpu});
-  const int g_pos = exec.add_group(
-      {"position", period(fc.position), ns(fc.position.budget_us), fc.position.priority, fc.position.cpu});
-  const int g_cell = exec.add_group({"cell", period(fc.cell), ns(fc.cell.budget_us), fc.cell.priority, fc.cell.cpu});
-  const int g_map =
-      exec.add_group({"map", period(fc.map), ns(fc.map.budget_us + fc.planner.budget_us), fc.map.priority, fc.map.cpu});
-  // A motor command older than one attitude period plus the ESC bus latency is stale.
-  const std::int64_t esc_deadline_ns = 2 * period(fc.attitude);
-  auto att = std::make_unique<AttitudeTask>(*pipe, *backend, backend->odometry(0), exec, failsafe, fs, log_att,
-                                            esc_deadline_ns);
-  auto pos = std::make_unique<PositionTask>(*pipe, backend->odometry(1), fs);
-  auto cel = std::make_unique<CellTask>(*pipe, backend->odometry(2), log_cell);
-  auto map = std::make_unique<MapTask>(*pipe, backend->lidar(), backend->odometry(3), log_map);
-  auto plan = std::make_unique<PlanTask>(*pipe, *map);
-  const auto planner_divider = static_cast<std::uint32_t>(std::lround(fc.map.rate_hz / fc.planner.rate_hz));
-  bool ok = exec.add_task(g_att, *att, "attitude", 1, ns(fc.attitude.budget_us)) &&
-            exec.add_task(g_pos, *pos, "position", 1, ns(fc.position.budget_us)) &&
-            exec.add_task(g_cell, *cel, "cell", 1, ns(fc.cell.budget_us)) &&
-            exec.add_task(g_map, *map, "map", 1, ns(fc.map.budget_us)) &&
-            exec.add_task(g_map, *plan, "planner", planner_divider < 1 ? 1 : planner_divider, ns(fc.planner.budget_us));
-  if (!ok) {
-    std::fprintf(stderr, "irbl-flight: executive setup failed\n");
+  // The executive: RT threads on the wall clock, or lockstep on simulated time with the world
+  // (physics, sensors) and the fault injector as groups ahead of the flight groups.
+  RtExecutive rt_exec;
+  hal::sim::LockstepExecutive lockstep_exec(sim_clock);
+  hal::Scheduler& exec = lockstep ? static_cast<hal::Scheduler&>(lockstep_exec) : rt_exec;
+  const std::int64_t start_ns = clock.now_ns();
+  FaultInjector injector(*backend, faults, start_ns);
+  err = lockstep ? wire_lockstep(lockstep_exec, *backend, *stack, injector)
+                 : (stack->wire(rt_exec) ? std::string() : std::string("the RT executive refused the groups"));
+  if (!err.empty()) {
+    std::fprintf(stderr, "irbl-flight: executive setup failed: %s\n", err.c_str());
     return 1;
   }
-  exec.set_thread_start_hook(&app::mark_rt_thread);
+  rt_exec.set_thread_start_hook(&app::mark_rt_thread);
+  const FlightState& fs = stack->state();
 
   // ---- run ---------------------------------------------------------------------------------------
   std::fputs(identity.c_str(), stderr);
   if (!log_path.empty()) logw.start();
   backend->start();
-  // Let the first LiDAR frame and odometry arrive before the RT groups begin.
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
-  const hal::linux_backend::RtSetupReport setup = exec.start();
-  if (!setup.warnings.empty()) std::fprintf(stderr, "irbl-flight: warning: %s", setup.warnings.c_str());
+  hal::linux_backend::RtSetupReport setup;
+  if (!lockstep) {
+    // Let the first LiDAR frame and odometry arrive before the RT groups begin.
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    setup = rt_exec.start();
+    if (!setup.warnings.empty()) std::fprintf(stderr, "irbl-flight: warning: %s", setup.warnings.c_str());
+  }
   // systemd Type=notify readiness + watchdog (no-op without $NOTIFY_SOCKET).
   app::SdNotifier notifier(fc.failsafe.hover_before_land_ns + fc.failsafe.land_duration_ns);
   notifier.ready("flying: " + std::to_string(exec.group_count()) + " rate groups running");
   const auto t_start = std::chrono::steady_clock::now();
-  const std::int64_t start_ns = clock.now_ns();
-  // Failsafe-test fault injections (SITL): each fires once, at its time after the start.
-  struct Injection {
-    double at_s;
-    bool (FlightBackend::*inject)();
-    const char* done;
-    const char* option;
-    const char* cannot;
-    bool fired = false;
-  };
-  std::array<Injection, 3> injections{{
-      {stop_esc_at, &FlightBackend::silence_esc, "ESCs silenced", "--stop-esc-at", "silence its ESCs"},
-      {odometry_fault_at, &FlightBackend::inject_odometry_fault, "odometry integrity fault injected",
-       "--odometry-fault-at", "inject one"},
-      {stop_lidar_at, &FlightBackend::silence_lidar, "LiDAR stopped", "--stop-lidar-at", "silence its LiDAR"},
-  }};
   const auto elapsed_s = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    return lockstep ? 1e-9 * static_cast<double>(clock.now_ns() - start_ns)
+                    : std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   };
+  const std::int64_t end_ns = start_ns + static_cast<std::int64_t>(duration * 1e9);
   while (elapsed_s() < duration && !backend->finished()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (lockstep) {
+      app::mark_rt_thread();  // the groups run on this thread: count their allocations
+      lockstep_exec.run_until(std::min(end_ns, clock.now_ns() + 20'000'000));
+      app::unmark_rt_thread();
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      injector.update(clock.now_ns());
+    }
     notifier.tick(clock.now_ns(), fs.mode.load(std::memory_order_relaxed) == pipeline::VehicleMode::kNominal,
                   fs.heartbeat.load(std::memory_order_relaxed));
-    for (Injection& inj : injections) {
-      if (inj.fired || inj.at_s < 0 || elapsed_s() < inj.at_s) continue;
-      inj.fired = true;
-      if ((backend.get()->*inj.inject)()) {
-        std::fprintf(stderr, "irbl-flight: %s (test)\n", inj.done);
-      } else {
-        std::fprintf(stderr, "irbl-flight: %s: backend %s cannot %s\n", inj.option, backend->name(), inj.cannot);
-      }
-    }
   }
   notifier.stopping();
-  exec.stop();
+  rt_exec.stop();
   backend->stop();
   if (!log_path.empty()) logw.stop();
   const std::uint64_t rt_allocs = app::rt_allocations();
+  const auto wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  for (const FaultInjector::Event& e : injector.events()) {
+    std::fprintf(stderr, "irbl-flight: %.3f s: fault %s %s%s\n", e.t_s, faults[e.fault].text.c_str(),
+                 e.active ? "on" : "off", e.applied ? "" : " (this backend cannot inject it)");
+  }
 
   // ---- report ----------------------------------------------------------------------------------
   nlohmann::json rep;
@@ -296,6 +298,13 @@ int main(int argc, char** argv) {
   rep["vehicle"] = backend->vehicle();
   rep["duration_s"] = duration;
   rep["clock_start_ns"] = start_ns;  // HAL clock at the start of the run (event times are relative to it)
+  rep["executive"] = lockstep ? "lockstep" : "rt";
+  rep["wall_time_s"] = wall_s;
+  nlohmann::json fault_events = nlohmann::json::array();
+  for (const FaultInjector::Event& e : injector.events()) {
+    fault_events.push_back({{"t_s", e.t_s}, {"fault", faults[e.fault].text}, {"active", e.active}, {"applied", e.applied}});
+  }
+  rep["fault_events"] = fault_events;
   rep["rt"] = {{"memory_locked", setup.memory_locked},
                {"groups_fifo", setup.groups_fifo},
                {"groups_pinned", setup.groups_pinned},
@@ -304,12 +313,13 @@ int main(int argc, char** argv) {
   nlohmann::json tasks = nlohmann::json::array();
   nlohmann::json groups = nlohmann::json::array();
   for (std::size_t g = 0; g < exec.group_count(); ++g) {
-    groups.push_back(perf_json(exec.group(g).perf));
-    for (const auto& slot : exec.group(g).tasks) tasks.push_back(perf_json(slot.perf));
+    groups.push_back(perf_json(exec.group_perf(g)));
+    for (std::size_t t = 0; t < exec.task_count(g); ++t) tasks.push_back(perf_json(exec.task_perf(g, t)));
   }
   rep["tasks"] = tasks;
   rep["groups"] = groups;
   nlohmann::json events = nlohmann::json::array();
+  const pipeline::FailsafeMonitor& failsafe = stack->failsafe();
   for (std::size_t i = 0; i < failsafe.events().size(); ++i) {
     const auto* e = failsafe.events().at(i);
     events.push_back({{"t_s", 1e-9 * static_cast<double>(e->stamp_ns - start_ns)},
@@ -318,7 +328,7 @@ int main(int argc, char** argv) {
   }
   rep["failsafe_events"] = events;
   rep["final_mode"] = pipeline::to_string(failsafe.mode());
-  rep["esc_commands_rejected"] = att->esc_rejected;
+  rep["esc_commands_rejected"] = stack->esc_commands_rejected();
   backend->report(rep);
   rep["log_records"] = logw.written();
   rep["log_dropped"] = logw.dropped();

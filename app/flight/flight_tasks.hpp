@@ -8,7 +8,7 @@
 #include <cstdint>
 
 #include "flight_backend.hpp"
-#include "irbl/hal/linux/rt_executive.hpp"
+#include "irbl/hal/scheduler.hpp"
 #include "irbl/hal/log_sink.hpp"
 #include "irbl/pipeline/failsafe_monitor.hpp"
 #include "irbl/pipeline/robot_pipeline.hpp"
@@ -39,7 +39,7 @@ struct FlightState {
 ///         which the cell's capacities overflowed (cell neighbours, CIRI faces, polytope faces)
 enum class LogKind : std::uint16_t { kMap = 1, kCell = 2, kModeChange = 3, kMotors = 4 };
 
-struct MapTask final : hal::linux_backend::RtTask {
+struct MapTask final : hal::Task {
   pipeline::RobotPipeline& pipe;
   hal::LidarSource& lidar;
   hal::OdometrySource& odom;
@@ -82,14 +82,14 @@ struct MapTask final : hal::linux_backend::RtTask {
 };
 
 /// A* replanning, in the map thread (both touch the maps: serialised without a lock).
-struct PlanTask final : hal::linux_backend::RtTask {
+struct PlanTask final : hal::Task {
   pipeline::RobotPipeline& pipe;
   MapTask& map;  // same thread: reads the map task's latest pose
   PlanTask(pipeline::RobotPipeline& p, MapTask& m) : pipe(p), map(m) {}
   void run(std::int64_t now) override { (void)pipe.step_plan(now, pose_of(map.last)); }
 };
 
-struct CellTask final : hal::linux_backend::RtTask {
+struct CellTask final : hal::Task {
   pipeline::RobotPipeline& pipe;
   hal::OdometrySource& odom;
   hal::LogSink* log;
@@ -123,7 +123,7 @@ struct CellTask final : hal::linux_backend::RtTask {
   }
 };
 
-struct PositionTask final : hal::linux_backend::RtTask {
+struct PositionTask final : hal::Task {
   pipeline::RobotPipeline& pipe;
   hal::OdometrySource& odom;
   FlightState& fs;
@@ -138,11 +138,11 @@ struct PositionTask final : hal::linux_backend::RtTask {
 /// Attitude group: the failsafe authority (sensor silence, group deadline misses) and the
 /// vehicle output. Motor-level backends (IMU + ESC bus) run the SE(3) controller and mixer and
 /// enqueue ESC commands; reference-vehicle backends take the position reference directly.
-struct AttitudeTask final : hal::linux_backend::RtTask {
+struct AttitudeTask final : hal::Task {
   pipeline::RobotPipeline& pipe;
   FlightBackend& backend;
   hal::OdometrySource& odom;
-  hal::linux_backend::RtExecutive& exec;
+  hal::Scheduler& exec;
   pipeline::FailsafeMonitor& failsafe;
   FlightState& fs;
   hal::LogSink* log;
@@ -155,7 +155,10 @@ struct AttitudeTask final : hal::linux_backend::RtTask {
   std::uint32_t seq = 0;
   std::uint64_t esc_rejected = 0;
   std::uint64_t odom_faults_seen = 0;
-  AttitudeTask(pipeline::RobotPipeline& p, FlightBackend& b, hal::OdometrySource& o, hal::linux_backend::RtExecutive& e,
+  std::int64_t last_step_ns = 0;
+  /// An IMU silent for longer than this is lost for the attitude step (two 400 Hz samples).
+  static constexpr std::int64_t kImuLateNs = 5'000'000;
+  AttitudeTask(pipeline::RobotPipeline& p, FlightBackend& b, hal::OdometrySource& o, hal::Scheduler& e,
                pipeline::FailsafeMonitor& f, FlightState& s, hal::LogSink* lg, std::int64_t esc_deadline)
       : pipe(p), backend(b), odom(o), exec(e), failsafe(f), fs(s), log(lg), esc_deadline_ns(esc_deadline) {}
 
@@ -219,6 +222,14 @@ struct AttitudeTask final : hal::linux_backend::RtTask {
     // Drain to the newest IMU sample; the Mahony filter integrates over the real gap.
     hal::ImuSample s;
     bool got = false;
+    const auto odometry_input = [&](pipeline::AttitudeInput& in) {
+      in.odometry = pose_of(last);
+      in.odometry_fresh = odom_fresh;
+      in.odometry_dt =
+          prev_odom_ns > 0 ? std::clamp(1e-9 * static_cast<double>(last.stamp_ns - prev_odom_ns), 1e-3, 0.5) : 0.01;
+      if (odom_fresh) prev_odom_ns = last.stamp_ns;
+      odom_fresh = false;  // fuse a new odometry sample once
+    };
     while (imu.poll(s)) {
       got = true;
       pipeline::AttitudeInput in;
@@ -227,15 +238,22 @@ struct AttitudeTask final : hal::linux_backend::RtTask {
       in.dt = imu_last.stamp_ns > 0 ? std::clamp(1e-9 * static_cast<double>(s.stamp_ns - imu_last.stamp_ns), 1e-4, 0.05)
                                     : 0.0025;
       imu_last = s;
-      in.odometry = pose_of(last);
-      in.odometry_fresh = odom_fresh;
-      in.odometry_dt =
-          prev_odom_ns > 0 ? std::clamp(1e-9 * static_cast<double>(last.stamp_ns - prev_odom_ns), 1e-3, 0.5) : 0.01;
-      if (odom_fresh) prev_odom_ns = last.stamp_ns;
-      odom_fresh = false;  // fuse a new odometry sample once
+      odometry_input(in);
       pipe.step_attitude(now, in, mode, out);
+      last_step_ns = now;
     }
-    if (!got) return;  // no new IMU sample: keep the last command on the bus (ESC timeouts catch a stall)
+    if (!got) {
+      // No IMU sample: while the IMU has been heard within one sample gap keep the last command
+      // (a late sample); past that, the attitude follows the odometry so the failsafe can land.
+      const std::int64_t imu_gap = imu.last_sample_ns() > 0 ? now - imu.last_sample_ns() : 0;
+      if (last_step_ns == 0 || imu_gap <= kImuLateNs) return;
+      pipeline::AttitudeInput in;
+      in.imu_fresh = false;
+      in.dt = std::clamp(1e-9 * static_cast<double>(now - last_step_ns), 1e-4, 0.05);
+      odometry_input(in);
+      pipe.step_attitude(now, in, mode, out);
+      last_step_ns = now;
+    }
     hal::EscCommand cmd;
     cmd.stamp_ns = now;
     cmd.deadline_ns = now + esc_deadline_ns;

@@ -23,6 +23,7 @@ void* counted_aligned(std::size_t n, std::align_val_t al) {
 
 namespace irbl::app {
 void mark_rt_thread() { t_rt = true; }
+void unmark_rt_thread() { t_rt = false; }
 std::uint64_t rt_allocations() { return g_rt_allocs.load(); }
 }  // namespace irbl::app
 

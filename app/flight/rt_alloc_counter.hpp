@@ -7,6 +7,8 @@
 namespace irbl::app {
 
 void mark_rt_thread();
+/// The lockstep executive runs the groups on the main thread: it marks it only while they run.
+void unmark_rt_thread();
 std::uint64_t rt_allocations();
 
 }  // namespace irbl::app

@@ -46,20 +46,43 @@ class SimBackend final : public FlightBackend {
   hal::ImuSource* imu() override { return quadrotor() ? &sitl_->imu() : nullptr; }
   hal::EscBus* esc() override { return quadrotor() ? &sitl_->esc() : nullptr; }
   void command_reference(const pipeline::PositionReference& ref) override { sitl_->command(ref); }
-  void start() override { sitl_->start(); }
+  void start() override {
+    if (!lockstep_) sitl_->start();
+  }
   void stop() override { sitl_->stop(); }
-  bool silence_esc() override {
-    if (!quadrotor()) return false;
-    sitl_->stop_esc();
-    return true;
+  bool add_lockstep_tasks(hal::Scheduler& sched) override {
+    lockstep_ = sitl_->add_tasks(sched);
+    return lockstep_;
   }
-  bool silence_lidar() override {
-    sitl_->stop_lidar();
-    return true;
-  }
-  bool inject_odometry_fault() override {
-    odometry_faults_.fetch_add(1, std::memory_order_release);
-    return true;
+  bool set_fault(const FaultSpec& f, bool active) override {
+    switch (f.kind) {
+      case FaultKind::kLidarSilent:
+        sitl_->set_lidar(!active);
+        return true;
+      case FaultKind::kLidarLoss:
+        sitl_->set_lidar_loss(active ? f.rate : 0.0);
+        return true;
+      case FaultKind::kImuSilent:
+        if (!quadrotor()) return false;
+        sitl_->set_imu(!active);
+        return true;
+      case FaultKind::kOdometrySilent:
+        sitl_->set_odometry(!active);
+        return true;
+      case FaultKind::kOdometryFault:
+        if (active) odometry_faults_.fetch_add(1, std::memory_order_release);
+        return true;
+      case FaultKind::kEscSilent:
+        if (!quadrotor()) return false;
+        // Telemetry lost; the motors still follow their commands (a dead bus is not this fault).
+        for (std::size_t m = 0; m < cap::kMaxMotors; ++m) {
+          if (f.motor < 0 || static_cast<std::size_t>(f.motor) == m) sitl_->set_esc_motor_reporting(m, !active);
+        }
+        return true;
+      case FaultKind::kOverrun:
+        return false;  // the executive's, not the world's
+    }
+    return false;
   }
   [[nodiscard]] std::uint64_t odometry_integrity_faults() const override {
     return odometry_faults_.load(std::memory_order_acquire);
@@ -69,6 +92,7 @@ class SimBackend final : public FlightBackend {
     rep["final_position"] = {truth.p.x(), truth.p.y(), truth.p.z()};
     rep["goal"] = {mission_.goal.x(), mission_.goal.y(), mission_.goal.z()};
     rep["lidar_frames_dropped"] = sitl_->frames_dropped();
+    rep["lidar_frames_lost_injected"] = sitl_->frames_lost();
     rep["esc_stale_dropped"] = sitl_->esc_stale_dropped();
     const SitlFlightStats& st = sitl_->flight_stats();
     rep["flight"] = {{"start", {mission_.start.x(), mission_.start.y(), mission_.start.z()}},
@@ -88,7 +112,8 @@ class SimBackend final : public FlightBackend {
   hal::sim::World world_;  // SitlWorld keeps a reference: declared first, destroyed last
   FlightMission mission_;
   std::unique_ptr<SitlWorld> sitl_;
-  std::atomic<std::uint64_t> odometry_faults_{0};  ///< --odometry-fault-at (test hook)
+  std::atomic<std::uint64_t> odometry_faults_{0};  ///< --fault odometry-fault
+  bool lockstep_ = false;
 };
 
 }  // namespace

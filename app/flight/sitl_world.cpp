@@ -1,5 +1,7 @@
 #include "sitl_world.hpp"
 
+#include "irbl/config/rate_groups.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <pthread.h>
@@ -9,8 +11,9 @@
 
 namespace irbl::app {
 namespace {
-constexpr std::int64_t kPhysicsPeriodNs = 2'500'000;  // 400 Hz
-constexpr std::int64_t kLidarPeriodNs = 100'000'000;  // 10 Hz frames
+// The IMU and ESC hardware at the attitude rate, one LiDAR frame per map cycle.
+constexpr std::int64_t kPhysicsPeriodNs = rates::group(rates::GroupId::kAttitude).period_ns;
+constexpr std::int64_t kLidarPeriodNs = rates::group(rates::GroupId::kMap).period_ns;
 constexpr double kGyroNoise = 0.003;                  // rad/s per sample (MEMS class, as the simulator's IMU)
 constexpr double kAccelNoise = 0.05;                  // m/s^2 per sample
 constexpr double kMaxRpm = 9000.0;                    // telemetry scale of the normalised rotor speed
@@ -47,6 +50,7 @@ SitlWorld::SitlWorld(const hal::sim::World& world, const hal::Clock& clock, cons
     : kind_(vehicle),
       truth_(start),
       imu_rng_(seed ^ 0x1a2b3c4dULL),
+      loss_rng_(seed ^ 0x5e6f7a8bULL),
       world_(world),
       clock_(clock),
       vehicle_(std::make_unique<simulator::ReferenceVehicle>(start)),
@@ -92,40 +96,59 @@ void SitlWorld::command(const pipeline::PositionReference& ref) {
   cmd_.publish();
 }
 
+bool SitlWorld::add_tasks(hal::Scheduler& sched) {
+  const int g = sched.add_group({"world", kPhysicsPeriodNs, 0, 0, -1});
+  return g >= 0 && sched.add_task(g, physics_task_, "physics", 1, 0) &&
+         sched.add_task(g, lidar_task_, "lidar", static_cast<std::uint32_t>(kLidarPeriodNs / kPhysicsPeriodNs), 0);
+}
+
 void SitlWorld::physics_main() {
   std::int64_t next = clock_.now_ns();
   while (running_.load()) {
     next += kPhysicsPeriodNs;
     sleep_until_ns(clock_, next);
-    const std::int64_t now = clock_.now_ns();
-    if (prev_tick_ns_ > 0 && 1e-6 * static_cast<double>(now - prev_tick_ns_) > stats_.max_physics_gap_ms) {
-      stats_.max_physics_gap_ms = 1e-6 * static_cast<double>(now - prev_tick_ns_);
-      stats_.max_physics_gap_at_ns = now;
-    }
-    prev_tick_ns_ = now;
-    if (kind_ == SitlVehicle::kQuadrotor) {
-      step_quadrotor(1e-9 * kPhysicsPeriodNs, now);
-    } else {
-      cmd_.update();
-      vehicle_->step(1e-9 * kPhysicsPeriodNs, cmd_.read());
-      truth_ = vehicle_->state();
-    }
-    const simulator::VehicleState& s = truth_;
-    update_stats(s);
-    if (odom_enabled_.load()) {
-      for (OdometryChannel& ch : odom_) {
-        hal::OdometrySample& o = ch.buf_.write_slot();
-        o.stamp_ns = now;
-        o.position = s.p;
-        o.velocity = s.v;
-        o.attitude = s.q;
-        ch.buf_.publish();
-        ch.last_ns_.store(now);
-      }
-    }
-    lidar_pose_.write_slot() = s;
-    lidar_pose_.publish();
+    physics_tick();
   }
+}
+
+void SitlWorld::lidar_main() {
+  std::int64_t next = clock_.now_ns();
+  while (running_.load()) {
+    next += kLidarPeriodNs;
+    sleep_until_ns(clock_, next);
+    lidar_tick();
+  }
+}
+
+void SitlWorld::physics_tick() {
+  const std::int64_t now = clock_.now_ns();
+  if (prev_tick_ns_ > 0 && 1e-6 * static_cast<double>(now - prev_tick_ns_) > stats_.max_physics_gap_ms) {
+    stats_.max_physics_gap_ms = 1e-6 * static_cast<double>(now - prev_tick_ns_);
+    stats_.max_physics_gap_at_ns = now;
+  }
+  prev_tick_ns_ = now;
+  if (kind_ == SitlVehicle::kQuadrotor) {
+    step_quadrotor(1e-9 * kPhysicsPeriodNs, now);
+  } else {
+    cmd_.update();
+    vehicle_->step(1e-9 * kPhysicsPeriodNs, cmd_.read());
+    truth_ = vehicle_->state();
+  }
+  const simulator::VehicleState& s = truth_;
+  update_stats(s);
+  if (odom_enabled_.load()) {
+    for (OdometryChannel& ch : odom_) {
+      hal::OdometrySample& o = ch.buf_.write_slot();
+      o.stamp_ns = now;
+      o.position = s.p;
+      o.velocity = s.v;
+      o.attitude = s.q;
+      ch.buf_.publish();
+      ch.last_ns_.store(now);
+    }
+  }
+  lidar_pose_.write_slot() = s;
+  lidar_pose_.publish();
 }
 
 void SitlWorld::update_stats(const simulator::VehicleState& s) {
@@ -139,71 +162,77 @@ void SitlWorld::update_stats(const simulator::VehicleState& s) {
 }
 
 void SitlWorld::step_quadrotor(double dt, std::int64_t now) {
-  if (esc_.enabled_.load()) {
-    if (esc_.cmd_.update()) {
-      const hal::EscCommand& c = esc_.cmd_.read();
-      if (c.deadline_ns != 0 && now > c.deadline_ns) {
-        esc_.stale_.fetch_add(1);  // late on the "bus": the motors keep the previous command
-      } else {
-        for (std::size_t m = 0; m < c.motor_count && m < cap::kMaxMotors; ++m) motor_cmd_[m] = c.throttle[m];
-      }
+  if (esc_.cmd_.update()) {
+    const hal::EscCommand& c = esc_.cmd_.read();
+    if (c.deadline_ns != 0 && now > c.deadline_ns) {
+      esc_.stale_.fetch_add(1);  // late on the "bus": the motors keep the previous command
+    } else {
+      for (std::size_t m = 0; m < c.motor_count && m < cap::kMaxMotors; ++m) motor_cmd_[m] = c.throttle[m];
     }
   }
   const std::size_t n = quad_.params().geometry.count;
   const Vec3 v_before = quad_.state().v;
   (void)quad_.step(dt, std::span<const double>(motor_cmd_.data(), n));
-  // Ground contact (the model has none): a vehicle at or below the ground rests on it.
+  // Ground contact (the model has none): a vehicle at or below the ground rests on it, and its
+  // IMU reads the ground's reaction (1 g up, no rotation), as a real one on the ground does.
+  bool on_ground = false;
   if (world_.ground_enabled() && quad_.state().p.z() < world_.ground_z()) {
     control::QuadrotorState g = quad_.state();
     g.p.z() = world_.ground_z();
     g.v = Vec3::Zero();
     g.w = Vec3::Zero();
     quad_.reset(g);
+    on_ground = true;
   }
   const control::QuadrotorState& x = quad_.state();
   truth_.p = x.p;
   truth_.v = x.v;
   truth_.a = (x.v - v_before) / dt;
   truth_.q = x.q;
-  const control::ImuSample m = quad_.imu();
+  control::ImuSample m = quad_.imu();
+  if (on_ground) {
+    m.accel = x.q.conjugate() * Vec3(0.0, 0.0, quad_.params().gravity);
+    m.gyro = Vec3::Zero();
+  }
   hal::ImuSample s;
   s.stamp_ns = now;
   s.gyro = m.gyro + Vec3(imu_rng_.normal(), imu_rng_.normal(), imu_rng_.normal()) * kGyroNoise;
   s.accel = m.accel + Vec3(imu_rng_.normal(), imu_rng_.normal(), imu_rng_.normal()) * kAccelNoise;
-  if (imu_.q_.try_push(s) != ContainerStatus::kOk) imu_.overflows_.fetch_add(1);
-  imu_.last_ns_.store(now);
-  if (esc_.enabled_.load()) {
-    for (std::size_t i = 0; i < n; ++i) {
-      esc_.rpm_[i].store(static_cast<float>(x.rotor[i] * kMaxRpm));
-      esc_.stamp_[i].store(now);
-    }
+  if (imu_enabled_.load()) {
+    if (imu_.q_.try_push(s) != ContainerStatus::kOk) imu_.overflows_.fetch_add(1);
+    imu_.last_ns_.store(now);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (esc_.silent_[i].load()) continue;  // this ESC's telemetry is lost
+    esc_.rpm_[i].store(static_cast<float>(x.rotor[i] * kMaxRpm));
+    esc_.stamp_[i].store(now);
   }
 }
 
-void SitlWorld::lidar_main() {
-  std::int64_t next = clock_.now_ns();
-  while (running_.load()) {
-    next += kLidarPeriodNs;
-    sleep_until_ns(clock_, next);
-    if (!lidar_enabled_.load()) continue;
-    lidar_pose_.update();
-    const simulator::VehicleState s = lidar_pose_.read();
-    std::uint8_t slot = 0;
-    if (free_.try_pop(slot) != ContainerStatus::kOk) {  // map group holds every frame: drop, count
-      frames_dropped_.fetch_add(1);
-      continue;
-    }
-    const std::int64_t now = clock_.now_ns();
-    (void)lidar_->scan(world_, s.p, s.q, {}, now, scan_.get());
-    hal::sim::to_hal_frame(*scan_, &frames_[slot]);
-    frames_[slot].stamp_ns = now;
-    if (ready_.try_push(slot) != ContainerStatus::kOk) {
-      frames_dropped_.fetch_add(1);
-      (void)free_.try_push(slot);
-      continue;
-    }
-    last_frame_ns_.store(now);
+void SitlWorld::lidar_tick() {
+  if (!lidar_enabled_.load()) return;
+  const double loss = lidar_loss_.load();
+  if (loss > 0.0 && loss_rng_.uniform() < loss) {
+    frames_lost_.fetch_add(1);
+    return;
   }
+  lidar_pose_.update();
+  const simulator::VehicleState s = lidar_pose_.read();
+  std::uint8_t slot = 0;
+  if (free_.try_pop(slot) != ContainerStatus::kOk) {  // map group holds every frame: drop, count
+    frames_dropped_.fetch_add(1);
+    return;
+  }
+  const std::int64_t now = clock_.now_ns();
+  (void)lidar_->scan(world_, s.p, s.q, {}, now, scan_.get());
+  hal::sim::to_hal_frame(*scan_, &frames_[slot]);
+  frames_[slot].stamp_ns = now;
+  if (ready_.try_push(slot) != ContainerStatus::kOk) {
+    frames_dropped_.fetch_add(1);
+    (void)free_.try_push(slot);
+    return;
+  }
+  last_frame_ns_.store(now);
 }
 
 const hal::LidarFrame* SitlWorld::acquire_frame() {

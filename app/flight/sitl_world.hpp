@@ -1,9 +1,11 @@
 #pragma once
-// SITL backend of irbl-flight --hal sim: one simulated robot in a generated world, in real time.
-// A physics thread (non-RT, 400 Hz) advances the vehicle under the attitude group's latest
-// command and publishes the true state as odometry; a LiDAR thread renders a frame every 100 ms
-// into a fixed pool and hands it to the map group through an SPSC queue (the same hand-off the
-// Livox driver uses). The sensor threads can be stopped on request (failsafe tests).
+// SITL backend of irbl-flight --hal sim: one simulated robot in a generated world. The physics tick
+// (attitude rate) advances the vehicle under the attitude group's latest command and publishes the
+// true state as odometry; the LiDAR tick (map rate) renders a frame into a fixed pool and hands it
+// to the map group through an SPSC queue (the same hand-off the Livox driver uses). In real time
+// two threads run the ticks (start()); under the lockstep executive they are tasks of a world group
+// that runs before the flight groups (add_tasks()). Each sensor can be silenced and resumed, and
+// LiDAR frames dropped at a rate (fault injection).
 // Two vehicles:
 //   kReference  flies the position reference exactly (command());
 //   kQuadrotor  the core's rigid-body quadrotor model driven by ESC commands from an in-process
@@ -21,6 +23,7 @@
 #include "irbl/hal/imu_source.hpp"
 #include "irbl/hal/lidar_source.hpp"
 #include "irbl/hal/odometry_source.hpp"
+#include "irbl/hal/scheduler.hpp"
 #include "irbl/hal/sim/lidar_sim.hpp"
 #include "irbl/hal/sim/sim_rng.hpp"
 #include "irbl/hal/sim/world.hpp"
@@ -70,7 +73,7 @@ class SitlWorld final : public hal::LidarSource {
     std::array<std::atomic<std::int64_t>, cap::kMaxMotors> stamp_{};
     std::array<std::atomic<float>, cap::kMaxMotors> rpm_{};
     std::atomic<std::uint64_t> stale_{0};
-    std::atomic<bool> enabled_{true};
+    std::array<std::atomic<bool>, cap::kMaxMotors> silent_{};  ///< per motor: telemetry stopped
   };
 
   /// One odometry reader (TripleBuffers have one reader each; every rate group gets its own).
@@ -90,10 +93,27 @@ class SitlWorld final : public hal::LidarSource {
             const hal::sim::LidarConfig& lidar, SitlVehicle vehicle = SitlVehicle::kReference, std::uint64_t seed = 1);
   ~SitlWorld() override;
 
+  /// Real time: the physics and LiDAR threads on the backend's clock.
   void start();
   void stop();
-  /// The LiDAR goes silent from now on (the failsafe must notice).
-  void stop_lidar() { lidar_enabled_.store(false); }
+  /// Lockstep: the physics and LiDAR ticks as tasks of a world group of `sched`, before the flight
+  /// groups are added (so at each instant the world moves first). False when the scheduler refuses.
+  bool add_tasks(hal::Scheduler& sched);
+  /// One physics step (the vehicle, IMU, ESC telemetry, odometry) at the clock's time.
+  void physics_tick();
+  /// One LiDAR frame at the clock's time.
+  void lidar_tick();
+
+  // Fault injection: each sensor stops (false) and resumes (true).
+  void set_lidar(bool on) { lidar_enabled_.store(on); }
+  void set_odometry(bool on) { odom_enabled_.store(on); }
+  void set_imu(bool on) { imu_enabled_.store(on); }
+  /// One motor's ESC stops reporting (it still spins on its commands).
+  void set_esc_motor_reporting(std::size_t motor, bool on) {
+    if (motor < cap::kMaxMotors) esc_.silent_[motor].store(!on);
+  }
+  /// LiDAR frames lost at this rate (0..1), drawn from the world seed.
+  void set_lidar_loss(double rate) { lidar_loss_.store(rate); }
 
   // Attitude group -> physics: the command the vehicle flies.
   void command(const pipeline::PositionReference& ref);
@@ -104,10 +124,6 @@ class SitlWorld final : public hal::LidarSource {
   [[nodiscard]] std::int64_t last_frame_ns() const override { return last_frame_ns_.load(); }
   /// Odometry for reader i (< kOdometryChannels).
   OdometryChannel& odometry(std::size_t i) { return odom_[i]; }
-  /// Stops the odometry output (sensor-loss tests).
-  void stop_odometry() { odom_enabled_.store(false); }
-  /// The ESCs stop reporting (and stop applying commands: the motors hold their last one).
-  void stop_esc() { esc_.enabled_.store(false); }
   [[nodiscard]] SitlVehicle vehicle() const { return kind_; }
   /// True when the physics thread runs SCHED_FIFO (needs root, CAP_SYS_NICE or RLIMIT_RTPRIO).
   [[nodiscard]] bool physics_realtime() const { return physics_rt_; }
@@ -121,8 +137,17 @@ class SitlWorld final : public hal::LidarSource {
   /// Valid after stop().
   [[nodiscard]] const SitlFlightStats& flight_stats() const { return stats_; }
   [[nodiscard]] std::uint64_t frames_dropped() const { return frames_dropped_.load(); }
+  /// Frames not rendered because of set_lidar_loss (the injected loss, apart from pool drops).
+  [[nodiscard]] std::uint64_t frames_lost() const { return frames_lost_.load(); }
 
  private:
+  struct Tick final : hal::Task {
+    SitlWorld& w;
+    void (SitlWorld::*tick)();
+    Tick(SitlWorld& world, void (SitlWorld::*t)()) : w(world), tick(t) {}
+    void run(std::int64_t) override { (w.*tick)(); }
+  };
+
   void physics_main();
   void lidar_main();
   void step_quadrotor(double dt, std::int64_t now);
@@ -137,6 +162,7 @@ class SitlWorld final : public hal::LidarSource {
   std::int64_t prev_tick_ns_ = 0;
   control::QuadrotorModel quad_;
   hal::sim::SimRng imu_rng_;
+  hal::sim::SimRng loss_rng_;
   Imu imu_;
   EscBus esc_;
   std::array<double, cap::kMaxMotors> motor_cmd_{};
@@ -158,6 +184,11 @@ class SitlWorld final : public hal::LidarSource {
   std::atomic<bool> running_{false};
   std::atomic<bool> lidar_enabled_{true};
   std::atomic<bool> odom_enabled_{true};
+  std::atomic<bool> imu_enabled_{true};
+  std::atomic<double> lidar_loss_{0.0};
+  std::atomic<std::uint64_t> frames_lost_{0};
+  Tick physics_task_{*this, &SitlWorld::physics_tick};
+  Tick lidar_task_{*this, &SitlWorld::lidar_tick};
   std::thread physics_, lidar_thread_;
 };
 

@@ -1,11 +1,14 @@
 #include "lockstep_runner.hpp"
 
+#include "irbl/config/rate_groups.hpp"
+
 namespace irbl::rosapp {
 namespace {
-constexpr std::uint64_t kPositionDivider = 4;  // 100 Hz
-constexpr std::uint64_t kCellDivider = 20;     // 20 Hz
-constexpr std::uint64_t kMapDivider = 40;      // 10 Hz
-constexpr std::uint64_t kPlanEveryMaps = 5;    // 2 Hz
+// The rate-group table's periods in ticks (config/rate_groups.hpp).
+constexpr auto kPositionDivider = static_cast<std::uint64_t>(rates::ticks_per("position"));
+constexpr auto kCellDivider = static_cast<std::uint64_t>(rates::ticks_per("cell"));
+constexpr auto kMapDivider = static_cast<std::uint64_t>(rates::ticks_per("map"));
+constexpr auto kPlanEveryMaps = static_cast<std::uint64_t>(rates::task_entry("planner").divider);
 constexpr double kTickS = 1e-9 * static_cast<double>(kLockstepTickNs);
 }  // namespace
 

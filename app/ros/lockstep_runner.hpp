@@ -1,14 +1,14 @@
 #pragma once
-// Lockstep (non-RT) run of one RobotPipeline's step functions on HAL sources: every 400 Hz tick
-// drains the odometry (keeps the latest) and IMU queues, then runs the groups due at the flight
-// rates, as MultiRobotSim does (attitude 400 Hz, position 100 Hz, cell 20 Hz, map 10 Hz with the
-// newest LiDAR frame, planner 2 Hz). Used by the rosbag round-trip test (recorded vs direct
+// Lockstep (non-RT) run of one RobotPipeline's step functions on HAL sources: every attitude tick
+// drains the odometry (keeps the latest) and IMU queues, then runs the groups due at the rates of
+// config/rate_groups.hpp in its order, as MultiRobotSim does (map with the newest LiDAR frame). Used by the rosbag round-trip test (recorded vs direct
 // inputs), the ROS bridge (live topics) and bag replays, so each runs the same code on the same
 // HAL interfaces. Deterministic: outputs depend only on the inputs and the tick times.
 #include <array>
 #include <cstdint>
 #include <vector>
 
+#include "irbl/config/rate_groups.hpp"
 #include "irbl/hal/imu_source.hpp"
 #include "irbl/hal/lidar_source.hpp"
 #include "irbl/hal/odometry_source.hpp"
@@ -16,7 +16,7 @@
 
 namespace irbl::rosapp {
 
-inline constexpr std::int64_t kLockstepTickNs = 2'500'000;  // 400 Hz
+inline constexpr std::int64_t kLockstepTickNs = rates::group(rates::GroupId::kAttitude).period_ns;
 
 /// Everything the steps produced, for comparing two runs (filled only when a trace is set).
 struct LockstepTrace {

@@ -2,6 +2,8 @@
 
 #include "pipeline_parameters.hpp"
 
+#include "irbl/config/rate_groups.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,11 +13,12 @@
 namespace irbl::simulator {
 namespace {
 
-constexpr std::int64_t kTickNs = 2'500'000;     // attitude / vehicle rate: 400 Hz
-constexpr int kTicksPerWindow = 40;             // one LiDAR frame: 100 ms (map group, 10 Hz)
-constexpr int kPositionDivider = 4;             // 100 Hz
-constexpr int kCellDivider = 20;                // 20 Hz
-constexpr int kPlannerWindowDivider = 5;        // 2 Hz
+// The rate-group table's periods in attitude ticks (config/rate_groups.hpp).
+constexpr std::int64_t kTickNs = rates::group(rates::GroupId::kAttitude).period_ns;  // vehicle step too
+constexpr int kTicksPerWindow = static_cast<int>(rates::ticks_per("map"));  // one LiDAR frame
+constexpr int kPositionDivider = static_cast<int>(rates::ticks_per("position"));
+constexpr int kCellDivider = static_cast<int>(rates::ticks_per("cell"));
+constexpr int kPlannerWindowDivider = static_cast<int>(rates::task_entry("planner").divider);
 constexpr double kTickS = 1e-9 * static_cast<double>(kTickNs);
 constexpr double kHoldAfterGoalS = 1.0;
 

@@ -44,7 +44,7 @@ int RtExecutive::add_group(const RateGroupConfig& cfg) {
   return static_cast<int>(group_count_++);
 }
 
-bool RtExecutive::add_task(int group, RtTask& task, const char* name, std::uint32_t divider, std::int64_t budget_ns) {
+bool RtExecutive::add_task(int group, Task& task, const char* name, std::uint32_t divider, std::int64_t budget_ns) {
   if (started_ || group < 0 || static_cast<std::size_t>(group) >= group_count_ || divider == 0) return false;
   Group& g = groups_[static_cast<std::size_t>(group)];
   TaskSlot slot;
@@ -132,8 +132,8 @@ void RtExecutive::thread_main(std::size_t index, std::int64_t origin_ns) {
     const bool late = (g.cfg.budget_ns > 0 && exec > g.cfg.budget_ns);
     deadline += period;
     missed = 0;
-    if (end > deadline) {  // overran into the next period(s): skip them rather than run late bursts
-      missed = static_cast<std::uint32_t>((end - deadline) / period) + 1;
+    if (end > deadline) {  // overran into the next period(s): skip to the first boundary after the end
+      missed = static_cast<std::uint32_t>((end - deadline + period - 1) / period);
       deadline += static_cast<std::int64_t>(missed) * period;
     }
     if (late || missed > 0) {

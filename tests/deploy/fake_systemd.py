@@ -20,7 +20,7 @@ s.bind(path)
 s.settimeout(0.1)
 env = dict(os.environ, NOTIFY_SOCKET=path, WATCHDOG_USEC="500000")
 report = os.path.join(tmp, "timing.json")
-p = subprocess.Popen([flight, "--hal", "sim", "--scenario", "single", "--duration", "5", "--stop-lidar-at", "2.5",
+p = subprocess.Popen([flight, "--hal", "sim", "--scenario", "single", "--duration", "5", "--fault", "lidar-silent@2.5",
                       "--timing-report", report], env=env, stderr=subprocess.PIPE, text=True)
 msgs = []
 t0 = time.monotonic()

@@ -103,4 +103,51 @@ TEST(MahonyFilter, BadInputIgnored) {
   EXPECT_EQ(f.update_imu(Vec3::Zero(), Vec3(0, 0, 30.0), 0.0025), EstimatorStatus::kAccelRejected);
 }
 
+// Without the IMU: the attitude is the odometry's and the rate its finite difference; a body
+// turning at a constant rate w gives q_k = q0 exp(w k dt), so the filter must return w exactly
+// (to rounding), and coast() must continue the same rotation.
+TEST(MahonyFilter, FollowsTheOdometryWithoutTheImuAndCoastsAtItsRate) {
+  MahonyFilter f;
+  ASSERT_EQ(f.configure(MahonyConfig{}), EstimatorStatus::kOk);
+  const Eigen::Quaterniond q0(Eigen::AngleAxisd(0.3, Vec3(1, 2, 3).normalized()));
+  const Vec3 bias(0.01, -0.02, 0.005);
+  f.reset(q0, bias);
+  const Vec3 w(0.4, -0.2, 0.9);
+  const double dt = 0.01;
+  for (int k = 1; k <= 50; ++k) {
+    const Eigen::Quaterniond qk = q0 * quaternion_exp(w * (k * dt));
+    ASSERT_EQ(f.follow_odometry(qk, dt), EstimatorStatus::kOk);
+    EXPECT_LT(angle_between(f.attitude(), qk), 1e-12);
+    EXPECT_LT((f.angular_velocity() - w).norm(), 1e-9) << k;
+  }
+  EXPECT_LT((f.gyro_bias() - bias).norm(), 1e-15) << "the bias waits for the IMU";
+  const Eigen::Quaterniond q50 = f.attitude();
+  f.coast(0.25);
+  EXPECT_LT(angle_between(f.attitude(), q50 * quaternion_exp(w * 0.25)), 1e-12);
+  EXPECT_EQ(f.follow_odometry(Eigen::Quaterniond(0, 0, 0, 0), dt), EstimatorStatus::kBadInput);
+  EXPECT_EQ(f.follow_odometry(q0, 0.0), EstimatorStatus::kBadInput);
+}
+
+// Gyro only: the integration of gyro - bias, with no pull toward the accelerometer's "up" (a
+// tilted multirotor's specific force is along its own z axis, which that pull would call level).
+TEST(MahonyFilter, GyroOnlyIntegratesWithoutTheAccelerometer) {
+  MahonyFilter g, with_accel;
+  ASSERT_EQ(g.configure(MahonyConfig{}), EstimatorStatus::kOk);
+  ASSERT_EQ(with_accel.configure(MahonyConfig{}), EstimatorStatus::kOk);
+  const Eigen::Quaterniond tilted(Eigen::AngleAxisd(0.1, Vec3::UnitX()));
+  const Vec3 bias(0.0, 0.0, 0.02);
+  g.reset(tilted, bias);
+  with_accel.reset(tilted, bias);
+  const Vec3 gyro = Vec3(0.0, 0.0, 0.5) + bias;
+  const Vec3 thrust_axis(0.0, 0.0, 9.81);  // what the accelerometer of a multirotor reads
+  for (int k = 0; k < 400; ++k) {
+    ASSERT_EQ(g.update_gyro(gyro, 0.0025), EstimatorStatus::kOk);
+    (void)with_accel.update_imu(gyro, thrust_axis, 0.0025);
+  }
+  const Eigen::Quaterniond truth = tilted * quaternion_exp(Vec3(0.0, 0.0, 0.5));
+  EXPECT_LT(angle_between(g.attitude(), truth), 1e-9);
+  EXPECT_GT(angle_between(with_accel.attitude(), truth), 0.05) << "the accelerometer pulled the estimate level";
+  EXPECT_EQ(g.update_gyro(Vec3(std::nan(""), 0, 0), 0.0025), EstimatorStatus::kBadInput);
+}
+
 }  // namespace

@@ -21,3 +21,8 @@ if(TARGET irbl_flight_lidar AND TARGET irbl_livox_fake_sensor)
     target_compile_definitions(test_flight_lidar_link PRIVATE IRBL_HIL_CAPTURES="${PROJECT_SOURCE_DIR}/hil/captures")
   endif()
 endif()
+# The failsafe chain on the lockstep executive: exact mode sequences and times, hover and descent.
+if(TARGET irbl_flight_stack)
+  irbl_add_test(test_flight_failsafe_lockstep SOURCES failsafe_lockstep_test.cpp LIBS irbl_flight_stack LABEL unit)
+  irbl_add_test(test_flight_fault_spec SOURCES fault_spec_test.cpp LIBS irbl_flight_stack LABEL unit)
+endif()

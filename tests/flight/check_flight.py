@@ -10,9 +10,8 @@ with any overrun is repeated, twice at most, before that tolerance is used), eve
 vehicle flew (truth from the physics thread, an independent oracle of the controller): it made
 progress towards the goal, stayed above the ground, level within a bound, and off the obstacles.
 
-Run 2, failsafe: the LiDAR is stopped at 5 s; the failsafe must fire for the silent LiDAR.
-Run 3, failsafe: the ESCs stop reporting at 5 s; the failsafe must land for the silent ESCs.
-Run 4, failsafe: an odometry integrity fault (NaN or jump) at 5 s; the failsafe must hover."""
+Run 2, failsafe: the LiDAR is stopped at 5 s; the failsafe must fire for the silent LiDAR (the
+real-time run of the chain that test_flight_failsafe_lockstep checks exactly on simulated time)."""
 import json
 import math
 import subprocess
@@ -84,10 +83,10 @@ if r["final_mode"] != "nominal" or r["failsafe_events"]:
     bad.append(f"failsafe fired in a nominal flight: {r['failsafe_events']}")
 
 # ---- run 2: LiDAR silenced at 5 s ------------------------------------------------------------------
-# As for run 3: a failsafe for another reason first (deadline misses on a loaded host) latches the
+# A failsafe for another reason first (deadline misses on a loaded host) latches the
 # mode and hides the LiDAR event; such a run is retried (twice).
 for attempt in range(3):
-    r2 = run(["--vehicle", "quadrotor", "--stop-lidar-at", "5"], report.replace(".json", "_failsafe.json"))
+    r2 = run(["--vehicle", "quadrotor", "--fault", "lidar-silent@5"], report.replace(".json", "_failsafe.json"))
     first = r2["failsafe_events"][0]["reason"] if r2["failsafe_events"] else "none"
     if first in ("lidar_silent", "none"):
         break
@@ -99,33 +98,9 @@ if "lidar_silent" not in reasons:
 if r2["flight"]["min_height_m"] < -0.05:
     bad.append("the quadrotor went through the ground while landing")
 
-def fault_run(flag, suffix, what):
-    """A run with a fault injected at 5 s. A failsafe that fires before 5 s for another reason
-    (deadline misses on a loaded host) latches the vehicle into landing and hides the injected
-    fault's event: such a run says nothing, retry it (twice)."""
-    for attempt in range(3):
-        r = run(["--vehicle", "quadrotor", flag, "5"], report.replace(".json", suffix))
-        print(f"{what} failsafe events", r["failsafe_events"])
-        early = [e for e in r["failsafe_events"] if e["t_s"] < 5.0]
-        if not early:
-            break
-        print(f"failsafe fired before the {what} fault ({early[0]['reason']}, attempt {attempt + 1}): retrying")
-    return r
-
-
-def expect_event(r, reason, mode, what):
-    events = [e for e in r["failsafe_events"] if e["reason"] == reason]
-    if not events or events[0]["mode"] != mode or events[0]["t_s"] < 5.0:
-        bad.append(f"failsafe did not {mode} for the {what} after 5 s (events: {r['failsafe_events']})")
-
-
-# ---- run 3: ESC telemetry silenced at 5 s -----------------------------------------------------------
-r3 = fault_run("--stop-esc-at", "_esc.json", "esc")
-expect_event(r3, "esc_silent", "land", "silent ESCs")
-
-# ---- run 4: an odometry integrity fault (a diverged estimator's NaN or jump) at 5 s ---------------
-r4 = fault_run("--odometry-fault-at", "_odom.json", "odometry")
-expect_event(r4, "sensor_fault", "hover", "odometry fault")
+# The other faults (ESC telemetry, odometry faults and silence, IMU silence, deadline misses) are
+# checked deterministically on the lockstep clock (test_flight_failsafe_lockstep); this script keeps
+# the real-time run of the same chain and its timing.
 
 if bad:
     print("FAIL: " + "; ".join(bad))

@@ -2,3 +2,4 @@ irbl_add_test(test_hal_rt_executive SOURCES rt_executive_test.cpp LIBS irbl_hal_
 if(TARGET irbl_flight_log)
   irbl_add_test(test_hal_flight_log SOURCES file_log_writer_test.cpp LIBS irbl_hal_linux irbl_flight_log LABEL unit)
 endif()
+irbl_add_test(test_hal_lockstep_executive SOURCES lockstep_executive_test.cpp LIBS irbl_hal_sim LABEL unit)

@@ -9,11 +9,10 @@
 
 namespace {
 
-using irbl::hal::linux_backend::RateGroupConfig;
+using irbl::hal::RateGroupConfig;
 using irbl::hal::linux_backend::RtExecutive;
-using irbl::hal::linux_backend::RtTask;
 
-struct CountingTask : RtTask {
+struct CountingTask : irbl::hal::Task {
   std::atomic<std::uint64_t> runs{0};
   std::int64_t busy_ns = 0;
   void run(std::int64_t now_ns) override {

@@ -50,4 +50,32 @@ TEST(PerfCounter, CountsMissedWakeupsAndJitter) {
   EXPECT_EQ(pc.percentile_ns(0.0), 101'000);
 }
 
+// Wake-up latency percentiles (as cyclictest reports them) against an exact sort of |latency|:
+// late and early wake-ups count by their size, independently of the execution times.
+TEST(PerfCounter, WakeLatencyPercentilesWithinOneBinOfExactSort) {
+  std::mt19937 rng(7);
+  std::exponential_distribution<double> late(1.0 / 30.0);  // ~30 us mean latency, some spikes
+  std::uniform_int_distribution<int> sign(0, 9);
+  irbl::PerfCounter pc("t", 2'500'000, 1'000'000);
+  std::vector<std::int64_t> lat;
+  for (int i = 0; i < 20000; ++i) {
+    auto ns = static_cast<std::int64_t>(late(rng) * 1000.0);
+    if (i % 997 == 0) ns += 3'000'000;  // a rare multi-millisecond stall
+    const std::int64_t signed_ns = sign(rng) == 0 ? -ns : ns;
+    pc.record(50'000, signed_ns, 0);
+    lat.push_back(ns);
+  }
+  std::sort(lat.begin(), lat.end());
+  for (double q : {0.5, 0.99, 0.999}) {
+    const std::int64_t exact = lat[static_cast<std::size_t>(q * static_cast<double>(lat.size() - 1))];
+    const std::int64_t got = pc.wake_percentile_ns(q);
+    const std::int64_t bin = exact < 1'024'000 ? 1000 : 64'000;
+    EXPECT_GE(got, exact) << q;
+    EXPECT_LE(got, exact + bin) << q;
+  }
+  EXPECT_EQ(pc.max_jitter_ns(), lat.back());
+  EXPECT_EQ(pc.wake_percentile_ns(1.0), lat.back());
+  EXPECT_EQ(pc.percentile_ns(0.5), 50'000);  // the execution histogram is a separate one
+}
+
 }  // namespace

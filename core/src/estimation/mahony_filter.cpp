@@ -68,4 +68,27 @@ EstimatorStatus MahonyFilter::update_odometry(const Eigen::Quaterniond& q_odom, 
   return EstimatorStatus::kOk;
 }
 
+EstimatorStatus MahonyFilter::update_gyro(const Vec3& gyro, double dt) {
+  if (!gyro.allFinite() || !(dt > 0.0) || !std::isfinite(dt)) return EstimatorStatus::kBadInput;
+  w_ = gyro - bias_;
+  q_ = (q_ * quaternion_exp(w_ * dt)).normalized();
+  return EstimatorStatus::kOk;
+}
+
+EstimatorStatus MahonyFilter::follow_odometry(const Eigen::Quaterniond& q_odom, double dt_since_last) {
+  if (!q_odom.coeffs().allFinite() || q_odom.coeffs().norm() < 1e-9 || !(dt_since_last > 0.0) ||
+      !std::isfinite(dt_since_last)) {
+    return EstimatorStatus::kBadInput;
+  }
+  const Eigen::Quaterniond q = q_odom.normalized();
+  w_ = quaternion_log(q_.conjugate() * q) / dt_since_last;  // body-frame rate: q = q_ exp(w dt)
+  q_ = q;
+  return EstimatorStatus::kOk;
+}
+
+void MahonyFilter::coast(double dt) {
+  if (!(dt > 0.0) || !std::isfinite(dt)) return;
+  q_ = (q_ * quaternion_exp(w_ * dt)).normalized();
+}
+
 }  // namespace irbl::estimation

@@ -492,8 +492,40 @@ void RobotPipeline::step_attitude(std::int64_t now_ns, const AttitudeInput& in, 
     attitude_.reset(in.odometry.q);
     attitude_started_ = true;
   }
-  (void)attitude_.update_imu(in.gyro, in.accel, in.dt);
-  if (in.odometry_fresh) (void)attitude_.update_odometry(in.odometry.q, in.odometry_dt);
+  const bool odometry_late = !in.odometry_fresh && odometry_age_s_ + in.dt > cfg_.odometry_dead_reckon_after_s;
+  if (in.imu_fresh && odometry_late) {
+    (void)attitude_.update_gyro(in.gyro, in.dt);
+  } else if (in.imu_fresh) {
+    (void)attitude_.update_imu(in.gyro, in.accel, in.dt);
+    if (in.odometry_fresh) (void)attitude_.update_odometry(in.odometry.q, in.odometry_dt);
+  } else if (in.odometry_fresh) {
+    (void)attitude_.follow_odometry(in.odometry.q, in.odometry_dt);
+  } else {
+    attitude_.coast(in.dt);
+  }
+  if (in.odometry_fresh) {
+    reckoned_p_ = in.odometry.p;
+    reckoned_v_ = in.odometry.v;
+    odometry_age_s_ = 0.0;
+  } else if (std::isfinite(in.dt) && in.dt > 0.0) {
+    odometry_age_s_ += in.dt;
+    if (in.imu_fresh && in.accel.allFinite()) {
+      const Eigen::Quaterniond& q = attitude_.attitude();
+      const Vec3 a = q * in.accel - Vec3(0.0, 0.0, cfg_.attitude_filter.gravity);
+      reckoned_v_ += a * in.dt;
+      // The drag-observed body velocity (x, y) corrects the integrated one: without it a gyro
+      // bias of 0.002 rad/s tilts the estimate enough to fly the vehicle off at metres per second.
+      if (cfg_.drag_per_mass.x() > 0.0 && cfg_.drag_per_mass.y() > 0.0 && cfg_.drag_velocity_time_s > 0.0) {
+        Vec3 v_body = q.conjugate() * reckoned_v_;
+        const double k = std::min(1.0, in.dt / cfg_.drag_velocity_time_s);
+        v_body.x() += k * (-in.accel.x() / cfg_.drag_per_mass.x() - v_body.x());
+        v_body.y() += k * (-in.accel.y() / cfg_.drag_per_mass.y() - v_body.y());
+        reckoned_v_ = q * v_body;
+      }
+      reckoned_p_ += reckoned_v_ * in.dt;
+    }
+  }
+  const bool reckon = odometry_late;
 
   const PositionReference& r = latest_reference();
   if (r.valid) att_ref_ = r;
@@ -505,8 +537,8 @@ void RobotPipeline::step_attitude(std::int64_t now_ns, const AttitudeInput& in, 
   ref.heading = att_ref_.valid ? att_ref_.heading : yaw_of(in.odometry.q);
   ref.heading_rate = att_ref_.heading_rate;
   control::Se3State st;
-  st.p = in.odometry.p;
-  st.v = in.odometry.v;
+  st.p = reckon ? reckoned_p_ : in.odometry.p;
+  st.v = reckon ? reckoned_v_ : in.odometry.v;
   st.q = attitude_.attitude();
   st.w = attitude_.angular_velocity();
   out.se3_status = se3_.update(ref, st, out.se3);

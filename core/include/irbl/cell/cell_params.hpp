@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "irbl/cell/field_of_view.hpp"
+#include "irbl/config/rate_groups.hpp"
 
 namespace irbl::cell {
 
@@ -92,7 +93,8 @@ struct CellParams {
                                          ///< gives voxel centres, up to half a voxel diagonal off the surface
   double sample_spacing = 0.2;           ///< requested grid spacing h of B's samples (m); coarsened if needed
   std::size_t min_samples = 512;         ///< refine h (halving, up to 3 times) while B has fewer samples
-  double cell_rate_hz = 20.0;            ///< step rate: the rules are integrated exactly over 1/rate
+  /// Step rate (the cell task's, config/rate_groups.hpp): the rules are integrated exactly over 1/rate.
+  double cell_rate_hz = 1e9 / static_cast<double>(rates::task_period_ns("cell"));
   double beta_search_min = 0.02;         ///< eq. (6): bracket of the bounded beta_min search
   double beta_search_max = 25.0;
   std::size_t beta_search_iterations = 14;  ///< golden-section iterations on log(beta): bracket x 0.618^14

@@ -34,6 +34,7 @@
 #include <cstdint>
 
 #include "irbl/config/capacities.hpp"
+#include "irbl/config/rate_groups.hpp"
 #include "irbl/geometry/types.hpp"
 
 namespace irbl::control {
@@ -84,7 +85,8 @@ struct MpcChannelConfig {
 };
 
 struct MpcConfig {
-  double dt_first = 0.01;  ///< step 0: the control period (100 Hz)
+  /// Step 0: the control period (the position task's, config/rate_groups.hpp).
+  double dt_first = static_cast<double>(rates::task_period_ns("position")) / 1e9;
   double dt_rest = 0.2;    ///< steps 1..N-1 (MRS dt2)
   std::array<MpcChannelConfig, kMpcChannels> channel{
       MpcChannelConfig{{5.0, 4.0, 20.0}, {1.0, 0.5, 0.02, 0.002}},   // x

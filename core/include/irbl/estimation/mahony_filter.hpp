@@ -41,9 +41,17 @@ class MahonyFilter {
   [[nodiscard]] EstimatorStatus update_imu(const Vec3& gyro, const Vec3& accel, double dt);
   /// Odometry attitude (body to world); dt_since_last: its sample interval (s).
   [[nodiscard]] EstimatorStatus update_odometry(const Eigen::Quaterniond& q_odom, double dt_since_last);
+  /// Gyro only, bias kept: without the odometry's attitude a multirotor's accelerometer reads the
+  /// thrust axis, not gravity, and its correction would level the estimate instead of the vehicle.
+  [[nodiscard]] EstimatorStatus update_gyro(const Vec3& gyro, double dt);
+  /// Without the IMU (a failsafe landing): the attitude is the odometry's and the body rate its
+  /// finite difference over dt_since_last; the bias estimate is kept for the IMU's return.
+  [[nodiscard]] EstimatorStatus follow_odometry(const Eigen::Quaterniond& q_odom, double dt_since_last);
+  /// Without the IMU and without a new odometry sample: the attitude moves on at the last rate.
+  void coast(double dt);
   [[nodiscard]] const Eigen::Quaterniond& attitude() const { return q_; }
   [[nodiscard]] const Vec3& gyro_bias() const { return bias_; }
-  /// Bias-corrected body rate of the last IMU sample.
+  /// Bias-corrected body rate of the last IMU sample (or the odometry's, see follow_odometry).
   [[nodiscard]] const Vec3& angular_velocity() const { return w_; }
 
  private:

@@ -188,6 +188,16 @@ struct PipelineConfig {
   /// move that much between the map frame and the cell step before S reaches past what was queried.
   double obstacle_query_motion = 0.5;
   double landing_speed = 0.5;  ///< failsafe descent (m/s)
+  /// The attitude group flies on an inertial dead reckoning (IMU from the last odometry sample)
+  /// while the newest odometry sample is older than this (s): a silent odometry stops feeding the
+  /// SE(3) controller a frozen position and velocity, so the failsafe can hover and land level.
+  double odometry_dead_reckon_after_s = 0.05;
+  /// Drag over mass per body axis (1/s): a multirotor's accelerometer reads -k v_body in x and y
+  /// (rotor and body drag; PX4's EKF2_BCOEF/MCOEF), the one velocity it observes without odometry.
+  /// The dead reckoning's horizontal velocity is pulled toward it with drag_velocity_time_s.
+  /// Defaults: the simulated quadrotor's (0.25 N s/m over 2 kg).
+  Vec3 drag_per_mass = Vec3(0.125, 0.125, 0.2);
+  double drag_velocity_time_s = 0.5;
   double ground_z = 0.0;       ///< failsafe landing height of the body centre (m)
   double min_altitude = 0.8;   ///< geofence floor above ground_z (m): the cell never goes lower
   double max_altitude = 5.0;   ///< geofence ceiling above ground_z (m); inside the local map's 6 m
@@ -289,6 +299,9 @@ struct AttitudeInput {
   PoseEstimate odometry;
   bool odometry_fresh = false;
   double odometry_dt = 0.01;  ///< s between odometry samples
+  /// false: no IMU sample this cycle (gyro, accel unused; dt is the time since the last step): the
+  /// attitude follows the odometry's (MahonyFilter::follow_odometry) so a failsafe can still land.
+  bool imu_fresh = true;
 };
 
 struct AttitudeOutput {
@@ -339,7 +352,8 @@ class RobotPipeline {
   control::MpcStatus step_position(std::int64_t now_ns, const PoseEstimate& pose, VehicleMode mode);
   /// Attitude group (400 Hz): attitude estimate (Mahony, gyro bias, odometry attitude fused),
   /// SE(3) controller on the latest position reference, mixer -> per-motor commands.
-  /// In kLanded the motors are commanded to idle.
+  /// In kLanded the motors are commanded to idle. Degraded inputs: without the IMU the attitude is
+  /// the odometry's; with a late odometry the position and velocity are dead-reckoned on the IMU.
   void step_attitude(std::int64_t now_ns, const AttitudeInput& in, VehicleMode mode, AttitudeOutput& out);
 
   // ---- hand-off buffers (reader side of each) --------------------------------------------------
@@ -350,6 +364,10 @@ class RobotPipeline {
     return ref_out_.read();
   }
   [[nodiscard]] const estimation::MahonyFilter& attitude_estimate() const { return attitude_; }
+  /// The attitude group's inertial dead reckoning (position, velocity) and the odometry's age.
+  [[nodiscard]] const Vec3& reckoned_position() const { return reckoned_p_; }
+  [[nodiscard]] const Vec3& reckoned_velocity() const { return reckoned_v_; }
+  [[nodiscard]] double odometry_age_s() const { return odometry_age_s_; }
 
   /// Init only: writes the pages of the buffers that are otherwise committed on first use (the
   /// global map's block pool, the planner's search table), so a process without mlockall() does not
@@ -428,6 +446,9 @@ class RobotPipeline {
   control::Mixer mixer_;
   bool attitude_started_ = false;
   PositionReference att_ref_;
+  Vec3 reckoned_p_ = Vec3::Zero();  ///< inertial dead reckoning from the last odometry sample
+  Vec3 reckoned_v_ = Vec3::Zero();
+  double odometry_age_s_ = 0.0;     ///< time since the last fresh odometry sample
 };
 
 }  // namespace irbl::pipeline

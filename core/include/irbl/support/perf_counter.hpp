@@ -31,22 +31,13 @@ class PerfCounter {
     const std::int64_t aj = jitter_ns < 0 ? -jitter_ns : jitter_ns;
     if (aj > max_jitter_ns_) max_jitter_ns_ = aj;
     ++hist_[bin_of(exec_ns)];
+    ++wake_hist_[bin_of(aj)];
   }
 
   /// Exec-time percentile in ns (upper edge of the bin holding the q-quantile), 0 when empty.
-  [[nodiscard]] std::int64_t percentile_ns(double q) const {
-    if (runs_ == 0) return 0;
-    const auto target = static_cast<std::uint64_t>(q * static_cast<double>(runs_ - 1)) + 1;
-    std::uint64_t acc = 0;
-    for (std::size_t b = 0; b < hist_.size(); ++b) {
-      acc += hist_[b];
-      if (acc >= target) {
-        const std::int64_t upper = bin_upper_us(b) * 1000;
-        return upper < max_ns_ ? upper : max_ns_;
-      }
-    }
-    return max_ns_;
-  }
+  [[nodiscard]] std::int64_t percentile_ns(double q) const { return quantile(hist_, q, max_ns_); }
+  /// Wake-up latency percentile (|start - deadline|, as cyclictest reports it), same bins.
+  [[nodiscard]] std::int64_t wake_percentile_ns(double q) const { return quantile(wake_hist_, q, max_jitter_ns_); }
 
   [[nodiscard]] const char* name() const { return name_; }
   [[nodiscard]] std::int64_t period_ns() const { return period_ns_; }
@@ -61,6 +52,22 @@ class PerfCounter {
   [[nodiscard]] std::int64_t max_jitter_ns() const { return max_jitter_ns_; }
 
  private:
+  using Histogram = std::array<std::uint32_t, kFineBins + kCoarseBins>;
+
+  [[nodiscard]] std::int64_t quantile(const Histogram& h, double q, std::int64_t max_ns) const {
+    if (runs_ == 0) return 0;
+    const auto target = static_cast<std::uint64_t>(q * static_cast<double>(runs_ - 1)) + 1;
+    std::uint64_t acc = 0;
+    for (std::size_t b = 0; b < h.size(); ++b) {
+      acc += h[b];
+      if (acc >= target) {
+        const std::int64_t upper = bin_upper_us(b) * 1000;
+        return upper < max_ns ? upper : max_ns;
+      }
+    }
+    return max_ns;
+  }
+
   static std::size_t bin_of(std::int64_t ns) {
     const std::int64_t us = ns <= 0 ? 0 : ns / 1000;
     if (us < static_cast<std::int64_t>(kFineBins)) return static_cast<std::size_t>(us);
@@ -84,7 +91,8 @@ class PerfCounter {
   std::uint64_t overruns_ = 0;
   std::uint64_t missed_ = 0;
   std::int64_t max_jitter_ns_ = 0;
-  std::array<std::uint32_t, kFineBins + kCoarseBins> hist_{};
+  Histogram hist_{};       ///< execution times
+  Histogram wake_hist_{};  ///< wake-up latencies
 };
 
 }  // namespace irbl

@@ -1,5 +1,5 @@
 #pragma once
-// RtExecutive: one periodic POSIX thread per rate group (PX4's work-queue idea, F Prime's rate
+// RtExecutive (hal::Scheduler): one periodic POSIX thread per rate group (PX4's work-queue idea, F Prime's rate
 // groups). Each thread sleeps with clock_nanosleep(TIMER_ABSTIME) on absolute deadlines, runs its
 // tasks in order, and records PX4-style perf counters. SCHED_FIFO priority and CPU affinity are
 // applied when the process may (root or CAP_SYS_NICE / RLIMIT_RTPRIO); otherwise the group runs at
@@ -10,25 +10,12 @@
 #include <string>
 #include <thread>
 
+#include "irbl/hal/scheduler.hpp"
 #include "irbl/support/perf_counter.hpp"
 #include "irbl/support/static_vector.hpp"
 
 namespace irbl::hal::linux_backend {
 
-/// Work done by a rate group every `divider`-th cycle. run() must not block, allocate or throw.
-class RtTask {
- public:
-  virtual ~RtTask() = default;
-  virtual void run(std::int64_t now_ns) = 0;
-};
-
-struct RateGroupConfig {
-  const char* name = "";
-  std::int64_t period_ns = 0;
-  std::int64_t budget_ns = 0;  ///< execution-time budget of the whole group per cycle
-  int priority = 0;            ///< SCHED_FIFO priority (1..99); 0 = normal scheduling
-  int cpu = -1;                ///< CPU to pin to; -1 = any
-};
 
 /// What start() managed to apply (each item falls back with a warning, never aborts).
 struct RtSetupReport {
@@ -38,13 +25,13 @@ struct RtSetupReport {
   std::string warnings;
 };
 
-class RtExecutive {
+class RtExecutive final : public Scheduler {
  public:
   static constexpr std::size_t kMaxGroups = 8;
   static constexpr std::size_t kMaxTasksPerGroup = 4;
 
   struct TaskSlot {
-    RtTask* task = nullptr;
+    Task* task = nullptr;
     std::uint32_t divider = 1;
     PerfCounter perf;
   };
@@ -62,10 +49,8 @@ class RtExecutive {
   RtExecutive& operator=(const RtExecutive&) = delete;
   ~RtExecutive();
 
-  /// Init only. Returns the group index, or -1 when full or the config is invalid.
-  int add_group(const RateGroupConfig& cfg);
-  /// Init only. The task runs every `divider`-th cycle of the group, measured against `budget_ns`.
-  bool add_task(int group, RtTask& task, const char* name, std::uint32_t divider, std::int64_t budget_ns);
+  int add_group(const RateGroupConfig& cfg) override;
+  bool add_task(int group, Task& task, const char* name, std::uint32_t divider, std::int64_t budget_ns) override;
 
   /// Init only: called first thing in every group thread (e.g. to mark it for allocation counting).
   void set_thread_start_hook(void (*hook)()) { thread_start_hook_ = hook; }
@@ -74,10 +59,15 @@ class RtExecutive {
   /// Asks every thread to finish its cycle and joins them.
   void stop();
 
-  [[nodiscard]] std::size_t group_count() const { return group_count_; }
+  [[nodiscard]] std::size_t group_count() const override { return group_count_; }
   [[nodiscard]] const Group& group(std::size_t i) const { return groups_[i]; }
-  [[nodiscard]] std::uint32_t consecutive_misses(std::size_t i) const {
+  [[nodiscard]] std::uint32_t consecutive_misses(std::size_t i) const override {
     return groups_[i].consecutive_misses.load(std::memory_order_relaxed);
+  }
+  [[nodiscard]] const PerfCounter& group_perf(std::size_t i) const override { return groups_[i].perf; }
+  [[nodiscard]] std::size_t task_count(std::size_t i) const override { return groups_[i].tasks.size(); }
+  [[nodiscard]] const PerfCounter& task_perf(std::size_t i, std::size_t t) const override {
+    return groups_[i].tasks[t].perf;
   }
 
  private:

@@ -1,0 +1,79 @@
+#include "irbl/hal/sim/lockstep_executive.hpp"
+
+namespace irbl::hal::sim {
+
+int LockstepExecutive::add_group(const RateGroupConfig& cfg) {
+  if (started_ || group_count_ >= kMaxGroups || cfg.period_ns <= 0) return -1;
+  Group& g = groups_[group_count_];
+  g.cfg = cfg;
+  g.perf = PerfCounter(cfg.name, cfg.period_ns, cfg.budget_ns);
+  return static_cast<int>(group_count_++);
+}
+
+bool LockstepExecutive::add_task(int group, Task& task, const char* name, std::uint32_t divider,
+                                 std::int64_t budget_ns) {
+  if (started_ || group < 0 || static_cast<std::size_t>(group) >= group_count_ || divider == 0) return false;
+  Group& g = groups_[static_cast<std::size_t>(group)];
+  TaskSlot slot;
+  slot.task = &task;
+  slot.divider = divider;
+  slot.perf = PerfCounter(name, g.cfg.period_ns * divider, budget_ns);
+  return g.tasks.push_back(slot) == ContainerStatus::kOk;
+}
+
+bool LockstepExecutive::inject_overrun(std::size_t group, std::int64_t from_ns, std::int64_t until_ns,
+                                       std::int64_t cost_ns) {
+  if (group >= group_count_ || until_ns < from_ns || cost_ns < 0) return false;
+  Group& g = groups_[group];
+  g.overrun_from_ns = from_ns;
+  g.overrun_until_ns = until_ns;
+  g.overrun_cost_ns = cost_ns;
+  return true;
+}
+
+void LockstepExecutive::run_until(std::int64_t until_ns) {
+  if (!started_) {
+    started_ = true;
+    for (std::size_t i = 0; i < group_count_; ++i) groups_[i].deadline_ns = clock_.now_ns();
+  }
+  for (;;) {
+    // The earliest due cycle; on a tie the group added first (the table's data-flow order).
+    Group* next = nullptr;
+    for (std::size_t i = 0; i < group_count_; ++i) {
+      if (!next || groups_[i].deadline_ns < next->deadline_ns) next = &groups_[i];
+    }
+    if (!next || next->deadline_ns > until_ns) break;
+    (void)clock_.advance(next->deadline_ns - clock_.now_ns());
+    run_cycle(*next);
+  }
+  if (until_ns > clock_.now_ns()) (void)clock_.advance(until_ns - clock_.now_ns());
+}
+
+void LockstepExecutive::run_cycle(Group& g) {
+  const std::int64_t woke = g.deadline_ns;  // on time: nothing else competes for simulated time
+  const bool slow = g.overrun_cost_ns > 0 && woke >= g.overrun_from_ns && woke < g.overrun_until_ns;
+  const std::int64_t exec = slow ? g.overrun_cost_ns : 0;
+  for (TaskSlot& slot : g.tasks) {
+    if (g.cycle % slot.divider != 0) continue;
+    slot.task->run(woke);
+    slot.perf.record(exec, 0, 0);
+  }
+  g.perf.record(exec, 0, g.missed);
+  const std::int64_t end = woke + exec;
+  const bool late = g.cfg.budget_ns > 0 && exec > g.cfg.budget_ns;
+  g.deadline_ns += g.cfg.period_ns;
+  g.missed = 0;
+  if (end > g.deadline_ns) {  // overran: skip to the first boundary at or after the end, as the RT executive does
+    g.missed = static_cast<std::uint32_t>((end - g.deadline_ns + g.cfg.period_ns - 1) / g.cfg.period_ns);
+    g.deadline_ns += static_cast<std::int64_t>(g.missed) * g.cfg.period_ns;
+  }
+  if (late || g.missed > 0) {
+    ++g.consecutive_misses;
+    ++g.deadline_misses;
+  } else {
+    g.consecutive_misses = 0;
+  }
+  ++g.cycle;
+}
+
+}  // namespace irbl::hal::sim

@@ -1,0 +1,280 @@
+// The failsafe chain of irbl-flight (flight_tasks.hpp's AttitudeTask + FailsafeMonitor) on the
+// lockstep executive: SITL flights with one injected fault each, deterministic, so the exact mode
+// sequence and its times are asserted against the monitor's thresholds (the oracle: the fault's
+// time, the sensor's last sample before it, the threshold, rounded up to the next attitude tick),
+// and the vehicle's hover and descent against its true state.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "fault_injector.hpp"
+#include "fault_spec.hpp"
+#include "flight_config.hpp"
+#include "flight_stack.hpp"
+#include "irbl/config/rate_groups.hpp"
+#include "irbl/hal/sim/lockstep_executive.hpp"
+#include "irbl/hal/sim/sim_clock.hpp"
+#include "lockstep_flight.hpp"
+#include "sim_backend.hpp"
+
+namespace irbl::app {
+namespace {
+
+using pipeline::FailsafeReason;
+using pipeline::VehicleMode;
+
+constexpr std::int64_t kTick = rates::group(rates::GroupId::kAttitude).period_ns;
+constexpr std::int64_t kFrame = rates::group(rates::GroupId::kMap).period_ns;
+
+struct Sample {
+  double t_s;
+  Vec3 p;
+};
+
+/// One SITL flight (scenario "single", quadrotor) on the lockstep clock with the given faults.
+class LockstepFlight {
+ public:
+  explicit LockstepFlight(const std::vector<std::string>& specs, bool quadrotor = true) {
+    (void)clock_.advance(1'000'000'000);
+    std::vector<FaultSpec> faults;
+    for (const std::string& s : specs) {
+      FaultSpec f;
+      EXPECT_EQ(parse_fault_spec(s, f), "");
+      faults.push_back(f);
+    }
+    SimBackendOptions so;
+    so.scenario = "single";
+    so.quadrotor = quadrotor;
+    so.delta = fc_.cell_params.delta;
+    std::string err;
+    backend_ = make_sim_backend(so, clock_, err);
+    EXPECT_TRUE(backend_) << err;
+    EXPECT_EQ(stack_.init(*backend_, fc_), "");
+    start_ns_ = clock_.now_ns();
+    injector_ = std::make_unique<FaultInjector>(*backend_, faults, start_ns_);
+    EXPECT_EQ(wire_lockstep(exec_, *backend_, stack_, *injector_), "");
+    backend_->start();
+  }
+
+  /// Runs to `t_s` after the start, sampling the true position every 50 ms.
+  void run_to(double t_s) {
+    const std::int64_t until = start_ns_ + static_cast<std::int64_t>(std::llround(t_s * 1e9));
+    while (clock_.now_ns() < until) {
+      exec_.run_until(std::min(until, clock_.now_ns() + 50'000'000));
+      nlohmann::json rep;
+      backend_->report(rep);
+      const auto& p = rep["final_position"];
+      track_.push_back({rel(clock_.now_ns()), Vec3(p[0].get<double>(), p[1].get<double>(), p[2].get<double>())});
+      max_tilt_deg_ = rep["flight"]["max_tilt_deg"].get<double>();
+    }
+  }
+
+  [[nodiscard]] double rel(std::int64_t ns) const { return 1e-9 * static_cast<double>(ns - start_ns_); }
+  [[nodiscard]] std::vector<pipeline::FailsafeEvent> events() const {
+    std::vector<pipeline::FailsafeEvent> out;
+    const auto& ev = stack_.failsafe().events();
+    for (std::size_t i = 0; i < ev.size(); ++i) out.push_back(*ev.at(i));
+    return out;
+  }
+  /// The true position at the last sample at or before t_s.
+  [[nodiscard]] Vec3 at(double t_s) const {
+    Vec3 p = track_.front().p;
+    for (const Sample& s : track_) {
+      if (s.t_s <= t_s + 1e-9) p = s.p;
+    }
+    return p;
+  }
+  [[nodiscard]] const std::vector<Sample>& track() const { return track_; }
+  [[nodiscard]] double max_tilt_deg() const { return max_tilt_deg_; }
+  [[nodiscard]] const FlightConfig& config() const { return fc_; }
+  FlightStack& stack() { return stack_; }
+
+ private:
+  FlightConfig fc_;
+  hal::sim::SimClock clock_;
+  hal::sim::LockstepExecutive exec_{clock_};
+  std::unique_ptr<FlightBackend> backend_;
+  FlightStack stack_;
+  std::unique_ptr<FaultInjector> injector_;
+  std::int64_t start_ns_ = 0;
+  std::vector<Sample> track_;
+  double max_tilt_deg_ = 0.0;
+};
+
+/// The first attitude tick strictly after `t_s` (the monitor fires when a silence exceeds its limit).
+double first_tick_after(double t_s) {
+  const double tick = 1e-9 * static_cast<double>(kTick);
+  return (std::floor(t_s / tick + 1e-9) + 1.0) * tick;
+}
+
+struct Expected {
+  VehicleMode mode;
+  FailsafeReason reason;
+  double t_s;
+};
+
+void expect_events(const LockstepFlight& f, const std::vector<Expected>& want) {
+  const auto got = f.events();
+  ASSERT_EQ(got.size(), want.size());
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    EXPECT_EQ(got[i].mode, want[i].mode) << i;
+    EXPECT_EQ(got[i].reason, want[i].reason) << i;
+    EXPECT_NEAR(f.rel(got[i].stamp_ns), want[i].t_s, 1e-6) << i;
+  }
+}
+
+/// Hover holds the vehicle, the descent runs at the landing speed, it ends on the ground, level.
+void expect_hover_then_descent(const LockstepFlight& f, double hover_s, double land_s, double drift_m) {
+  const pipeline::PipelineConfig pc = pipeline_config(f.config(), Vec3::Zero());
+  if (hover_s < land_s) {
+    EXPECT_LT((f.at(land_s) - f.at(hover_s)).head<2>().norm(), drift_m) << "hover held";
+    EXPECT_NEAR(f.at(land_s).z(), f.at(hover_s).z(), 0.25) << "hover held its height";
+  }
+  const double z0 = f.at(land_s).z();
+  // The target descends at the landing speed from the land event; the MPC's reference reaches
+  // that rate within about 1.5 s (its jerk and acceleration limits), so the third second falls at it.
+  const double fall = f.at(land_s + 2.0).z() - f.at(land_s + 3.0).z();
+  EXPECT_NEAR(fall, pc.landing_speed * 1.0, 0.12) << "descent rate";
+  EXPECT_LT(f.at(land_s + 3.0).z(), z0 - 0.8);
+  EXPECT_LT((f.at(land_s + 3.0) - f.at(land_s)).head<2>().norm(), drift_m) << "descends in place";
+  EXPECT_LT(f.track().back().p.z(), pc.ground_z + 0.15) << "on the ground";
+  EXPECT_LT(f.max_tilt_deg(), 35.0) << "never out of control";
+}
+
+// Nominal: no fault, no failsafe event, the mission progresses (the single-robot world is Table
+// I's dense forest: a few metres in 12 s).
+TEST(FailsafeLockstep, NominalFlightHasNoEvent) {
+  LockstepFlight f({});
+  f.run_to(12.0);
+  EXPECT_TRUE(f.events().empty());
+  EXPECT_EQ(f.stack().state().mode.load(), VehicleMode::kNominal);
+  EXPECT_GT(f.at(12.0).x() - f.at(0.0).x(), 2.5) << "flies toward the goal";
+  EXPECT_GT(f.track().back().p.z(), 0.5) << "airborne";
+}
+
+// LiDAR silent from 3 s: its last frame was at 2.9 s; hover when the silence exceeds the limit,
+// land after hover_before_land, landed after land_duration.
+TEST(FailsafeLockstep, LidarSilenceHoversThenLands) {
+  LockstepFlight f({"lidar-silent@3"});
+  f.run_to(19.0);
+  const auto& fs = f.config().failsafe;
+  const double hover = first_tick_after(3.0 - 1e-9 * kFrame + 1e-9 * fs.lidar_silence_ns);
+  const double land = hover + 1e-9 * fs.hover_before_land_ns;
+  expect_events(f, {{VehicleMode::kHover, FailsafeReason::kLidarSilent, hover},
+                    {VehicleMode::kLand, FailsafeReason::kNone, land},
+                    {VehicleMode::kLanded, FailsafeReason::kNone, land + 1e-9 * fs.land_duration_ns}});
+  expect_hover_then_descent(f, hover, land, 1.0);
+}
+
+// IMU silent from 3 s (last sample one tick before): no attitude without it, so land at once; the
+// attitude follows the odometry's and the vehicle comes down level.
+TEST(FailsafeLockstep, ImuSilenceLandsOnTheOdometryAttitude) {
+  LockstepFlight f({"imu-silent@3"});
+  f.run_to(16.0);
+  const auto& fs = f.config().failsafe;
+  const double land = first_tick_after(3.0 - 1e-9 * kTick + 1e-9 * fs.imu_silence_ns);
+  expect_events(f, {{VehicleMode::kLand, FailsafeReason::kImuSilent, land},
+                    {VehicleMode::kLanded, FailsafeReason::kNone, land + 1e-9 * fs.land_duration_ns}});
+  expect_hover_then_descent(f, land, land, 1.0);
+}
+
+// Odometry silent from 3 s: hover, then land, on the IMU's dead reckoning with the drag-observed
+// velocity; it drifts, but by metres, not tens of metres.
+TEST(FailsafeLockstep, OdometrySilenceHoversAndLandsOnDeadReckoning) {
+  LockstepFlight f({"odometry-silent@3"});
+  f.run_to(19.0);
+  const auto& fs = f.config().failsafe;
+  const double hover = first_tick_after(3.0 - 1e-9 * kTick + 1e-9 * fs.odometry_silence_ns);
+  const double land = hover + 1e-9 * fs.hover_before_land_ns;
+  expect_events(f, {{VehicleMode::kHover, FailsafeReason::kOdometrySilent, hover},
+                    {VehicleMode::kLand, FailsafeReason::kNone, land},
+                    {VehicleMode::kLanded, FailsafeReason::kNone, land + 1e-9 * fs.land_duration_ns}});
+  expect_hover_then_descent(f, hover, land, 1.5);
+  EXPECT_LT((f.track().back().p - f.at(3.0)).head<2>().norm(), 3.0) << "drift over the whole landing";
+}
+
+// One integrity fault (a diverged estimator) at 3 s: hover in the same tick.
+TEST(FailsafeLockstep, OdometryIntegrityFaultHoversAtOnce) {
+  LockstepFlight f({"odometry-fault@3"});
+  f.run_to(13.0);
+  const auto& fs = f.config().failsafe;
+  const double land = 3.0 + 1e-9 * fs.hover_before_land_ns;
+  expect_events(f, {{VehicleMode::kHover, FailsafeReason::kSensorFault, 3.0},
+                    {VehicleMode::kLand, FailsafeReason::kNone, land}});
+  EXPECT_EQ(f.events()[0].source, static_cast<std::uint8_t>(pipeline::Sensor::kOdometry));
+  f.run_to(19.0);
+  expect_hover_then_descent(f, 3.0, land, 1.0);
+}
+
+// ESC telemetry lost from 3 s (the motors still follow commands): land, controlled.
+TEST(FailsafeLockstep, EscTelemetryLossLands) {
+  LockstepFlight f({"esc-silent@3"});
+  f.run_to(16.0);
+  const auto& fs = f.config().failsafe;
+  const double land = first_tick_after(3.0 - 1e-9 * kTick + 1e-9 * fs.esc_silence_ns);
+  expect_events(f, {{VehicleMode::kLand, FailsafeReason::kEscSilent, land},
+                    {VehicleMode::kLanded, FailsafeReason::kNone, land + 1e-9 * fs.land_duration_ns}});
+  expect_hover_then_descent(f, land, land, 1.0);
+}
+
+// Motor 2's ESC never reports: its silence counts from the arm time (the first attitude cycle).
+TEST(FailsafeLockstep, AMotorThatNeverReportedLands) {
+  LockstepFlight f({"esc-silent@0/2"});
+  f.run_to(6.0);
+  const double land = first_tick_after(1e-9 * static_cast<double>(f.config().failsafe.esc_silence_ns));
+  expect_events(f, {{VehicleMode::kLand, FailsafeReason::kEscSilent, land}});
+  EXPECT_EQ(f.events()[0].source, static_cast<std::uint8_t>(pipeline::Sensor::kEsc));
+  EXPECT_LT(f.track().back().p.z(), f.at(0.0).z() - 1.5) << "descending";
+  EXPECT_LT(f.max_tilt_deg(), 35.0);
+}
+
+// The cell group runs 2 periods per cycle from 3 s: each cycle misses and skips to the boundary
+// after its end (3.0, 3.1, 3.2, ...); the max_consecutive_misses-th miss hovers the vehicle in the
+// same instant (the attitude group runs after the cell group there).
+TEST(FailsafeLockstep, DeadlineMissesHover) {
+  LockstepFlight f({"overrun-cell@3+2/2"});
+  f.run_to(7.0);
+  const auto& fs = f.config().failsafe;
+  const double cycle = 2.0 * 1e-9 * static_cast<double>(rates::task_period_ns("cell"));
+  const double hover = 3.0 + (fs.max_consecutive_misses - 1) * cycle;
+  expect_events(f, {{VehicleMode::kHover, FailsafeReason::kDeadlineMisses, hover},
+                    {VehicleMode::kLand, FailsafeReason::kNone, hover + 1e-9 * fs.hover_before_land_ns}});
+  EXPECT_EQ(f.events()[0].source, static_cast<std::uint8_t>(f.stack().group_index("cell")));
+}
+
+// Fewer misses in a row than the limit (the map group slow for two cycles) is no failsafe.
+TEST(FailsafeLockstep, ShortOverrunIsToleratedAndCounted) {
+  LockstepFlight f({"overrun-map@3+0.2/1.5"});
+  f.run_to(8.0);
+  EXPECT_TRUE(f.events().empty());
+  EXPECT_EQ(f.stack().state().mode.load(), VehicleMode::kNominal);
+}
+
+// The reference vehicle (no IMU, no ESC bus) takes the same chain through command_reference().
+TEST(FailsafeLockstep, ReferenceVehicleLidarSilenceLands) {
+  LockstepFlight f({"lidar-silent@2"}, /*quadrotor=*/false);
+  f.run_to(17.0);
+  const auto& fs = f.config().failsafe;
+  const double hover = first_tick_after(2.0 - 1e-9 * kFrame + 1e-9 * fs.lidar_silence_ns);
+  const double land = hover + 1e-9 * fs.hover_before_land_ns;
+  expect_events(f, {{VehicleMode::kHover, FailsafeReason::kLidarSilent, hover},
+                    {VehicleMode::kLand, FailsafeReason::kNone, land},
+                    {VehicleMode::kLanded, FailsafeReason::kNone, land + 1e-9 * fs.land_duration_ns}});
+  expect_hover_then_descent(f, hover, land, 1.0);
+}
+
+// Same faults, same flight: the lockstep run is deterministic to the bit.
+TEST(FailsafeLockstep, Deterministic) {
+  LockstepFlight a({"lidar-silent@3"}), b({"lidar-silent@3"});
+  a.run_to(8.0);
+  b.run_to(8.0);
+  ASSERT_EQ(a.track().size(), b.track().size());
+  for (std::size_t i = 0; i < a.track().size(); ++i) EXPECT_EQ(a.track()[i].p, b.track()[i].p) << i;
+}
+
+}  // namespace
+}  // namespace irbl::app
