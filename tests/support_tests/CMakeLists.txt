@@ -4,3 +4,4 @@ irbl_add_test(test_support_containers
   LIBS irbl_core_support Threads::Threads LABEL core)
 irbl_add_test(test_alloc_guard SOURCES alloc_guard_test.cpp LIBS irbl_core_support LABEL core)
 irbl_add_test(test_support_properties PROPERTY SOURCES container_properties_test.cpp LIBS irbl_core_support LABEL property)
+irbl_add_test(test_support_crc32 SOURCES crc32_test.cpp LIBS irbl_core_support LABEL core)
