@@ -1,17 +1,54 @@
-// irbl-logconv: binary flight log -> CSV (stdout or --out FILE).
+// irbl-logconv: binary flight log -> CSV (stdout or --out FILE), or with --summary a JSON account
+// of what the file holds (records, last seq and stamp, torn tail, corrupt records, gaps). Exit 0
+// when the file is a flight log (damaged or not; the damage is printed on stderr), 1 when it is
+// refused (not a log, another format, header cut short), 2 on a usage error.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 
 #include "build_info.hpp"
 #include "flight_log_reader.hpp"
 
+namespace {
+
+nlohmann::ordered_json summary(const irbl::app::FlightLog& log) {
+  const irbl::app::FlightLogDamage& d = log.damage;
+  nlohmann::ordered_json j;
+  j["error"] = "none";
+  j["records"] = log.records.size();
+  j["last_seq"] = nullptr;
+  j["first_stamp_ns"] = nullptr;
+  j["max_stamp_ns"] = nullptr;  // the newest record, whichever channel it came from
+  if (!log.records.empty()) {
+    j["last_seq"] = log.records.back().seq;
+    j["first_stamp_ns"] = log.records.front().record.stamp_ns;
+    std::int64_t newest = log.records.front().record.stamp_ns;
+    for (const auto& e : log.records) newest = std::max(newest, e.record.stamp_ns);
+    j["max_stamp_ns"] = newest;
+  }
+  j["torn_tail_bytes"] = d.torn_tail_bytes;
+  j["corrupt_spans"] = d.corrupt_spans;
+  j["corrupt_records"] = d.corrupt_frames;
+  j["skipped_bytes"] = d.skipped_bytes;
+  j["missing_records"] = d.missing_frames;
+  j["out_of_order"] = d.out_of_order;
+  nlohmann::ordered_json gaps = nlohmann::ordered_json::array();
+  for (const auto& g : d.gaps) gaps.push_back({{"first", g.first}, {"count", g.count}});
+  j["gaps"] = gaps;
+  return j;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App cli{"irbl-logconv: convert an iRBL binary flight log to CSV"};
   std::string in, out;
-  bool version = false;
+  bool version = false, want_summary = false;
   cli.add_flag("--version", version, "print build identity and exit");
   cli.add_option("log", in, "binary flight log (.bin)");
   cli.add_option("--out", out, "CSV file (default: stdout)");
+  cli.add_flag("--summary", want_summary, "print a JSON summary (records, torn tail, corrupt records, gaps) instead");
   CLI11_PARSE(cli, argc, argv);
   if (version) {
     std::fputs(irbl::app::build_info_text("irbl-logconv").c_str(), stdout);
@@ -22,9 +59,13 @@ int main(int argc, char** argv) {
     return 2;
   }
   irbl::app::FlightLog log;
-  const std::string err = irbl::app::read_flight_log(in, log);
-  if (!err.empty()) {
-    std::fprintf(stderr, "irbl-logconv: %s\n", err.c_str());
+  const irbl::app::FlightLogStatus st = irbl::app::read_flight_log(in, log);
+  if (!st.ok()) {
+    std::fprintf(stderr, "irbl-logconv: %s\n", st.message.c_str());
+    if (want_summary) {
+      const nlohmann::ordered_json j = {{"error", irbl::app::to_string(st.error)}, {"message", st.message}};
+      std::printf("%s\n", j.dump().c_str());
+    }
     return 1;
   }
   std::FILE* f = out.empty() ? stdout : std::fopen(out.c_str(), "w");
@@ -32,9 +73,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "irbl-logconv: cannot write %s\n", out.c_str());
     return 1;
   }
-  irbl::app::write_flight_log_csv(log, f);
+  if (want_summary) {
+    std::fprintf(f, "%s\n", summary(log).dump(2).c_str());
+  } else {
+    irbl::app::write_flight_log_csv(log, f);
+  }
   if (f != stdout) std::fclose(f);
-  std::fprintf(stderr, "irbl-logconv: %zu records%s\n", log.records.size(),
-               log.truncated ? " (file ended inside a record: partial record skipped)" : "");
+  std::fprintf(stderr, "irbl-logconv: %s\n", irbl::app::describe_flight_log(log).c_str());
   return 0;
 }

@@ -213,25 +213,40 @@ def pcap_reader(rnd):
         'bad_header_only': pcap([])[:20],
     }
 
-# ---- flight logs (app/flight_log_reader.hpp: magic, u32 header length, header, u32 record size) --
+# ---- flight logs (hal/flight_log_format.hpp: "IRBLLOG2", u32 text length, text, u32 frame size,
+# u32 CRC-32 of the header; frames of sync "IRBF", CRC-32 of bytes 8..127, u64 seq, record) ------
 
 def log_record(stamp, kind, robot, seq, values):
     return struct.pack('<qHHI12d', stamp, kind, robot, seq, *values)
 
-def flight_log_file(header, records, rsize=112):
+def log_frame(seq, record):
+    body = struct.pack('<Q', seq) + record
+    return b'IRBF' + struct.pack('<I', zlib.crc32(body)) + body
+
+def flight_log_file(header, frames, fsize=128, magic=b'IRBLLOG2'):
     h = header.encode()
-    return b'IRBLLOG1' + struct.pack('<I', len(h)) + h + struct.pack('<I', rsize) + b''.join(records)
+    head = magic + struct.pack('<I', len(h)) + h + struct.pack('<I', fsize)
+    return head + struct.pack('<I', zlib.crc32(head)) + b''.join(frames)
 
 def flight_log(rnd):
-    recs = [log_record(1_000_000 * k, k % 4, 1, k, [0.5 * k + i for i in range(12)]) for k in range(4)]
+    recs = [log_record(1_000_000 * k, k % 4 + 1, 1, k, [0.5 * k + i for i in range(12)]) for k in range(6)]
+    frames = [log_frame(k, r) for k, r in enumerate(recs)]
+    flipped = bytearray(flight_log_file('x', frames))
+    flipped[-3 * 128 + 40] ^= 0x04
     return {
-        'valid_four_records': flight_log_file('irbl-flight 0.1.0 (test)', recs),
-        'valid_empty_header': flight_log_file('', recs[:1]),
-        'edge_partial_record': flight_log_file('x', recs)[:-7],
+        'valid_six_records': flight_log_file('irbl-flight 0.1.0 (test)', frames),
+        'valid_empty_header': flight_log_file('', frames[:1]),
+        'edge_torn_tail': flight_log_file('x', frames)[:-7],
         'edge_no_records': flight_log_file('header only', []),
-        'bad_magic': b'IRBLLOG2' + flight_log_file('', recs)[8:],
-        'bad_record_size': flight_log_file('', recs, rsize=104),
-        'bad_header_length': b'IRBLLOG1' + struct.pack('<I', (1 << 20) + 1),
+        'edge_flipped_bit': bytes(flipped),
+        'edge_gap': flight_log_file('gap', frames[:2] + frames[4:]),
+        'edge_stray_bytes': flight_log_file('stray', frames[:3]) + b'IRBF\0\1' + b''.join(frames[3:]),
+        'edge_damaged_then_torn': flight_log_file('', frames[:5]) + frames[5][:50] + frames[5][:90],
+        'bad_magic': b'XRBLLOG2' + flight_log_file('', frames)[8:],
+        'bad_old_format': b'IRBLLOG1' + struct.pack('<I', 0) + struct.pack('<I', 112) + b''.join(recs),
+        'bad_record_size': flight_log_file('', frames, fsize=112),
+        'bad_header_crc': flight_log_file('crc', frames)[:-6 * 128 - 1] + b'\xff' + b''.join(frames),
+        'bad_header_length': b'IRBLLOG2' + struct.pack('<I', (1 << 20) + 1),
         'bad_truncated_header': flight_log_file('a long header', [])[:16],
     }
 

@@ -1,7 +1,10 @@
 // Flight log round trip: records pushed from two producer threads come back from the file in
-// per-channel order, none lost while the rings keep up; a full ring counts its drops.
+// per-channel order, none lost while the rings keep up, the writer's sequence numbers consecutive;
+// a full ring counts its drops; drained records are in the file while the writer still runs.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <algorithm>
 #include <filesystem>
 #include <thread>
 #include <vector>
@@ -15,8 +18,10 @@ namespace {
 using irbl::hal::LogRecord;
 using irbl::hal::linux_backend::FileLogWriter;
 
+std::string temp_path(const char* name) { return (std::filesystem::temp_directory_path() / name).string(); }
+
 TEST(FileLogWriter, RoundTripTwoProducers) {
-  const std::string path = (std::filesystem::temp_directory_path() / "irbl_log_test.bin").string();
+  const std::string path = temp_path("irbl_log_test.bin");
   FileLogWriter w;
   ASSERT_EQ(w.open(path, "header: test build"), "");
   FileLogWriter::Channel* a = w.add_channel();
@@ -41,21 +46,30 @@ TEST(FileLogWriter, RoundTripTwoProducers) {
   ta.join();
   tb.join();
   w.stop();
+  EXPECT_EQ(w.written(), 2 * kEach);
+  EXPECT_EQ(w.disk_dropped(), 0u);
+  EXPECT_EQ(w.write_errors(), 0u);
   irbl::app::FlightLog log;
-  ASSERT_EQ(irbl::app::read_flight_log(path, log), "");
+  ASSERT_TRUE(irbl::app::read_flight_log(path, log).ok());
   EXPECT_EQ(log.header, "header: test build");
   ASSERT_EQ(log.records.size(), 2 * kEach);
+  EXPECT_TRUE(log.damage.clean());
   std::uint32_t next[3] = {0, 0, 0};
-  for (const LogRecord& r : log.records) {
+  for (std::size_t i = 0; i < log.records.size(); ++i) {
+    const LogRecord& r = log.records[i].record;
+    EXPECT_EQ(log.records[i].seq, i);
     ASSERT_TRUE(r.robot == 1 || r.robot == 2);
     EXPECT_EQ(r.seq, next[r.robot]++);
     EXPECT_DOUBLE_EQ(r.values[0], r.seq * 0.5);
   }
+  // Exactly the header and whole frames: no stdio buffer, no partial frame left at close.
+  EXPECT_EQ(std::filesystem::file_size(path),
+            irbl::hal::encode_flight_log_header("header: test build").size() + 2 * kEach * sizeof(irbl::hal::LogFrame));
   std::filesystem::remove(path);
 }
 
 TEST(FileLogWriter, FullRingDropsAndCounts) {
-  const std::string path = (std::filesystem::temp_directory_path() / "irbl_log_drop.bin").string();
+  const std::string path = temp_path("irbl_log_drop.bin");
   FileLogWriter w;
   ASSERT_EQ(w.open(path, ""), "");
   FileLogWriter::Channel* ch = w.add_channel();
@@ -69,46 +83,34 @@ TEST(FileLogWriter, FullRingDropsAndCounts) {
   std::filesystem::remove(path);
 }
 
-TEST(FlightLogReader, RejectsForeignAndTruncatedFiles) {
-  const std::string path = (std::filesystem::temp_directory_path() / "irbl_log_bad.bin").string();
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  std::fputs("not a log at all", f);
-  std::fclose(f);
-  irbl::app::FlightLog log;
-  EXPECT_NE(irbl::app::read_flight_log(path, log).find("bad magic"), std::string::npos);
-  EXPECT_NE(irbl::app::read_flight_log(path + ".missing", log).find("cannot open"), std::string::npos);
+TEST(FileLogWriter, DrainedRecordsAreInTheFileWithin100ms) {
+  // What another process reads while the writer runs is what a kill -9 would leave: each record
+  // must be there within 100 ms of its push (20 ms drain period).
+  const std::string path = temp_path("irbl_log_live.bin");
+  FileLogWriter w;
+  ASSERT_EQ(w.open(path, "live"), "");
+  FileLogWriter::Channel* ch = w.add_channel();
+  w.start();
+  using Clock = std::chrono::steady_clock;
+  double worst_ms = 0;
+  for (std::uint32_t i = 0; i < 20; ++i) {
+    LogRecord r;
+    r.seq = i;
+    ASSERT_TRUE(ch->write(r));
+    const Clock::time_point pushed = Clock::now();
+    irbl::app::FlightLog log;
+    while (!(irbl::app::read_flight_log(path, log).ok() && log.records.size() == i + 1) &&
+           Clock::now() - pushed < std::chrono::seconds(2)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    ASSERT_EQ(log.records.size(), i + 1);
+    EXPECT_EQ(log.records.back().record.seq, i);
+    worst_ms = std::max(worst_ms, std::chrono::duration<double, std::milli>(Clock::now() - pushed).count());
+  }
+  w.stop();
+  std::printf("worst push-to-file latency %.1f ms\n", worst_ms);
+  EXPECT_LT(worst_ms, 100.0);
   std::filesystem::remove(path);
-}
-
-TEST(FlightLogReader, ParsesBytesAndFlagsAPartialLastRecord) {
-  // The layout FileLogWriter writes, built by hand: magic, header length, header, record size.
-  std::vector<std::uint8_t> b = {'I', 'R', 'B', 'L', 'L', 'O', 'G', '1'};
-  auto put = [&b](const void* p, std::size_t n) {
-    const auto* c = static_cast<const std::uint8_t*>(p);
-    b.insert(b.end(), c, c + n);
-  };
-  const std::string header = "hdr";
-  const auto hlen = static_cast<std::uint32_t>(header.size());
-  const auto rsize = static_cast<std::uint32_t>(sizeof(LogRecord));
-  put(&hlen, 4);
-  put(header.data(), header.size());
-  put(&rsize, 4);
-  LogRecord r;
-  r.stamp_ns = 42;
-  r.values[11] = 1.5;
-  put(&r, sizeof r);
-  put(&r, 10);  // the file ends inside the second record
-  irbl::app::FlightLog log;
-  ASSERT_EQ(irbl::app::parse_flight_log(b, log), "");
-  EXPECT_EQ(log.header, "hdr");
-  ASSERT_EQ(log.records.size(), 1u);
-  EXPECT_EQ(log.records[0].stamp_ns, 42);
-  EXPECT_EQ(log.records[0].values[11], 1.5);
-  EXPECT_TRUE(log.truncated);
-  // A refusal leaves `out` alone; a header cut short is named.
-  b.resize(14);
-  EXPECT_EQ(irbl::app::parse_flight_log(b, log), "truncated header");
-  EXPECT_EQ(log.records.size(), 1u);
 }
 
 }  // namespace
