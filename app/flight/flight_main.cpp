@@ -4,6 +4,8 @@
 //   irbl-flight --hal sim --scenario forest --robots 1 --duration 20 --timing-report FILE
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <csignal>
+#include <cstring>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -196,6 +198,8 @@ int main(int argc, char** argv) {
   hal::LogSink* log_cell = nullptr;
   hal::LogSink* log_att = nullptr;
   if (!log_path.empty()) {
+    // A file size limit (RLIMIT_FSIZE) must fail the log's writes (EFBIG, counted), not kill the flight.
+    std::signal(SIGXFSZ, SIG_IGN);
     err = logw.open(log_path, identity);
     if (!err.empty()) {
       std::fprintf(stderr, "irbl-flight: log: %s\n", err.c_str());
@@ -321,7 +325,11 @@ int main(int argc, char** argv) {
   rep["esc_commands_rejected"] = att->esc_rejected;
   backend->report(rep);
   rep["log_records"] = logw.written();
-  rep["log_dropped"] = logw.dropped();
+  rep["log_dropped"] = logw.dropped();  // full rings: the writer fell behind
+  rep["log_disk_dropped"] = logw.disk_dropped();  // failed writes: full disk, size limit, I/O error
+  rep["log_write_errors"] = logw.write_errors();
+  rep["log_last_write_error"] = logw.last_write_errno() != 0 ? std::strerror(logw.last_write_errno()) : "";
+  rep["log_sync_errors"] = logw.sync_errors();
   rep["systemd"] = {{"notify", notifier.enabled()},
                     {"watchdog_us", notifier.watchdog_ns() / 1000},
                     {"watchdog_feeds", notifier.feeds()},
@@ -338,6 +346,13 @@ int main(int argc, char** argv) {
   }
   std::fprintf(stderr, "irbl-flight: %.1f s, allocations after init %llu, final mode %s\n", duration,
                static_cast<unsigned long long>(rt_allocs), pipeline::to_string(failsafe.mode()));
+  if (!log_path.empty()) {
+    std::fprintf(stderr, "irbl-flight: log %s: %llu records written, %llu dropped (ring full), %llu dropped (write failed%s%s)\n",
+                 log_path.c_str(), static_cast<unsigned long long>(logw.written()),
+                 static_cast<unsigned long long>(logw.dropped()), static_cast<unsigned long long>(logw.disk_dropped()),
+                 logw.last_write_errno() != 0 ? ": " : "",
+                 logw.last_write_errno() != 0 ? std::strerror(logw.last_write_errno()) : "");
+  }
   for (const auto& t : tasks) {
     std::fprintf(stderr,
                  "  %-9s runs %6llu  p50 %8.1f us  p99 %8.1f us  max %8.1f us  budget %8.1f us  overruns %llu\n",
