@@ -37,7 +37,14 @@ struct FlightState {
 ///         detections, neighbour tracks, obstacle points; pipeline/capacity_overflows.hpp)
 ///  kCell: v0..v2 c_B, v3..v5 proj_W(c_B), v6 status, v7 samples, v8 beta, v9..v11 steps so far in
 ///         which the cell's capacities overflowed (cell neighbours, CIRI faces, polytope faces)
+///  kModeChange: v0 the new vehicle mode
+///  kMotors: v0..v7 throttle sent to each motor (0..1), v8 motor count, v9 vehicle mode; every
+///         kMotorsLogPeriodNs on motor-level vehicles (the densest record: it bounds how stale the
+///         log's end can be after a crash)
+/// LogRecord::seq counts each producer's records (the attitude task's kinds share one counter), so
+/// a gap in it is a record its ring dropped.
 enum class LogKind : std::uint16_t { kMap = 1, kCell = 2, kModeChange = 3, kMotors = 4 };
+inline constexpr std::int64_t kMotorsLogPeriodNs = 20'000'000;  ///< 50 Hz
 
 struct MapTask final : hal::linux_backend::RtTask {
   pipeline::RobotPipeline& pipe;
@@ -153,6 +160,7 @@ struct AttitudeTask final : hal::linux_backend::RtTask {
   pipeline::AttitudeOutput out{};
   bool armed = false;
   std::uint32_t seq = 0;
+  std::int64_t last_motors_log_ns = 0;
   std::uint64_t esc_rejected = 0;
   std::uint64_t odom_faults_seen = 0;
   AttitudeTask(pipeline::RobotPipeline& p, FlightBackend& b, hal::OdometrySource& o, hal::linux_backend::RtExecutive& e,
@@ -242,6 +250,17 @@ struct AttitudeTask final : hal::linux_backend::RtTask {
     cmd.motor_count = static_cast<std::uint8_t>(out.motors.count);
     for (std::size_t m = 0; m < out.motors.count; ++m) cmd.throttle[m] = static_cast<float>(out.motors.command[m]);
     if (esc.send(cmd) != hal::EscSendStatus::kQueued) ++esc_rejected;
+    if (log && now - last_motors_log_ns >= kMotorsLogPeriodNs) {
+      last_motors_log_ns = now;
+      hal::LogRecord r;
+      r.stamp_ns = now;
+      r.kind = static_cast<std::uint16_t>(LogKind::kMotors);
+      r.seq = seq++;
+      for (std::size_t m = 0; m < cmd.motor_count && m < cap::kMaxMotors; ++m) r.values[m] = cmd.throttle[m];
+      r.values[8] = cmd.motor_count;
+      r.values[9] = static_cast<double>(mode);
+      (void)log->write(r);
+    }
   }
 };
 
