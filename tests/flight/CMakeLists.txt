@@ -21,3 +21,16 @@ if(TARGET irbl_flight_lidar AND TARGET irbl_livox_fake_sensor)
     target_compile_definitions(test_flight_lidar_link PRIVATE IRBL_HIL_CAPTURES="${PROJECT_SOURCE_DIR}/hil/captures")
   endif()
 endif()
+# The flight log survives kill -9 (label kill9: `ctest -L kill9`; 10 kills here, the campaign
+# takes --kills N) and a full disk (label full_disk), both on SITL flights.
+if(TARGET irbl-flight AND TARGET irbl-logconv)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME flight_log_survives_kill9
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_log_kill.py $<TARGET_FILE:irbl-flight>
+            $<TARGET_FILE:irbl-logconv> ${CMAKE_BINARY_DIR}/flight_log_kill9 --kills 10)
+  set_tests_properties(flight_log_survives_kill9 PROPERTIES LABELS "e2e;kill9" TIMEOUT 600 RUN_SERIAL TRUE)
+  add_test(NAME flight_log_full_disk
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_log_full_disk.py $<TARGET_FILE:irbl-flight>
+            $<TARGET_FILE:irbl-logconv> ${CMAKE_BINARY_DIR}/flight_log_full_disk)
+  set_tests_properties(flight_log_full_disk PROPERTIES LABELS "e2e;full_disk" TIMEOUT 300)
+endif()
