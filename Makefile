@@ -99,6 +99,11 @@ bench-report: bench
 	@scripts/sim-timing.sh build/release build/release/sim-timing
 	@scripts/bench-report.py build/release/bench build/release/sim-timing docs/performance.md
 
+# docs/fault-matrix.md: one lockstep SITL flight per fault, each reaction asserted (release build).
+.PHONY: fault-matrix
+fault-matrix: release
+	@python3 tests/flight/fault_matrix.py build/release/bin/irbl-flight docs/fault-matrix.md --work build/release/fault_matrix
+
 # ---- style --------------------------------------------------------------------------------------
 format:
 	@git ls-files '*.hpp' '*.cpp' | xargs clang-format -i

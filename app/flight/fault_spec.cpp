@@ -10,15 +10,40 @@
 namespace irbl::app {
 namespace {
 
-constexpr std::array<std::pair<std::string_view, FaultKind>, 7> kKinds{{
+constexpr std::array<std::pair<std::string_view, FaultKind>, 16> kKinds{{
     {"lidar-silent", FaultKind::kLidarSilent},
     {"lidar-loss", FaultKind::kLidarLoss},
+    {"lidar-burst", FaultKind::kLidarBurst},
+    {"lidar-reorder", FaultKind::kLidarReorder},
+    {"lidar-duplicate", FaultKind::kLidarDuplicate},
+    {"lidar-corrupt", FaultKind::kLidarCorrupt},
     {"imu-silent", FaultKind::kImuSilent},
     {"odometry-silent", FaultKind::kOdometrySilent},
-    {"odometry-fault", FaultKind::kOdometryFault},
+    {"odometry-nan", FaultKind::kOdometryNan},
+    {"odometry-jump", FaultKind::kOdometryJump},
+    {"odometry-stale", FaultKind::kOdometryStale},
+    {"odometry-rate", FaultKind::kOdometryRate},
+    {"odometry-corrupt", FaultKind::kOdometryCorrupt},
+    {"odometry-duplicate", FaultKind::kOdometryDuplicate},
     {"esc-silent", FaultKind::kEscSilent},
     {"overrun", FaultKind::kOverrun},
 }};
+
+/// Kinds whose /VALUE is a rate in (0, 1].
+bool takes_rate(FaultKind k) {
+  switch (k) {
+    case FaultKind::kLidarLoss:
+    case FaultKind::kLidarBurst:
+    case FaultKind::kLidarReorder:
+    case FaultKind::kLidarDuplicate:
+    case FaultKind::kLidarCorrupt:
+    case FaultKind::kOdometryCorrupt:
+    case FaultKind::kOdometryDuplicate:
+      return true;
+    default:
+      return false;
+  }
+}
 
 bool parse_number(std::string_view s, double& out) {
   if (s.empty()) return false;
@@ -72,15 +97,28 @@ std::string parse_fault_spec(std::string_view text, FaultSpec& out) {
     }
   }
   if (!found || (f.kind == FaultKind::kOverrun && f.group.empty())) {
-    return where + "unknown fault '" + std::string(kind) +
-           "' (lidar-silent, lidar-loss, imu-silent, odometry-silent, odometry-fault, esc-silent, overrun-GROUP)";
+    return where + "unknown fault '" + std::string(kind) + "' (irbl-flight --help lists them)";
   }
   if (!parse_number(rest, f.start_s) || f.start_s < 0.0) return where + "START must be seconds >= 0";
   if (has_duration && (!parse_number(duration_text, f.duration_s) || f.duration_s <= 0.0)) {
     return where + "DURATION must be seconds > 0";
   }
-  if (f.kind == FaultKind::kLidarLoss) {
-    if (!parse_number(rate_text, f.rate) || f.rate <= 0.0 || f.rate > 1.0) return where + "lidar-loss needs /RATE in (0, 1]";
+  if (takes_rate(f.kind)) {
+    if (!parse_number(rate_text, f.rate) || f.rate <= 0.0 || f.rate > 1.0) {
+      return where + std::string(kind) + " needs /RATE in (0, 1]";
+    }
+  } else if (f.kind == FaultKind::kOdometryJump) {
+    if (!parse_number(rate_text, f.rate) || f.rate == 0.0 || std::fabs(f.rate) > 1000.0) {
+      return where + "odometry-jump needs /METRES, non-zero, at most 1000";
+    }
+  } else if (f.kind == FaultKind::kOdometryStale) {
+    if (!parse_number(rate_text, f.rate) || f.rate <= 0.0 || f.rate > 3600.0) {
+      return where + "odometry-stale needs /SECONDS in (0, 3600]";
+    }
+  } else if (f.kind == FaultKind::kOdometryRate) {
+    if (!parse_number(rate_text, f.rate) || f.rate <= 0.0 || f.rate > 10000.0) {
+      return where + "odometry-rate needs /HZ in (0, 10000]";
+    }
   } else if (f.kind == FaultKind::kOverrun) {
     f.rate = 2.0;
     if (has_rate && (!parse_number(rate_text, f.rate) || f.rate <= 0.0 || f.rate > 1000.0)) {

@@ -96,8 +96,10 @@ int main(int argc, char** argv) {
   cli.add_flag("--lockstep", lockstep,
                "sim: run on simulated time under the lockstep executive (deterministic, as fast as it computes)");
   cli.add_option("--fault", fault_texts,
-                 "sim: inject KIND@START[+DURATION][/RATE], repeatable (kinds: lidar-silent, lidar-loss/R, imu-silent, "
-                 "odometry-silent, odometry-fault, esc-silent, overrun-GROUP[/PERIODS] with --lockstep)");
+                 "sim: inject KIND@START[+DURATION][/VALUE], repeatable. Kinds: lidar-silent, imu-silent, "
+                 "odometry-silent, esc-silent[/MOTOR]; lidar-loss|burst|reorder|duplicate|corrupt/RATE; odometry-nan, "
+                 "odometry-jump/M, odometry-stale/S, odometry-rate/HZ, odometry-corrupt|duplicate/RATE; "
+                 "overrun-GROUP[/PERIODS] (--lockstep)");
   // ---- preflight self-test ----
   bool preflight = false;
   std::string preflight_only, sys_root;

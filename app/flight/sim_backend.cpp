@@ -60,7 +60,37 @@ class SimBackend final : public FlightBackend {
         sitl_->set_lidar(!active);
         return true;
       case FaultKind::kLidarLoss:
-        sitl_->set_lidar_loss(active ? f.rate : 0.0);
+        sitl_->lidar_link().set_loss(active ? f.rate : 0.0);
+        return true;
+      case FaultKind::kLidarBurst:
+        sitl_->lidar_link().set_burst(active ? f.rate : 0.0);
+        return true;
+      case FaultKind::kLidarReorder:
+        sitl_->lidar_link().set_reorder(active ? f.rate : 0.0);
+        return true;
+      case FaultKind::kLidarDuplicate:
+        sitl_->lidar_link().set_duplicate(active ? f.rate : 0.0);
+        return true;
+      case FaultKind::kLidarCorrupt:
+        sitl_->lidar_link().set_corrupt(active ? f.rate : 0.0);
+        return true;
+      case FaultKind::kOdometryNan:
+        sitl_->odometry_link().set_nan(active);
+        return true;
+      case FaultKind::kOdometryJump:
+        sitl_->odometry_link().set_jump(active ? f.rate : 0.0);
+        return true;
+      case FaultKind::kOdometryStale:
+        sitl_->odometry_link().set_stale(active ? f.rate : 0.0);
+        return true;
+      case FaultKind::kOdometryRate:
+        sitl_->odometry_link().set_rate(active ? f.rate : 0.0);
+        return true;
+      case FaultKind::kOdometryCorrupt:
+        sitl_->odometry_link().set_corrupt(active ? f.rate : 0.0);
+        return true;
+      case FaultKind::kOdometryDuplicate:
+        sitl_->odometry_link().set_duplicate(active ? f.rate : 0.0);
         return true;
       case FaultKind::kImuSilent:
         if (!quadrotor()) return false;
@@ -68,9 +98,6 @@ class SimBackend final : public FlightBackend {
         return true;
       case FaultKind::kOdometrySilent:
         sitl_->set_odometry(!active);
-        return true;
-      case FaultKind::kOdometryFault:
-        if (active) odometry_faults_.fetch_add(1, std::memory_order_release);
         return true;
       case FaultKind::kEscSilent:
         if (!quadrotor()) return false;
@@ -85,14 +112,14 @@ class SimBackend final : public FlightBackend {
     return false;
   }
   [[nodiscard]] std::uint64_t odometry_integrity_faults() const override {
-    return odometry_faults_.load(std::memory_order_acquire);
+    return sitl_->odometry_link().integrity_faults();
   }
   void report(nlohmann::json& rep) const override {
     const auto& truth = sitl_->truth();
     rep["final_position"] = {truth.p.x(), truth.p.y(), truth.p.z()};
     rep["goal"] = {mission_.goal.x(), mission_.goal.y(), mission_.goal.z()};
     rep["lidar_frames_dropped"] = sitl_->frames_dropped();
-    rep["lidar_frames_lost_injected"] = sitl_->frames_lost();
+    links_report(rep);
     rep["esc_stale_dropped"] = sitl_->esc_stale_dropped();
     const SitlFlightStats& st = sitl_->flight_stats();
     rep["flight"] = {{"start", {mission_.start.x(), mission_.start.y(), mission_.start.z()}},
@@ -107,12 +134,37 @@ class SimBackend final : public FlightBackend {
   }
 
  private:
+  /// The wire path's counters: what the faults did and what the decoders and checks made of it.
+  void links_report(nlohmann::json& rep) const {
+    const SitlLidarLink& l = sitl_->lidar_link();
+    const auto& d = l.decoder();
+    const auto& a = l.assembler_counters();
+    rep["lidar_link"] = {{"sent", l.faults().sent},         {"lost", l.faults().lost},
+                         {"duplicated", l.faults().duplicated}, {"reordered", l.faults().reordered},
+                         {"corrupted", l.faults().corrupted}, {"accepted", d.accepted},
+                         {"bad_crc", d.bad_crc},               {"out_of_order", d.out_of_order},
+                         {"gaps", d.gaps},                     {"lost_packets", d.lost_packets},
+                         {"frames_published", a.frames_published}, {"points_late", a.points_late}};
+    const SitlOdometryLink& o = sitl_->odometry_link();
+    using hal::odometry_udp::OdometryFault;
+    nlohmann::json rejected;
+    for (auto k : {OdometryFault::kMalformed, OdometryFault::kNotFinite, OdometryFault::kBadValue,
+                   OdometryFault::kReordered, OdometryFault::kStale, OdometryFault::kJump}) {
+      rejected[hal::odometry_udp::to_string(k)] = o.stream().count(k);
+    }
+    rep["odometry_link"] = {{"sent", o.faults().sent},
+                            {"corrupted", o.faults().corrupted},
+                            {"duplicated", o.faults().duplicated},
+                            {"accepted", o.stream().accepted()},
+                            {"rejected", rejected},
+                            {"integrity_faults", o.integrity_faults()}};
+  }
+
   [[nodiscard]] bool quadrotor() const { return sitl_->vehicle() == SitlVehicle::kQuadrotor; }
 
   hal::sim::World world_;  // SitlWorld keeps a reference: declared first, destroyed last
   FlightMission mission_;
   std::unique_ptr<SitlWorld> sitl_;
-  std::atomic<std::uint64_t> odometry_faults_{0};  ///< --fault odometry-fault
   bool lockstep_ = false;
 };
 

@@ -50,14 +50,13 @@ SitlWorld::SitlWorld(const hal::sim::World& world, const hal::Clock& clock, cons
     : kind_(vehicle),
       truth_(start),
       imu_rng_(seed ^ 0x1a2b3c4dULL),
-      loss_rng_(seed ^ 0x5e6f7a8bULL),
       world_(world),
       clock_(clock),
       vehicle_(std::make_unique<simulator::ReferenceVehicle>(start)),
       lidar_(std::make_unique<hal::sim::LidarSim>(lidar)),
       scan_(std::make_unique<hal::sim::LidarScan>()),
-      frames_(std::make_unique<hal::LidarFrame[]>(kPool)) {
-  for (std::uint8_t i = 0; i < kPool; ++i) (void)free_.try_push(i);
+      lidar_link_(seed),
+      odom_link_(seed) {
   (void)quad_.configure(control::QuadrotorParams{});
   control::QuadrotorState x;
   x.p = start.p;
@@ -112,7 +111,9 @@ void SitlWorld::physics_main() {
 }
 
 void SitlWorld::lidar_main() {
-  std::int64_t next = clock_.now_ns();
+  // Frames on the assembler's windows (multiples of the frame period in sensor time, which here is
+  // the clock's): a frame rendered across a window boundary would be published in two halves.
+  std::int64_t next = clock_.now_ns() / kLidarPeriodNs * kLidarPeriodNs;
   while (running_.load()) {
     next += kLidarPeriodNs;
     sleep_until_ns(clock_, next);
@@ -136,13 +137,15 @@ void SitlWorld::physics_tick() {
   }
   const simulator::VehicleState& s = truth_;
   update_stats(s);
-  if (odom_enabled_.load()) {
+  hal::OdometrySample measured;
+  measured.stamp_ns = now;
+  measured.position = s.p;
+  measured.velocity = s.v;
+  measured.attitude = s.q;
+  hal::OdometrySample received;
+  if (odom_enabled_.load() && odom_link_.send(measured, now, received)) {
     for (OdometryChannel& ch : odom_) {
-      hal::OdometrySample& o = ch.buf_.write_slot();
-      o.stamp_ns = now;
-      o.position = s.p;
-      o.velocity = s.v;
-      o.attitude = s.q;
+      ch.buf_.write_slot() = received;
       ch.buf_.publish();
       ch.last_ns_.store(now);
     }
@@ -211,47 +214,17 @@ void SitlWorld::step_quadrotor(double dt, std::int64_t now) {
 
 void SitlWorld::lidar_tick() {
   if (!lidar_enabled_.load()) return;
-  const double loss = lidar_loss_.load();
-  if (loss > 0.0 && loss_rng_.uniform() < loss) {
-    frames_lost_.fetch_add(1);
-    return;
-  }
   lidar_pose_.update();
   const simulator::VehicleState s = lidar_pose_.read();
-  std::uint8_t slot = 0;
-  if (free_.try_pop(slot) != ContainerStatus::kOk) {  // map group holds every frame: drop, count
-    frames_dropped_.fetch_add(1);
-    return;
-  }
   const std::int64_t now = clock_.now_ns();
   (void)lidar_->scan(world_, s.p, s.q, {}, now, scan_.get());
-  hal::sim::to_hal_frame(*scan_, &frames_[slot]);
-  frames_[slot].stamp_ns = now;
-  if (ready_.try_push(slot) != ContainerStatus::kOk) {
-    frames_dropped_.fetch_add(1);
-    (void)free_.try_push(slot);
-    return;
-  }
-  last_frame_ns_.store(now);
+  const std::uint64_t before = lidar_link_.assembler().counters().frames_published;
+  lidar_link_.send(*scan_);
+  if (lidar_link_.assembler().counters().frames_published != before) last_frame_ns_.store(now);
 }
 
-const hal::LidarFrame* SitlWorld::acquire_frame() {
-  std::uint8_t slot = 0;
-  const hal::LidarFrame* newest = nullptr;
-  // Keep only the newest frame; older ones go straight back to the pool (counted as dropped).
-  while (ready_.try_pop(slot) == ContainerStatus::kOk) {
-    if (newest) {
-      release_frame(newest);
-      frames_dropped_.fetch_add(1);
-    }
-    newest = &frames_[slot];
-  }
-  return newest;
-}
+const hal::LidarFrame* SitlWorld::acquire_frame() { return lidar_link_.assembler().acquire_frame(); }
 
-void SitlWorld::release_frame(const hal::LidarFrame* frame) {
-  const auto slot = static_cast<std::uint8_t>(frame - frames_.get());
-  (void)free_.try_push(slot);
-}
+void SitlWorld::release_frame(const hal::LidarFrame* frame) { lidar_link_.assembler().release_frame(frame); }
 
 }  // namespace irbl::app

@@ -1,11 +1,11 @@
 #pragma once
 // SITL backend of irbl-flight --hal sim: one simulated robot in a generated world. The physics tick
 // (attitude rate) advances the vehicle under the attitude group's latest command and publishes the
-// true state as odometry; the LiDAR tick (map rate) renders a frame into a fixed pool and hands it
-// to the map group through an SPSC queue (the same hand-off the Livox driver uses). In real time
+// true state as odometry; the LiDAR tick (map rate) renders a frame. Both reach the flight code
+// over the real wire path (sitl_links.hpp: MID-360 datagrams into the Livox decoder and frame
+// assembler, odometry datagrams into the stream check), where link faults are injected. In real time
 // two threads run the ticks (start()); under the lockstep executive they are tasks of a world group
-// that runs before the flight groups (add_tasks()). Each sensor can be silenced and resumed, and
-// LiDAR frames dropped at a rate (fault injection).
+// that runs before the flight groups (add_tasks()). Each sensor can be silenced and resumed.
 // Two vehicles:
 //   kReference  flies the position reference exactly (command());
 //   kQuadrotor  the core's rigid-body quadrotor model driven by ESC commands from an in-process
@@ -31,6 +31,7 @@
 #include "irbl/support/spsc_queue.hpp"
 #include "irbl/support/triple_buffer.hpp"
 #include "sim_vehicle.hpp"
+#include "sitl_links.hpp"
 
 namespace irbl::app {
 
@@ -112,8 +113,10 @@ class SitlWorld final : public hal::LidarSource {
   void set_esc_motor_reporting(std::size_t motor, bool on) {
     if (motor < cap::kMaxMotors) esc_.silent_[motor].store(!on);
   }
-  /// LiDAR frames lost at this rate (0..1), drawn from the world seed.
-  void set_lidar_loss(double rate) { lidar_loss_.store(rate); }
+  SitlLidarLink& lidar_link() { return lidar_link_; }
+  SitlOdometryLink& odometry_link() { return odom_link_; }
+  [[nodiscard]] const SitlLidarLink& lidar_link() const { return lidar_link_; }
+  [[nodiscard]] const SitlOdometryLink& odometry_link() const { return odom_link_; }
 
   // Attitude group -> physics: the command the vehicle flies.
   void command(const pipeline::PositionReference& ref);
@@ -136,9 +139,11 @@ class SitlWorld final : public hal::LidarSource {
   [[nodiscard]] const simulator::VehicleState& truth() const { return truth_; }
   /// Valid after stop().
   [[nodiscard]] const SitlFlightStats& flight_stats() const { return stats_; }
-  [[nodiscard]] std::uint64_t frames_dropped() const { return frames_dropped_.load(); }
-  /// Frames not rendered because of set_lidar_loss (the injected loss, apart from pool drops).
-  [[nodiscard]] std::uint64_t frames_lost() const { return frames_lost_.load(); }
+  /// Frames the map group never took (no free frame, or superseded by a newer one).
+  [[nodiscard]] std::uint64_t frames_dropped() const {
+    const auto& c = lidar_link_.assembler_counters();
+    return c.frames_no_buffer + c.frames_superseded;
+  }
 
  private:
   struct Tick final : hal::Task {
@@ -162,7 +167,6 @@ class SitlWorld final : public hal::LidarSource {
   std::int64_t prev_tick_ns_ = 0;
   control::QuadrotorModel quad_;
   hal::sim::SimRng imu_rng_;
-  hal::sim::SimRng loss_rng_;
   Imu imu_;
   EscBus esc_;
   std::array<double, cap::kMaxMotors> motor_cmd_{};
@@ -172,21 +176,16 @@ class SitlWorld final : public hal::LidarSource {
   std::unique_ptr<simulator::ReferenceVehicle> vehicle_;
   std::unique_ptr<hal::sim::LidarSim> lidar_;
   std::unique_ptr<hal::sim::LidarScan> scan_;
-  static constexpr std::size_t kPool = cap::kLidarFramePool;
-  std::unique_ptr<hal::LidarFrame[]> frames_;
-  SpscQueue<std::uint8_t, 8> ready_;               // LiDAR thread -> map group: filled frame indices
-  SpscQueue<std::uint8_t, 8> free_;                // map group -> LiDAR thread: released frame indices
+  SitlLidarLink lidar_link_;   // LiDAR tick -> map group (the assembler's frame pool and queues)
+  SitlOdometryLink odom_link_;  // physics tick -> the odometry channels
   TripleBuffer<pipeline::PositionReference> cmd_;  // attitude group -> physics
   std::array<OdometryChannel, kOdometryChannels> odom_;
   TripleBuffer<simulator::VehicleState> lidar_pose_;  // physics -> LiDAR thread
   std::atomic<std::int64_t> last_frame_ns_{0};
-  std::atomic<std::uint64_t> frames_dropped_{0};
   std::atomic<bool> running_{false};
   std::atomic<bool> lidar_enabled_{true};
   std::atomic<bool> odom_enabled_{true};
   std::atomic<bool> imu_enabled_{true};
-  std::atomic<double> lidar_loss_{0.0};
-  std::atomic<std::uint64_t> frames_lost_{0};
   Tick physics_task_{*this, &SitlWorld::physics_tick};
   Tick lidar_task_{*this, &SitlWorld::lidar_tick};
   std::thread physics_, lidar_thread_;

@@ -26,6 +26,15 @@ if(TARGET irbl_flight_stack)
   irbl_add_test(test_flight_failsafe_lockstep SOURCES failsafe_lockstep_test.cpp LIBS irbl_flight_stack LABEL unit)
   irbl_add_test(test_flight_fault_spec SOURCES fault_spec_test.cpp LIBS irbl_flight_stack LABEL unit)
 endif()
+# The fault matrix (docs/fault-matrix.md is this test's table, `make fault-matrix`): every fault
+# meets its reaction on the lockstep clock.
+if(TARGET irbl-flight)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME flight_fault_matrix
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fault_matrix.py $<TARGET_FILE:irbl-flight>
+            ${CMAKE_BINARY_DIR}/fault-matrix.md --work ${CMAKE_BINARY_DIR}/fault_matrix)
+  set_tests_properties(flight_fault_matrix PROPERTIES LABELS e2e TIMEOUT 900)
+endif()
 # The flight log survives kill -9 (label kill9: `ctest -L kill9`; 10 kills here, the campaign
 # takes --kills N) and a full disk (label full_disk), both on SITL flights.
 if(TARGET irbl-flight AND TARGET irbl-logconv)

@@ -34,7 +34,7 @@ TEST(FaultSpec, ParsesKindsWindowsAndRates) {
   EXPECT_EQ(f.motor, 2);
   ASSERT_EQ(parse_fault_spec("esc-silent@7", f), "");
   EXPECT_EQ(f.motor, -1);
-  for (const char* k : {"lidar-silent", "odometry-silent", "odometry-fault"}) {
+  for (const char* k : {"lidar-silent", "odometry-silent", "odometry-nan"}) {
     ASSERT_EQ(parse_fault_spec(std::string(k) + "@1", f), "") << k;
     EXPECT_STREQ(to_string(f.kind), k);
   }
@@ -54,6 +54,10 @@ TEST(FaultSpec, RefusesBadSpecsWithAReason) {
       {"lidar-silent@1+0", "DURATION must be"},
       {"lidar-silent@1+", "DURATION must be"},
       {"lidar-loss@1", "needs /RATE"},
+      {"lidar-corrupt@1/0", "needs /RATE"},
+      {"odometry-jump@1", "needs /METRES"},
+      {"odometry-stale@1/-2", "needs /SECONDS"},
+      {"odometry-rate@1/0", "needs /HZ"},
       {"lidar-loss@1/1.5", "needs /RATE"},
       {"lidar-silent@1/0.5", "takes no /RATE"},
       {"esc-silent@1/9", "motor index"},
