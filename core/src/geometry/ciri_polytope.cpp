@@ -153,6 +153,60 @@ std::size_t Ciri::separate(const Ellipsoid& e, const Vec3& sa, const Vec3& sb, d
   return 0;
 }
 
+std::size_t Ciri::restore_excluders(double delta) {
+  // faces_ (all candidates) -> only those compaction removed: it kept the order, so a walk of
+  // both lists in step finds them.
+  std::size_t j = 0;
+  std::size_t w = 0;
+  for (std::size_t i = 0; i < faces_.size(); ++i) {
+    const HalfSpace& h = faces_[i];
+    if (j < best_faces_.size() && h.n == best_faces_[j].n && h.d == best_faces_[j].d) {
+      ++j;
+    } else {
+      faces_[w++] = h;
+    }
+  }
+  faces_.truncate(w);
+  // Points no kept face excludes: every kept face drops the points it excludes (compaction, as
+  // in separate()); the nearest-point faces come first and drop most.
+  const double r = delta * (1.0 - HalfSpace::kTangentTolerance);
+  std::size_t n_alive = n_points_;
+  for (std::size_t i = 0; i < n_alive; ++i) {
+    wx_[i] = px_[i];
+    wy_[i] = py_[i];
+    wz_[i] = pz_[i];
+  }
+  const auto drop = [&](const HalfSpace& h) {
+    const double nx = h.n[0], ny = h.n[1], nz = h.n[2];
+    const double thr = h.d + r;
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < n_alive; ++i) {
+      const double x = wx_[i], y = wy_[i], z = wz_[i];
+      wx_[k] = x;
+      wy_[k] = y;
+      wz_[k] = z;
+      k += (nx * x + ny * y + nz * z < thr) ? 1u : 0u;
+    }
+    n_alive = k;
+  };
+  for (std::size_t f = 0; f < best_faces_.size() && n_alive > 0; ++f) drop(best_faces_[f]);
+  // A redundant face can still be the only one that excludes a sphere (the set is the same, but
+  // the guarantee is per face): put it back. Points none excludes are counted (capacity only).
+  std::size_t left = 0;
+  while (n_alive > 0) {
+    const Vec3 o(wx_[n_alive - 1], wy_[n_alive - 1], wz_[n_alive - 1]);
+    std::size_t f = 0;
+    while (f < faces_.size() && !faces_[f].excludes_ball(o, delta)) ++f;
+    if (f == faces_.size() || best_faces_.push_back(faces_[f]) != ContainerStatus::kOk) {
+      ++left;
+      --n_alive;
+      continue;
+    }
+    drop(faces_[f]);
+  }
+  return left;
+}
+
 std::size_t Ciri::count_unseparated(std::span<const HalfSpace> faces, double delta) const {
   std::size_t count = 0;
   for (std::size_t i = 0; i < n_points_; ++i) {
@@ -305,13 +359,15 @@ CiriStatus Ciri::inflate(const Vec3& seed_a, const Vec3& seed_b, std::span<const
     if (small_gain) break;
   }
 
-  // Output: best polytope without redundant faces, cut to kMaxPolytopeFaces if needed.
+  // Output: best polytope without redundant faces (bounds first, as they came), cut to
+  // kMaxPolytopeFaces if needed. faces_ keeps every candidate for restore_excluders().
+  faces_ = best_faces_;
   std::size_t kept = best_faces_.size();
-  // Mark which faces are bounds (first n_bounds_) so the cut keeps them first.
   const RedundancyStatus rs = compact_nonredundant_faces(best_faces_.span(), kept);
   (void)rs;  // kEmpty/kInvalidInput cannot happen (seeds inside, faces checked); all are kept then
   best_faces_.truncate(kept);
-  bool capacity = best_unseparated > 0;
+  const std::size_t left = restore_excluders(delta);
+  bool capacity = best_unseparated > 0 || left > 0;
   out.polytope.clear();
   std::size_t from_points = 0;
   for (std::size_t i = 0; i < best_faces_.size(); ++i) {

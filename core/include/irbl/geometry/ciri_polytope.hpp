@@ -17,7 +17,8 @@
 //      segment is guaranteed in the *polytope* by (a); the ellipsoid itself is the plain MVIE
 //      (FIRI's choice): it need not contain the segment.
 //  Stop after max_iterations or when the MVIE volume grows by less than min_volume_gain
-//  (relative). The output is the iteration with the largest MVIE, redundant faces removed.
+//  (relative). The output is the iteration with the largest MVIE, redundant faces removed except
+//  those that are the only face excluding some point's sphere (the guarantee below is per face).
 //
 // Guarantees (kOk, kMvieNotConverged): every obstacle point's sphere of radius delta is outside
 // one face, so every q in the polytope has ||q - o|| >= delta for every point o; the polytope
@@ -116,6 +117,10 @@ class Ciri {  // owns its fixed workspace; construct once at init (~170 kB: heap
   /// (a): separating half-spaces for ellipsoid e into faces_ (after the bounds). Returns the
   /// number of points left unseparated because faces_ filled up.
   std::size_t separate(const Ellipsoid& e, const Vec3& sa, const Vec3& sb, double delta, double margin);
+  /// After redundancy removal of best_faces_ (faces_ = the candidates before it): appends the
+  /// removed faces that are the only ones excluding some point's sphere. Returns the points no
+  /// candidate excludes.
+  std::size_t restore_excluders(double delta);
   /// Points whose sphere no face of `faces` excludes.
   std::size_t count_unseparated(std::span<const HalfSpace> faces, double delta) const;
 
