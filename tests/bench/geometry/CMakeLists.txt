@@ -1,5 +1,6 @@
 irbl_add_bench(bench_geometry SOURCES geometry_bench.cpp LIBS irbl_core_geometry)
 target_include_directories(bench_geometry PRIVATE ${PROJECT_SOURCE_DIR}/tests/geometry)
+target_compile_definitions(bench_geometry PRIVATE IRBL_CIRI_SCENES_DIR="${PROJECT_SOURCE_DIR}/tests/geometry/data/ciri_scenes")
 if(TARGET irbl_reference_geometry)
   target_link_libraries(bench_geometry PRIVATE irbl_reference_geometry)
   target_compile_definitions(bench_geometry PRIVATE IRBL_BENCH_NLOPT)

@@ -1,11 +1,14 @@
-// Geometry kernel benchmarks: CIRI on forest-like clouds, our MVIE vs the NLopt MVIE on the same
-// polytopes (CIRI outputs), Seidel LP / Chebyshev centre, obstacle-point selection.
+// Geometry kernel benchmarks: CIRI on forest-like clouds and on the shared scenes (against
+// SUPER's figures), our MVIE vs the NLopt MVIE on the same polytopes (CIRI outputs), Seidel LP /
+// Chebyshev centre, obstacle-point selection.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <memory>
 #include <random>
 #include <vector>
 
+#include "../../geometry/ciri_scenes.hpp"
 #include "../../geometry/geometry_test_util.hpp"
 #include "irbl/geometry/ciri_polytope.hpp"
 #include "irbl/geometry/mvie.hpp"
@@ -51,6 +54,65 @@ void BM_Ciri(benchmark::State& state) {
   state.counters["iterations"] = benchmark::Counter(iters, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_Ciri)->ArgName("points")->Arg(256)->Arg(1024)->Arg(4096)->Unit(benchmark::kMicrosecond);
+
+// CIRI on the 200 shared scenes (tests/geometry/data/ciri_scenes), problem as SUPER's: delta 0.2,
+// bounds p +- 5 m, seeds {p, b}. One scene per benchmark iteration, cycling, so the reported
+// time is the mean per scene; median_us is the median over scenes of each scene's fastest call
+// (SUPER's csv figure is a median over scenes). Volume (exact, from the faces), faces and the
+// fraction of scenes >= SUPER's volume are computed once, outside the timed loop.
+void BM_CiriSharedScenes(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const int iters = static_cast<int>(state.range(1));
+  const std::vector<test::CiriScene> scenes = test::load_ciri_scenes(n);
+  const auto ref = test::load_super_reference();
+  const auto row = ref.find({n, iters});
+  if (scenes.empty() || row == ref.end() || row->second.size() != scenes.size()) {
+    state.SkipWithError("shared CIRI scenes or reference_super.csv missing");
+    return;
+  }
+  const std::vector<test::SuperFigures>& super = row->second;
+  auto ciri = std::make_unique<Ciri>();
+  auto out = std::make_unique<CiriResult>();
+  CiriParams params;
+  params.robot_radius = test::kSceneRobotRadius;
+  params.max_iterations = static_cast<std::size_t>(iters);
+  std::vector<Polytope> bounds;
+  std::vector<double> vol_ratio, vols, faces, super_vols, super_us;
+  std::size_t at_least_super = 0;
+  for (std::size_t s = 0; s < scenes.size(); ++s) {
+    bounds.push_back(test::scene_bounds(scenes[s]));
+    (void)ciri->inflate(scenes[s].p, scenes[s].b, scenes[s].points, bounds[s], params, *out);
+    const double v = test::polytope_volume(out->polytope, scenes[s].p);
+    vols.push_back(v);
+    faces.push_back(static_cast<double>(out->polytope.size()));
+    super_vols.push_back(super[s].volume);
+    super_us.push_back(super[s].us);
+    vol_ratio.push_back(v / super[s].volume);
+    at_least_super += v >= super[s].volume ? 1u : 0u;
+  }
+  std::vector<double> best_us(scenes.size(), 1e300);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const std::size_t s = k++ % scenes.size();
+    const auto t0 = std::chrono::steady_clock::now();
+    const CiriStatus st = ciri->inflate(scenes[s].p, scenes[s].b, scenes[s].points, bounds[s], params, *out);
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(st);
+    best_us[s] = std::min(best_us[s], std::chrono::duration<double, std::micro>(t1 - t0).count());
+  }
+  if (k >= scenes.size()) state.counters["median_us"] = test::median(best_us);
+  state.counters["super_median_us"] = test::median(super_us);
+  state.counters["volume"] = test::median(vols);
+  state.counters["super_volume"] = test::median(super_vols);
+  state.counters["volume_ratio"] = test::median(vol_ratio);
+  state.counters["faces"] = test::median(faces);
+  state.counters["frac_ge_super"] = static_cast<double>(at_least_super) / static_cast<double>(scenes.size());
+}
+BENCHMARK(BM_CiriSharedScenes)
+    ->ArgNames({"points", "iters"})
+    ->ArgsProduct({{256, 1024, 4096}, {2, 4}})
+    ->MinTime(1.0)
+    ->Unit(benchmark::kMicrosecond);
 
 // The polytopes MVIE is benchmarked on: CIRI outputs in 16 random forests (4096 points).
 const std::vector<Polytope>& ciri_polytopes() {
