@@ -169,24 +169,40 @@ MvieStatus mvie(std::span<const HalfSpace> faces, Ellipsoid& out, const MviePara
                 const Ellipsoid* warm_start, MvieInfo* info) {
   if (!valid_faces(faces)) return MvieStatus::kInvalidInput;
   if (!(params.gap > 0.0) || !(params.mu > 1.0)) return MvieStatus::kInvalidInput;
-  Vec3 center = Vec3::Zero();
-  double radius = 0.0;
-  const LpStatus lp = chebyshev_center(faces, center, radius);
   if (info != nullptr) *info = MvieInfo{};
-  if (lp == LpStatus::kInfeasible) return MvieStatus::kInfeasible;
-  if (lp != LpStatus::kOptimal) return MvieStatus::kInvalidInput;
-  if (info != nullptr) info->chebyshev_radius = radius;
-
-  // Start: the Chebyshev ball shrunk by 10 % (slack >= 0.1 r on every face).
-  Vec9 x = pack(center, Mat3::Identity() * (0.9 * radius));
-  bool warm = false;
+  // Warm start: shrunk about its centre until 3 % inside every face (the previous polytope's MVIE
+  // crosses some of the new faces; its centre usually stays well inside).
+  Ellipsoid w;
+  double scale = 0.0;
   if (warm_start != nullptr && warm_start->c.allFinite() && warm_start->L.allFinite()) {
-    Ellipsoid w = *warm_start;
+    w = *warm_start;
     w.L = w.L.triangularView<Eigen::Lower>();
-    w.L *= 0.97;
-    const bool positive = (w.L.diagonal().array() > 0.0).all();
-    if (positive && ellipsoid_max_violation(faces, w) < 0.0 &&
-        w.L.diagonal().prod() > std::pow(0.9 * radius, 3)) {
+    scale = 1.0;
+    for (const HalfSpace& h : faces) {
+      const double room = h.d - h.n.dot(w.c);
+      const double reach = (w.L.transpose() * h.n).norm();
+      scale = room > 0.0 ? std::min(scale, room / std::max(reach, 1e-300)) : 0.0;
+    }
+    w.L *= 0.97 * scale;
+    if (!((w.L.diagonal().array() > 0.0).all()) || !(ellipsoid_max_violation(faces, w) < 0.0)) scale = 0.0;
+  }
+  Vec9 x{};
+  bool warm = false;
+  if (params.trust_warm_start && scale >= params.trust_warm_scale) {
+    // The caller vouches for a bounded polytope: no Chebyshev LP.
+    x = pack(w.c, w.L);
+    warm = true;
+  } else {
+    Vec3 center = Vec3::Zero();
+    double radius = 0.0;
+    const LpStatus lp = chebyshev_center(faces, center, radius);
+    if (lp == LpStatus::kInfeasible) return MvieStatus::kInfeasible;
+    if (lp != LpStatus::kOptimal) return MvieStatus::kInvalidInput;
+    if (info != nullptr) info->chebyshev_radius = radius;
+    // Start: the Chebyshev ball shrunk by 10 % (slack >= 0.1 r on every face), or the warm start
+    // when it is larger.
+    x = pack(center, Mat3::Identity() * (0.9 * radius));
+    if (scale > 0.0 && w.L.diagonal().prod() > std::pow(0.9 * radius, 3)) {
       x = pack(w.c, w.L);
       warm = true;
     }

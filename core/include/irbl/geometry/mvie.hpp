@@ -51,6 +51,11 @@ struct MvieParams {
   std::size_t max_newton_steps = 120;
   /// Duality gap the path starts at when a warm start is accepted (1 = as from the ball).
   double warm_gap = 1.0;
+  /// Start from the warm start (shrunk to fit) without the Chebyshev LP when it keeps at least
+  /// trust_warm_scale of its size. Only for callers whose polytopes are bounded and non-empty by
+  /// construction (CIRI: bounds box, seeds inside): unboundedness is then not detected.
+  bool trust_warm_start = false;
+  double trust_warm_scale = 0.5;
 };
 
 struct MvieInfo {
@@ -60,8 +65,9 @@ struct MvieInfo {
 };
 
 /// MVIE of {q : n_i . q <= d_i}. At most cap::kMaxLpConstraints faces; the polytope must be
-/// bounded. `warm_start`, when strictly inside the polytope and larger than the Chebyshev ball,
-/// is used as the starting point. On kInfeasible/kInvalidInput `out` is untouched.
+/// bounded. `warm_start`, shrunk about its centre to lie strictly inside, is the starting point
+/// when it is larger than the Chebyshev ball (or see MvieParams::trust_warm_start). On
+/// kInfeasible/kInvalidInput `out` is untouched.
 [[nodiscard]] MvieStatus mvie(std::span<const HalfSpace> faces, Ellipsoid& out, const MvieParams& params = {},
                               const Ellipsoid* warm_start = nullptr, MvieInfo* info = nullptr);
 
