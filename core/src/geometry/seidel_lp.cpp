@@ -249,7 +249,8 @@ LpStatus chebyshev_center(const Polytope& p, Vec3& center, double& radius) {
   return chebyshev_center(p.faces().span(), center, radius, kLpDefaultSeed);
 }
 
-RedundancyStatus compact_nonredundant_faces(std::span<HalfSpace> faces, std::size_t& kept, double tol) {
+RedundancyStatus compact_nonredundant_faces(std::span<HalfSpace> faces, std::size_t& kept, double tol,
+                                            const Ellipsoid* inscribed) {
   const std::size_t n = faces.size();
   kept = n;
   if (n > cap::kMaxLpConstraints) return RedundancyStatus::kInvalidInput;
@@ -261,14 +262,27 @@ RedundancyStatus compact_nonredundant_faces(std::span<HalfSpace> faces, std::siz
   // Cheap certificate first: from a deep interior point c, the foot of the perpendicular on face
   // i, c + slack_i n_i, lies strictly inside every other face -> face i bounds the set. Only the
   // faces this cannot certify need an LP. (c from one 4D LP; skipped when it fails.)
+  // With an inscribed ellipsoid E = {c + L u} the point is where the plane of face i touches the
+  // scaled copy of E, c + (d_i - n_i . c) Q n_i / (n_i^T Q n_i) with Q = L L^T (any point of the
+  // plane strictly inside the other faces certifies face i).
   std::array<bool, cap::kMaxLpConstraints> certified{};
   Vec3 c = Vec3::Zero();
   double radius = 0.0;
-  const LpStatus cs = chebyshev_center(std::span<const HalfSpace>(faces.data(), n), c, radius, kLpDefaultSeed);
+  Mat3 q = Mat3::Identity();
+  LpStatus cs = LpStatus::kOptimal;
+  if (inscribed != nullptr && inscribed->c.allFinite() && inscribed->L.allFinite()) {
+    c = inscribed->c;
+    const Mat3 l = inscribed->L.triangularView<Eigen::Lower>();
+    q = l * l.transpose();
+  } else {
+    cs = chebyshev_center(std::span<const HalfSpace>(faces.data(), n), c, radius, kLpDefaultSeed);
+  }
   if (cs == LpStatus::kOptimal) {
     for (std::size_t i = 0; i < n; ++i) {
-      const double nn2 = faces[i].n.squaredNorm();
-      const Vec3 foot = c + faces[i].n * ((faces[i].d - faces[i].n.dot(c)) / nn2);
+      const Vec3 qn = q * faces[i].n;
+      const double nqn = faces[i].n.dot(qn);
+      if (!(nqn > 0.0)) continue;
+      const Vec3 foot = c + qn * ((faces[i].d - faces[i].n.dot(c)) / nqn);
       bool inside = true;
       for (std::size_t j = 0; j < n && inside; ++j) {
         if (j == i) continue;

@@ -11,6 +11,7 @@
 #include <span>
 
 #include "irbl/config/capacities.hpp"
+#include "irbl/geometry/ellipsoid.hpp"
 #include "irbl/geometry/halfspace.hpp"
 #include "irbl/geometry/polytope.hpp"
 #include "irbl/geometry/types.hpp"
@@ -90,9 +91,11 @@ enum class RedundancyStatus : std::uint8_t {
 /// Redundancy removal on a plain array: moves the faces that bound the set to the front (order
 /// kept) and sets `kept`. A face is redundant when max n_i . x over the other kept faces is
 /// <= d_i + tol (one 3D LP per face); of exact duplicates one copy stays. On kEmpty/kInvalidInput
-/// nothing is moved and kept = faces.size().
+/// nothing is moved and kept = faces.size(). `inscribed` (optional, e.g. the MVIE of the faces)
+/// replaces the Chebyshev centre of the LP-free certificate with a point of each face shaped by
+/// the set, which certifies more faces and needs no 4D LP.
 [[nodiscard]] RedundancyStatus compact_nonredundant_faces(std::span<HalfSpace> faces, std::size_t& kept,
-                                                          double tol = 1e-9);
+                                                          double tol = 1e-9, const Ellipsoid* inscribed = nullptr);
 
 /// Removes every face that does not change the set (see compact_nonredundant_faces).
 template <std::size_t F>
