@@ -114,16 +114,19 @@ BENCHMARK(BM_CiriSharedScenes)
     ->MinTime(1.0)
     ->Unit(benchmark::kMicrosecond);
 
-// The polytopes MVIE is benchmarked on: CIRI outputs in 16 random forests (4096 points).
+// The polytopes MVIE is benchmarked on: CIRI outputs in 16 random forests (4096 points), from
+// the needle start (the same polytopes whatever CIRI's default start).
 const std::vector<Polytope>& ciri_polytopes() {
   static const std::vector<Polytope> polys = [] {
     std::vector<Polytope> v;
     auto ciri = std::make_unique<Ciri>();
     auto out = std::make_unique<CiriResult>();
+    CiriParams params;
+    params.start = CiriStart::kNeedle;
     for (int i = 0; i < 16; ++i) {
       std::mt19937 rng(static_cast<std::uint32_t>(100 + i));
       const std::vector<Vec3> pts = test::forest_cloud(rng, 4096, 5.2);
-      if (ciri->inflate(Vec3::Zero(), Vec3::Zero(), pts, cube(Vec3::Zero(), 5.0), CiriParams{}, *out) !=
+      if (ciri->inflate(Vec3::Zero(), Vec3::Zero(), pts, cube(Vec3::Zero(), 5.0), params, *out) !=
           CiriStatus::kFaceCapacity) {
         v.push_back(out->polytope);
       }

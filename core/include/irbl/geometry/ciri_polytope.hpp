@@ -4,7 +4,15 @@
 // seed segment {s_a, s_b} that keeps a robot of radius delta (robot_radius) clear of every
 // obstacle point. Built on FIRI (Wang et al. 2024, "Fast Iterative Region Inflation").
 //
-// Algorithm (per iteration k, starting from a thin ellipsoid around the seed segment):
+// Start (CiriParams::start): kLineSeed, the original CIRI's first step, grows an ellipsoid about
+// the seed segment until it touches the delta-inflated points: the capsule ellipsoid (half-axes
+// |ab|/2 + rho0 along the segment, rho0 across, rho0 = the segment's clearance minus delta), then
+// the cross axes one after the other, then the axis along the segment, each to the first point
+// pulled delta toward the segment. kNeedle is the thin ellipsoid of initial_radius. On the shared
+// scenes (tests/geometry/data/ciri_scenes, BM_CiriSharedScenes) the line seed gives ~2x the
+// needle's volume at the same iterations, in about the same time.
+//
+// Algorithm (per iteration k, from that ellipsoid):
 //  (a) Separation. Points are taken greedily in increasing ellipsoid metric ||L^-1 (o - c)||. For a
 //      point o not yet separated, the half-space has the normal of the ellipsoid scaled to pass
 //      through o (n ~ (L L^T)^-1 (o - c)), shifted to be tangent to the sphere (o, delta):
@@ -17,8 +25,10 @@
 //      segment is guaranteed in the *polytope* by (a); the ellipsoid itself is the plain MVIE
 //      (FIRI's choice): it need not contain the segment.
 //  Stop after max_iterations or when the MVIE volume grows by less than min_volume_gain
-//  (relative). The output is the iteration with the largest MVIE, redundant faces removed except
+//  (relative). The output is the iteration with the largest MVIE, redundant faces removed (a face
+//  stays when its plane, cut by all the other faces, keeps a polygon of positive area) except
 //  those that are the only face excluding some point's sphere (the guarantee below is per face).
+//  The MVIE of iteration k + 1 starts from the one of k, shrunk to fit.
 //
 // Guarantees (kOk, kMvieNotConverged): every obstacle point's sphere of radius delta is outside
 // one face, so every q in the polytope has ||q - o|| >= delta for every point o; the polytope
@@ -52,13 +62,22 @@
 
 namespace irbl::geom {
 
+/// CIRI's first ellipsoid (the metric of the first separation).
+enum class CiriStart : std::uint8_t {
+  kNeedle,    ///< thin: half-axes |ab|/2 + initial_radius along the segment, initial_radius across
+  kLineSeed,  ///< line-seed inflation: grown about the segment until it touches the inflated points
+};
+
 struct CiriParams {
   double robot_radius = 0.2;          ///< delta_i: obstacle points are spheres of this radius [m]
   std::size_t max_iterations = 4;     ///< outer iterations (separation + MVIE), <= cap::kMaxCiriIterations
   double min_volume_gain = 0.01;      ///< stop when vol(E_k+1)/vol(E_k) - 1 is below this
   double seed_margin = 1e-3;          ///< seeds stay this far inside every CIRI face [m]
-  double initial_radius = 0.05;       ///< minor half-axis of the first ellipsoid around the seed [m]
-  MvieParams mvie{5e-3, 30.0, 120, 1.0};  ///< MVIE inside CIRI: log-volume gap 0.5 %, mu 30
+  CiriStart start = CiriStart::kLineSeed;  ///< first ellipsoid
+  double initial_radius = 0.05;       ///< kNeedle: minor half-axis of the first ellipsoid [m]
+  /// MVIE inside CIRI: log-volume gap 0.5 %, mu 30; from the previous ellipsoid (bounded by the
+  /// bounds, so no Chebyshev LP), joining the path at gap 0.1.
+  MvieParams mvie{5e-3, 30.0, 120, 0.1, true, 0.5};
 };
 
 enum class CiriStatus : std::uint8_t { kOk, kInvalidInput, kSeedInObstacle, kMvieNotConverged, kFaceCapacity };
@@ -117,10 +136,16 @@ class Ciri {  // owns its fixed workspace; construct once at init (~170 kB: heap
   /// (a): separating half-spaces for ellipsoid e into faces_ (after the bounds). Returns the
   /// number of points left unseparated because faces_ filled up.
   std::size_t separate(const Ellipsoid& e, const Vec3& sa, const Vec3& sb, double delta, double margin);
+  /// Redundancy removal of best_faces_ by facets: face i stays when its plane cut by every other
+  /// face leaves a polygon of positive area. False (nothing changed) when the square the polygons
+  /// are cut from, about `inside` and sized by the bounds, may not have covered the set.
+  bool compact_by_facets(const Vec3& inside, const Polytope& bounds);
   /// After redundancy removal of best_faces_ (faces_ = the candidates before it): appends the
   /// removed faces that are the only ones excluding some point's sphere. Returns the points no
   /// candidate excludes.
   std::size_t restore_excluders(double delta);
+  /// CiriStart::kLineSeed's ellipsoid about {sa, sb} for the loaded points (uses the scratch).
+  Ellipsoid line_seed_ellipsoid(const Vec3& sa, const Vec3& sb, const Polytope& bounds, double delta);
   /// Points whose sphere no face of `faces` excludes.
   std::size_t count_unseparated(std::span<const HalfSpace> faces, double delta) const;
 
@@ -132,10 +157,14 @@ class Ciri {  // owns its fixed workspace; construct once at init (~170 kB: heap
   std::array<double, cap::kMaxObstaclePoints> wy_{};
   std::array<double, cap::kMaxObstaclePoints> wz_{};
   std::array<double, cap::kMaxObstaclePoints> key_{};
+  std::array<double, cap::kMaxObstaclePoints> tmp_{};  // per-point values of one pass
   std::size_t n_points_ = 0;
   std::size_t n_bounds_ = 0;
   FaceList faces_;
   FaceList best_faces_;
+  std::array<bool, cap::kMaxCiriCandidateFaces> facet_kept_{};
+  std::array<Vec3, cap::kMaxCiriCandidateFaces + 4> poly_a_{};  // facet polygons being cut
+  std::array<Vec3, cap::kMaxCiriCandidateFaces + 4> poly_b_{};
 };
 
 }  // namespace irbl::geom
