@@ -154,7 +154,7 @@ std::string parse_table(const toml::table& root, FlightConfig& c) {
     Reader r(*t, "cell.", err);
     r.only({"d_u", "beta_d", "cwvd_epsilon", "rotation_offset", "rotate_counter_clockwise", "d1", "d2", "d3", "d4",
             "r_s", "k_beta", "k_wp", "delta", "obstacle_margin", "sample_spacing", "min_samples", "fov", "mode", "ciri_max_iterations",
-            "ciri_min_volume_gain", "ciri_back_extent", "p_bar_reset_tolerance", "escape_clearance", "escape_max_step", "hold_brake_lead",
+            "ciri_min_volume_gain", "ciri_line_seed", "ciri_back_extent", "p_bar_reset_tolerance", "escape_clearance", "escape_max_step", "hold_brake_lead",
             "neighbour_escape_reach", "unmet_step_cap", "blind_neighbour_lead_s", "blind_neighbour_lead_max",
             "blind_neighbour_margin_deg"});
     r.number("d_u", p.d_u);
@@ -175,6 +175,7 @@ std::string parse_table(const toml::table& root, FlightConfig& c) {
     r.size("min_samples", p.min_samples);
     r.size("ciri_max_iterations", p.ciri_max_iterations);
     r.number("ciri_min_volume_gain", p.ciri_min_volume_gain);
+    r.boolean("ciri_line_seed", p.ciri_line_seed);
     r.number("ciri_back_extent", p.ciri_back_extent);
     r.number("p_bar_reset_tolerance", p.p_bar_reset_tolerance);
     r.number("escape_clearance", p.escape_clearance);

@@ -82,6 +82,7 @@ const std::array kEntries{
     IRBL_COUNT("cell.ciri_max_iterations", cell.ciri_max_iterations, 1.0, static_cast<double>(cap::kMaxCiriIterations),
                "CIRI outer iterations"),
     IRBL_REAL("cell.ciri_initial_radius", cell.ciri_initial_radius, 0.001, 2.0, "CIRI's first ellipsoid: minor half-axis (m)"),
+    IRBL_FLAG("cell.ciri_line_seed", cell.ciri_line_seed, "CIRI's first ellipsoid: line-seed inflation (else the needle)"),
     IRBL_REAL("cell.ciri_min_volume_gain", cell.ciri_min_volume_gain, 0.0, 1.0, "CIRI stops below this MVIE growth"),
     IRBL_REAL("cell.ciri_back_extent", cell.ciri_back_extent, 0.0, 20.0, "CIRI's reach behind p, against p_bar (m)"),
     IRBL_REAL("cell.p_bar_reset_tolerance", cell.p_bar_reset_tolerance, 0.0, 1.0,

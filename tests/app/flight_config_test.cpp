@@ -75,6 +75,13 @@ TEST(FlightConfig, MountAndNeighbourModelReachThePipeline) {
   EXPECT_LE(pc.waypoint.lookahead, pc.cell.r_s);
 }
 
+TEST(FlightConfig, CiriLineSeedReachesTheCell) {
+  FlightConfig c;
+  EXPECT_FALSE(irbl::app::pipeline_config(c, irbl::Vec3::Zero()).cell.ciri_line_seed);
+  ASSERT_EQ(parse_flight_config("[cell]\nciri_line_seed = true\n", c), "");
+  EXPECT_TRUE(irbl::app::pipeline_config(c, irbl::Vec3::Zero()).cell.ciri_line_seed);
+}
+
 TEST(FlightConfig, BlindNeighbourKeysReachThePipeline) {
   FlightConfig c;
   ASSERT_EQ(parse_flight_config("[cell]\nneighbour_escape_reach = 0.8\nunmet_step_cap = 0.7\nblind_neighbour_lead_s = 0.5\n"

@@ -92,6 +92,9 @@ TEST(PipelineParameters, LandsInTheNamedMember) {
   EXPECT_DOUBLE_EQ(c.replan.planner.heuristic_weight, 1.1);
   ASSERT_EQ(set_pipeline_parameter(c, "cell.ciri_max_iterations=6"), "");
   EXPECT_EQ(c.cell.ciri_max_iterations, 6u);
+  EXPECT_FALSE(c.cell.ciri_line_seed);  // the cell keeps the needle unless switched
+  ASSERT_EQ(set_pipeline_parameter(c, "cell.ciri_line_seed=true"), "");
+  EXPECT_TRUE(c.cell.ciri_line_seed);
   ASSERT_EQ(set_pipeline_parameter(c, "pipeline.symmetric_cell_slab=true"), "");
   EXPECT_TRUE(c.symmetric_cell_slab);
 }

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <random>
 #include <vector>
 
 #include "cell_fixtures.hpp"
@@ -106,6 +107,43 @@ TEST(Cell, CiriBackExtentBoundsCBehindTheRobot) {
   }
   EXPECT_LE(behind_limited, 1.0 + 1e-9);
   EXPECT_GT(behind_free, 1.5);  // without the bound C reaches well behind (the fault it fixes)
+}
+
+TEST(Cell, CiriLineSeedSwitchesTheFirstEllipsoid) {
+  // Random points 0.8-5 m from p, one CIRI iteration (C = the first separation): the needle's
+  // faces are tangent to a small sphere about {p, p}, the line seed's to an ellipsoid grown to
+  // the points. Both cells must be safe, and the switch must reach CIRI: B differs (volume: the
+  // points of a fixed lattice inside B).
+  const Vec3 p(0, 0, 2);
+  CellInput in;
+  in.position = p;
+  in.heading = Vec3::UnitX();
+  in.waypoint = Vec3(10, 0, 2);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-5.0, 5.0);
+  std::vector<Vec3> pts;
+  while (pts.size() < 300) {
+    const Vec3 q = p + Vec3(u(rng), u(rng), u(rng));
+    const double r = (q - p).norm();
+    if (r > 0.8 && r < 5.0) pts.push_back(q);
+  }
+  in.obstacle_points = pts;
+  std::array<std::size_t, 2> volume{};
+  for (const bool line_seed : {false, true}) {
+    auto cell = std::make_unique<Cell>();
+    CellParams params = test_params();
+    params.ciri_line_seed = line_seed;
+    params.ciri_max_iterations = 1;
+    CellOutput out;
+    ASSERT_EQ(cell->step(in, params, out), CellStatus::kOk);
+    expect_cell_safe(*cell, in, params, out);
+    std::size_t inside = 0;
+    for (double x = -5.0; x <= 5.0; x += 0.25)
+      for (double y = -5.0; y <= 5.0; y += 0.25)
+        for (double z = -3.0; z <= 7.0; z += 0.25) inside += cell->region().contains(Vec3(x, y, z)) ? 1u : 0u;
+    volume[line_seed ? 1 : 0] = inside;
+  }
+  EXPECT_NE(volume[0], volume[1]);
 }
 
 TEST(Cell, ASeedBeyondTheNewBackBoundRestartsFromP) {

@@ -350,6 +350,7 @@ CellStatus Cell::build_obstacle_set(const CellInput& in, const CellParams& param
     cp.max_iterations = params.ciri_max_iterations;
     cp.min_volume_gain = params.ciri_min_volume_gain;
     cp.initial_radius = params.ciri_initial_radius;
+    cp.start = params.ciri_line_seed ? geom::CiriStart::kLineSeed : geom::CiriStart::kNeedle;
     const geom::CiriStatus s = ciri_.inflate(p, seed_b, in.obstacle_points, bounds_, cp, ciri_result_);
     out.diag.ciri_iterations = ciri_result_.iterations;
     out.diag.seed_b_clipped = ciri_result_.seed_b_clipped;

@@ -107,6 +107,12 @@ struct CellParams {
   std::size_t ciri_max_iterations = 4;  ///< CIRI outer iterations (<= cap::kMaxCiriIterations)
   double ciri_min_volume_gain = 0.01;   ///< CIRI stops when the MVIE volume grows less than this
   double ciri_initial_radius = 0.05;    ///< minor half-axis of CIRI's first ellipsoid around the seeds (m)
+  /// CIRI's first ellipsoid: true = line-seed inflation (geom::CiriStart::kLineSeed, grown about the
+  /// seeds until it touches the inflated points, as the original CIRI does: about twice the
+  /// needle's polytope volume), false = the needle of ciri_initial_radius. Larger C changes the
+  /// cells, so the cell keeps the needle until a paired evaluation adopts it (docs/design-choices.md,
+  /// "CIRI's first ellipsoid"; key cell.ciri_line_seed).
+  bool ciri_line_seed = false;
   /// How far behind p, against the direction to p_bar, CIRI may inflate (m; >= r_s: no limit, the
   /// plain box of half-size r_s). Measured in the Table 1 clutter: with the box alone the MVIE grows
   /// into the open space the robot came from (its centre 2.3 m behind p), and FIRI's faces through
