@@ -51,6 +51,7 @@ RC_GTEST_PROP(CiriProperty, PolytopeIsCollisionFreeAndHoldsSeeds, ()) {
   CiriResult r;
   CiriParams params;
   params.robot_radius = delta;
+  params.start = *rc::gen::element(CiriStart::kNeedle, CiriStart::kLineSeed);
   const CiriStatus s = ciri->inflate(sa, sb, pts, bounds, params, r);
   double dmin_a = 1e9;
   for (const Vec3& o : pts) dmin_a = std::min(dmin_a, (o - sa).norm());

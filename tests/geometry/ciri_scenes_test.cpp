@@ -79,8 +79,7 @@ TEST(CiriScenesVolume, LineSeedBeatsSuperAtThePipelinesIterations) {
   ASSERT_EQ(row->second.size(), scenes.size());
   auto ciri = std::make_unique<Ciri>();
   auto out = std::make_unique<CiriResult>();
-  const CiriParams params = scene_params(kPipelineIterations, CiriParams{}.start);
-  ASSERT_EQ(params.start, CiriStart::kLineSeed);  // the geometry API's default
+  const CiriParams params = scene_params(kPipelineIterations, CiriStart::kLineSeed);
   std::vector<double> ours;
   std::vector<double> super;
   std::size_t at_least_super = 0;

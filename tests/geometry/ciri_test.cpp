@@ -89,7 +89,8 @@ TEST(Ciri, RandomCloudsAreSafeAndContainSeeds) {
   CiriParams params;
   params.robot_radius = 0.3;
   int ok = 0;
-  for (int trial = 0; trial < 6; ++trial) {
+  for (int trial = 0; trial < 12; ++trial) {
+    params.start = trial % 2 == 0 ? CiriStart::kNeedle : CiriStart::kLineSeed;
     const Vec3 sa(0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng));
     const Vec3 sb = sa + 1.5 * random_unit(rng);
     std::vector<Vec3> pts;
@@ -106,7 +107,7 @@ TEST(Ciri, RandomCloudsAreSafeAndContainSeeds) {
     EXPECT_GE(r.iterations, 1u);
     check_safe(r, sa, sb, pts, params.robot_radius, sa, 5.0, rng, "random");
   }
-  EXPECT_GE(ok, 5);
+  EXPECT_GE(ok, 10);
 }
 
 TEST(Ciri, ForestCloudIsSafe) {
@@ -115,9 +116,10 @@ TEST(Ciri, ForestCloudIsSafe) {
   const std::vector<Vec3> pts = forest_cloud(rng, 1024);
   CiriParams params;
   params.robot_radius = 0.25;
-  for (int trial = 0; trial < 2; ++trial) {
+  for (int trial = 0; trial < 4; ++trial) {
+    params.start = trial < 2 ? CiriStart::kNeedle : CiriStart::kLineSeed;
     const Vec3 sa = Vec3::Zero();
-    const Vec3 sb = trial == 0 ? sa : Vec3(0.5, 0.3, 0.2);
+    const Vec3 sb = trial % 2 == 0 ? sa : Vec3(0.5, 0.3, 0.2);
     CiriResult r;
     const CiriStatus s = ciri->inflate(sa, sb, pts, cube(sa, 5.0), params, r);
     ASSERT_TRUE(s == CiriStatus::kOk || s == CiriStatus::kMvieNotConverged) << to_string(s);

@@ -56,11 +56,12 @@ void BM_Ciri(benchmark::State& state) {
 BENCHMARK(BM_Ciri)->ArgName("points")->Arg(256)->Arg(1024)->Arg(4096)->Unit(benchmark::kMicrosecond);
 
 // CIRI on the 200 shared scenes (tests/geometry/data/ciri_scenes), problem as SUPER's: delta 0.2,
-// bounds p +- 5 m, seeds {p, b}. One scene per benchmark iteration, cycling, so the reported
+// bounds p +- 5 m, seeds {p, b}; line-seed start (BM_CiriSharedScenesNeedle: the needle start).
+// One scene per benchmark iteration, cycling, so the reported
 // time is the mean per scene; median_us is the median over scenes of each scene's fastest call
 // (SUPER's csv figure is a median over scenes). Volume (exact, from the faces), faces and the
 // fraction of scenes >= SUPER's volume are computed once, outside the timed loop.
-void BM_CiriSharedScenes(benchmark::State& state) {
+void shared_scenes(benchmark::State& state, CiriStart start) {
   const int n = static_cast<int>(state.range(0));
   const int iters = static_cast<int>(state.range(1));
   const std::vector<test::CiriScene> scenes = test::load_ciri_scenes(n);
@@ -76,6 +77,7 @@ void BM_CiriSharedScenes(benchmark::State& state) {
   CiriParams params;
   params.robot_radius = test::kSceneRobotRadius;
   params.max_iterations = static_cast<std::size_t>(iters);
+  params.start = start;
   std::vector<Polytope> bounds;
   std::vector<double> vol_ratio, vols, faces, super_vols, super_us;
   std::size_t at_least_super = 0;
@@ -108,7 +110,14 @@ void BM_CiriSharedScenes(benchmark::State& state) {
   state.counters["faces"] = test::median(faces);
   state.counters["frac_ge_super"] = static_cast<double>(at_least_super) / static_cast<double>(scenes.size());
 }
+void BM_CiriSharedScenes(benchmark::State& state) { shared_scenes(state, CiriStart::kLineSeed); }
+void BM_CiriSharedScenesNeedle(benchmark::State& state) { shared_scenes(state, CiriStart::kNeedle); }
 BENCHMARK(BM_CiriSharedScenes)
+    ->ArgNames({"points", "iters"})
+    ->ArgsProduct({{256, 1024, 4096}, {2, 4}})
+    ->MinTime(1.0)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CiriSharedScenesNeedle)
     ->ArgNames({"points", "iters"})
     ->ArgsProduct({{256, 1024, 4096}, {2, 4}})
     ->MinTime(1.0)

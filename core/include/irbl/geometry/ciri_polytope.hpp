@@ -9,8 +9,8 @@
 // |ab|/2 + rho0 along the segment, rho0 across, rho0 = the segment's clearance minus delta), then
 // the cross axes one after the other, then the axis along the segment, each to the first point
 // pulled delta toward the segment. kNeedle is the thin ellipsoid of initial_radius. On the shared
-// scenes (tests/geometry/data/ciri_scenes, BM_CiriSharedScenes) the line seed gives ~2x the
-// needle's volume at the same iterations, in about the same time.
+// scenes (tests/geometry/data/ciri_scenes, BM_CiriSharedScenes) the line seed gives 2-4x the
+// needle's volume at the same iterations.
 //
 // Algorithm (per iteration k, from that ellipsoid):
 //  (a) Separation. Points are taken greedily in increasing ellipsoid metric ||L^-1 (o - c)||. For a
@@ -73,7 +73,9 @@ struct CiriParams {
   std::size_t max_iterations = 4;     ///< outer iterations (separation + MVIE), <= cap::kMaxCiriIterations
   double min_volume_gain = 0.01;      ///< stop when vol(E_k+1)/vol(E_k) - 1 is below this
   double seed_margin = 1e-3;          ///< seeds stay this far inside every CIRI face [m]
-  CiriStart start = CiriStart::kLineSeed;  ///< first ellipsoid
+  /// First ellipsoid. kNeedle stays the default: kLineSeed's polytopes are ~2x larger at the same
+  /// iterations, but at 2 iterations and 1024-4096 points it takes 10-25 % longer.
+  CiriStart start = CiriStart::kNeedle;
   double initial_radius = 0.05;       ///< kNeedle: minor half-axis of the first ellipsoid [m]
   /// MVIE inside CIRI: log-volume gap 0.5 %, mu 30; from the previous ellipsoid (bounded by the
   /// bounds, so no Chebyshev LP), joining the path at gap 0.1.
