@@ -78,71 +78,95 @@ double barrier(const Vec9& x, std::span<const HalfSpace> faces, double t) {
   return -t * std::log(x[3] * x[6] * x[8]) - logs.total();
 }
 
-// Gradient and Hessian of the barrier, plain arrays (lower triangle accumulated, then mirrored).
+// Gradient and Hessian of the barrier (lower triangle), plain arrays. Per face, with
+// un_a = u_k n_j for L entry a = (j, k), w = 1/s^2, f = 1/(|v| s):
+//   c-c: w n n^T;  c-L: w n un^T;  L-L: n_j n_j' (f delta_kk' + (w - f) u_k u_k')
+// (g g^T / s^2 + J^T P J / (|v| s) with P = I - u u^T, grouped so each entry is one product).
 void gradient_hessian(const Vec9& x, std::span<const HalfSpace> faces, double t, Vec9& gg, Mat9& hh) {
   gg.fill(0.0);
   for (auto& row : hh) row.fill(0.0);
+  for (const HalfSpace& h : faces) {
+    const double n0 = h.n[0], n1 = h.n[1], n2 = h.n[2];
+    const double v0 = x[3] * n0 + x[4] * n1 + x[5] * n2;
+    const double v1 = x[6] * n1 + x[7] * n2;
+    const double v2 = x[8] * n2;
+    const double vn = std::sqrt(v0 * v0 + v1 * v1 + v2 * v2);
+    const double inv_s = 1.0 / (h.d - n0 * x[0] - n1 * x[1] - n2 * x[2] - vn);
+    const double inv_vn = 1.0 / vn;
+    const double u0 = v0 * inv_vn, u1 = v1 * inv_vn, u2 = v2 * inv_vn;
+    const double w = inv_s * inv_s;
+    const double f = inv_s * inv_vn;
+    const double n[3] = {n0, n1, n2};
+    // L entries a = (row, col): (0,0) (1,0) (2,0) (1,1) (2,1) (2,2).
+    const double un[6] = {u0 * n0, u0 * n1, u0 * n2, u1 * n1, u1 * n2, u2 * n2};
+    // M = f I + (w - f) u u^T (lower), and n n^T (lower).
+    const double e = w - f;
+    const double m[3][3] = {{f + e * u0 * u0, 0.0, 0.0}, {e * u1 * u0, f + e * u1 * u1, 0.0},
+                            {e * u2 * u0, e * u2 * u1, f + e * u2 * u2}};
+    const double nn[3][3] = {{n0 * n0, 0.0, 0.0}, {n1 * n0, n1 * n1, 0.0}, {n2 * n0, n2 * n1, n2 * n2}};
+    for (std::size_t i = 0; i < 3; ++i) {
+      gg[i] += n[i] * inv_s;
+      const double wn = w * n[i];
+      for (std::size_t j = 0; j <= i; ++j) hh[i][j] += wn * n[j];
+    }
+    for (std::size_t a = 0; a < 6; ++a) {
+      gg[3 + a] += un[a] * inv_s;
+      const double wu = w * un[a];
+      for (std::size_t j = 0; j < 3; ++j) hh[3 + a][j] += wu * n[j];
+      const std::size_t ra = kRow[a], ca = kCol[a];
+      for (std::size_t b2 = 0; b2 <= a; ++b2) {
+        const std::size_t rb = kRow[b2], cb = kCol[b2];
+        const double nab = ra >= rb ? nn[ra][rb] : nn[rb][ra];
+        const double mab = ca >= cb ? m[ca][cb] : m[cb][ca];
+        hh[3 + a][3 + b2] += nab * mab;
+      }
+    }
+  }
   for (const std::size_t k : kDiag) {
     gg[k] -= t / x[k];
     hh[k][k] += t / (x[k] * x[k]);
   }
-  for (const HalfSpace& h : faces) {
-    const double n[3] = {h.n[0], h.n[1], h.n[2]};
-    const double v[3] = {x[3] * n[0] + x[4] * n[1] + x[5] * n[2], x[6] * n[1] + x[7] * n[2], x[8] * n[2]};
-    const double vn = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    const double s = h.d - n[0] * x[0] - n[1] * x[1] - n[2] * x[2] - vn;
-    const double inv_s = 1.0 / s;
-    const double u[3] = {v[0] / vn, v[1] / vn, v[2] / vn};
-    double gs[9];  // gradient of s
-    gs[0] = -n[0];
-    gs[1] = -n[1];
-    gs[2] = -n[2];
-    for (std::size_t a = 0; a < 6; ++a) gs[3 + a] = -u[kCol[a]] * n[kRow[a]];
-    const double w = inv_s * inv_s;
-    for (std::size_t i = 0; i < 9; ++i) {
-      gg[i] -= gs[i] * inv_s;
-      const double gi = gs[i] * w;
-      for (std::size_t j = 0; j <= i; ++j) hh[i][j] += gi * gs[j];
-    }
-    // + J^T P J / (||v|| s), P = I - u u^T, J maps L entries (row r, col k) to v_k with weight n_r.
-    const double f = inv_s / vn;
-    for (std::size_t a = 0; a < 6; ++a) {
-      const std::size_t ka = kCol[a];
-      const double na = n[kRow[a]] * f;
-      for (std::size_t b = 0; b <= a; ++b) {
-        const std::size_t kb = kCol[b];
-        const double p = (ka == kb ? 1.0 : 0.0) - u[ka] * u[kb];
-        hh[3 + a][3 + b] += na * n[kRow[b]] * p;
-      }
-    }
-  }
 }
 
-// In-place Cholesky of the lower triangle of h (9x9) and solve h dx = rhs. False when not PD.
-bool cholesky_solve(Mat9& h, const Vec9& rhs, Vec9& dx) {
+// In-place Cholesky of the lower triangle of h (9x9); inv_diag = 1 / the factor's diagonal (one
+// division per column: divisions in the inner loops are a latency chain). False when not PD.
+bool cholesky_factor(Mat9& h, Vec9& inv_diag) {
   for (std::size_t j = 0; j < 9; ++j) {
     double d = h[j][j];
     for (std::size_t k = 0; k < j; ++k) d -= h[j][k] * h[j][k];
     if (!(d > 0.0)) return false;
     const double ljj = std::sqrt(d);
+    const double inv = 1.0 / ljj;
     h[j][j] = ljj;
+    inv_diag[j] = inv;
     for (std::size_t i = j + 1; i < 9; ++i) {
       double v = h[i][j];
       for (std::size_t k = 0; k < j; ++k) v -= h[i][k] * h[j][k];
-      h[i][j] = v / ljj;
+      h[i][j] = v * inv;
     }
   }
+  return true;
+}
+
+// Solve (l l^T) dx = rhs with the factor of cholesky_factor.
+void cholesky_apply(const Mat9& l, const Vec9& inv_diag, const Vec9& rhs, Vec9& dx) {
   Vec9 y{};
   for (std::size_t i = 0; i < 9; ++i) {
     double v = rhs[i];
-    for (std::size_t k = 0; k < i; ++k) v -= h[i][k] * y[k];
-    y[i] = v / h[i][i];
+    for (std::size_t k = 0; k < i; ++k) v -= l[i][k] * y[k];
+    y[i] = v * inv_diag[i];
   }
   for (std::size_t ii = 9; ii-- > 0;) {
     double v = y[ii];
-    for (std::size_t k = ii + 1; k < 9; ++k) v -= h[k][ii] * dx[k];
-    dx[ii] = v / h[ii][ii];
+    for (std::size_t k = ii + 1; k < 9; ++k) v -= l[k][ii] * dx[k];
+    dx[ii] = v * inv_diag[ii];
   }
+}
+
+// In-place Cholesky of the lower triangle of h (9x9) and solve h dx = rhs. False when not PD.
+bool cholesky_solve(Mat9& h, Vec9& inv_diag, const Vec9& rhs, Vec9& dx) {
+  if (!cholesky_factor(h, inv_diag)) return false;
+  cholesky_apply(h, inv_diag, rhs, dx);
   return true;
 }
 
@@ -218,14 +242,18 @@ MvieStatus mvie(std::span<const HalfSpace> faces, Ellipsoid& out, const MviePara
   bool converged = false;
   Vec9 g{};
   Mat9 hess{};
+  Vec9 inv_diag{};
+  bool have_factor = false;  // hess holds the Cholesky factor of the Hessian at x
   while (steps < params.max_newton_steps) {
     // Centre for this t.
     bool centred = false;
+    have_factor = false;
     double fx = barrier(x, faces, t);
     while (steps < params.max_newton_steps) {
       gradient_hessian(x, faces, t, g, hess);
       Vec9 dx{};
-      if (!cholesky_solve(hess, g, dx)) break;
+      if (!cholesky_solve(hess, inv_diag, g, dx)) break;
+      have_factor = true;
       double decrement2 = 0.0;
       for (std::size_t k = 0; k < 9; ++k) {
         dx[k] = -dx[k];
@@ -263,7 +291,28 @@ MvieStatus mvie(std::span<const HalfSpace> faces, Ellipsoid& out, const MviePara
       converged = true;
       break;
     }
-    t = std::min(t * params.mu, t_final);
+    const double t_next = std::min(t * params.mu, t_final);
+    // Predictor: along the central path's tangent, H dx/dt = -grad f0 (H of the barrier at t,
+    // factored by the last Newton step; f0 = -sum log L_jj), taken over t -> t_next, halved until
+    // it lowers the barrier at t_next. Centring from there takes fewer Newton steps.
+    if (have_factor) {
+      Vec9 rhs{};
+      for (const std::size_t k : kDiag) rhs[k] = (t_next - t) / x[k];
+      Vec9 dx{};
+      cholesky_apply(hess, inv_diag, rhs, dx);
+      const double f_here = barrier(x, faces, t_next);
+      double alpha = 1.0;
+      for (int ls = 0; ls < 6; ++ls) {
+        Vec9 xn;
+        for (std::size_t k = 0; k < 9; ++k) xn[k] = x[k] + alpha * dx[k];
+        if (barrier(xn, faces, t_next) < f_here) {
+          x = xn;
+          break;
+        }
+        alpha *= 0.5;
+      }
+    }
+    t = t_next;
   }
 
   out.c = Vec3(x[0], x[1], x[2]);

@@ -8,8 +8,10 @@
 // in 9 unknowns, solved here by a primal log-barrier path-following Newton method (Boyd &
 // Vandenberghe ch. 11): start at the Chebyshev ball (4D Seidel LP) shrunk by 10 %, minimise
 // t f0 - sum log(slack_i) by damped Newton (9x9 LLT) for t = t0, mu t0, ..., stop when the
-// barrier's duality gap m/t is below `gap` (log-volume accuracy). Every iterate is strictly
-// inscribed, so an early stop (kNotConverged) still returns a valid inscribed ellipsoid.
+// barrier's duality gap m/t is below `gap` (log-volume accuracy). Between two weights a step along
+// the central path's tangent (H dx/dt = -grad f0, the last Newton factor reused) starts the next
+// centring closer. Every iterate is strictly inscribed, so an early stop (kNotConverged) still
+// returns a valid inscribed ellipsoid.
 //
 // Seed segment: the MVIE here is the plain MVIE of the polytope (the FIRI choice, Wang et al.
 // 2024). CIRI guarantees that the *polytope* contains the seed segment (its half-spaces are
