@@ -261,8 +261,9 @@ MvieStatus mvie(std::span<const HalfSpace> faces, Ellipsoid& out, const MviePara
       }
       ++steps;
       if (!(decrement2 >= 0.0) || !std::isfinite(decrement2)) break;
-      // Intermediate centring can be loose (it only has to stay near the path); the last is tight.
-      if (decrement2 * 0.5 < (t >= t_final ? 1e-7 : 1e-2)) {
+      // Intermediate centring can be loose (Newton decrement below 1: near enough the path for
+      // the predictor); the last is tight (its suboptimality 1e-4 / t is far below the gap).
+      if (decrement2 * 0.5 < (t >= t_final ? 1e-4 : 0.5)) {
         centred = true;
         break;
       }
@@ -292,12 +293,13 @@ MvieStatus mvie(std::span<const HalfSpace> faces, Ellipsoid& out, const MviePara
       break;
     }
     const double t_next = std::min(t * params.mu, t_final);
-    // Predictor: along the central path's tangent, H dx/dt = -grad f0 (H of the barrier at t,
-    // factored by the last Newton step; f0 = -sum log L_jj), taken over t -> t_next, halved until
-    // it lowers the barrier at t_next. Centring from there takes fewer Newton steps.
+    // Predictor along the central path's tangent, H dx/dt = -grad f0 (H of the barrier at t,
+    // factored by the last Newton step; f0 = -sum log L_jj). The path is near x* + a / t, so
+    // t -> t_next moves x by (1 - t / t_next) t dx/dt; three times that, halved until it lowers
+    // the barrier at t_next, measured fewest Newton steps after it (BM_Mvie's polytopes).
     if (have_factor) {
       Vec9 rhs{};
-      for (const std::size_t k : kDiag) rhs[k] = (t_next - t) / x[k];
+      for (const std::size_t k : kDiag) rhs[k] = 3.0 * t * (1.0 - t / t_next) / x[k];
       Vec9 dx{};
       cholesky_apply(hess, inv_diag, rhs, dx);
       const double f_here = barrier(x, faces, t_next);
