@@ -62,9 +62,16 @@ struct LogSum {
   }
 };
 
-// t f0 - sum log s_i; +inf outside the domain.
-double barrier(const Vec9& x, std::span<const HalfSpace> faces, double t) {
-  if (!(x[3] > 0.0) || !(x[6] > 0.0) || !(x[8] > 0.0)) return std::numeric_limits<double>::infinity();
+// The barrier's two parts at x: log det L and sum log s_i (false outside the domain). The barrier
+// at weight t is -t logdet - sumlog: one evaluation serves every t.
+struct BarrierParts {
+  double logdet = 0.0;
+  double sumlog = 0.0;
+  [[nodiscard]] double at(double t) const { return -t * logdet - sumlog; }
+};
+
+bool barrier_parts(const Vec9& x, std::span<const HalfSpace> faces, BarrierParts& out) {
+  if (!(x[3] > 0.0) || !(x[6] > 0.0) || !(x[8] > 0.0)) return false;
   LogSum logs;
   for (const HalfSpace& h : faces) {
     const double n0 = h.n[0], n1 = h.n[1], n2 = h.n[2];
@@ -72,10 +79,12 @@ double barrier(const Vec9& x, std::span<const HalfSpace> faces, double t) {
     const double v1 = x[6] * n1 + x[7] * n2;
     const double v2 = x[8] * n2;
     const double s = h.d - n0 * x[0] - n1 * x[1] - n2 * x[2] - std::sqrt(v0 * v0 + v1 * v1 + v2 * v2);
-    if (!(s > 0.0)) return std::numeric_limits<double>::infinity();
+    if (!(s > 0.0)) return false;
     logs.add(s);
   }
-  return -t * std::log(x[3] * x[6] * x[8]) - logs.total();
+  out.logdet = std::log(x[3] * x[6] * x[8]);
+  out.sumlog = logs.total();
+  return true;
 }
 
 // Gradient and Hessian of the barrier (lower triangle), plain arrays. Per face, with
@@ -223,10 +232,33 @@ MvieStatus mvie(std::span<const HalfSpace> faces, Ellipsoid& out, const MviePara
     if (lp == LpStatus::kInfeasible) return MvieStatus::kInfeasible;
     if (lp != LpStatus::kOptimal) return MvieStatus::kInvalidInput;
     if (info != nullptr) info->chebyshev_radius = radius;
-    // Start: the Chebyshev ball shrunk by 10 % (slack >= 0.1 r on every face), or the warm start
-    // when it is larger.
+    // Start: the Chebyshev ball shrunk by 10 % (slack >= 0.1 r on every face), or the Dikin
+    // ellipsoid of the face barrier at its centre, {x : (x - c)^T H (x - c) <= 1} with
+    // H = sum n n^T / s^2 (inside every face), shrunk alike when larger: it has the polytope's
+    // shape, so the first centring starts closer. The warm start when larger still.
     x = pack(center, Mat3::Identity() * (0.9 * radius));
-    if (scale > 0.0 && w.L.diagonal().prod() > std::pow(0.9 * radius, 3)) {
+    double start_det = std::pow(0.9 * radius, 3);
+    {
+      Mat3 h = Mat3::Zero();
+      for (const HalfSpace& f : faces) {
+        const double sl = f.d - f.n.dot(center);
+        h += f.n * f.n.transpose() / (sl * sl);
+      }
+      const Eigen::LLT<Mat3> hl(h);
+      if (hl.info() == Eigen::Success) {
+        // E = {c + L u}: L L^T = H^-1, so L = chol(H^-1).
+        const Eigen::LLT<Mat3> ql(hl.solve(Mat3::Identity()));
+        if (ql.info() == Eigen::Success) {
+          const Mat3 l = 0.9 * Mat3(ql.matrixL());
+          const double det = l.diagonal().prod();
+          if (det > start_det && (l.diagonal().array() > 0.0).all()) {
+            x = pack(center, l);
+            start_det = det;
+          }
+        }
+      }
+    }
+    if (scale > 0.0 && w.L.diagonal().prod() > start_det) {
       x = pack(w.c, w.L);
       warm = true;
     }
@@ -244,11 +276,13 @@ MvieStatus mvie(std::span<const HalfSpace> faces, Ellipsoid& out, const MviePara
   Mat9 hess{};
   Vec9 inv_diag{};
   bool have_factor = false;  // hess holds the Cholesky factor of the Hessian at x
+  BarrierParts px;           // at x (strictly inside: the start is)
+  if (!barrier_parts(x, faces, px)) return MvieStatus::kInfeasible;
   while (steps < params.max_newton_steps) {
     // Centre for this t.
     bool centred = false;
     have_factor = false;
-    double fx = barrier(x, faces, t);
+    double fx = px.at(t);
     while (steps < params.max_newton_steps) {
       gradient_hessian(x, faces, t, g, hess);
       Vec9 dx{};
@@ -272,9 +306,11 @@ MvieStatus mvie(std::span<const HalfSpace> faces, Ellipsoid& out, const MviePara
       for (int ls = 0; ls < 40; ++ls) {
         Vec9 xn;
         for (std::size_t k = 0; k < 9; ++k) xn[k] = x[k] + alpha * dx[k];
-        const double fn = barrier(xn, faces, t);
+        BarrierParts pn;
+        const double fn = barrier_parts(xn, faces, pn) ? pn.at(t) : std::numeric_limits<double>::infinity();
         if (fn <= fx - 0.25 * alpha * decrement2) {
           x = xn;
+          px = pn;
           fx = fn;
           moved = true;
           break;
@@ -302,13 +338,15 @@ MvieStatus mvie(std::span<const HalfSpace> faces, Ellipsoid& out, const MviePara
       for (const std::size_t k : kDiag) rhs[k] = 3.0 * t * (1.0 - t / t_next) / x[k];
       Vec9 dx{};
       cholesky_apply(hess, inv_diag, rhs, dx);
-      const double f_here = barrier(x, faces, t_next);
+      const double f_here = px.at(t_next);
       double alpha = 1.0;
       for (int ls = 0; ls < 6; ++ls) {
         Vec9 xn;
         for (std::size_t k = 0; k < 9; ++k) xn[k] = x[k] + alpha * dx[k];
-        if (barrier(xn, faces, t_next) < f_here) {
+        BarrierParts pn;
+        if (barrier_parts(xn, faces, pn) && pn.at(t_next) < f_here) {
           x = xn;
+          px = pn;
           break;
         }
         alpha *= 0.5;
