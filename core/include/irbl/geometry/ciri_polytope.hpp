@@ -73,8 +73,8 @@ struct CiriParams {
   std::size_t max_iterations = 4;     ///< outer iterations (separation + MVIE), <= cap::kMaxCiriIterations
   double min_volume_gain = 0.01;      ///< stop when vol(E_k+1)/vol(E_k) - 1 is below this
   double seed_margin = 1e-3;          ///< seeds stay this far inside every CIRI face [m]
-  /// First ellipsoid. kNeedle stays the default: kLineSeed's polytopes are ~2x larger at the same
-  /// iterations, but at 2 iterations and 1024-4096 points it takes 10-25 % longer.
+  /// First ellipsoid. kNeedle stays the default: kLineSeed's polytopes are 2-4x larger at the same
+  /// iterations, but each call costs 1.3-1.5x the needle's (docs/design-choices.md).
   CiriStart start = CiriStart::kNeedle;
   double initial_radius = 0.05;       ///< kNeedle: minor half-axis of the first ellipsoid [m]
   /// MVIE inside CIRI: log-volume gap 0.5 %, mu 30; from the previous ellipsoid (bounded by the
