@@ -63,7 +63,7 @@ struct MvieParams {
 struct MvieInfo {
   std::uint32_t newton_steps = 0;
   std::uint32_t outer_steps = 0;
-  double chebyshev_radius = 0.0;
+  double chebyshev_radius = 0.0;  ///< 0 when a trusted warm start skipped the Chebyshev LP
 };
 
 /// MVIE of {q : n_i . q <= d_i}. At most cap::kMaxLpConstraints faces; the polytope must be
