@@ -8,8 +8,10 @@
 // in 9 unknowns, solved here by a primal log-barrier path-following Newton method (Boyd &
 // Vandenberghe ch. 11): start at the Chebyshev ball (4D Seidel LP) shrunk by 10 %, minimise
 // t f0 - sum log(slack_i) by damped Newton (9x9 LLT) for t = t0, mu t0, ..., stop when the
-// barrier's duality gap m/t is below `gap` (log-volume accuracy). Every iterate is strictly
-// inscribed, so an early stop (kNotConverged) still returns a valid inscribed ellipsoid.
+// barrier's duality gap m/t is below `gap` (log-volume accuracy). Between two weights a step along
+// the central path's tangent (H dx/dt = -grad f0, the last Newton factor reused) starts the next
+// centring closer. Every iterate is strictly inscribed, so an early stop (kNotConverged) still
+// returns a valid inscribed ellipsoid.
 //
 // Seed segment: the MVIE here is the plain MVIE of the polytope (the FIRI choice, Wang et al.
 // 2024). CIRI guarantees that the *polytope* contains the seed segment (its half-spaces are
@@ -51,17 +53,23 @@ struct MvieParams {
   std::size_t max_newton_steps = 120;
   /// Duality gap the path starts at when a warm start is accepted (1 = as from the ball).
   double warm_gap = 1.0;
+  /// Start from the warm start (shrunk to fit) without the Chebyshev LP when it keeps at least
+  /// trust_warm_scale of its size. Only for callers whose polytopes are bounded and non-empty by
+  /// construction (CIRI: bounds box, seeds inside): unboundedness is then not detected.
+  bool trust_warm_start = false;
+  double trust_warm_scale = 0.5;
 };
 
 struct MvieInfo {
   std::uint32_t newton_steps = 0;
   std::uint32_t outer_steps = 0;
-  double chebyshev_radius = 0.0;
+  double chebyshev_radius = 0.0;  ///< 0 when a trusted warm start skipped the Chebyshev LP
 };
 
 /// MVIE of {q : n_i . q <= d_i}. At most cap::kMaxLpConstraints faces; the polytope must be
-/// bounded. `warm_start`, when strictly inside the polytope and larger than the Chebyshev ball,
-/// is used as the starting point. On kInfeasible/kInvalidInput `out` is untouched.
+/// bounded. `warm_start`, shrunk about its centre to lie strictly inside, is the starting point
+/// when it is larger than the Chebyshev ball (or see MvieParams::trust_warm_start). On
+/// kInfeasible/kInvalidInput `out` is untouched.
 [[nodiscard]] MvieStatus mvie(std::span<const HalfSpace> faces, Ellipsoid& out, const MvieParams& params = {},
                               const Ellipsoid* warm_start = nullptr, MvieInfo* info = nullptr);
 
