@@ -104,6 +104,12 @@ bench-report: bench
 fault-matrix: release
 	@python3 tests/flight/fault_matrix.py build/release/bin/irbl-flight docs/fault-matrix.md --work build/release/fault_matrix
 
+# docs/config-reference.md from the flight config's key tables (a unit test checks it is current).
+.PHONY: config-reference
+config-reference: dev
+	@cmake --build build/dev --target irbl-flight >/dev/null
+	@build/dev/bin/irbl-flight --config-reference > docs/config-reference.md
+
 # ---- style --------------------------------------------------------------------------------------
 format:
 	@git ls-files '*.hpp' '*.cpp' | xargs clang-format -i

@@ -28,7 +28,7 @@ target_link_libraries(irbl_app_common PUBLIC irbl_core CLI11::CLI11 nlohmann_jso
 
 # The flight configuration file (TOML), validated against the cell parameters.
 if(TARGET irbl_core_cell)
-  add_library(irbl_flight_config STATIC common/flight_config.cpp)
+  add_library(irbl_flight_config STATIC common/flight_config.cpp common/flight_config_keys.cpp)
   target_include_directories(irbl_flight_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
   target_include_directories(irbl_flight_config SYSTEM PRIVATE ${TOMLPP_INCLUDE_DIR})
   target_link_libraries(irbl_flight_config PUBLIC irbl_core)

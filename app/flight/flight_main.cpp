@@ -21,6 +21,7 @@
 #include "build_info.hpp"
 #include "flight_backend.hpp"
 #include "flight_config.hpp"
+#include "flight_config_keys.hpp"
 #include "fault_injector.hpp"
 #include "fault_spec.hpp"
 #include "flight_stack.hpp"
@@ -81,6 +82,8 @@ int main(int argc, char** argv) {
   bool version = false;
   std::string vehicle = "quadrotor";
   cli.add_flag("--version", version, "print build identity and capacities, then exit");
+  bool config_reference = false;
+  cli.add_flag("--config-reference", config_reference, "print every flight-config key (Markdown), then exit");
   cli.add_option("--hal", hal_name, "backend: sim (SITL), linux (real drivers), replay (captures)")
       ->check(CLI::IsMember({"sim", "linux", "replay"}));
   cli.add_option("--config", config_path, "flight configuration (TOML)");
@@ -129,6 +132,10 @@ int main(int argc, char** argv) {
   const std::string identity = app::build_info_text("irbl-flight");
   if (version) {
     std::fputs(identity.c_str(), stdout);
+    return 0;
+  }
+  if (config_reference) {
+    std::fputs(app::config_reference_markdown().c_str(), stdout);
     return 0;
   }
   if (preflight) return app::preflight::run_cli(config_path, log_path, preflight_only, sys_root);

@@ -1,4 +1,7 @@
 if(TARGET irbl_flight_config)
   irbl_add_test(test_app_flight_config SOURCES flight_config_test.cpp LIBS irbl_flight_config LABEL unit)
+  if(TARGET test_app_flight_config)
+    target_compile_definitions(test_app_flight_config PRIVATE IRBL_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
+  endif()
 endif()
 irbl_add_test(test_app_pipeline_parameters SOURCES pipeline_parameters_test.cpp LIBS irbl_app_common LABEL unit)

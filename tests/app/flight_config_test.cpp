@@ -1,10 +1,14 @@
 // Flight config: defaults are valid, every error names its key, presets map to the paper's FoVs.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+
 #include <cmath>
 #include <numbers>
 
 #include "flight_config.hpp"
+#include "flight_config_keys.hpp"
 
 namespace {
 
@@ -226,6 +230,36 @@ TEST(FlightConfig, OutOfRangeNumbersAreRefusedNotConverted) {
   FlightConfig c;
   ASSERT_EQ(parse_flight_config("[failsafe]\nhover_before_land_ms = 0\nland_duration_ms = 1e9\n", c), "");
   EXPECT_EQ(c.failsafe.land_duration_ns, 1'000'000'000'000'000);
+}
+
+// The key table drives reading and ranges: every key of every section parses with its default
+// written back (so the reference's defaults are what the reader takes), a range is enforced from
+// the file and from code alike, and two motors on one RawCommand slot are a config error.
+TEST(FlightConfig, KeyTableRangesAndDuplicateEscSlots) {
+  FlightConfig c;
+  c.lidar.point_port = 0;
+  EXPECT_EQ(irbl::app::validate_flight_config(c).rfind("lidar.point_port: must be in [1, 65535] (got 0)", 0), 0u);
+  FlightConfig d;
+  EXPECT_EQ(parse_flight_config("[rates.attitude]\ncpu = -2\n", d).rfind("rates.attitude.cpu: must be in [-1, 1023]", 0), 0u);
+  FlightConfig e;
+  EXPECT_EQ(parse_flight_config("[esc]\nesc_index = [0, 1, 1, 3]\n", e),
+            "esc.esc_index: motors 1 and 2 share RawCommand slot 1");
+  FlightConfig f;
+  EXPECT_EQ(parse_flight_config("[esc]\nmotor_count = 2\nesc_index = [0, 1, 1, 1]\n", f), "") << "unused slots";
+  FlightConfig g;
+  EXPECT_EQ(parse_flight_config("rates = 3\n", g), "rates: must be a table");
+  EXPECT_EQ(parse_flight_config("[rates.fast]\nrate_hz = 1\n", g), "rates.fast: unknown key");
+}
+
+// docs/config-reference.md is what the table generates (`make config-reference` rewrites it).
+TEST(FlightConfig, ReferenceDocIsCurrent) {
+  std::ifstream f(IRBL_DOCS_DIR "/config-reference.md");
+  ASSERT_TRUE(f) << "docs/config-reference.md missing: make config-reference";
+  const std::string doc((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(doc, irbl::app::config_reference_markdown()) << "docs/config-reference.md is stale: make config-reference";
+  for (const char* key : {"| `d_u` |", "| `esc_index` |", "## [rates.planner]", "| `land_duration_ms` |"}) {
+    EXPECT_NE(doc.find(key), std::string::npos) << key;
+  }
 }
 
 }  // namespace

@@ -291,7 +291,7 @@ TEST(DeployConfig, PackagedDefaultConfigLoads) {
 
 TEST(DeployConfig, BadDeployValuesNamed) {
   FlightConfig c;
-  EXPECT_EQ(parse_flight_config("[deploy]\ncan_bitrate = 5\n", c), "deploy.can_bitrate: must be in [10000, 1000000]");
+  EXPECT_EQ(parse_flight_config("[deploy]\ncan_bitrate = 5\n", c), "deploy.can_bitrate: must be in [10000, 1000000] (got 5)");
   c = FlightConfig{};
   EXPECT_EQ(parse_flight_config("[deploy]\nlog_dir = \"rel\"\n", c), "deploy.log_dir: must be an absolute path");
   c = FlightConfig{};

@@ -93,7 +93,8 @@ irbl_fuzz_target(odometry_message UNDER_TEST irbl_hal_odometry_udp COVERS hal/od
 irbl_fuzz_target(odometry_stream UNDER_TEST irbl_hal_odometry_udp
   COVERS hal/odometry_udp/src/odometry_stream_check.cpp hal/odometry_udp/src/odometry_message.cpp)
 # Files: the flight config (TOML), the simulator world (JSON), pcap captures, candump logs, flight logs.
-irbl_fuzz_target(flight_config UNDER_TEST irbl_flight_config COVERS app/common/flight_config.cpp)
+irbl_fuzz_target(flight_config UNDER_TEST irbl_flight_config COVERS app/common/flight_config.cpp
+                 app/common/flight_config_keys.cpp)
 irbl_fuzz_target(sim_world UNDER_TEST irbl_hal_sim COVERS hal/sim/world.cpp)
 irbl_fuzz_target(pcap_reader UNDER_TEST irbl_hal_replay_pcap COVERS hal/replay/pcap_file.cpp hal/replay/udp_frame.cpp)
 irbl_fuzz_target(candump_log UNDER_TEST irbl_hal_replay_candump COVERS hal/replay/candump/candump_log.cpp)
