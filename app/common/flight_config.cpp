@@ -152,6 +152,7 @@ std::string validate_flight_config(const FlightConfig& c) {
   }
   if (c.esc.interface.empty() || c.esc.interface.size() > 15) return "esc.interface: must be an interface name of 1 to 15 characters";
   if (c.deploy.log_dir.empty() || c.deploy.log_dir[0] != '/') return "deploy.log_dir: must be an absolute path";
+  if (const char* e = pipeline_config(c, c.goal).validate()) return std::string("pipeline: ") + e;
   return {};
 }
 

@@ -90,6 +90,51 @@ estimation::TrackerConfig tracker_config(const PipelineConfig& cfg) {
 }
 }  // namespace
 
+const char* PipelineConfig::validate() const {
+  const PipelineConfig& c = *this;
+  if (!c.cell.validate().ok()) return "cell parameters invalid";
+  if (!c.goal.allFinite() || !(c.goal_radius > 0)) return "goal invalid";
+  if (!(c.neighbour_sigma_margin >= 0.0 && c.neighbour_sigma_margin <= 10.0) ||
+      !(c.neighbour_margin_max >= 0.0 && c.neighbour_margin_max <= 2.0) ||
+      !(c.blind_neighbour_lead_s >= 0.0 && c.blind_neighbour_lead_s <= 10.0) ||
+      !(c.blind_neighbour_lead_max >= 0.0 && c.blind_neighbour_lead_max <= 10.0) ||
+      !(c.blind_neighbour_margin_deg >= 0.0 && c.blind_neighbour_margin_deg <= 90.0) ||
+      !(c.closing_speed_bound >= 0.0 && c.closing_speed_bound <= 50.0)) {
+    return "neighbour margin invalid";
+  }
+  if (!(c.sensor_elevation_min_deg >= -90.0 && c.sensor_elevation_min_deg < c.sensor_elevation_max_deg &&
+        c.sensor_elevation_max_deg <= 90.0) ||
+      !(c.tracker.max_blind_coast_s >= c.tracker.max_coast_s && c.tracker.max_blind_coast_s <= 30.0) ||
+      !(c.blind_keep_reach >= 0.0 && c.blind_keep_reach <= 20.0) ||
+      !(c.blind_level_drift_speed >= 0.0 && c.blind_level_drift_speed <= 10.0) ||
+      !(c.blind_level_drift_max >= 0.0 && c.blind_level_drift_max <= 10.0) ||
+      !(c.blind_hold_bias_radii >= 0.0 && c.blind_hold_bias_radii <= 10.0) ||
+      !(c.tracker.blind_keep_radius >= 0.0 && c.tracker.blind_keep_radius <= 50.0) ||
+      !(c.tracker.max_blind_keep_s >= 0.0 && c.tracker.max_blind_keep_s <= 300.0)) {
+    return "sensor window or blind coast invalid";
+  }
+  if (!(c.planner_ceiling_margin >= 0.0) || !(c.planner_floor_margin >= 0.0) ||
+      !(c.planner_ceiling_margin + c.planner_floor_margin < c.max_altitude - c.min_altitude)) {
+    return "planner altitude margins invalid";  // the margins must leave the planner a band
+  }
+  if (!(c.cell_slab_min_half_height > 0.0 && c.cell_slab_min_half_height <= c.max_altitude)) {
+    return "cell slab half height invalid";
+  }
+  if (!(c.obstacle_query_motion >= 0.0 && c.obstacle_query_motion <= 5.0)) {
+    return "obstacle query motion allowance invalid";
+  }
+  // The failsafe's own numbers: a descent that never ends, or a dead reckoning that never starts.
+  if (!(c.landing_speed > 0.0 && c.landing_speed <= 5.0) || !std::isfinite(c.ground_z)) {
+    return "failsafe landing speed or ground height invalid";
+  }
+  if (!(c.odometry_dead_reckon_after_s > 0.0 && c.odometry_dead_reckon_after_s <= 1.0) ||
+      !(c.drag_per_mass.allFinite() && c.drag_per_mass.minCoeff() >= 0.0) ||
+      !(c.drag_velocity_time_s >= 0.0 && c.drag_velocity_time_s <= 60.0)) {
+    return "dead reckoning parameters invalid";
+  }
+  return nullptr;
+}
+
 RobotPipeline::RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount)
     : cfg_(cfg),
       mount_(mount),
@@ -111,16 +156,14 @@ RobotPipeline::RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount
                                   : cell::SensorBand{};
   if (cfg_.cell_within_sensor_window && !cfg_.cell.sensor_band.valid()) {
     config_error_ = "sensor window sees no elevation at every azimuth (cell_within_sensor_window)";
-  } else if (!cfg_.cell.validate().ok()) {
-    config_error_ = "cell parameters invalid";
+  } else if (const char* e = cfg_.validate()) {
+    config_error_ = e;
   } else if (local_.status() != map::MapStatus::kOk) {
     config_error_ = "local map configuration invalid";
   } else if (global_.status() != map::MapStatus::kOk) {
     config_error_ = "global map configuration invalid";
   } else if (mpc_.configure(cfg_.mpc) != control::MpcStatus::kOk) {
     config_error_ = "MPC configuration invalid";
-  } else if (!cfg_.goal.allFinite() || !(cfg_.goal_radius > 0)) {
-    config_error_ = "goal invalid";
   } else if (!mount_.t.allFinite() || !mount_.q.coeffs().allFinite()) {
     config_error_ = "sensor mount invalid";
   } else if (se3_.configure(cfg_.se3) != control::Se3Status::kOk) {
@@ -129,31 +172,6 @@ RobotPipeline::RobotPipeline(const PipelineConfig& cfg, const SensorMount& mount
     config_error_ = "motor geometry invalid";
   } else if (attitude_.configure(cfg_.attitude_filter) != estimation::EstimatorStatus::kOk) {
     config_error_ = "attitude filter parameters invalid";
-  } else if (!(cfg_.neighbour_sigma_margin >= 0.0 && cfg_.neighbour_sigma_margin <= 10.0) ||
-             !(cfg_.neighbour_margin_max >= 0.0 && cfg_.neighbour_margin_max <= 2.0) ||
-             !(cfg_.blind_neighbour_lead_s >= 0.0 && cfg_.blind_neighbour_lead_s <= 10.0) ||
-             !(cfg_.blind_neighbour_lead_max >= 0.0 && cfg_.blind_neighbour_lead_max <= 10.0) ||
-             !(cfg_.blind_neighbour_margin_deg >= 0.0 && cfg_.blind_neighbour_margin_deg <= 90.0) ||
-             !(cfg_.closing_speed_bound >= 0.0 && cfg_.closing_speed_bound <= 50.0)) {
-    config_error_ = "neighbour margin invalid";
-  } else if (!(cfg_.sensor_elevation_min_deg >= -90.0 &&
-               cfg_.sensor_elevation_min_deg < cfg_.sensor_elevation_max_deg &&
-               cfg_.sensor_elevation_max_deg <= 90.0) ||
-             !(cfg_.tracker.max_blind_coast_s >= cfg_.tracker.max_coast_s && cfg_.tracker.max_blind_coast_s <= 30.0) ||
-             !(cfg_.blind_keep_reach >= 0.0 && cfg_.blind_keep_reach <= 20.0) ||
-             !(cfg_.blind_level_drift_speed >= 0.0 && cfg_.blind_level_drift_speed <= 10.0) ||
-             !(cfg_.blind_level_drift_max >= 0.0 && cfg_.blind_level_drift_max <= 10.0) ||
-             !(cfg_.blind_hold_bias_radii >= 0.0 && cfg_.blind_hold_bias_radii <= 10.0) ||
-             !(cfg_.tracker.blind_keep_radius >= 0.0 && cfg_.tracker.blind_keep_radius <= 50.0) ||
-             !(cfg_.tracker.max_blind_keep_s >= 0.0 && cfg_.tracker.max_blind_keep_s <= 300.0)) {
-    config_error_ = "sensor window or blind coast invalid";
-  } else if (!(cfg_.planner_ceiling_margin >= 0.0) || !(cfg_.planner_floor_margin >= 0.0) ||
-             !(cfg_.planner_ceiling_margin + cfg_.planner_floor_margin < cfg_.max_altitude - cfg_.min_altitude)) {
-    config_error_ = "planner altitude margins invalid";  // the margins must leave the planner a band
-  } else if (!(cfg_.cell_slab_min_half_height > 0.0 && cfg_.cell_slab_min_half_height <= cfg_.max_altitude)) {
-    config_error_ = "cell slab half height invalid";
-  } else if (!(cfg_.obstacle_query_motion >= 0.0 && cfg_.obstacle_query_motion <= 5.0)) {
-    config_error_ = "obstacle query motion allowance invalid";
   }
   mount_.q.normalize();
   // Geofence of every cell: floor and ceiling (the ground is not in the obstacle map when the

@@ -223,6 +223,11 @@ struct PipelineConfig {
   /// it takes the vertical room robots use to pass each other (docs, "The cell's slab").
   bool symmetric_cell_slab = false;
   double cell_slab_min_half_height = 1.0;  ///< m
+
+  /// The checks that need no built component (beside CellParams::validate(); the MPC, SE(3),
+  /// mixer, filter and maps check their own parts when configured): nullptr when usable, else
+  /// what is wrong. The flight config runs it at load, the pipeline at construction.
+  [[nodiscard]] const char* validate() const;
 };
 
 /// Everything sized by the robot radius delta, which the whole team shares: the cell's delta, the
