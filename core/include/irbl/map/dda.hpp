@@ -76,7 +76,7 @@ class DdaWalker {
   [[nodiscard]] std::uint32_t steps_left() const { return remaining_[0] + remaining_[1] + remaining_[2]; }
   [[nodiscard]] std::int32_t step(int axis) const { return step_[static_cast<std::size_t>(axis)]; }
 
-  /// The walk's state after init(), for a caller's own inner loop (LocalMap's free beam): per axis
+  /// The walk's state after init(), for a caller's own inner loop (RingDdaWalker, ring_dda.hpp): per axis
   /// the parameter of the next boundary, its increment and the steps allowed. An axis with no steps
   /// has t_max = +inf, so the next axis is the first smallest t_max, as next_axis() picks it.
   struct Raw {
