@@ -1,10 +1,11 @@
 #pragma once
-// The simulated world: a ground plane and static obstacles (vertical cylinders for trunks and poles,
-// spheres for branches and canopy, axis-aligned boxes for walls), with analytic ray intersection and
-// exact distance-to-surface queries. Acceleration: a uniform 3-D grid for rays (3-D DDA; trunks and
-// canopy fall in different cells) and a uniform 2-D x-y grid for distance queries (ring search). Used by the LiDAR simulator
-// (through a per-frame RayFan, ray_fan.hpp, which returns this raycast's hits), the metrics (d^o_min) and the
-// traversability estimate (eq. 8).
+// The simulated world: a ground plane and static obstacles (obstacle.hpp: vertical cylinders for
+// trunks and poles, spheres for branches and canopy, axis-aligned boxes for walls), with analytic ray
+// intersection and exact distance-to-surface queries. Acceleration: a uniform 3-D grid for rays
+// (3-D DDA; trunks and canopy fall in different cells) and a uniform 2-D x-y grid for distance
+// queries (ring search), in world_index.cpp; the world file (JSON) in world_json.cpp. Used by the
+// LiDAR simulator (through a per-frame RayFan, ray_fan.hpp, which returns this raycast's hits), the
+// metrics (d^o_min) and the traversability estimate (eq. 8).
 //
 // Heap use: building the world and its index allocates; raycast() and distance() do not.
 #include <cstddef>
@@ -14,38 +15,9 @@
 #include <vector>
 
 #include "irbl/geometry/types.hpp"
+#include "irbl/hal/sim/obstacle.hpp"
 
 namespace irbl::hal::sim {
-
-enum class ObstacleKind : std::uint8_t { kCylinder = 0, kSphere = 1, kBox = 2 };
-
-/// One primitive. Meaning of p0/p1 by kind:
-///  - kCylinder: vertical; axis through (p0.x, p0.y), z from p0.z to p1.z (p1.x/y ignored), `radius`.
-///  - kSphere:   centre p0, `radius` (p1 ignored).
-///  - kBox:      axis-aligned, corners p0 (min) and p1 (max) (radius ignored).
-/// reflectivity uses the Livox scale 0..255 (0..150 diffuse, 151..255 retro-reflective).
-struct Obstacle {
-  ObstacleKind kind = ObstacleKind::kCylinder;
-  Vec3 p0 = Vec3::Zero();
-  Vec3 p1 = Vec3::Zero();
-  double radius = 0.0;
-  double reflectivity = 30.0;
-
-  static Obstacle cylinder(double x, double y, double z0, double z1, double r, double refl = 30.0);
-  static Obstacle sphere(const Vec3& c, double r, double refl = 30.0);
-  static Obstacle box(const Vec3& lo, const Vec3& hi, double refl = 30.0);
-
-  /// Axis-aligned bounds of the primitive.
-  void bounds(Vec3* lo, Vec3* hi) const;
-};
-
-inline constexpr double kNoHit = std::numeric_limits<double>::infinity();
-
-/// Smallest t in (t_min, t_max] with o + t d on the surface of `ob`, or kNoHit. d need not be unit
-/// length (t is then in units of |d|). Rays starting inside a primitive hit its inside surface.
-double intersect_ray(const Obstacle& ob, const Vec3& o, const Vec3& d, double t_min, double t_max);
-/// Signed Euclidean distance from p to the surface of `ob` (negative inside). Exact for all kinds.
-double signed_distance(const Obstacle& ob, const Vec3& p);
 
 struct RayHit {
   double t = kNoHit;     ///< ray parameter of the hit (distance for a unit direction)
