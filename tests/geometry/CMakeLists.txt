@@ -9,5 +9,7 @@ irbl_add_test(test_geometry_ciri_alloc SOURCES ciri_alloc_test.cpp LIBS irbl_cor
 irbl_add_test(test_geometry_properties PROPERTY SOURCES ciri_properties_test.cpp LIBS irbl_core_geometry LABEL property)
 # The 200 shared scenes against brute force and SUPER's csv (host-only: 9.8 MB of points).
 irbl_add_test(test_geometry_ciri_scenes SOURCES ciri_scenes_test.cpp LIBS irbl_core_geometry LABEL unit)
-target_compile_definitions(test_geometry_ciri_scenes PRIVATE
-                           IRBL_CIRI_SCENES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/ciri_scenes")
+if(TARGET test_geometry_ciri_scenes)  # not in the cross builds (core tests only)
+  target_compile_definitions(test_geometry_ciri_scenes PRIVATE
+                             IRBL_CIRI_SCENES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/ciri_scenes")
+endif()
