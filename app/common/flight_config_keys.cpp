@@ -74,7 +74,17 @@ std::string fmt(double v) {
   return b;
 }
 
-std::string show_vec3(const Vec3& v) { return "[" + fmt(v.x()) + ", " + fmt(v.y()) + ", " + fmt(v.z()) + "]"; }
+std::string show_vec3(const Vec3& v) {
+  // Appended piecewise: GCC 12's -Wrestrict misfires on "literal" + std::string at -O3 (cross builds).
+  std::string s = "[";
+  s += fmt(v.x());
+  s += ", ";
+  s += fmt(v.y());
+  s += ", ";
+  s += fmt(v.z());
+  s += "]";
+  return s;
+}
 
 bool read_vec3(const toml::node& n, Vec3& v) {
   const toml::array* a = n.as_array();
