@@ -164,8 +164,9 @@ struct AttitudeTask final : hal::Task {
   std::uint64_t esc_rejected = 0;
   std::uint64_t odom_faults_seen = 0;
   std::int64_t last_step_ns = 0;
-  /// An IMU silent for longer than this is lost for the attitude step (two 400 Hz samples).
-  static constexpr std::int64_t kImuLateNs = 5'000'000;
+  /// An IMU silent for longer than this is lost for the attitude step: four periods of the MID-360's
+  /// 200 Hz IMU (a sample every other 400 Hz cycle is normal there), well inside the 50 ms failsafe.
+  static constexpr std::int64_t kImuLateNs = 20'000'000;
   AttitudeTask(pipeline::RobotPipeline& p, FlightBackend& b, hal::OdometrySource& o, hal::Scheduler& e,
                pipeline::FailsafeMonitor& f, FlightState& s, hal::LogSink* lg, std::int64_t esc_deadline)
       : pipe(p), backend(b), odom(o), exec(e), failsafe(f), fs(s), log(lg), esc_deadline_ns(esc_deadline) {}
