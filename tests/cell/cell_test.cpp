@@ -110,10 +110,11 @@ TEST(Cell, CiriBackExtentBoundsCBehindTheRobot) {
 }
 
 TEST(Cell, CiriLineSeedSwitchesTheFirstEllipsoid) {
-  // Random points 0.8-5 m from p, one CIRI iteration (C = the first separation): the needle's
-  // faces are tangent to a small sphere about {p, p}, the line seed's to an ellipsoid grown to
-  // the points. Both cells must be safe, and the switch must reach CIRI: B differs (volume: the
-  // points of a fixed lattice inside B).
+  // Random points 0.8-5 m from p, one CIRI iteration (C = the first separation). The first step
+  // seeds CIRI with {p, p}: both starts are then spheres about p, whose tangent faces are the same
+  // planes, so only the second step, seeded with {p, proj_W(c_B)}, tells them apart: the needle is
+  // a thin ellipsoid about the segment, the line seed one grown to the points. Both cells must be
+  // safe, and the switch must reach CIRI: B differs (volume: the points of a fixed lattice inside B).
   const Vec3 p(0, 0, 2);
   CellInput in;
   in.position = p;
@@ -135,6 +136,8 @@ TEST(Cell, CiriLineSeedSwitchesTheFirstEllipsoid) {
     params.ciri_line_seed = line_seed;
     params.ciri_max_iterations = 1;
     CellOutput out;
+    ASSERT_EQ(cell->step(in, params, out), CellStatus::kOk);
+    ASSERT_GT((out.proj_w - p).norm(), 0.1) << "a second seed apart from p";
     ASSERT_EQ(cell->step(in, params, out), CellStatus::kOk);
     expect_cell_safe(*cell, in, params, out);
     std::size_t inside = 0;
