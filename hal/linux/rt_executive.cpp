@@ -1,5 +1,7 @@
 #include "irbl/hal/linux/rt_executive.hpp"
 
+#include "irbl/hal/deadline_accounting.hpp"
+
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
@@ -129,14 +131,10 @@ void RtExecutive::thread_main(std::size_t index, std::int64_t origin_ns) {
     const std::int64_t end = now_ns();
     const std::int64_t exec = end - woke;
     g.perf.record(exec, woke - deadline, missed);
-    const bool late = (g.cfg.budget_ns > 0 && exec > g.cfg.budget_ns);
-    deadline += period;
-    missed = 0;
-    if (end > deadline) {  // overran into the next period(s): skip to the first boundary after the end
-      missed = static_cast<std::uint32_t>((end - deadline + period - 1) / period);
-      deadline += static_cast<std::int64_t>(missed) * period;
-    }
-    if (late || missed > 0) {
+    const CycleAccount acc = account_cycle(deadline, end, exec, period, g.cfg.budget_ns);
+    deadline = acc.next_deadline_ns;
+    missed = acc.skipped;
+    if (acc.miss) {
       g.consecutive_misses.fetch_add(1, std::memory_order_relaxed);
       g.deadline_misses.fetch_add(1, std::memory_order_relaxed);
     } else {

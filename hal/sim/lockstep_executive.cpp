@@ -1,5 +1,7 @@
 #include "irbl/hal/sim/lockstep_executive.hpp"
 
+#include "irbl/hal/deadline_accounting.hpp"
+
 namespace irbl::hal::sim {
 
 int LockstepExecutive::add_group(const RateGroupConfig& cfg) {
@@ -59,15 +61,10 @@ void LockstepExecutive::run_cycle(Group& g) {
     slot.perf.record(exec, 0, 0);
   }
   g.perf.record(exec, 0, g.missed);
-  const std::int64_t end = woke + exec;
-  const bool late = g.cfg.budget_ns > 0 && exec > g.cfg.budget_ns;
-  g.deadline_ns += g.cfg.period_ns;
-  g.missed = 0;
-  if (end > g.deadline_ns) {  // overran: skip to the first boundary at or after the end, as the RT executive does
-    g.missed = static_cast<std::uint32_t>((end - g.deadline_ns + g.cfg.period_ns - 1) / g.cfg.period_ns);
-    g.deadline_ns += static_cast<std::int64_t>(g.missed) * g.cfg.period_ns;
-  }
-  if (late || g.missed > 0) {
+  const CycleAccount acc = account_cycle(g.deadline_ns, woke + exec, exec, g.cfg.period_ns, g.cfg.budget_ns);
+  g.deadline_ns = acc.next_deadline_ns;
+  g.missed = acc.skipped;
+  if (acc.miss) {
     ++g.consecutive_misses;
     ++g.deadline_misses;
   } else {
