@@ -25,7 +25,9 @@ include(cmake/IrblBuildInfo.cmake)
 include(GNUInstallDirs)
 
 if(IRBL_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # No vptr check: it needs the RTTI of every polymorphic class, and the RT code has none
+  # (irbl_rt_code); a test calling into such a class would not link.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(IRBL_EIGEN_NO_MALLOC_CHECK)

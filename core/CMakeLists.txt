@@ -10,6 +10,7 @@ function(irbl_core_module name)
   target_include_directories(irbl_core_${name} PUBLIC ${PROJECT_SOURCE_DIR}/core/include)
   target_link_libraries(irbl_core_${name} PUBLIC Eigen3::Eigen)
   irbl_core_warnings(irbl_core_${name})
+  irbl_rt_code(irbl_core_${name})
   set(IRBL_CORE_MODULES ${IRBL_CORE_MODULES} ${name} CACHE INTERNAL "")
 endfunction()
 
@@ -30,6 +31,26 @@ target_include_directories(irbl_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/core/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(irbl_core PUBLIC Eigen3::Eigen)
 target_compile_features(irbl_core PUBLIC cxx_std_20)
+
+# The core headers compile in both modes their users have: as RT code (irbl_rt_code: no
+# exceptions, no RTTI) and as tests and apps see them (exceptions and RTTI on). One translation
+# unit including every header, built once per mode.
+if(IRBL_BUILD_TESTS)
+  file(GLOB_RECURSE core_headers CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/include
+       ${CMAKE_CURRENT_SOURCE_DIR}/include/irbl/*.hpp)
+  list(SORT core_headers)
+  set(core_headers_tu "")
+  foreach(header ${core_headers})
+    string(APPEND core_headers_tu "#include \"${header}\"\n")
+  endforeach()
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/all_core_headers.cpp CONTENT "${core_headers_tu}")
+  foreach(mode rt eh)
+    add_library(irbl_core_headers_${mode} OBJECT ${CMAKE_CURRENT_BINARY_DIR}/all_core_headers.cpp)
+    target_link_libraries(irbl_core_headers_${mode} PRIVATE irbl_core)
+    irbl_core_warnings(irbl_core_headers_${mode})
+  endforeach()
+  irbl_rt_code(irbl_core_headers_rt)
+endif()
 
 install(TARGETS irbl_core EXPORT irblTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

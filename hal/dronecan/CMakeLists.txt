@@ -7,3 +7,4 @@ add_library(irbl_hal_dronecan STATIC
 target_include_directories(irbl_hal_dronecan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(irbl_hal_dronecan PUBLIC irbl_hal)
 irbl_core_warnings(irbl_hal_dronecan)
+irbl_rt_code(irbl_hal_dronecan)

@@ -6,3 +6,4 @@ add_library(irbl_hal_livox STATIC crc.cpp packet_parser.cpp packet_encoder.cpp f
 target_include_directories(irbl_hal_livox PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(irbl_hal_livox PUBLIC irbl_hal)
 irbl_warnings(irbl_hal_livox)
+irbl_rt_code(irbl_hal_livox)

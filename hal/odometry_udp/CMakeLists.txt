@@ -4,3 +4,4 @@ add_library(irbl_hal_odometry_udp STATIC src/odometry_message.cpp src/odometry_s
 target_include_directories(irbl_hal_odometry_udp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(irbl_hal_odometry_udp PUBLIC cxx_std_20)
 irbl_warnings(irbl_hal_odometry_udp)
+irbl_rt_code(irbl_hal_odometry_udp)

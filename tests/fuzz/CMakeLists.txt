@@ -12,8 +12,9 @@ if(CMAKE_CROSSCOMPILING)
   return()  # host tools: the cross builds run the decoders' unit tests under qemu instead
 endif()
 
-# Undefined behaviour aborts (-fno-sanitize-recover): a report alone would let a run pass.
-set(IRBL_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined)
+# Undefined behaviour aborts (-fno-sanitize-recover): a report alone would let a run pass. No vptr
+# check: the decoders are RT code without RTTI (irbl_rt_code), see the top-level CMakeLists.txt.
+set(IRBL_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=undefined)
 set(IRBL_FUZZ_PROFILE -fprofile-instr-generate -fcoverage-mapping)
 
 add_custom_target(fuzzers)       # every libFuzzer binary (build/fuzz)

@@ -5,3 +5,4 @@ add_library(irbl_hal_linux_can STATIC dronecan_esc_bus.cpp socketcan_transport.c
 target_include_directories(irbl_hal_linux_can PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(irbl_hal_linux_can PUBLIC irbl_hal irbl_hal_dronecan irbl_core_support)
 irbl_warnings(irbl_hal_linux_can)
+irbl_rt_code(irbl_hal_linux_can)
