@@ -32,9 +32,11 @@ demo: deps
 	@scripts/demo.sh
 
 # RViz screenshot of a replayed run (ROS 1): build/demo-ros/rviz.png. The release preset ships
-# without ROS, so this is the release configuration with the bridge, in its own folder.
+# without ROS, so this is the release configuration with the bridge, in its own folder. It needs
+# the ROS packages whatever ROS= says: stop before the build, naming the missing ones.
 demo-ros: deps
-	cmake --preset release -B build/release-ros -DIRBL_WITH_ROS=ON >/dev/null
+	@toolchain/install-deps.sh --ros --check >/dev/null
+	cmake --preset release -B build/release-ros -DIRBL_WITH_ROS=ON -DIRBL_REQUIRE_ROS=ON >/dev/null
 	cmake --build build/release-ros -j $(JOBS) --target irbl-sim irbl-ros-bridge
 	@scripts/demo-ros.sh build/release-ros
 

@@ -1,8 +1,18 @@
 #!/usr/bin/env bash
 # Installs the Debian bookworm packages this project needs, and only the missing ones.
 # Idempotent: a second run installs nothing. Works as root or through sudo.
-# Usage: toolchain/install-deps.sh [--ros]   (--ros adds the optional ROS 1 bridge packages)
+# Usage: toolchain/install-deps.sh [--ros] [--check]
+#   --ros    adds the optional ROS 1 bridge packages
+#   --check  installs nothing: names the missing packages and exits 1 when there are any
 set -euo pipefail
+ros=0 check=0
+for arg in "$@"; do
+  case $arg in
+    --ros) ros=1 ;;
+    --check) check=1 ;;
+    *) echo "install-deps: unknown option $arg (usage: install-deps.sh [--ros] [--check])" >&2; exit 2 ;;
+  esac
+done
 
 packages=(
   # compilers and build
@@ -27,7 +37,7 @@ packages=(
   qemu-system-x86 qemu-system-arm busybox-static cpio kmod can-utils python3-can
   # --- end CAN ESC / VM rig
 )
-if [[ "${1:-}" == "--ros" ]]; then
+if [[ $ros == 1 ]]; then
   # ---- ROS 1 bridge and rosbag replay: libraries, roscore/rosbag, RViz + Xvfb screenshot
   packages+=(ros-base-dev librosbag-dev libsensor-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
              libtf2-msgs-dev rviz xvfb imagemagick)
@@ -43,6 +53,10 @@ done
 if [[ ${#missing[@]} -eq 0 ]]; then
   echo "install-deps: all ${#packages[@]} packages present"
   exit 0
+fi
+if [[ $check == 1 ]]; then
+  echo "install-deps: missing Debian packages: ${missing[*]} (install with: toolchain/install-deps.sh$([[ $ros == 1 ]] && echo ' --ros'))" >&2
+  exit 1
 fi
 
 SUDO=""

@@ -2,8 +2,15 @@
 # HAL types. Built only when Debian's ROS 1 packages are installed (`toolchain/install-deps.sh --ros`);
 # the core and irbl-flight never depend on it. IRBL_WITH_ROS=OFF skips it even when ROS is present.
 option(IRBL_WITH_ROS "Build the ROS 1 bridge and rosbag replay when Debian's ROS packages are found" ON)
+# make demo-ros needs the bridge: with IRBL_REQUIRE_ROS a missing ROS package stops the configure.
+option(IRBL_REQUIRE_ROS "Fail the configure, naming what is missing, when the ROS 1 bridge cannot be built" OFF)
 if(NOT IRBL_WITH_ROS)
   return()
+endif()
+if(IRBL_REQUIRE_ROS)
+  set(irbl_ros_missing_level FATAL_ERROR)
+else()
+  set(irbl_ros_missing_level STATUS)
 endif()
 
 # Debian's ROS CMake configs pull in ament_cmake_core, which runs Python scripts importing
@@ -18,19 +25,22 @@ endif()
 find_file(IRBL_ROSBAG_CONFIG rosbagConfig.cmake PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/rosbag /usr/share/rosbag/cmake
           NO_DEFAULT_PATH)
 if(NOT IRBL_ROSBAG_CONFIG)
-  message(STATUS "ROS 1 (Debian librosbag-dev) not found: irbl-ros-bridge, rosbag replay and irbl-sim --bag are not built "
-                 "(install with: toolchain/install-deps.sh --ros)")
+  message(${irbl_ros_missing_level} "ROS 1 (Debian librosbag-dev) not found: irbl-ros-bridge, rosbag replay and irbl-sim --bag "
+                 "are not built (install with: toolchain/install-deps.sh --ros)")
   return()
 endif()
 set(irbl_ros_ok TRUE)
+set(irbl_ros_missing "")
 foreach(pkg rosbag roscpp sensor_msgs nav_msgs visualization_msgs std_msgs tf2_msgs)
   find_package(${pkg} QUIET)
   if(NOT ${pkg}_FOUND)
     message(STATUS "ROS 1 package ${pkg} not found: the ROS bridge is not built (toolchain/install-deps.sh --ros)")
     set(irbl_ros_ok FALSE)
+    list(APPEND irbl_ros_missing ${pkg})
   endif()
 endforeach()
 if(NOT irbl_ros_ok)
+  message(${irbl_ros_missing_level} "ROS 1 packages not found: ${irbl_ros_missing} (toolchain/install-deps.sh --ros)")
   return()
 endif()
 message(STATUS "ROS 1 found (rosbag ${rosbag_VERSION}): building irbl_hal_ros, irbl-ros-bridge, irbl-sim --bag")
