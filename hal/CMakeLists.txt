@@ -7,6 +7,7 @@ target_include_directories(irbl_hal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_include_directories(irbl_hal INTERFACE ${PROJECT_SOURCE_DIR}/core/include)
 target_link_libraries(irbl_hal INTERFACE Eigen3::Eigen)
 
+add_subdirectory(alloc_count)  # the replaced operator new that counts allocations (flight binary, tests)
 add_subdirectory(dronecan)  # DroneCAN codec (pure), used by linux/replay
 add_subdirectory(odometry_udp)  # external odometry codec (pure)
 add_subdirectory(livox)  # Livox MID-360 protocol, pure

@@ -15,12 +15,11 @@ else()
   find_package(rapidcheck CONFIG QUIET)
 endif()
 
-# Test support: allocation guard (replaced global operator new/delete) + Eigen no-malloc scope.
-# OBJECT library so the replacement operators are always linked in.
-add_library(irbl_test_support OBJECT support/alloc_guard.cpp)
-target_include_directories(irbl_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(irbl_test_support PUBLIC GTest::gtest Eigen3::Eigen)
-irbl_warnings(irbl_test_support)
+# Test support: the allocation guard (over irbl_alloc_count, the replaced global operator
+# new/delete, linked into each test executable directly) + the Eigen no-malloc scope.
+add_library(irbl_test_support INTERFACE)
+target_include_directories(irbl_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(irbl_test_support INTERFACE GTest::gtest Eigen3::Eigen)
 
 # irbl_add_test(<name> SOURCES ... [LIBS ...] [LABEL l] [PROPERTY] [ENV VAR=value ...]) : one gtest
 # executable (ENV: the tests' environment, e.g. RC_PARAMS for a property's case count).
@@ -40,7 +39,7 @@ function(irbl_add_test name)
     return()
   endif()
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE irbl_test_support GTest::gtest_main ${T_LIBS})
+  target_link_libraries(${name} PRIVATE irbl_alloc_count irbl_test_support GTest::gtest_main ${T_LIBS})
   if(T_PROPERTY)
     target_link_libraries(${name} PRIVATE rapidcheck rapidcheck_gtest)
   endif()

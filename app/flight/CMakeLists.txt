@@ -7,9 +7,11 @@ target_link_libraries(irbl_flight_stack PUBLIC irbl_flight_config irbl_app_commo
 irbl_warnings(irbl_flight_stack)
 
 # irbl-flight: the flight binary (RT or lockstep executive + per-robot pipeline on a HAL backend).
-add_executable(irbl-flight flight_main.cpp rt_alloc_counter.cpp)
+add_executable(irbl-flight flight_main.cpp)
 target_include_directories(irbl-flight PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(irbl-flight PRIVATE irbl_flight_stack irbl_hal_linux nlohmann_json::nlohmann_json Threads::Threads)
+# irbl_alloc_count: the replaced operator new behind the report's allocations after init.
+target_link_libraries(irbl-flight PRIVATE irbl_alloc_count irbl_flight_stack irbl_hal_linux nlohmann_json::nlohmann_json
+                                          Threads::Threads)
 irbl_warnings(irbl-flight)
 install(TARGETS irbl-flight RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

@@ -24,6 +24,7 @@
 #include "fault_injector.hpp"
 #include "fault_spec.hpp"
 #include "flight_stack.hpp"
+#include "irbl/hal/alloc_count.hpp"
 #include "irbl/hal/sim/lockstep_executive.hpp"
 #include "lockstep_flight.hpp"
 #include "irbl/hal/sim/sim_clock.hpp"
@@ -33,7 +34,6 @@
 #include "irbl/pipeline/failsafe_monitor.hpp"
 #include "irbl/pipeline/robot_pipeline.hpp"
 #include "preflight/preflight.hpp"
-#include "rt_alloc_counter.hpp"
 #include "sd_notify.hpp"
 #include "sim_backend.hpp"
 #ifdef IRBL_FLIGHT_HAS_LINUX_DRIVERS
@@ -249,7 +249,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "irbl-flight: executive setup failed: %s\n", err.c_str());
     return 1;
   }
-  rt_exec.set_thread_start_hook(&app::mark_rt_thread);
+  rt_exec.set_thread_start_hook(&hal::alloc::mark_rt_thread);
   const FlightState& fs = stack->state();
 
   // ---- run ---------------------------------------------------------------------------------------
@@ -274,9 +274,9 @@ int main(int argc, char** argv) {
   const std::int64_t end_ns = start_ns + static_cast<std::int64_t>(duration * 1e9);
   while (elapsed_s() < duration && !backend->finished()) {
     if (lockstep) {
-      app::mark_rt_thread();  // the groups run on this thread: count their allocations
+      hal::alloc::mark_rt_thread();  // the groups run on this thread: count their allocations
       lockstep_exec.run_until(std::min(end_ns, clock.now_ns() + 20'000'000));
-      app::unmark_rt_thread();
+      hal::alloc::unmark_rt_thread();
     } else {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       injector.update(clock.now_ns());
@@ -288,7 +288,7 @@ int main(int argc, char** argv) {
   rt_exec.stop();
   backend->stop();
   if (!log_path.empty()) logw.stop();
-  const std::uint64_t rt_allocs = app::rt_allocations();
+  const std::uint64_t rt_allocs = hal::alloc::rt_allocations();
   const auto wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   for (const FaultInjector::Event& e : injector.events()) {
     std::fprintf(stderr, "irbl-flight: %.3f s: fault %s %s%s\n", e.t_s, faults[e.fault].text.c_str(),

@@ -1,7 +1,7 @@
 #pragma once
-// Allocation guard for tests: the test binary replaces the global operator new/delete (see
-// alloc_guard.cpp) and counts every heap allocation made by the current thread while at least one
-// AllocGuard is alive on it. Wrap any region that must not allocate:
+// Allocation guard for tests: every test executable links irbl_alloc_count (hal/alloc_count), the
+// replaced global operator new/delete that counts each thread's heap allocations. An AllocGuard
+// counts the current thread's allocations while it lives. Wrap any region that must not allocate:
 //
 //   irbl::test::AllocGuard guard;
 //   for (int i = 0; i < 10000; ++i) pipeline.step(...);
@@ -10,28 +10,14 @@
 // or use IRBL_EXPECT_NO_HEAP_ALLOC(statement).
 #include <gtest/gtest.h>
 
-#include <cstdint>
+#include "irbl/hal/alloc_count.hpp"
 
 namespace irbl::test {
 
-class AllocGuard {
- public:
-  AllocGuard();
-  ~AllocGuard();
-  AllocGuard(const AllocGuard&) = delete;
-  AllocGuard& operator=(const AllocGuard&) = delete;
-  /// operator new calls by this thread since this guard was made.
-  [[nodiscard]] std::uint64_t allocations() const;
-  /// Bytes requested by those calls.
-  [[nodiscard]] std::uint64_t bytes() const;
-
- private:
-  std::uint64_t start_count_;
-  std::uint64_t start_bytes_;
-};
-
+/// allocations(): operator new calls by this thread since the guard was made; bytes(): their sizes.
+using AllocGuard = hal::alloc::ThreadScope;
 /// All operator new calls by this thread since it started (guarded or not).
-std::uint64_t thread_allocations();
+using hal::alloc::thread_allocations;
 
 }  // namespace irbl::test
 

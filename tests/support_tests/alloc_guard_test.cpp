@@ -1,5 +1,5 @@
 // The guards must catch a deliberate allocation (those tests expect the failure) and stay quiet on
-// the fixed-capacity containers.
+// the fixed-capacity containers; the RT counter counts exactly what marked threads allocate.
 #include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
@@ -11,6 +11,7 @@
 
 #include "alloc_guard.hpp"
 #include "eigen_no_malloc.hpp"
+#include "irbl/hal/alloc_count.hpp"
 #include "irbl/support/ring_buffer.hpp"
 #include "irbl/support/spsc_queue.hpp"
 #include "irbl/support/static_vector.hpp"
@@ -54,6 +55,53 @@ TEST(AllocGuard, CountsOnlyTheGuardedThread) {
   }
   ASSERT_NE(other, nullptr);
   delete other;
+}
+
+TEST(AllocGuard, NestedGuardsCountFromTheirOwnStart) {
+  irbl::test::AllocGuard outer;
+  auto a = std::make_unique<int>(1);
+  sink(a);
+  irbl::test::AllocGuard inner;
+  auto b = std::make_unique<int>(2);
+  sink(b);
+  EXPECT_EQ(outer.allocations(), 2u);
+  EXPECT_EQ(inner.allocations(), 1u);
+  EXPECT_EQ(inner.bytes(), sizeof(int));
+}
+
+// irbl-flight's "allocations after init": one process-wide count of what marked threads allocate.
+TEST(RtAllocations, CountsMarkedThreadsWhileMarked) {
+  namespace alloc = irbl::hal::alloc;
+  const std::uint64_t before = alloc::rt_allocations();
+  std::thread rt([] {
+    alloc::mark_rt_thread();
+    for (int i = 0; i < 3; ++i) {
+      auto p = std::make_unique<int>(i);  // one operator new each
+      sink(p);
+    }
+    alloc::unmark_rt_thread();
+    auto q = std::make_unique<int>(9);  // unmarked again: not counted
+    sink(q);
+  });
+  rt.join();
+  auto unmarked = std::make_unique<int>(4);  // this thread was never marked
+  sink(unmarked);
+  EXPECT_EQ(alloc::rt_allocations() - before, 3u);
+}
+
+// The lockstep executive's pattern: the main thread marked only while the groups run.
+TEST(RtAllocations, MarkAndUnmarkOnOneThread) {
+  namespace alloc = irbl::hal::alloc;
+  const std::uint64_t before = alloc::rt_allocations();
+  alloc::mark_rt_thread();
+  auto a = std::make_unique<int>(1);
+  auto b = std::make_unique<int>(2);
+  alloc::unmark_rt_thread();
+  auto c = std::make_unique<int>(3);
+  sink(a);
+  sink(b);
+  sink(c);
+  EXPECT_EQ(alloc::rt_allocations() - before, 2u);
 }
 
 TEST(AllocGuard, PassesOnFixedCapacityContainers) {
