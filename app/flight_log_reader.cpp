@@ -170,9 +170,23 @@ FlightLogStatus read_flight_log(const std::string& path, FlightLog& out) {
   return st;
 }
 
-void write_flight_log_csv(const FlightLog& log, std::FILE* out) {
+void write_flight_log_csv(const FlightLog& log, std::FILE* out, const LogKindInfo* only) {
+  if (only) {
+    const std::size_t n = log_field_count(*only);
+    std::fputs("log_seq,stamp_ns,robot,seq", out);
+    for (std::size_t i = 0; i < n; ++i) std::fprintf(out, ",%s", only->fields[i]);
+    std::fputc('\n', out);
+    for (const FlightLogEntry& e : log.records) {
+      const hal::LogRecord& r = e.record;
+      if (r.kind != static_cast<std::uint16_t>(only->kind)) continue;
+      std::fprintf(out, "%" PRIu64 ",%" PRId64 ",%u,%u", e.seq, r.stamp_ns, r.robot, r.seq);
+      for (std::size_t i = 0; i < n; ++i) std::fprintf(out, ",%.9g", r.values[i]);
+      std::fputc('\n', out);
+    }
+    return;
+  }
   std::fputs("log_seq,stamp_ns,kind,robot,seq", out);
-  for (int i = 0; i < 12; ++i) std::fprintf(out, ",v%d", i);
+  for (std::size_t i = 0; i < kLogValueCount; ++i) std::fprintf(out, ",v%zu", i);
   std::fputc('\n', out);
   for (const FlightLogEntry& e : log.records) {
     const hal::LogRecord& r = e.record;

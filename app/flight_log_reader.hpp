@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "flight/flight_log_format.hpp"
 #include "irbl/hal/flight_log_format.hpp"
 
 namespace irbl::app {
@@ -84,7 +85,8 @@ FlightLogStatus read_flight_log(const std::string& path, FlightLog& out);
 /// Same on the file's bytes.
 FlightLogStatus parse_flight_log(std::span<const std::uint8_t> bytes, FlightLog& out);
 /// Writes CSV: log_seq,stamp_ns,kind,robot,seq,v0..v11 (log_seq: the writer's; seq: the producer's).
-void write_flight_log_csv(const FlightLog& log, std::FILE* out);
+/// With `only`, the records of that kind alone: log_seq,stamp_ns,robot,seq and its named fields.
+void write_flight_log_csv(const FlightLog& log, std::FILE* out, const LogKindInfo* only = nullptr);
 /// One line for people: records, last seq, torn tail, corrupt frames, gaps.
 std::string describe_flight_log(const FlightLog& log);
 

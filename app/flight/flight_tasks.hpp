@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "flight_backend.hpp"
+#include "flight_log_format.hpp"
 #include "irbl/hal/scheduler.hpp"
 #include "irbl/hal/log_sink.hpp"
 #include "irbl/pipeline/failsafe_monitor.hpp"
@@ -31,19 +32,8 @@ struct FlightState {
   std::atomic<std::uint64_t> heartbeat{0};  ///< attitude cycles (the systemd watchdog feeds on it)
 };
 
-/// Flight-log record kinds (irbl-logconv decodes them).
-///  kMap:  v0 points in, v1 map hits, v2 occupied voxels found, v3 markers, v4..v8 steps so far in
-///         which the map group's capacities overflowed (scan points, marker points, marker
-///         detections, neighbour tracks, obstacle points; pipeline/capacity_overflows.hpp)
-///  kCell: v0..v2 c_B, v3..v5 proj_W(c_B), v6 status, v7 samples, v8 beta, v9..v11 steps so far in
-///         which the cell's capacities overflowed (cell neighbours, CIRI faces, polytope faces)
-///  kModeChange: v0 the new vehicle mode
-///  kMotors: v0..v7 throttle sent to each motor (0..1), v8 motor count, v9 vehicle mode; every
-///         kMotorsLogPeriodNs on motor-level vehicles (the densest record: it bounds how stale the
-///         log's end can be after a crash)
-/// LogRecord::seq counts each producer's records (the attitude task's kinds share one counter), so
-/// a gap in it is a record its ring dropped.
-enum class LogKind : std::uint16_t { kMap = 1, kCell = 2, kModeChange = 3, kMotors = 4 };
+// Flight-log records: LogKind and each kind's fields are the table of flight_log_format.hpp, and
+// the tasks below fill values[] by field name (log_field).
 inline constexpr std::int64_t kMotorsLogPeriodNs = 20'000'000;  ///< 50 Hz
 
 struct MapTask final : hal::Task {
@@ -73,16 +63,16 @@ struct MapTask final : hal::Task {
       r.stamp_ns = now;
       r.kind = static_cast<std::uint16_t>(LogKind::kMap);
       r.seq = seq++;
-      r.values[0] = rep.points_in;
-      r.values[1] = rep.insert.hits;
-      r.values[2] = static_cast<double>(rep.query.found);
-      r.values[3] = rep.markers;
+      r.values[log_field(LogKind::kMap, "points_in")] = rep.points_in;
+      r.values[log_field(LogKind::kMap, "map_hits")] = rep.insert.hits;
+      r.values[log_field(LogKind::kMap, "occupied_found")] = static_cast<double>(rep.query.found);
+      r.values[log_field(LogKind::kMap, "markers")] = rep.markers;
       const pipeline::OverflowSnapshot ov = pipe.overflows();
-      r.values[4] = ov[pipeline::Capacity::kScanPoints];
-      r.values[5] = ov[pipeline::Capacity::kMarkerPoints];
-      r.values[6] = ov[pipeline::Capacity::kMarkerDetections];
-      r.values[7] = ov[pipeline::Capacity::kNeighbourTracks];
-      r.values[8] = ov[pipeline::Capacity::kObstaclePoints];
+      r.values[log_field(LogKind::kMap, "overflow_scan_points")] = ov[pipeline::Capacity::kScanPoints];
+      r.values[log_field(LogKind::kMap, "overflow_marker_points")] = ov[pipeline::Capacity::kMarkerPoints];
+      r.values[log_field(LogKind::kMap, "overflow_marker_detections")] = ov[pipeline::Capacity::kMarkerDetections];
+      r.values[log_field(LogKind::kMap, "overflow_neighbour_tracks")] = ov[pipeline::Capacity::kNeighbourTracks];
+      r.values[log_field(LogKind::kMap, "overflow_obstacle_points")] = ov[pipeline::Capacity::kObstaclePoints];
       (void)log->write(r);
     }
   }
@@ -110,21 +100,21 @@ struct CellTask final : hal::Task {
       const cell::CellOutput& o = pipe.last_cell_output();
       hal::LogRecord r;
       r.stamp_ns = now;
-      r.kind = static_cast<std::uint16_t>(LogKind::kCell);  // c_B, proj_W, status, samples, beta
+      r.kind = static_cast<std::uint16_t>(LogKind::kCell);
       r.seq = seq++;
-      r.values[0] = o.c_b.x();
-      r.values[1] = o.c_b.y();
-      r.values[2] = o.c_b.z();
-      r.values[3] = o.proj_w.x();
-      r.values[4] = o.proj_w.y();
-      r.values[5] = o.proj_w.z();
-      r.values[6] = static_cast<double>(st);
-      r.values[7] = o.diag.sample_count;
-      r.values[8] = o.beta;
+      r.values[log_field(LogKind::kCell, "c_b_x")] = o.c_b.x();
+      r.values[log_field(LogKind::kCell, "c_b_y")] = o.c_b.y();
+      r.values[log_field(LogKind::kCell, "c_b_z")] = o.c_b.z();
+      r.values[log_field(LogKind::kCell, "proj_w_x")] = o.proj_w.x();
+      r.values[log_field(LogKind::kCell, "proj_w_y")] = o.proj_w.y();
+      r.values[log_field(LogKind::kCell, "proj_w_z")] = o.proj_w.z();
+      r.values[log_field(LogKind::kCell, "status")] = static_cast<double>(st);
+      r.values[log_field(LogKind::kCell, "samples")] = o.diag.sample_count;
+      r.values[log_field(LogKind::kCell, "beta")] = o.beta;
       const pipeline::OverflowSnapshot ov = pipe.overflows();
-      r.values[9] = ov[pipeline::Capacity::kCellNeighbours];
-      r.values[10] = ov[pipeline::Capacity::kCiriFaces];
-      r.values[11] = ov[pipeline::Capacity::kPolytopeFaces];
+      r.values[log_field(LogKind::kCell, "overflow_cell_neighbours")] = ov[pipeline::Capacity::kCellNeighbours];
+      r.values[log_field(LogKind::kCell, "overflow_ciri_faces")] = ov[pipeline::Capacity::kCiriFaces];
+      r.values[log_field(LogKind::kCell, "overflow_polytope_faces")] = ov[pipeline::Capacity::kPolytopeFaces];
       (void)log->write(r);
     }
   }
@@ -206,7 +196,7 @@ struct AttitudeTask final : hal::Task {
       r.stamp_ns = now;
       r.kind = static_cast<std::uint16_t>(LogKind::kModeChange);
       r.seq = seq++;
-      r.values[0] = static_cast<double>(mode);
+      r.values[log_field(LogKind::kModeChange, "mode")] = static_cast<double>(mode);
       (void)log->write(r);
     }
   }
@@ -274,9 +264,11 @@ struct AttitudeTask final : hal::Task {
       r.stamp_ns = now;
       r.kind = static_cast<std::uint16_t>(LogKind::kMotors);
       r.seq = seq++;
-      for (std::size_t m = 0; m < cmd.motor_count && m < cap::kMaxMotors; ++m) r.values[m] = cmd.throttle[m];
-      r.values[8] = cmd.motor_count;
-      r.values[9] = static_cast<double>(mode);
+      constexpr std::size_t t0 = log_field(LogKind::kMotors, "throttle0");  // throttle0..7 are consecutive
+      static_assert(log_field(LogKind::kMotors, "throttle7") == t0 + 7 && cap::kMaxMotors <= 8);
+      for (std::size_t m = 0; m < cmd.motor_count && m < cap::kMaxMotors; ++m) r.values[t0 + m] = cmd.throttle[m];
+      r.values[log_field(LogKind::kMotors, "motor_count")] = cmd.motor_count;
+      r.values[log_field(LogKind::kMotors, "mode")] = static_cast<double>(mode);
       (void)log->write(r);
     }
   }

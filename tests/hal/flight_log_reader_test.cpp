@@ -4,10 +4,13 @@
 // refused with its typed error.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <random>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "flight_log_reader.hpp"
@@ -270,3 +273,33 @@ TEST(FlightLogReader, NoiseAfterTheHeaderIsAccountedFor) {
 }
 
 }  // namespace
+
+// The CSV of one kind: only that kind's records, its field names from the record-kind table as
+// columns (the oracle is the layout the flight tasks write: motors = 8 throttles, count, mode).
+TEST(FlightLogCsv, OneKindHasTheTableFieldNamesAsColumns) {
+  FlightLog log;
+  ASSERT_TRUE(parse_flight_log(log_with(iota(8)), log).ok());  // kinds 1, 2, 3, 4, 1, 2, 3, 4
+  const irbl::app::LogKindInfo* motors = irbl::app::find_log_kind(std::string_view("motors"));
+  ASSERT_NE(motors, nullptr);
+  EXPECT_EQ(motors->kind, irbl::app::LogKind::kMotors);
+  EXPECT_EQ(irbl::app::find_log_kind(std::uint16_t{4}), motors);
+  EXPECT_EQ(irbl::app::find_log_kind(std::uint16_t{99}), nullptr);
+  EXPECT_EQ(irbl::app::find_log_kind(std::string_view("no such kind")), nullptr);
+  static_assert(irbl::app::log_field(irbl::app::LogKind::kMotors, "mode") == 9);
+  static_assert(irbl::app::log_field(irbl::app::LogKind::kCell, "beta") == 8);
+
+  char* buf = nullptr;
+  std::size_t len = 0;
+  std::FILE* f = open_memstream(&buf, &len);
+  ASSERT_NE(f, nullptr);
+  irbl::app::write_flight_log_csv(log, f, motors);
+  std::fclose(f);
+  const std::string csv(buf, len);
+  std::free(buf);
+  // Records 3 and 7 are the motors ones; values[k] = i + 0.25 k (record() above).
+  EXPECT_EQ(csv,
+            "log_seq,stamp_ns,robot,seq,throttle0,throttle1,throttle2,throttle3,throttle4,throttle5,throttle6,"
+            "throttle7,motor_count,mode\n"
+            "3,3000007,3,1003,3,3.25,3.5,3.75,4,4.25,4.5,4.75,5,5.25\n"
+            "7,7000007,3,1007,7,7.25,7.5,7.75,8,8.25,8.5,8.75,9,9.25\n");
+}

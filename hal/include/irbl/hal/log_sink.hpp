@@ -7,7 +7,7 @@ namespace irbl::hal {
 
 struct LogRecord {
   std::int64_t stamp_ns = 0;
-  std::uint16_t kind = 0;   ///< record type (LogKind in app/flight/flight_tasks.hpp)
+  std::uint16_t kind = 0;   ///< record type (LogKind in app/flight/flight_log_format.hpp)
   std::uint16_t robot = 0;
   std::uint32_t seq = 0;    ///< the producer's own count: a gap is a record its sink dropped
   double values[12] = {};   ///< record payload, meaning set by `kind`
