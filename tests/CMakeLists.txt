@@ -66,6 +66,9 @@ add_subdirectory(can)
 add_subdirectory(deploy)  # preflight, systemd notify, packages
 add_subdirectory(odometry_udp)  # external odometry input
 add_subdirectory(fuzz)  # every decoder of outside bytes: libFuzzer targets, corpus replays
+if(NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(docs)  # README.md's commands, run from the build
+endif()
 # ROS 1 bridge / rosbag tests (LABEL ros): only when hal/ros found Debian's ROS packages.
 if(TARGET irbl_hal_ros)
   add_subdirectory(ros)
