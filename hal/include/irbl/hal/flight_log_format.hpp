@@ -13,6 +13,7 @@
 // between two good ones were lost (torn, corrupt, or dropped by a failed write), whichever
 // producer made them. Ring drops before the writer show in the producers' own LogRecord::seq.
 // The sync word lets a reader find the next frame after damaged bytes.
+// What a record's kind and values mean is the record-kind table, app/flight/flight_log_format.hpp.
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
