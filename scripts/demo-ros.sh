@@ -21,7 +21,8 @@ port=$((20000 + RANDOM % 20000)) disp=$((90 + RANDOM % 100))
 export ROS_MASTER_URI=http://127.0.0.1:$port ROS_HOME=$PWD/$out/ros_home DISPLAY=:$disp
 export ASAN_OPTIONS=detect_leaks=0 LIBGL_ALWAYS_SOFTWARE=1
 pids=()
-cleanup() { for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done; sleep 1
+# Newest first: RViz and the bridge go before the X server and roscore they are connected to.
+cleanup() { for ((i = ${#pids[@]} - 1; i >= 0; i--)); do kill -INT "${pids[i]}" 2>/dev/null || true; done; sleep 1
             for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; }
 trap cleanup EXIT
 Xvfb :$disp -screen 0 1400x900x24 -nolisten tcp >$out/xvfb.log 2>&1 & pids+=($!)
@@ -38,6 +39,5 @@ echo "demo-ros: replaying the bag into RViz (rosbag play, 4x)"
 rosbag play -q --clock -r 4 $out/run.bag >$out/play.log 2>&1
 sleep 3
 import -window root $out/rviz.png
-echo "demo-ros: screenshot $out/rviz.png (bag $out/run.bag; open it yourself: # Bag time drives RViz (markers, TF and cloud decay are stamped in simulated time).
-rosparam set use_sim_time true
-rviz -d app/ros/irbl.rviz & rosbag play $out/run.bag)"
+echo "demo-ros: screenshot $out/rviz.png (bag $out/run.bag; open it yourself: rosparam set use_sim_time true;" \
+     "rviz -d app/ros/irbl.rviz & rosbag play --clock $out/run.bag)"
