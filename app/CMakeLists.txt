@@ -51,12 +51,10 @@ target_link_libraries(irbl-logconv PRIVATE irbl_flight_log irbl_app_common)
 irbl_warnings(irbl-logconv)
 install(TARGETS irbl-logconv RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# Simulator pieces (metrics, plots), the simulator/experiment runner, and the flight binary.
+# World and physics models (simulator and SITL), the simulator and experiment runner, the flight binary.
+add_subdirectory(models)
 option(IRBL_BUILD_SIMULATOR "Build irbl-sim (host tool; off in cross builds)" ON)
-if(IRBL_BUILD_SIMULATOR AND TARGET irbl_hal_sim)
-  add_subdirectory(sim)
-endif()
-if(IRBL_BUILD_SIMULATOR AND TARGET irbl_sim_metrics AND TARGET irbl_core_pipeline)
+if(IRBL_BUILD_SIMULATOR AND TARGET irbl_core_pipeline)
   add_subdirectory(simulator)
 endif()
 if(TARGET irbl_flight_config AND TARGET irbl_core_pipeline AND TARGET irbl_hal_sim)

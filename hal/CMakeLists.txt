@@ -1,5 +1,5 @@
 # irbl_hal: the interfaces between the core and the machine (clock, sensors, ESC bus, log sink).
-# Backends: hal/linux (sockets, SocketCAN, POSIX RT), hal/sim (simulated world), hal/replay
+# Backends: hal/linux (sockets, SocketCAN, POSIX RT), hal/sim (simulated clock, lockstep executive), hal/replay
 # (captures). The core never includes any of this.
 add_library(irbl_hal INTERFACE)
 target_include_directories(irbl_hal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -18,7 +18,7 @@ endif()
 # Test support: the allocation guard (over irbl_alloc_count, the replaced global operator
 # new/delete, linked into each test executable directly) + the Eigen no-malloc scope.
 add_library(irbl_test_support INTERFACE)
-target_include_directories(irbl_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_include_directories(irbl_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/harness)
 target_link_libraries(irbl_test_support INTERFACE GTest::gtest Eigen3::Eigen)
 
 # irbl_add_test(<name> SOURCES ... [LIBS ...] [LABEL l] [PROPERTY] [ENV VAR=value ...]) : one gtest
@@ -27,7 +27,7 @@ target_link_libraries(irbl_test_support INTERFACE GTest::gtest Eigen3::Eigen)
 # lists): "core" = core unit tests, also run on the cross targets under qemu; "unit" = host-only
 # unit tests; "property" (RapidCheck, host-only); "timing"; "e2e".
 function(irbl_add_test name)
-  cmake_parse_arguments(T "PROPERTY" "LABEL" "SOURCES;LIBS;ENV" ${ARGN})
+  cmake_parse_arguments(T "PROPERTY;TIMING_SUITES" "LABEL" "SOURCES;LIBS;ENV" ${ARGN})
   if(T_PROPERTY AND NOT TARGET rapidcheck_gtest)
     return()
   endif()
@@ -44,15 +44,25 @@ function(irbl_add_test name)
     target_link_libraries(${name} PRIVATE rapidcheck rapidcheck_gtest)
   endif()
   irbl_warnings(${name})
+  set(props LABELS ${T_LABEL})
+  set(timing_props LABELS timing)
   if(T_ENV)
-    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120
-                         PROPERTIES LABELS ${T_LABEL} ENVIRONMENT "${T_ENV}")
+    list(APPEND props ENVIRONMENT "${T_ENV}")
+    list(APPEND timing_props ENVIRONMENT "${T_ENV}")
+  endif()
+  if(T_TIMING_SUITES)
+    # Its suites named *Timing hold wall-clock bounds on a real clock: they run under the timing
+    # label (release build only), the rest of the binary under its own label.
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 TEST_FILTER "-*Timing.*"
+                         PROPERTIES ${props})
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 TEST_FILTER "*Timing.*"
+                         PROPERTIES ${timing_props})
   else()
-    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${T_LABEL})
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES ${props})
   endif()
 endfunction()
 
-add_subdirectory(support_tests)
+add_subdirectory(support)
 foreach(module geometry cell map control estimation pipeline hal app sim sim_e2e flight)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})

@@ -2,8 +2,8 @@
 # SITL backend: the flight binary and the lockstep failsafe tests link the same code.
 add_library(irbl_flight_stack STATIC flight_stack.cpp fault_spec.cpp lockstep_flight.cpp sim_backend.cpp sitl_links.cpp
                                       sitl_world.cpp)
-target_include_directories(irbl_flight_stack PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/app/simulator)
-target_link_libraries(irbl_flight_stack PUBLIC irbl_flight_config irbl_app_common irbl_hal_sim irbl_hal_livox irbl_hal_odometry_udp irbl_core
+target_include_directories(irbl_flight_stack PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(irbl_flight_stack PUBLIC irbl_flight_config irbl_app_common irbl_hal_sim irbl_sim_models irbl_hal_livox irbl_hal_odometry_udp irbl_core
                                         nlohmann_json::nlohmann_json Threads::Threads)
 irbl_warnings(irbl_flight_stack)
 

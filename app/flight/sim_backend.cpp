@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "irbl/hal/sim/world_generators.hpp"
+#include "irbl/models/world_generators.hpp"
 #include "sitl_world.hpp"
 
 namespace irbl::app {
@@ -12,8 +12,7 @@ namespace {
 
 class SimBackend final : public FlightBackend {
  public:
-  SimBackend(hal::sim::World world, const hal::Clock& clock, const SimBackendOptions& opt)
-      : world_(std::move(world)) {
+  SimBackend(models::World world, const hal::Clock& clock, const SimBackendOptions& opt) : world_(std::move(world)) {
     const auto& task = world_.tasks().at(0);
     mission_.start = task.start;
     mission_.goal = task.goal;
@@ -21,11 +20,11 @@ class SimBackend final : public FlightBackend {
     mission_.global_map_origin =
         Vec3(0.5 * (task.start.x() + task.goal.x()) - 50.0, 0.5 * (task.start.y() + task.goal.y()) - 50.0, -1.0);
     mission_.external_neighbours = true;  // SITL flies one robot: nobody else to see
-    simulator::VehicleState s0;
+    models::VehicleState s0;
     s0.p = task.start;
     const Vec3 d = task.goal - task.start;
     s0.q = Eigen::Quaterniond(Eigen::AngleAxisd(std::atan2(d.y(), d.x()), Vec3::UnitZ()));
-    hal::sim::LidarConfig lc;
+    models::LidarConfig lc;
     lc.seed = opt.seed;
     lc.mount_pitch_rad = -opt.lidar_pitch_deg * std::numbers::pi / 180.0;  // the sim's pitch is nose-down
     lc.mount_roll_rad = opt.lidar_roll_deg * std::numbers::pi / 180.0;
@@ -162,7 +161,7 @@ class SimBackend final : public FlightBackend {
 
   [[nodiscard]] bool quadrotor() const { return sitl_->vehicle() == SitlVehicle::kQuadrotor; }
 
-  hal::sim::World world_;  // SitlWorld keeps a reference: declared first, destroyed last
+  models::World world_;  // SitlWorld keeps a reference: declared first, destroyed last
   FlightMission mission_;
   std::unique_ptr<SitlWorld> sitl_;
   bool lockstep_ = false;
@@ -172,20 +171,20 @@ class SimBackend final : public FlightBackend {
 
 std::unique_ptr<FlightBackend> make_sim_backend(const SimBackendOptions& opt, const hal::Clock& clock,
                                                 std::string& err) {
-  hal::sim::World world;
+  models::World world;
   if (!opt.world_file.empty()) {
     if (!world.load(opt.world_file, &err)) return nullptr;
   } else {
-    hal::sim::GeneratorParams gp;
-    if (!hal::sim::parse_scenario(opt.scenario, &gp.scenario)) {
+    models::GeneratorParams gp;
+    if (!models::parse_scenario(opt.scenario, &gp.scenario)) {
       err = "unknown scenario '" + opt.scenario + "'";
       return nullptr;
     }
     gp.robots = 1;
     gp.seed = opt.seed;
     gp.delta = opt.delta;
-    hal::sim::GeneratorInfo info;
-    world = hal::sim::generate_world(gp, &info);
+    models::GeneratorInfo info;
+    world = models::generate_world(gp, &info);
     if (!info.ok) {
       err = "world: " + info.message;
       return nullptr;

@@ -17,7 +17,7 @@ void SitlLidarLink::deliver(const std::uint8_t* data, std::size_t size) {
   assembler_.add_packet(parsed_);
 }
 
-void SitlLidarLink::send(const hal::sim::LidarScan& scan) {
+void SitlLidarLink::send(const models::LidarScan& scan) {
   namespace lx = hal::livox;
   std::array<lx::CartesianHighRaw, lx::kPointsPerPacket> raw{};
   std::array<std::uint8_t, kDatagramBytes> pkt{}, held{};

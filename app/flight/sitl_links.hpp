@@ -17,8 +17,8 @@
 #include "irbl/hal/livox/packet_parser.hpp"
 #include "irbl/hal/odometry_source.hpp"
 #include "irbl/hal/odometry_udp/odometry_stream_check.hpp"
-#include "irbl/hal/sim/lidar_sim.hpp"
-#include "irbl/hal/sim/sim_rng.hpp"
+#include "irbl/models/lidar_sim.hpp"
+#include "irbl/models/sim_rng.hpp"
 
 namespace irbl::app {
 
@@ -40,7 +40,7 @@ class SitlLidarLink {
 
   /// One rendered frame (sensor-frame points, per-point times) as datagrams, through the faults,
   /// into the decoder and the assembler; the frame is published at its end (flush).
-  void send(const hal::sim::LidarScan& scan);
+  void send(const models::LidarScan& scan);
 
   void set_loss(double rate) { loss_.store(rate); }
   void set_burst(double rate) { burst_.store(rate); }  ///< long-run fraction lost in bursts
@@ -59,7 +59,7 @@ class SitlLidarLink {
   hal::livox::PacketDecoder decoder_{hal::livox::CrcMode::kRequire};
   hal::livox::FrameAssembler assembler_;
   hal::livox::ParsedPacket parsed_;
-  hal::sim::SimRng rng_;
+  models::SimRng rng_;
   std::atomic<double> loss_{0.0}, burst_{0.0}, reorder_{0.0}, duplicate_{0.0}, corrupt_{0.0};
   int burst_left_ = 0;
   std::uint8_t frame_cnt_ = 0;
@@ -93,7 +93,7 @@ class SitlOdometryLink {
   bool deliver(const std::uint8_t* data, std::size_t size, std::int64_t now, hal::OdometrySample& out);
 
   hal::odometry_udp::OdometryStreamCheck check_;
-  hal::sim::SimRng rng_;
+  models::SimRng rng_;
   std::atomic<bool> nan_{false};
   std::atomic<double> jump_{0.0}, stale_s_{0.0}, rate_hz_{0.0}, corrupt_{0.0}, duplicate_{0.0};
   std::atomic<std::uint64_t> integrity_{0};

@@ -45,16 +45,16 @@ hal::EscTelemetry SitlWorld::EscBus::telemetry(std::uint8_t motor) const {
   return t;
 }
 
-SitlWorld::SitlWorld(const hal::sim::World& world, const hal::Clock& clock, const simulator::VehicleState& start,
-                     const hal::sim::LidarConfig& lidar, SitlVehicle vehicle, std::uint64_t seed)
+SitlWorld::SitlWorld(const models::World& world, const hal::Clock& clock, const models::VehicleState& start,
+                     const models::LidarConfig& lidar, SitlVehicle vehicle, std::uint64_t seed)
     : kind_(vehicle),
       truth_(start),
       imu_rng_(seed ^ 0x1a2b3c4dULL),
       world_(world),
       clock_(clock),
-      vehicle_(std::make_unique<simulator::ReferenceVehicle>(start)),
-      lidar_(std::make_unique<hal::sim::LidarSim>(lidar)),
-      scan_(std::make_unique<hal::sim::LidarScan>()),
+      vehicle_(std::make_unique<models::ReferenceVehicle>(start)),
+      lidar_(std::make_unique<models::LidarSim>(lidar)),
+      scan_(std::make_unique<models::LidarScan>()),
       lidar_link_(seed),
       odom_link_(seed) {
   (void)quad_.configure(control::QuadrotorParams{});
@@ -135,7 +135,7 @@ void SitlWorld::physics_tick() {
     vehicle_->step(1e-9 * kPhysicsPeriodNs, cmd_.read());
     truth_ = vehicle_->state();
   }
-  const simulator::VehicleState& s = truth_;
+  const models::VehicleState& s = truth_;
   update_stats(s);
   hal::OdometrySample measured;
   measured.stamp_ns = now;
@@ -154,7 +154,7 @@ void SitlWorld::physics_tick() {
   lidar_pose_.publish();
 }
 
-void SitlWorld::update_stats(const simulator::VehicleState& s) {
+void SitlWorld::update_stats(const models::VehicleState& s) {
   if (have_prev_) stats_.path_length += (s.p - prev_p_).norm();
   prev_p_ = s.p;
   have_prev_ = true;
@@ -215,7 +215,7 @@ void SitlWorld::step_quadrotor(double dt, std::int64_t now) {
 void SitlWorld::lidar_tick() {
   if (!lidar_enabled_.load()) return;
   lidar_pose_.update();
-  const simulator::VehicleState s = lidar_pose_.read();
+  const models::VehicleState s = lidar_pose_.read();
   const std::int64_t now = clock_.now_ns();
   (void)lidar_->scan(world_, s.p, s.q, {}, now, scan_.get());
   const std::uint64_t before = lidar_link_.assembler().counters().frames_published;

@@ -24,13 +24,13 @@
 #include "irbl/hal/lidar_source.hpp"
 #include "irbl/hal/odometry_source.hpp"
 #include "irbl/hal/scheduler.hpp"
-#include "irbl/hal/sim/lidar_sim.hpp"
-#include "irbl/hal/sim/sim_rng.hpp"
-#include "irbl/hal/sim/world.hpp"
+#include "irbl/models/lidar_sim.hpp"
+#include "irbl/models/sim_rng.hpp"
+#include "irbl/models/sim_vehicle.hpp"
+#include "irbl/models/world.hpp"
 #include "irbl/pipeline/robot_pipeline.hpp"
 #include "irbl/support/spsc_queue.hpp"
 #include "irbl/support/triple_buffer.hpp"
-#include "sim_vehicle.hpp"
 #include "sitl_links.hpp"
 
 namespace irbl::app {
@@ -90,8 +90,8 @@ class SitlWorld final : public hal::LidarSource {
   };
   static constexpr std::size_t kOdometryChannels = 4;
 
-  SitlWorld(const hal::sim::World& world, const hal::Clock& clock, const simulator::VehicleState& start,
-            const hal::sim::LidarConfig& lidar, SitlVehicle vehicle = SitlVehicle::kReference, std::uint64_t seed = 1);
+  SitlWorld(const models::World& world, const hal::Clock& clock, const models::VehicleState& start,
+            const models::LidarConfig& lidar, SitlVehicle vehicle = SitlVehicle::kReference, std::uint64_t seed = 1);
   ~SitlWorld() override;
 
   /// Real time: the physics and LiDAR threads on the backend's clock.
@@ -136,7 +136,7 @@ class SitlWorld final : public hal::LidarSource {
   [[nodiscard]] std::uint64_t imu_overflows() const { return imu_.overflows_.load(); }
 
   /// True vehicle state; valid after stop().
-  [[nodiscard]] const simulator::VehicleState& truth() const { return truth_; }
+  [[nodiscard]] const models::VehicleState& truth() const { return truth_; }
   /// Valid after stop().
   [[nodiscard]] const SitlFlightStats& flight_stats() const { return stats_; }
   /// Frames the map group never took (no free frame, or superseded by a newer one).
@@ -156,31 +156,31 @@ class SitlWorld final : public hal::LidarSource {
   void physics_main();
   void lidar_main();
   void step_quadrotor(double dt, std::int64_t now);
-  void update_stats(const simulator::VehicleState& s);
+  void update_stats(const models::VehicleState& s);
 
   SitlVehicle kind_;
-  simulator::VehicleState truth_;
+  models::VehicleState truth_;
   SitlFlightStats stats_;
   Vec3 prev_p_ = Vec3::Zero();
   bool have_prev_ = false;
   bool physics_rt_ = false;
   std::int64_t prev_tick_ns_ = 0;
   control::QuadrotorModel quad_;
-  hal::sim::SimRng imu_rng_;
+  models::SimRng imu_rng_;
   Imu imu_;
   EscBus esc_;
   std::array<double, cap::kMaxMotors> motor_cmd_{};
 
-  const hal::sim::World& world_;
+  const models::World& world_;
   const hal::Clock& clock_;
-  std::unique_ptr<simulator::ReferenceVehicle> vehicle_;
-  std::unique_ptr<hal::sim::LidarSim> lidar_;
-  std::unique_ptr<hal::sim::LidarScan> scan_;
+  std::unique_ptr<models::ReferenceVehicle> vehicle_;
+  std::unique_ptr<models::LidarSim> lidar_;
+  std::unique_ptr<models::LidarScan> scan_;
   SitlLidarLink lidar_link_;   // LiDAR tick -> map group (the assembler's frame pool and queues)
   SitlOdometryLink odom_link_;  // physics tick -> the odometry channels
   TripleBuffer<pipeline::PositionReference> cmd_;  // attitude group -> physics
   std::array<OdometryChannel, kOdometryChannels> odom_;
-  TripleBuffer<simulator::VehicleState> lidar_pose_;  // physics -> LiDAR thread
+  TripleBuffer<models::VehicleState> lidar_pose_;  // physics -> LiDAR thread
   std::atomic<std::int64_t> last_frame_ns_{0};
   std::atomic<bool> running_{false};
   std::atomic<bool> lidar_enabled_{true};

@@ -7,10 +7,10 @@ if(TARGET irbl_hal_livox)
   irbl_warnings(irbl_livox_fake_control)
 endif()
 
-if(TARGET irbl_hal_replay_pcap AND TARGET irbl_hal_sim)
+if(TARGET irbl_hal_replay_pcap AND TARGET irbl_sim_models)
   add_library(irbl_livox_synth STATIC lidar_synth.cpp smooth_trajectory.cpp trajectory_csv.cpp)
   target_include_directories(irbl_livox_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(irbl_livox_synth PUBLIC irbl_hal_replay_pcap irbl_hal_sim Eigen3::Eigen
+  target_link_libraries(irbl_livox_synth PUBLIC irbl_hal_replay_pcap irbl_sim_models Eigen3::Eigen
                                          PRIVATE nlohmann_json::nlohmann_json)
   irbl_warnings(irbl_livox_synth)
 

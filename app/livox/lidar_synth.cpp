@@ -12,8 +12,8 @@
 #include "irbl/hal/livox/packet_encoder.hpp"
 #include "irbl/hal/livox/protocol.hpp"
 #include "irbl/hal/replay/pcap_file.hpp"
-#include "irbl/hal/sim/lidar_sim.hpp"
-#include "irbl/hal/sim/world.hpp"
+#include "irbl/models/lidar_sim.hpp"
+#include "irbl/models/world.hpp"
 #include "smooth_trajectory.hpp"
 #include "trajectory_csv.hpp"
 
@@ -51,7 +51,7 @@ std::string ip_text(std::uint32_t ip) {
 }  // namespace
 
 bool synthesize(const SynthConfig& cfg, SynthResult* res, std::string* error) {
-  hal::sim::World world;
+  models::World world;
   if (!world.load(cfg.world_path, error)) return false;
   if (!world.indexed()) world.build_index();
   Trajectory traj;
@@ -62,12 +62,12 @@ bool synthesize(const SynthConfig& cfg, SynthResult* res, std::string* error) {
     if (error) *error = "rates must be positive";
     return false;
   }
-  hal::sim::LidarConfig lc;
+  models::LidarConfig lc;
   lc.points_per_second = cfg.points_per_second;
   lc.perfect = cfg.perfect;
   lc.seed = cfg.seed;
-  hal::sim::LidarSim sim(lc);
-  auto scan = std::make_unique<hal::sim::LidarScan>();
+  models::LidarSim sim(lc);
+  auto scan = std::make_unique<models::LidarScan>();
   const std::int64_t ray_ns = static_cast<std::int64_t>(std::llround(1e9 / cfg.points_per_second));
   const std::size_t rays = sim.rays_per_frame();
   const std::int64_t period = sim.frame_period_ns();
@@ -116,7 +116,7 @@ bool synthesize(const SynthConfig& cfg, SynthResult* res, std::string* error) {
   std::vector<lv::CartesianHighRaw> rays_of_frame(rays);
   for (std::int64_t tf = t0; tf + period <= t1 + 1; tf += period) {
     const TrajectorySample s = traj.at(static_cast<double>(tf) * 1e-9);
-    if (sim.scan(world, s.p, s.q, {}, tf, scan.get()) != hal::sim::LidarStatus::kOk) {
+    if (sim.scan(world, s.p, s.q, {}, tf, scan.get()) != models::LidarStatus::kOk) {
       if (error) *error = "LiDAR simulation failed (bad pose or too many rays)";
       return false;
     }

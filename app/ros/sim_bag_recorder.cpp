@@ -19,7 +19,7 @@ class SimBagRecorder final : public simulator::StepRecorder {
     o.attitude = r.odometry.q;
     o.velocity = r.odometry.v;
     bag_.write_odometry(i, o);
-    hal::sim::to_hal_frame(*r.scan, frame_.get());
+    models::to_hal_frame(*r.scan, frame_.get());
     frame_->stamp_ns += off;
     bag_.write_cloud(i, *frame_);
     // The world-frame copy is for display only: every 5th frame (RViz accumulates with a decay).

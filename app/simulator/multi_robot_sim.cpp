@@ -24,7 +24,7 @@ constexpr double kHoldAfterGoalS = 1.0;
 
 }  // namespace
 
-std::string MultiRobotSim::init(const hal::sim::World& world, const SimOptions& opt) {
+std::string MultiRobotSim::init(const models::World& world, const SimOptions& opt) {
   world_ = &world;
   opt_ = opt;
   robots_.clear();
@@ -71,7 +71,7 @@ std::string MultiRobotSim::init(const hal::sim::World& world, const SimOptions& 
     const double mount_roll = opt.lidar_mount == LidarMount::kInverted ? std::numbers::pi : 0.0;
     pipeline::SensorMount mount;
     mount.q = Eigen::Quaterniond(Eigen::AngleAxisd(mount_roll, Vec3::UnitX()));
-    const hal::sim::LidarConfig window;  // the simulated MID-360's -7..52 deg, for the pipeline too
+    const models::LidarConfig window;  // the simulated MID-360's -7..52 deg, for the pipeline too
     pc.sensor_elevation_min_deg = window.v_min_deg;
     pc.sensor_elevation_max_deg = window.v_max_deg;
     pc.cell_within_sensor_window = opt.sensor_band && !opt.perfect_sensing;
@@ -84,27 +84,27 @@ std::string MultiRobotSim::init(const hal::sim::World& world, const SimOptions& 
     band_ = r.pipe->config().cell.sensor_band;
     if (const char* e = r.pipe->configure_error()) return std::string("robot ") + std::to_string(i) + ": " + e;
 
-    VehicleState s0;
+    models::VehicleState s0;
     s0.p = tasks[i].start;
     const Vec3 d = tasks[i].goal - tasks[i].start;
     s0.q = Eigen::Quaterniond(Eigen::AngleAxisd(std::atan2(d.y(), d.x()), Vec3::UnitZ()));
     if (opt.vehicle == VehicleKind::kQuadrotor) {
-      r.quadrotor = std::make_unique<QuadrotorVehicle>(s0, opt.seed * 1000 + 700 + i, opt.perfect_sensing);
+      r.quadrotor = std::make_unique<models::QuadrotorVehicle>(s0, opt.seed * 1000 + 700 + i, opt.perfect_sensing);
     } else {
-      r.reference_vehicle = std::make_unique<ReferenceVehicle>(s0);
+      r.reference_vehicle = std::make_unique<models::ReferenceVehicle>(s0);
     }
 
-    hal::sim::LidarConfig lc;
+    models::LidarConfig lc;
     lc.points_per_second = opt.lidar_points_per_second;
     lc.mount_roll_rad = mount_roll;
     lc.perfect = opt.perfect_sensing;
     lc.seed = opt.seed * 1000 + i;
-    r.lidar = std::make_unique<hal::sim::LidarSim>(lc);
-    r.scan = std::make_unique<hal::sim::LidarScan>();
-    hal::sim::OdometryConfig oc;
+    r.lidar = std::make_unique<models::LidarSim>(lc);
+    r.scan = std::make_unique<models::LidarScan>();
+    models::OdometryConfig oc;
     oc.perfect = opt.perfect_sensing;
     oc.seed = opt.seed * 1000 + 500 + i;
-    r.odom = std::make_unique<hal::sim::OdometrySim>(oc);
+    r.odom = std::make_unique<models::OdometrySim>(oc);
     r.goal = tasks[i].goal;
     robots_.push_back(std::move(r));
   }
@@ -113,14 +113,15 @@ std::string MultiRobotSim::init(const hal::sim::World& world, const SimOptions& 
   return {};
 }
 
-void MultiRobotSim::step_robot_window(std::size_t i, std::int64_t t0_ns, const std::vector<VehicleState>& frozen) {
+void MultiRobotSim::step_robot_window(std::size_t i, std::int64_t t0_ns,
+                                      const std::vector<models::VehicleState>& frozen) {
   RobotRecord& r = robots_[i];
   // What this robot can know of the others: LiDAR markers (perception) or ground truth.
-  StaticVector<hal::sim::RobotMarker, kMaxRobots - 1> markers;
+  StaticVector<models::RobotMarker, kMaxRobots - 1> markers;
   StaticVector<cell::NeighbourEstimate, kMaxRobots - 1> truth;
   for (std::size_t j = 0; j < frozen.size(); ++j) {
     if (j == i) continue;
-    (void)markers.push_back(hal::sim::RobotMarker{frozen[j].p, opt_.delta, 230.0});
+    (void)markers.push_back(models::RobotMarker{frozen[j].p, opt_.delta, 230.0});
     (void)truth.push_back(cell::NeighbourEstimate{frozen[j].p, opt_.delta});
   }
   const std::span<const cell::NeighbourEstimate> external =
@@ -129,10 +130,10 @@ void MultiRobotSim::step_robot_window(std::size_t i, std::int64_t t0_ns, const s
 
   for (int k = 0; k < kTicksPerWindow; ++k) {
     const std::int64_t now = t0_ns + k * kTickNs;
-    const VehicleState& s = r.state();
+    const models::VehicleState& s = r.state();
     const bool odom_fresh = k % kPositionDivider == 0;  // odometry at 100 Hz
     if (odom_fresh) {
-      const hal::sim::OdometryEstimate od = r.odom->measure(s.p, s.v, s.q, kTickS * kPositionDivider);
+      const models::OdometryEstimate od = r.odom->measure(s.p, s.v, s.q, kTickS * kPositionDivider);
       r.odometry.stamp_ns = now;
       r.odometry.p = od.position;
       r.odometry.v = od.velocity;
@@ -153,18 +154,18 @@ void MultiRobotSim::step_robot_window(std::size_t i, std::int64_t t0_ns, const s
     } else {
       r.reference_vehicle->step(kTickS, r.pipe->latest_reference());
     }
-    const VehicleState& after = r.state();
+    const models::VehicleState& after = r.state();
     window_samples_[i][static_cast<std::size_t>(k)] = sim::RobotSample{after.p, after.v, after.a, true};
   }
 }
 
 void MultiRobotSim::run(sim::MetricsRecorder& metrics) {
   const std::size_t n = robots_.size();
-  std::vector<VehicleState> frozen(n);
+  std::vector<models::VehicleState> frozen(n);
   std::vector<sim::RobotSample> tick(n);
   {
     for (std::size_t i = 0; i < n; ++i) {
-      const VehicleState& s = robots_[i].state();
+      const models::VehicleState& s = robots_[i].state();
       tick[i] = sim::RobotSample{s.p, s.v, s.a, true};
     }
     metrics.record(0.0, tick);

@@ -14,13 +14,13 @@
 #include <vector>
 
 #include "irbl/cell/field_of_view.hpp"
-#include "irbl/hal/sim/lidar_sim.hpp"
-#include "irbl/hal/sim/odometry_sim.hpp"
-#include "irbl/hal/sim/world.hpp"
+#include "irbl/models/lidar_sim.hpp"
+#include "irbl/models/odometry_sim.hpp"
+#include "irbl/models/quadrotor_vehicle.hpp"
+#include "irbl/models/sim_vehicle.hpp"
+#include "irbl/models/world.hpp"
 #include "irbl/pipeline/robot_pipeline.hpp"
 #include "metrics.hpp"
-#include "quadrotor_vehicle.hpp"
-#include "sim_vehicle.hpp"
 #include "step_recorder.hpp"
 
 namespace irbl::simulator {
@@ -70,15 +70,15 @@ struct SimOptions {
 
 struct RobotRecord {
   std::unique_ptr<pipeline::RobotPipeline> pipe;
-  std::unique_ptr<ReferenceVehicle> reference_vehicle;  ///< one of the two is set
-  std::unique_ptr<QuadrotorVehicle> quadrotor;
+  std::unique_ptr<models::ReferenceVehicle> reference_vehicle;  ///< one of the two is set
+  std::unique_ptr<models::QuadrotorVehicle> quadrotor;
   pipeline::PoseEstimate odometry;                        ///< latest odometry sample (100 Hz)
-  [[nodiscard]] const VehicleState& state() const {
+  [[nodiscard]] const models::VehicleState& state() const {
     return quadrotor ? quadrotor->state() : reference_vehicle->state();
   }
-  std::unique_ptr<hal::sim::LidarSim> lidar;
-  std::unique_ptr<hal::sim::LidarScan> scan;
-  std::unique_ptr<hal::sim::OdometrySim> odom;
+  std::unique_ptr<models::LidarSim> lidar;
+  std::unique_ptr<models::LidarScan> scan;
+  std::unique_ptr<models::OdometrySim> odom;
   Vec3 goal = Vec3::Zero();
   std::uint64_t cell_failures = 0;
 };
@@ -86,7 +86,7 @@ struct RobotRecord {
 class MultiRobotSim {
  public:
   /// Builds every robot's pipeline for the world's tasks. Empty string when ready.
-  std::string init(const hal::sim::World& world, const SimOptions& opt);
+  std::string init(const models::World& world, const SimOptions& opt);
   /// Runs until every robot reached its goal (and held it 1 s) or max_time_s, then gives the
   /// metrics each robot's capacity overflow counts.
   void run(sim::MetricsRecorder& metrics);
@@ -98,9 +98,9 @@ class MultiRobotSim {
   void set_recorder(StepRecorder* recorder) { recorder_ = recorder; }
 
  private:
-  void step_robot_window(std::size_t i, std::int64_t t0_ns, const std::vector<VehicleState>& frozen);
+  void step_robot_window(std::size_t i, std::int64_t t0_ns, const std::vector<models::VehicleState>& frozen);
 
-  const hal::sim::World* world_ = nullptr;
+  const models::World* world_ = nullptr;
   SimOptions opt_;
   std::vector<RobotRecord> robots_;
   std::int64_t now_ns_ = 0;

@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "build_info.hpp"
-#include "irbl/hal/sim/scale_layout.hpp"
+#include "irbl/models/scale_layout.hpp"
 #include "metrics.hpp"
 
 namespace fs = std::filesystem;
@@ -99,7 +99,8 @@ void write_scale_table(const TableArgs& a, const ScaleArgs& sc, const std::vecto
   }
   std::ostringstream md, csv;
   md << "# Scale sweep: " << sc.scenario << "\n\n"
-     << app::provenance_line() << settings_sentence(a.sets) << " iRBL, starts " << fmt(hal::sim::kScaleSpacing, 2) << " m apart for every N. " << sc.seeds.size()
+     << app::provenance_line() << settings_sentence(a.sets) << " iRBL, starts " << fmt(models::kScaleSpacing, 2)
+     << " m apart for every N. " << sc.seeds.size()
      << " seed(s) per row. l, t, v_mean, d_min, d_obs_min: means over the runs of the per-run values (l, t, v_mean: "
         "over the robots at the goal, radius 0.5 m); SR = [no acceleration-limit violation | reached goal | "
         "d^o_min >= delta and no robot contact] over robot-runs; contacts: onsets of robot-robot + robot-obstacle "
@@ -145,10 +146,10 @@ double scale_time_limit(const std::string& scenario, int robots) {
   const auto n = static_cast<std::size_t>(std::max(robots, 1));
   double longest = 0.0;
   if (scenario.rfind("swap", 0) == 0) {
-    const hal::sim::SwapGrid g = hal::sim::swap_grid(n);
+    const models::SwapGrid g = models::swap_grid(n);
     longest = g.spacing * std::hypot(static_cast<double>(g.columns - 1), static_cast<double>(g.rows - 1));
   } else {
-    longest = 2.0 * hal::sim::swarm_radius(n);
+    longest = 2.0 * models::swarm_radius(n);
   }
   return std::max(150.0, std::ceil(60.0 + longest / 1.0 - 1e-9));  // whole seconds; 170.0000001 m is 170
 }

@@ -16,7 +16,7 @@ endif()
 # The LiDAR link of --hal linux (config -> control client + receiver, bring-up, report) on loopback
 # against the fake MID-360.
 if(TARGET irbl_flight_lidar AND TARGET irbl_livox_fake_sensor)
-  irbl_add_test(test_flight_lidar_link SOURCES lidar_link_test.cpp LIBS irbl_flight_lidar irbl_livox_fake_sensor irbl_hal_linux LABEL unit)
+  irbl_add_test(test_flight_lidar_link SOURCES lidar_link_test.cpp LIBS irbl_flight_lidar irbl_livox_fake_sensor irbl_hal_linux LABEL unit TIMING_SUITES)
   if(TARGET test_flight_lidar_link)
     target_compile_definitions(test_flight_lidar_link PRIVATE IRBL_HIL_CAPTURES="${PROJECT_SOURCE_DIR}/hil/captures")
   endif()

@@ -156,22 +156,44 @@ TEST(FlightLidarLink, BringUpFindsALateSensorAndTakesOnlyItsPorts) {
   EXPECT_EQ(rep["points"], truth["rays"]);  // the parser counts every record, no-return ones too
 }
 
-// Nobody answers: a typed refusal naming the timeout, after it and not long after.
-TEST(FlightLidarLink, SilentSensorIsRefusedAfterTheTimeout) {
+// Nobody answers: a typed refusal naming the timeout, not before it.
+namespace {
+struct SilentBringUp {
+  lx::ControlError rc = lx::ControlError::kOk;
+  std::string err;
+  double seconds = 0.0;
+};
+
+SilentBringUp bring_up_silent_sensor(std::uint16_t control_port, std::uint16_t discovery_port) {
   FlightConfig fc;
   fc.lidar.host_ip = "127.0.0.1";
   fc.lidar.sensor_ip = "127.0.0.2";
-  fc.lidar.control_port = 47510;
+  fc.lidar.control_port = control_port;
   fc.lidar.discovery_timeout_s = 1.5;
   LidarLink link;
-  ASSERT_EQ(lidar_link_from_config(fc, link), "");
-  link.ports.discovery = link.ports.discovery_host = 47500;
+  SilentBringUp r;
+  r.err = lidar_link_from_config(fc, link);
+  if (!r.err.empty()) return r;
+  link.ports.discovery = link.ports.discovery_host = discovery_port;
   lx::DiscoveredSensor found;
-  std::string err;
   const auto t0 = std::chrono::steady_clock::now();
-  EXPECT_EQ(bring_up_lidar(link, found, err), lx::ControlError::kNoAnswer);
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_GE(s, 1.45);
-  EXPECT_LT(s, 3.0);
-  EXPECT_NE(err.find("no discovery ACK from MID-360 127.0.0.2 within 1500 ms (2 requests"), std::string::npos) << err;
+  r.rc = bring_up_lidar(link, found, r.err);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+}  // namespace
+
+TEST(FlightLidarLink, SilentSensorIsRefusedAfterTheTimeout) {
+  const SilentBringUp r = bring_up_silent_sensor(47510, 47500);
+  EXPECT_EQ(r.rc, lx::ControlError::kNoAnswer) << r.err;
+  EXPECT_GE(r.seconds, 1.45);
+  EXPECT_NE(r.err.find("no discovery ACK from MID-360 127.0.0.2 within 1500 ms"), std::string::npos) << r.err;
+}
+
+// Not long after the timeout, with a request every second (wall-clock bounds: timing label).
+TEST(FlightLidarLinkTiming, SilentSensorRefusalComesOnTime) {
+  const SilentBringUp r = bring_up_silent_sensor(47530, 47520);
+  EXPECT_EQ(r.rc, lx::ControlError::kNoAnswer) << r.err;
+  EXPECT_LT(r.seconds, 3.0);
+  EXPECT_NE(r.err.find("within 1500 ms (2 requests"), std::string::npos) << r.err;
 }

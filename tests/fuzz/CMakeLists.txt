@@ -96,7 +96,7 @@ irbl_fuzz_target(odometry_stream UNDER_TEST irbl_hal_odometry_udp
 # Files: the flight config (TOML), the simulator world (JSON), pcap captures, candump logs, flight logs.
 irbl_fuzz_target(flight_config UNDER_TEST irbl_flight_config COVERS app/common/flight_config.cpp
                  app/common/flight_config_keys.cpp)
-irbl_fuzz_target(sim_world UNDER_TEST irbl_hal_sim COVERS hal/sim/world_json.cpp hal/sim/world_index.cpp hal/sim/obstacle.cpp)
+irbl_fuzz_target(sim_world UNDER_TEST irbl_sim_models COVERS app/models/src/world_json.cpp app/models/src/world_index.cpp app/models/src/obstacle.cpp)
 irbl_fuzz_target(pcap_reader UNDER_TEST irbl_hal_replay_pcap COVERS hal/replay/pcap_file.cpp hal/replay/udp_frame.cpp)
 irbl_fuzz_target(candump_log UNDER_TEST irbl_hal_replay_candump COVERS hal/replay/candump/candump_log.cpp)
 irbl_fuzz_target(flight_log UNDER_TEST irbl_flight_log COVERS app/flight_log_reader.cpp)

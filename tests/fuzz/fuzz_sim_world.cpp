@@ -8,13 +8,13 @@
 #include <string>
 
 #include "fuzz_check.hpp"
-#include "irbl/hal/sim/world.hpp"
+#include "irbl/models/world.hpp"
 
-namespace sim = irbl::hal::sim;
+namespace models = irbl::models;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  sim::World w;
+  models::World w;
   const std::string empty = w.to_json();
   std::string error;
   if (!w.from_json(text, &error)) {
@@ -26,7 +26,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   (void)w.raycast(irbl::Vec3(0.0, 0.0, 1.5), irbl::Vec3(1.0, 0.0, 0.0), 50.0);
   (void)w.distance(irbl::Vec3(0.0, 0.0, 1.5), 10.0);
   const std::string json = w.to_json();
-  sim::World back;
+  models::World back;
   IRBL_FUZZ_CHECK(back.from_json(json, &error));
   IRBL_FUZZ_CHECK(back.to_json() == json);
   IRBL_FUZZ_CHECK(back.obstacles().size() == w.obstacles().size() && back.tasks().size() == w.tasks().size());

@@ -52,7 +52,7 @@ endif()
 # live receiver + control client on loopback, against the fake sensor (host only)
 if(TARGET irbl_livox_fake_sensor AND TARGET nlohmann_json::nlohmann_json AND NOT CMAKE_CROSSCOMPILING)
   irbl_add_test(test_livox_live_loopback SOURCES live_loopback_test.cpp
-                LIBS irbl_livox_fake_sensor irbl_hal_linux nlohmann_json::nlohmann_json LABEL unit)
+                LIBS irbl_livox_fake_sensor irbl_hal_linux nlohmann_json::nlohmann_json LABEL unit TIMING_SUITES)
   target_compile_definitions(test_livox_live_loopback PRIVATE IRBL_HIL_CAPTURES="${PROJECT_SOURCE_DIR}/hil/captures")
   # The capture at full speed, once and ten times, into the receiver: nothing the kernel delivered is lost.
   irbl_add_test(test_livox_burst SOURCES burst_test.cpp

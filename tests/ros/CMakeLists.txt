@@ -5,7 +5,7 @@ set_target_properties(test_ros_convert PROPERTIES CXX_STANDARD 17)
 irbl_add_test(test_ros_bag SOURCES rosbag_reader_test.cpp LIBS irbl_hal_ros_io LABEL ros)
 set_target_properties(test_ros_bag PROPERTIES CXX_STANDARD 17)
 if(TARGET irbl_ros_pipeline)
-  irbl_add_test(test_ros_roundtrip SOURCES bag_roundtrip_test.cpp LIBS irbl_ros_pipeline irbl_hal_sim irbl_core LABEL ros)
+  irbl_add_test(test_ros_roundtrip SOURCES bag_roundtrip_test.cpp LIBS irbl_ros_pipeline irbl_sim_models irbl_core LABEL ros)
 endif()
 
 # Live bridge: roscore + rosbag play + irbl-ros-bridge + a marker subscriber (tests/ros/live_bridge_test.sh).

@@ -15,10 +15,10 @@
 #include "irbl/hal/ros/rosbag_replay.hpp"
 #include "irbl/hal/ros/rosbag_writer.hpp"
 #include "irbl/hal/ros/sensor_queues.hpp"
-#include "irbl/hal/sim/lidar_sim.hpp"
-#include "irbl/hal/sim/odometry_sim.hpp"
-#include "irbl/hal/sim/sim_rng.hpp"
-#include "irbl/hal/sim/world_generators.hpp"
+#include "irbl/models/lidar_sim.hpp"
+#include "irbl/models/odometry_sim.hpp"
+#include "irbl/models/sim_rng.hpp"
+#include "irbl/models/world_generators.hpp"
 #include "lockstep_runner.hpp"
 
 using namespace irbl;
@@ -42,13 +42,13 @@ struct Recording {
 // flies beside it, 3 m ahead and 1.2 m to the left.
 Recording record() {
   Recording rec;
-  hal::sim::GeneratorParams gp;
-  gp.scenario = hal::sim::Scenario::kCrossingObstacles;
+  models::GeneratorParams gp;
+  gp.scenario = models::Scenario::kCrossingObstacles;
   gp.robots = 2;
   gp.seed = kSeed;
   gp.delta = 0.2;
-  hal::sim::GeneratorInfo info;
-  const hal::sim::World world = hal::sim::generate_world(gp, &info);
+  models::GeneratorInfo info;
+  const models::World world = models::generate_world(gp, &info);
   EXPECT_TRUE(info.ok) << info.message;
   const auto& tasks = world.tasks();
   rec.goal = tasks[0].goal;
@@ -58,14 +58,14 @@ Recording record() {
     const Vec3 d = (tasks[i].goal - tasks[i].start).normalized();
     return std::pair<Vec3, Vec3>{tasks[i].start + d * t, d};
   };
-  hal::sim::LidarConfig lc;
+  models::LidarConfig lc;
   lc.seed = kSeed * 1000;
-  hal::sim::LidarSim lidar(lc);
-  auto scan = std::make_unique<hal::sim::LidarScan>();
-  hal::sim::OdometryConfig oc;
+  models::LidarSim lidar(lc);
+  auto scan = std::make_unique<models::LidarScan>();
+  models::OdometryConfig oc;
   oc.seed = kSeed * 1000 + 500;
-  hal::sim::OdometrySim odom(oc);
-  hal::sim::SimRng imu_noise(kSeed * 1000 + 700);
+  models::OdometrySim odom(oc);
+  models::SimRng imu_noise(kSeed * 1000 + 700);
   for (std::int64_t t = 0; t < kDuration; t += 2'500'000) {
     const double ts = 1e-9 * static_cast<double>(t);
     const auto [p, d] = along(0, ts);
@@ -77,15 +77,15 @@ Recording record() {
     s.accel = q.conjugate() * Vec3(0, 0, 9.81) + Vec3(imu_noise.normal(), imu_noise.normal(), imu_noise.normal()) * 0.05;
     rec.imu.push_back(s);
     if (t % 10'000'000 == 0) {
-      const hal::sim::OdometryEstimate e = odom.measure(p, d, q, 0.01);
+      const models::OdometryEstimate e = odom.measure(p, d, q, 0.01);
       rec.odom.push_back(hal::OdometrySample{stamp, e.position, e.orientation, e.velocity});
     }
     if (t % 100'000'000 == 0) {
-      StaticVector<hal::sim::RobotMarker, 4> others;
-      (void)others.push_back(hal::sim::RobotMarker{p + 3.0 * d + 1.2 * Vec3(-d.y(), d.x(), 0.0), 0.2, 230.0});
+      StaticVector<models::RobotMarker, 4> others;
+      (void)others.push_back(models::RobotMarker{p + 3.0 * d + 1.2 * Vec3(-d.y(), d.x(), 0.0), 0.2, 230.0});
       (void)lidar.scan(world, p, q, others.span(), stamp, scan.get());
       auto f = std::make_unique<hal::LidarFrame>();
-      hal::sim::to_hal_frame(*scan, f.get());
+      models::to_hal_frame(*scan, f.get());
       rec.frames.push_back(std::move(f));
     }
   }

@@ -7,14 +7,14 @@
 #include <numbers>
 #include <tuple>
 
-#include "irbl/hal/sim/sim_rng.hpp"
-#include "irbl/hal/sim/traversability_mc.hpp"
-#include "irbl/hal/sim/world_generators.hpp"
+#include "irbl/models/sim_rng.hpp"
+#include "irbl/models/traversability_mc.hpp"
+#include "irbl/models/world_generators.hpp"
 
 namespace {
 
 using irbl::Vec3;
-using namespace irbl::hal::sim;
+using namespace irbl::models;
 
 TEST(Traversability, CorridorMatchesQuadrature) {
   // Two long walls |y| >= w. A robot of radius delta starting at y (|y| <= w - delta) heading at

@@ -9,12 +9,12 @@
 #include <vector>
 
 #include "alloc_guard.hpp"
-#include "irbl/hal/sim/lidar_sim.hpp"
+#include "irbl/models/lidar_sim.hpp"
 
 namespace {
 
 using irbl::Vec3;
-using namespace irbl::hal::sim;
+using namespace irbl::models;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 double entry_infinite_cylinder(const Vec3& o, const Vec3& d, double cx, double cy, double r) {

@@ -12,8 +12,8 @@ namespace {
 
 using irbl::Vec3;
 using namespace irbl::sim;
-using irbl::hal::sim::Obstacle;
-using irbl::hal::sim::World;
+using irbl::models::Obstacle;
+using irbl::models::World;
 
 TEST(Metrics, HandComputedStraightLineAndPassingPair) {
   // Robot 0: (0,0,1) -> (+x) at 2 m/s, sampled every 0.1 s; goal (10,0,1), radius 0.5: reached

@@ -10,12 +10,12 @@
 #include "alloc_guard.hpp"
 #include "irbl/estimation/marker_detector.hpp"
 #include "irbl/estimation/neighbour_tracker.hpp"
-#include "irbl/hal/sim/lidar_sim.hpp"
+#include "irbl/models/lidar_sim.hpp"
 
 namespace {
 
 using irbl::Vec3;
-using namespace irbl::hal::sim;
+using namespace irbl::models;
 using namespace irbl::estimation;
 
 TEST(NeighbourSensing, TracksANeighbourOnAKnownTrajectory) {

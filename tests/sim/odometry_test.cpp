@@ -3,12 +3,12 @@
 
 #include <cmath>
 
-#include "irbl/hal/sim/odometry_sim.hpp"
+#include "irbl/models/odometry_sim.hpp"
 
 namespace {
 
 using irbl::Vec3;
-using namespace irbl::hal::sim;
+using namespace irbl::models;
 
 TEST(OdometrySim, PerfectIsTruth) {
   OdometryConfig cfg;

@@ -2,22 +2,23 @@
 // force in world_test.cpp): the same hit (t bit for bit, obstacle, reflectivity) for every ray of
 // a frame, in a forest, a crossing with few obstacles, and from origins inside an obstacle's
 // footprint (under a canopy, inside a trunk), where the obstacle is in every azimuth bin.
+#include "irbl/models/ray_fan.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <memory>
 #include <numbers>
 
-#include "irbl/hal/sim/ray_fan.hpp"
-#include "irbl/hal/sim/sim_rng.hpp"
-#include "irbl/hal/sim/world.hpp"
-#include "irbl/hal/sim/world_generators.hpp"
+#include "irbl/models/sim_rng.hpp"
+#include "irbl/models/world.hpp"
+#include "irbl/models/world_generators.hpp"
 #include "sim_test_worlds.hpp"
 
 namespace {
 
 using irbl::Vec3;
-using namespace irbl::hal::sim;
+using namespace irbl::models;
 
 using sim_test::generated;
 using sim_test::random_unit;

@@ -11,13 +11,13 @@
 #include <numbers>
 #include <vector>
 
-#include "irbl/hal/sim/scale_layout.hpp"
-#include "irbl/hal/sim/world_generators.hpp"
+#include "irbl/models/scale_layout.hpp"
+#include "irbl/models/world_generators.hpp"
 
 namespace {
 
 using irbl::Vec3;
-using namespace irbl::hal::sim;
+using namespace irbl::models;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 

@@ -8,12 +8,12 @@
 #include <cmath>
 #include <cstdio>
 
-#include "irbl/hal/sim/world_generators.hpp"
-#include "irbl/hal/sim/world_travel.hpp"
+#include "irbl/models/world_generators.hpp"
+#include "irbl/models/world_travel.hpp"
 
 namespace {
 
-using namespace irbl::hal::sim;
+using namespace irbl::models;
 
 TEST(TauCompare, WorldSideMonteCarloAgreesWithMapModule) {
   for (const auto& [s, tau] : {std::pair{Scenario::kForest, 8.67}, std::pair{Scenario::kSingle, 2.036}}) {

@@ -1,19 +1,20 @@
 // World geometry: grid-accelerated queries against brute force over every primitive, ray
 // intersections against independent closed forms, JSON round trip and refusals.
+#include "irbl/models/world.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
-#include "irbl/hal/sim/sim_rng.hpp"
-#include "irbl/hal/sim/world.hpp"
-#include "irbl/hal/sim/world_generators.hpp"
+#include "irbl/models/sim_rng.hpp"
+#include "irbl/models/world_generators.hpp"
 #include "sim_test_worlds.hpp"
 
 namespace {
 
 using irbl::Vec3;
-using namespace irbl::hal::sim;
+using namespace irbl::models;
 
 // Independent closed form: entry distance of a unit ray into an infinite vertical cylinder, from
 // the perpendicular distance of the axis to the ray's horizontal projection.

@@ -1,1 +1,1 @@
-irbl_add_bench(bench_sim SOURCES sim_bench.cpp LIBS irbl_hal_sim irbl_core_estimation)
+irbl_add_bench(bench_sim SOURCES sim_bench.cpp LIBS irbl_sim_models irbl_core_estimation)

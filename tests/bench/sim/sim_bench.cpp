@@ -9,15 +9,15 @@
 
 #include "irbl/estimation/marker_detector.hpp"
 #include "irbl/estimation/neighbour_tracker.hpp"
-#include "irbl/hal/sim/lidar_sim.hpp"
-#include "irbl/hal/sim/ray_fan.hpp"
-#include "irbl/hal/sim/traversability_mc.hpp"
-#include "irbl/hal/sim/world_generators.hpp"
+#include "irbl/models/lidar_sim.hpp"
+#include "irbl/models/ray_fan.hpp"
+#include "irbl/models/traversability_mc.hpp"
+#include "irbl/models/world_generators.hpp"
 
 namespace {
 
 using irbl::Vec3;
-using namespace irbl::hal::sim;
+using namespace irbl::models;
 
 // A generated world of seed 1; density <= 0 keeps the generator's tuned default.
 World generated(Scenario scenario, std::size_t robots, double density) {
