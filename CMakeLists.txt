@@ -44,6 +44,18 @@ if(IRBL_WITH_REFERENCE)
   find_package(NLopt REQUIRED CONFIG)
 endif()
 find_package(Threads REQUIRED)
+# libsodium: the HMAC-SHA256 of signed odometry messages (hal/odometry_udp). Required on the host;
+# the cross sysroots have none, so there the receiver is built without it and refuses a key.
+if(CMAKE_CROSSCOMPILING)
+  set(IRBL_SODIUM_DEFAULT OFF)
+else()
+  set(IRBL_SODIUM_DEFAULT ON)
+endif()
+option(IRBL_WITH_SODIUM "Signed odometry messages with libsodium (pkg-config libsodium)" ${IRBL_SODIUM_DEFAULT})
+if(IRBL_WITH_SODIUM)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+endif()
 
 add_subdirectory(core)
 add_subdirectory(hal)

@@ -19,6 +19,8 @@ packages=(
   build-essential g++ clang clang-tidy clang-format cmake ninja-build ccache make file git pkg-config
   # core and reference solver
   libeigen3-dev libnlopt-cxx-dev libnlopt-dev
+  # signed odometry messages: HMAC-SHA256
+  libsodium-dev
   # tests and benchmarks
   googletest libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
   # peers measured side by side in benchmarks

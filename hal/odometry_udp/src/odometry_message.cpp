@@ -74,12 +74,13 @@ std::uint32_t crc32(std::span<const std::uint8_t> data) {
   return crc ^ 0xFFFFFFFFu;
 }
 
-void encode(const OdometryMessage& m, std::span<std::uint8_t, kMessageSize> out) {
-  Writer w{out.data()};
+namespace {
+void write_message(const OdometryMessage& m, std::uint8_t flags, std::size_t length, std::uint8_t* out) {
+  Writer w{out};
   w.u32(kMagic);
   w.u8(kVersion);
-  w.u8(m.covariance_valid ? kFlagCovariance : 0);
-  w.u16(static_cast<std::uint16_t>(kMessageSize));
+  w.u8(static_cast<std::uint8_t>(flags | (m.covariance_valid ? kFlagCovariance : 0)));
+  w.u16(static_cast<std::uint16_t>(length));
   w.u32(m.sequence);
   w.u64(static_cast<std::uint64_t>(m.stamp_ns));
   for (double v : m.position) w.f64(v);
@@ -87,22 +88,36 @@ void encode(const OdometryMessage& m, std::span<std::uint8_t, kMessageSize> out)
   for (float v : m.attitude) w.f32(v);
   for (float v : m.angular_rate) w.f32(v);
   for (float v : m.covariance) w.f32(v);
-  w.u32(crc32(std::span<const std::uint8_t>(out.data(), kCrcOffset)));
+  w.u32(crc32(std::span<const std::uint8_t>(out, kCrcOffset)));
+}
+}  // namespace
+
+void encode(const OdometryMessage& m, std::span<std::uint8_t, kMessageSize> out) {
+  write_message(m, 0, kMessageSize, out.data());
 }
 
-DecodeError decode(std::span<const std::uint8_t> d, OdometryMessage& out) {
-  if (d.size() < 8) return DecodeError::kTruncated;
+void encode_unsealed(const OdometryMessage& m, std::uint64_t counter, std::span<std::uint8_t, kSignedMessageSize> out) {
+  write_message(m, kFlagSigned, kSignedMessageSize, out.data());
+  Writer w{out.data() + kCounterOffset};
+  w.u64(counter);
+  for (std::size_t i = 0; i < kTagSize; ++i) w.u8(0);
+}
+
+DecodeError decode(std::span<const std::uint8_t> d, OdometryMessage& out, Framing* framing) {
+  if (d.size() < kHeaderSize) return DecodeError::kTruncated;
   Reader r{d.data()};
   if (r.u32() != kMagic) return DecodeError::kBadMagic;
   if (r.u8() != kVersion) return DecodeError::kBadVersion;
   const std::uint8_t flags = r.u8();
   const std::uint16_t length = r.u16();
-  if (length != kMessageSize) return DecodeError::kBadLength;
-  if (d.size() < kMessageSize) return DecodeError::kTruncated;
-  if (d.size() > kMessageSize) return DecodeError::kBadLength;
+  const bool is_signed = (flags & kFlagSigned) != 0;
+  const std::size_t size = is_signed ? kSignedMessageSize : kMessageSize;
+  if (length != size) return DecodeError::kBadLength;
+  if (d.size() < size) return DecodeError::kTruncated;
+  if (d.size() > size) return DecodeError::kBadLength;
   Reader crc_at{d.data() + kCrcOffset};
   if (crc32(d.first(kCrcOffset)) != crc_at.u32()) return DecodeError::kBadCrc;
-  if ((flags & ~kFlagCovariance) != 0) return DecodeError::kBadFlags;
+  if ((flags & ~(kFlagCovariance | kFlagSigned)) != 0) return DecodeError::kBadFlags;
   OdometryMessage m;
   m.covariance_valid = (flags & kFlagCovariance) != 0;
   m.sequence = r.u32();
@@ -123,6 +138,10 @@ DecodeError decode(std::span<const std::uint8_t> d, OdometryMessage& out) {
     }
   }
   out = m;
+  if (framing != nullptr) {
+    framing->is_signed = is_signed;
+    framing->counter = is_signed ? Reader{d.data() + kCounterOffset}.u64() : 0;
+  }
   return DecodeError::kOk;
 }
 

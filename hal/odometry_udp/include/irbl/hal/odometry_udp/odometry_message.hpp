@@ -6,8 +6,8 @@
 //   off size type        field
 //     0    4 u32         magic 0x4F425249 ("IRBO" on the wire)
 //     4    1 u8          version = 1
-//     5    1 u8          flags: bit 0 = covariance valid; other bits must be 0
-//     6    2 u16         length = 172 (whole datagram)
+//     5    1 u8          flags: bit 0 = covariance valid, bit 1 = signed; other bits must be 0
+//     6    2 u16         length = 172, or 196 when signed (whole datagram)
 //     8    4 u32         sequence, +1 per message (wraps)
 //    12    8 i64         stamp_ns: time of the estimate, CLOCK_MONOTONIC of the flight computer
 //                        (a remote sender must be clock-synchronised, e.g. PTP)
@@ -18,6 +18,12 @@
 //    84   84 f32[21]     pose covariance (x, y, z, roll, pitch, yaw), upper triangle row by row
 //   168    4 u32         CRC-32 (IEEE 802.3 / zlib: reflected 0x04C11DB7, init and xorout
 //                        0xFFFFFFFF) of bytes 0..167
+//
+// A signed message (flag bit 1, length 196) appends, as MAVLink 2 signing does:
+//   172    8 u64         counter: strictly increasing per key (the receiver refuses replays)
+//   180   16 u8[16]      tag: HMAC-SHA256 of bytes 0..179 under the shared key, first 16 bytes
+// The MAC itself is in odometry_auth.hpp (libsodium); this file only frames it. An unsigned
+// message is the version-1 datagram unchanged, so old senders still decode.
 //
 // Pure functions on byte spans: no OS headers, no allocation (tests label "core").
 #include <array>
@@ -32,6 +38,12 @@ inline constexpr std::uint8_t kVersion = 1;
 inline constexpr std::size_t kMessageSize = 172;
 inline constexpr std::size_t kCrcOffset = 168;
 inline constexpr std::uint8_t kFlagCovariance = 0x01;
+inline constexpr std::uint8_t kFlagSigned = 0x02;
+inline constexpr std::size_t kHeaderSize = 8;
+inline constexpr std::size_t kCounterOffset = 172;
+inline constexpr std::size_t kTagOffset = 180;  ///< the MAC covers bytes [0, kTagOffset)
+inline constexpr std::size_t kTagSize = 16;
+inline constexpr std::size_t kSignedMessageSize = 196;
 
 struct OdometryMessage {
   std::uint32_t sequence = 0;
@@ -49,7 +61,7 @@ enum class DecodeError : std::uint8_t {
   kTruncated,       ///< shorter than the header or than its length field
   kBadMagic,
   kBadVersion,
-  kBadLength,       ///< length field is not 172, or the datagram is longer than it says
+  kBadLength,       ///< length field is not 172 (196 signed), or the datagram is longer than it says
   kBadFlags,        ///< reserved flag bits set
   kBadCrc,
   kNotFinite,       ///< NaN or infinity in any number
@@ -61,9 +73,18 @@ const char* to_string(DecodeError e);
 /// CRC-32 IEEE (check value of "123456789": 0xCBF43926).
 std::uint32_t crc32(std::span<const std::uint8_t> data);
 
+/// How a decoded datagram was framed.
+struct Framing {
+  bool is_signed = false;
+  std::uint64_t counter = 0;  ///< signed only (not verified here: see OdometryAuthenticator)
+};
+
 /// Writes the 172-byte datagram. Does not validate (the sender tool writes bad ones on purpose).
 void encode(const OdometryMessage& m, std::span<std::uint8_t, kMessageSize> out);
-/// Decodes and validates one datagram (the whole UDP payload).
-DecodeError decode(std::span<const std::uint8_t> datagram, OdometryMessage& out);
+/// Writes the 196-byte signed layout with `counter` and a zero tag: seal() adds the tag.
+void encode_unsealed(const OdometryMessage& m, std::uint64_t counter, std::span<std::uint8_t, kSignedMessageSize> out);
+/// Decodes and validates one datagram (the whole UDP payload), unsigned or signed. The tag of a
+/// signed one is not checked here.
+DecodeError decode(std::span<const std::uint8_t> datagram, OdometryMessage& out, Framing* framing = nullptr);
 
 }  // namespace irbl::hal::odometry_udp
