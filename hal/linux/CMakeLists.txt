@@ -6,9 +6,14 @@ irbl_rt_code(irbl_hal_linux)
 add_subdirectory(can)  # DroneCAN ESC bus + SocketCAN transport
 
 # ---- external odometry over UDP (codec in hal/odometry_udp) ---------------------------------------
-add_library(irbl_hal_linux_odometry STATIC udp_odometry_source.cpp)
+# With libsodium the receiver checks signed messages; without it (cross builds) it refuses a key.
+add_library(irbl_hal_linux_odometry STATIC udp_odometry_source.cpp key_file.cpp)
 target_include_directories(irbl_hal_linux_odometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(irbl_hal_linux_odometry PUBLIC irbl_hal irbl_hal_odometry_udp)
+if(TARGET irbl_hal_odometry_auth)
+  target_link_libraries(irbl_hal_linux_odometry PUBLIC irbl_hal_odometry_auth)
+  target_compile_definitions(irbl_hal_linux_odometry PRIVATE IRBL_HAVE_ODOMETRY_AUTH=1)
+endif()
 irbl_warnings(irbl_hal_linux_odometry)
 irbl_rt_code(irbl_hal_linux_odometry)
 

@@ -10,6 +10,17 @@
 
 namespace irbl::hal::linux_backend {
 
+namespace odo = odometry_udp;
+
+#ifdef IRBL_HAVE_ODOMETRY_AUTH
+struct UdpOdometrySource::Auth {
+  explicit Auth(const odo::OdometryKey& k) : check(k) {}
+  odo::OdometryAuthenticator check;
+};
+#else
+struct UdpOdometrySource::Auth {};
+#endif
+
 OdometrySample to_sample(const odometry_udp::OdometryMessage& m) {
   OdometrySample s;
   s.stamp_ns = m.stamp_ns;
@@ -21,6 +32,39 @@ OdometrySample to_sample(const odometry_udp::OdometryMessage& m) {
 
 UdpOdometrySource::UdpOdometrySource(const UdpOdometryConfig& cfg, const Clock& clock)
     : clock_(clock), check_(cfg.limits) {
+  if (!cfg.source_ip.empty()) {
+    in_addr src{};
+    if (inet_pton(AF_INET, cfg.source_ip.c_str(), &src) != 1) {
+      error_ = "bad source address " + cfg.source_ip;
+      return;
+    }
+    source_ip_ = src.s_addr;
+  }
+  if (cfg.source_port < 0 || cfg.source_port > 65535) {
+    error_ = "bad source port " + std::to_string(cfg.source_port);
+    return;
+  }
+  source_port_ = htons(static_cast<std::uint16_t>(cfg.source_port));
+  if (!cfg.key_file.empty()) {
+#ifdef IRBL_HAVE_ODOMETRY_AUTH
+    odo::OdometryKey key;
+    std::string detail;
+    key_error_ = read_key_file(cfg.key_file, key.bytes, &detail);
+    if (key_error_ == KeyFileError::kOk && !odo::auth_init()) {
+      key_error_ = KeyFileError::kUnsupported;
+      detail = "libsodium failed to initialise";
+    }
+    if (key_error_ != KeyFileError::kOk) {
+      error_ = "key file " + cfg.key_file + ": " + to_string(key_error_) + " (" + detail + ")";
+      return;
+    }
+    auth_ = std::make_unique<Auth>(key);
+#else
+    key_error_ = KeyFileError::kUnsupported;
+    error_ = "key file " + cfg.key_file + ": " + to_string(key_error_);
+    return;
+#endif
+  }
   fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (fd_ < 0) {
     error_ = std::string("socket: ") + std::strerror(errno);
@@ -52,12 +96,31 @@ bool UdpOdometrySource::poll(OdometrySample& out) {
   bool fresh = false;
   odometry_udp::OdometryMessage m;
   for (;;) {
-    const ssize_t n = recv(fd_, buf_.data(), buf_.size(), MSG_TRUNC);
+    sockaddr_in from{};
+    socklen_t fl = sizeof from;
+    const ssize_t n = recvfrom(fd_, buf_.data(), buf_.size(), MSG_TRUNC, reinterpret_cast<sockaddr*>(&from), &fl);
     if (n < 0) break;  // EAGAIN: drained (other errors: nothing to read either)
+    ++counters_.datagrams;
+    if (source_ip_ != 0 && from.sin_addr.s_addr != source_ip_) {
+      ++counters_.foreign_source;
+      continue;
+    }
+    if (source_port_ != 0 && from.sin_port != source_port_) {
+      ++counters_.wrong_port;
+      continue;
+    }
     // MSG_TRUNC returns the real length; a datagram longer than the buffer is longer than a
     // message, so its clamped copy still decodes as malformed (bad length), never as a message.
     const std::size_t len = static_cast<std::size_t>(n) > buf_.size() ? buf_.size() : static_cast<std::size_t>(n);
     const std::span<const std::uint8_t> d(buf_.data(), len);
+#ifdef IRBL_HAVE_ODOMETRY_AUTH
+    if (auth_) {
+      const odo::AuthVerdict v = auth_->check.verify(d);
+      ++counters_.auth[static_cast<std::size_t>(v)];
+      if (v != odo::AuthVerdict::kOk) continue;
+    }
+#endif
+    if (!auth_ && len >= odo::kHeaderSize && (d[5] & odo::kFlagSigned) != 0) ++counters_.signed_unchecked;
     const std::int64_t now = clock_.now_ns();
     if (check_.on_datagram(d, now, m) == odometry_udp::OdometryFault::kNone) {
       out = to_sample(m);
