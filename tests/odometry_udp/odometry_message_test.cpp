@@ -4,6 +4,7 @@
 // jumping streams with the fault each must produce.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -102,6 +103,36 @@ TEST(OdometryMessage, TypedErrorsWithValidCrc) {
   std::vector<std::uint8_t> b = bytes_of(golden_message());
   b[4] = 2;  // version 2 (the CRC is checked after the header fields)
   EXPECT_EQ(odo::decode(b, out), odo::DecodeError::kBadVersion);
+}
+
+// The signed layout is framed here (the tag is checked by odometry_auth, with libsodium): flag bit
+// 1, length 196, the counter at 172; a decoder without a key reads the estimate as before.
+TEST(OdometryMessage, SignedFraming) {
+  std::vector<std::uint8_t> b(odo::kSignedMessageSize);
+  odo::encode_unsealed(golden_message(), 0x1122334455667788u,
+                       std::span<std::uint8_t, odo::kSignedMessageSize>(b.data(), b.size()));
+  EXPECT_EQ(b[5], odo::kFlagCovariance | odo::kFlagSigned);
+  EXPECT_EQ(b[6] | (b[7] << 8), 196);
+  EXPECT_EQ(b[odo::kCounterOffset], 0x88);
+  EXPECT_EQ(b[odo::kCounterOffset + 7], 0x11);
+  // Bytes 8..167 are the unsigned message's.
+  EXPECT_TRUE(std::equal(b.begin() + 8, b.begin() + 168, kGolden.begin() + 8));
+  odo::OdometryMessage m;
+  odo::Framing f;
+  ASSERT_EQ(odo::decode(b, m, &f), odo::DecodeError::kOk);
+  EXPECT_TRUE(f.is_signed);
+  EXPECT_EQ(f.counter, 0x1122334455667788u);
+  EXPECT_EQ(m.sequence, 0x01020304u);
+  for (std::size_t n = 0; n < b.size(); ++n) {
+    EXPECT_EQ(odo::decode(std::span<const std::uint8_t>(b.data(), n), m), odo::DecodeError::kTruncated) << n;
+  }
+  std::vector<std::uint8_t> u = kGolden;
+  u[5] |= odo::kFlagSigned;  // flagged signed with the unsigned length
+  EXPECT_EQ(odo::decode(u, m), odo::DecodeError::kBadLength);
+  b[5] |= 0x04;  // a reserved bit (CRC recomputed so the flag check is reached)
+  const std::uint32_t crc = odo::crc32(std::span<const std::uint8_t>(b.data(), odo::kCrcOffset));
+  for (int i = 0; i < 4; ++i) b[odo::kCrcOffset + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(crc >> (8 * i));
+  EXPECT_EQ(odo::decode(b, m), odo::DecodeError::kBadFlags);
 }
 
 // ---- stream checks ---------------------------------------------------------------------------
