@@ -5,4 +5,5 @@ irbl_add_test(test_udp_odometry_source SOURCES udp_odometry_source_test.cpp LIBS
 # Signed messages (libsodium: host builds only).
 if(TARGET irbl_hal_odometry_auth)
   irbl_add_test(test_odometry_auth SOURCES odometry_auth_test.cpp LIBS irbl_hal_odometry_auth LABEL unit)
+  irbl_add_test(test_udp_odometry_auth SOURCES udp_odometry_auth_test.cpp LIBS irbl_hal_linux_odometry LABEL unit)
 endif()

@@ -1,6 +1,7 @@
 // UdpOdometrySource on the loopback interface: datagrams sent through a real UDP socket reach
 // poll() as samples or as typed, counted faults; silence becomes kTimeout; nothing crashes on
-// garbage, oversized or empty datagrams.
+// garbage, oversized or empty datagrams. In a private network namespace: datagrams from another
+// source address or port are dropped and counted.
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
@@ -12,6 +13,7 @@
 
 #include "irbl/hal/linux/udp_odometry_source.hpp"
 #include "irbl/pipeline/failsafe_monitor.hpp"
+#include "private_netns.hpp"
 
 namespace odo = irbl::hal::odometry_udp;
 using irbl::hal::linux_backend::UdpOdometryConfig;
@@ -152,6 +154,96 @@ TEST(UdpOdometrySource, BindErrorIsReported) {
   EXPECT_NE(src.open_error(), "");
   irbl::hal::OdometrySample s;
   EXPECT_FALSE(src.poll(s));
+}
+
+// From 127.0.0.2 (another local address in the namespace) to a source expecting 127.0.0.1:
+// dropped and counted as foreign; with a source port set, 127.0.0.1 from another port is
+// wrong_port. Neither reaches the stream checks.
+int bound_sender(const char* ip, std::uint16_t port) {
+  const int fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(port);
+  inet_pton(AF_INET, ip, &a.sin_addr);
+  EXPECT_EQ(bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a), 0) << ip << ":" << port;
+  return fd;
+}
+void send_msg(int fd, int port, const odo::OdometryMessage& m) {
+  std::vector<std::uint8_t> b(odo::kMessageSize);
+  odo::encode(m, std::span<std::uint8_t, odo::kMessageSize>(b.data(), odo::kMessageSize));
+  sockaddr_in dst{};
+  dst.sin_family = AF_INET;
+  dst.sin_port = htons(static_cast<std::uint16_t>(port));
+  inet_pton(AF_INET, "127.0.0.1", &dst.sin_addr);
+  ASSERT_EQ(sendto(fd, b.data(), b.size(), 0, reinterpret_cast<const sockaddr*>(&dst), sizeof dst),
+            static_cast<ssize_t>(b.size()));
+}
+
+TEST(UdpOdometrySource, OnlyTheConfiguredSourceIsTaken) {
+  irbl::test::PrivateNetns ns;
+  IRBL_SKIP_WITHOUT_NETNS(ns);
+  FakeClock clock;
+  irbl::hal::OdometrySample s;
+  {
+    UdpOdometryConfig cfg;
+    cfg.port = 5600;  // the real port: nothing else shares this namespace
+    cfg.source_ip = "127.0.0.1";
+    UdpOdometrySource src(cfg, clock);
+    ASSERT_EQ(src.open_error(), "");
+    const int wrong = bound_sender("127.0.0.2", 0), right = bound_sender("127.0.0.1", 0);
+    for (std::uint32_t i = 1; i <= 3; ++i) send_msg(wrong, cfg.port, msg(i, clock.t, 0.5));
+    EXPECT_FALSE(poll_settled(src, s));
+    EXPECT_EQ(src.counters().datagrams, 3u);
+    EXPECT_EQ(src.counters().foreign_source, 3u);
+    EXPECT_EQ(src.stream().accepted(), 0u);
+    EXPECT_EQ(src.stream().count(odo::OdometryFault::kMalformed), 0u);
+    send_msg(right, cfg.port, msg(4, clock.t, 0.5));
+    ASSERT_TRUE(poll_settled(src, s));
+    EXPECT_EQ(src.counters().foreign_source, 3u);
+    EXPECT_EQ(src.stream().accepted(), 1u);
+    close(wrong);
+    close(right);
+  }
+  {
+    UdpOdometryConfig cfg;
+    cfg.port = 5601;
+    cfg.source_ip = "127.0.0.1";
+    cfg.source_port = 47001;
+    UdpOdometrySource src(cfg, clock);
+    ASSERT_EQ(src.open_error(), "");
+    const int other_port = bound_sender("127.0.0.1", 47002), other_ip = bound_sender("127.0.0.2", 47001),
+              right = bound_sender("127.0.0.1", 47001);
+    send_msg(other_port, cfg.port, msg(1, clock.t, 0.5));
+    send_msg(other_ip, cfg.port, msg(2, clock.t, 0.5));
+    EXPECT_FALSE(poll_settled(src, s));
+    EXPECT_EQ(src.counters().wrong_port, 1u);
+    EXPECT_EQ(src.counters().foreign_source, 1u);
+    send_msg(right, cfg.port, msg(3, clock.t, 0.5));
+    ASSERT_TRUE(poll_settled(src, s));
+    EXPECT_EQ(src.stream().accepted(), 1u);
+    for (int fd : {other_port, other_ip, right}) close(fd);
+  }
+  {
+    UdpOdometryConfig cfg;  // "0.0.0.0": any source (what preflight warns of)
+    cfg.port = 5602;
+    cfg.source_ip = "0.0.0.0";
+    UdpOdometrySource src(cfg, clock);
+    ASSERT_EQ(src.open_error(), "");
+    const int other_ip = bound_sender("127.0.0.2", 0);
+    send_msg(other_ip, cfg.port, msg(1, clock.t, 0.5));
+    EXPECT_TRUE(poll_settled(src, s));
+    EXPECT_EQ(src.counters().foreign_source, 0u);
+    close(other_ip);
+  }
+}
+
+TEST(UdpOdometrySource, BadSourceAddressIsReported) {
+  FakeClock clock;
+  UdpOdometryConfig cfg;
+  cfg.port = 0;
+  cfg.source_ip = "127.0.0.300";
+  UdpOdometrySource src(cfg, clock);
+  EXPECT_NE(src.open_error().find("bad source address"), std::string::npos) << src.open_error();
 }
 
 }  // namespace
