@@ -228,13 +228,16 @@ ControlError LivoxControlClient::request(std::uint32_t sensor_ip, std::uint16_t 
     if (r <= 0) continue;
     lv::CommandFrame ack;
     any = true;
-    if (ntohl(from.sin_addr.s_addr) == sensor_ip && ntohs(from.sin_port) != ports_.lidar_cmd) {
+    if (ntohl(from.sin_addr.s_addr) != sensor_ip) {
+      ++foreign_replies_;  // only the sensor asked may answer
+      continue;
+    }
+    if (ntohs(from.sin_port) != ports_.lidar_cmd) {
       ++wrong_port_replies_;  // A1: the sensor answers from its command port only
       continue;
     }
     // A2c: the ACK echoes seq_num.
-    if (ntohl(from.sin_addr.s_addr) != sensor_ip ||
-        lv::parse_command(std::span<const std::uint8_t>(rx.data(), static_cast<std::size_t>(r)), ack) != lv::CommandStatus::kOk ||
+    if (lv::parse_command(std::span<const std::uint8_t>(rx.data(), static_cast<std::size_t>(r)), ack) != lv::CommandStatus::kOk ||
         ack.seq != req.seq || ack.cmd_id != cmd_id || ack.cmd_type != lv::kCmdTypeAck) {
       ++bad_replies_;
       continue;

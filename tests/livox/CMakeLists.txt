@@ -60,6 +60,13 @@ if(TARGET irbl_livox_fake_sensor AND TARGET nlohmann_json::nlohmann_json AND NOT
   target_compile_definitions(test_livox_burst PRIVATE IRBL_HIL_CAPTURES="${PROJECT_SOURCE_DIR}/hil/captures")
 endif()
 
+# Every Livox socket drops datagrams from another address than the sensor's (in a private network
+# namespace; skipped without root or CAP_SYS_ADMIN).
+if(TARGET irbl_hal_linux_livox AND NOT CMAKE_CROSSCOMPILING)
+  irbl_add_test(test_livox_source_filter SOURCES source_filter_netns_test.cpp
+                LIBS irbl_hal_linux_livox irbl_hal_linux LABEL unit)
+endif()
+
 # tcpreplay -> veth -> network namespace -> live receiver (needs root; skipped otherwise).
 # Labels e2e (make test-release runs it) and netns (ctest -L netns runs only these).
 if(TARGET irbl-livox-listen AND NOT CMAKE_CROSSCOMPILING)

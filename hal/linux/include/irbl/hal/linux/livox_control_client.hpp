@@ -71,6 +71,8 @@ class LivoxControlClient {
   [[nodiscard]] std::uint64_t bad_replies() const { return bad_replies_; }
   /// Replies from the sensor's address but not from its command port (dropped, as SDK2 does).
   [[nodiscard]] std::uint64_t wrong_port_replies() const { return wrong_port_replies_; }
+  /// Command replies from another address than the sensor's (dropped).
+  [[nodiscard]] std::uint64_t foreign_replies() const { return foreign_replies_; }
   /// Discovery ACKs from a sensor other than the one asked for.
   [[nodiscard]] std::uint64_t other_sensors() const { return other_sensors_; }
   /// The first distinct addresses of those sensors (host order; 0 = unused slot).
@@ -85,6 +87,7 @@ class LivoxControlClient {
   std::uint64_t bad_replies_ = 0;
   std::uint64_t wrong_port_replies_ = 0;
   std::uint64_t other_sensors_ = 0;
+  std::uint64_t foreign_replies_ = 0;
   std::array<std::uint32_t, 4> other_ips_{};
 };
 
