@@ -2,6 +2,8 @@
 
 #include "flight_config_keys.hpp"
 
+#include <arpa/inet.h>
+
 #define TOML_HEADER_ONLY 1  // Debian's toml++ is host-only as a library; header mode cross-builds
 #define TOML_EXCEPTIONS 0
 #include <toml++/toml.h>
@@ -152,6 +154,15 @@ std::string validate_flight_config(const FlightConfig& c) {
   }
   if (c.esc.interface.empty() || c.esc.interface.size() > 15) return "esc.interface: must be an interface name of 1 to 15 characters";
   if (c.deploy.log_dir.empty() || c.deploy.log_dir[0] != '/') return "deploy.log_dir: must be an absolute path";
+  for (auto [name, ip] : {std::pair{"bind_ip", &c.odometry.bind_ip}, std::pair{"source_ip", &c.odometry.source_ip}}) {
+    in_addr a{};
+    if (inet_pton(AF_INET, ip->c_str(), &a) != 1) {
+      return std::string("odometry.") + name + ": must be an IPv4 address (got \"" + *ip + "\")";
+    }
+  }
+  if (!c.odometry.key_file.empty() && c.odometry.key_file[0] != '/') {
+    return "odometry.key_file: must be an absolute path (or \"\" for none)";
+  }
   if (const char* e = pipeline_config(c, c.goal).validate()) return std::string("pipeline: ") + e;
   return {};
 }

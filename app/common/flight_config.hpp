@@ -49,6 +49,16 @@ struct LidarConfig {
   double discovery_timeout_s = 10.0;
 };
 
+/// The external odometry input (hal/odometry_udp, --hal linux): where its datagrams arrive, the
+/// only sender taken, and the key of signed messages. --odom-bind / --odom-port override the first two.
+struct OdometryConfig {
+  std::string bind_ip = "127.0.0.1";    ///< the odometry process runs on the flight computer
+  int port = 5600;
+  std::string source_ip = "127.0.0.1";  ///< only datagrams from this address ("0.0.0.0": any)
+  int source_port = 0;                  ///< and from this port (0: any)
+  std::string key_file;                 ///< HMAC key (32 raw bytes, mode 0600): only signed messages; "": none
+};
+
 struct EscConfig {
   std::string interface = "can0";
   int motor_count = 4;
@@ -74,6 +84,7 @@ struct FlightConfig {
   RateGroupSpec planner = default_rates("planner");  ///< runs in the map thread (both touch the global map)
   cell::CellParams cell_params;
   LidarConfig lidar;
+  OdometryConfig odometry;
   /// map.early_stop_free_beams (map::LocalMapConfig): a 20,000-point MID-360 frame inserts 2.9x
   /// faster (BM_LocalMapInsertEarlyStop), at the price of stale hits cleared later. On by default,
   /// as in pipeline::default_local_map() (the simulator's setting): false gives OctoMap's whole beams.

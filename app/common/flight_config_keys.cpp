@@ -224,6 +224,15 @@ const Key kLidar[] = {
     IRBL_KEY("discovery_timeout_s", lidar.discovery_timeout_s, above(0, 120), "--hal linux: discovery wait (s)"),
 };
 
+const Key kOdometry[] = {
+    IRBL_KEY("bind_ip", odometry.bind_ip, {}, "--hal linux: address the odometry messages arrive on (--odom-bind wins)"),
+    IRBL_KEY("port", odometry.port, in(1, 65535), "their UDP port (--odom-port wins)"),
+    IRBL_KEY("source_ip", odometry.source_ip, {}, "the only sender address taken (\"0.0.0.0\": any; preflight WARNs)"),
+    IRBL_KEY("source_port", odometry.source_port, in(0, 65535), "the only sender port taken (0: any)"),
+    IRBL_KEY("key_file", odometry.key_file, {},
+             "HMAC-SHA256 key, 32 raw bytes, mode 0600: only signed messages are taken (\"\": none; preflight WARNs)"),
+};
+
 const Key kMap[] = {
     IRBL_KEY("early_stop_free_beams", map_early_stop_free_beams, {}, "stop a free beam at the first known cell"),
 };
@@ -262,8 +271,9 @@ const Key kDeploy[] = {
 
 const Section kSections[] = {
     {"rates.attitude", kAttitude}, {"rates.position", kPosition}, {"rates.cell", kCellRate}, {"rates.map", kMapRate},
-    {"rates.planner", kPlanner},   {"cell", kCell},               {"lidar", kLidar},        {"map", kMap},
-    {"esc", kEsc},                 {"failsafe", kFailsafe},       {"mission", kMission},    {"deploy", kDeploy},
+    {"rates.planner", kPlanner},   {"cell", kCell},               {"lidar", kLidar},        {"odometry", kOdometry},
+    {"map", kMap},                 {"esc", kEsc},                 {"failsafe", kFailsafe},  {"mission", kMission},
+    {"deploy", kDeploy},
 };
 
 #undef IRBL_RATES
@@ -447,7 +457,8 @@ std::string config_reference_markdown() {
        "the cell's own rate; the cell parameters as `cell::CellParams::validate()` checks them; "
        "`lidar.window_min_deg` < `window_max_deg`, and with `cell_within_window` a window that sees some elevation "
        "at every azimuth; `esc.esc_index` entries in [0, 19] for the motors in use, none repeated; interface names "
-       "of 1 to 15 characters; `deploy.log_dir` absolute; `mission.goal` finite.\n";
+       "of 1 to 15 characters; `deploy.log_dir` absolute; `mission.goal` finite; `odometry.bind_ip` and `source_ip` "
+       "IPv4 addresses; `odometry.key_file` empty or absolute.\n";
   return o.str();
 }
 

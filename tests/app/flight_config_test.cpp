@@ -60,6 +60,22 @@ goal = [10.0, -5.0, 2.0]
   EXPECT_FALSE(d.goal_set);  // the default goal is not a mission: --goal is then required
 }
 
+TEST(FlightConfig, OdometryInput) {
+  FlightConfig c;
+  EXPECT_EQ(c.odometry.bind_ip, "127.0.0.1");
+  EXPECT_EQ(c.odometry.source_ip, "127.0.0.1");  // only the local odometry process, by default
+  EXPECT_EQ(c.odometry.key_file, "");
+  ASSERT_EQ(parse_flight_config("[odometry]\nbind_ip = \"10.1.0.2\"\nport = 5700\nsource_ip = \"10.1.0.7\"\n"
+                                "source_port = 5601\nkey_file = \"/etc/irbl/odometry.key\"\n",
+                                c),
+            "");
+  EXPECT_EQ(c.odometry.bind_ip, "10.1.0.2");
+  EXPECT_EQ(c.odometry.port, 5700);
+  EXPECT_EQ(c.odometry.source_ip, "10.1.0.7");
+  EXPECT_EQ(c.odometry.source_port, 5601);
+  EXPECT_EQ(c.odometry.key_file, "/etc/irbl/odometry.key");
+}
+
 TEST(FlightConfig, MountAndNeighbourModelReachThePipeline) {
   FlightConfig c;
   ASSERT_EQ(parse_flight_config("[cell]\ndelta = 1.0\n[lidar]\npitch_deg = -20\noffset = [0.1, 0.0, 0.05]\n", c), "");
@@ -167,6 +183,11 @@ TEST(FlightConfig, ErrorsNameTheKey) {
       {"[failsafe]\nmax_consecutive_misses = 0\n", "failsafe.max_consecutive_misses"},
       {"[mission]\ngoal = [1, 2, nan]\n", "mission.goal"},
       {"[bogus]\nx = 1\n", "bogus: unknown key"},
+      {"[odometry]\nbind_ip = \"localhost\"\n", "odometry.bind_ip: must be an IPv4 address"},
+      {"[odometry]\nsource_ip = \"10.0.0\"\n", "odometry.source_ip: must be an IPv4 address"},
+      {"[odometry]\nsource_port = 70000\n", "odometry.source_port"},
+      {"[odometry]\nport = 0\n", "odometry.port"},
+      {"[odometry]\nkey_file = \"odom.key\"\n", "odometry.key_file: must be an absolute path"},
       {"[cell\n", "syntax error at line 1"},
   };
   for (const Case& cs : cases) {
