@@ -69,6 +69,10 @@ set(CPACK_DEBIAN_PACKAGE_DEPENDS "libc6 (>= ${IRBL_DEB_LIBC_MIN}), libgcc-s1 (>=
 if(TARGET irbl_hal_replay_pcap)
   string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", libpcap0.8 (>= 1.5.1)")
 endif()
+# libsodium: the signed odometry messages (host builds; the cross sysroots have none).
+if(TARGET irbl_hal_odometry_auth)
+  string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", libsodium23 (>= 1.0.18)")
+endif()
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "systemd")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${PROJECT_SOURCE_DIR}/deploy/conffiles)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)

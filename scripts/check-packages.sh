@@ -62,6 +62,7 @@ for deb in "${debs[@]}"; do
         libstdc++.so.6) pkg=libstdc++6 ;;
         libgcc_s.so.1) pkg=libgcc-s1 ;;
         libpcap.so.0.8) pkg=libpcap0.8 ;;
+        libsodium.so.23) pkg=libsodium23 ;;
         *) fail "$(basename "$f") needs $lib, which no Depends entry provides" ;;
       esac
       [[ ", $depends," == *", $pkg "* || ", $depends," == *", $pkg,"* ]] || fail "$(basename "$f") needs $lib but Depends lacks $pkg"

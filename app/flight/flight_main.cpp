@@ -121,11 +121,12 @@ int main(int argc, char** argv) {
   std::string goal_text;
   cli.add_option("--goal", goal_text, "linux: mission goal X,Y,Z in the odometry frame (m)");
 #endif
-  std::string odom_bind = "127.0.0.1";
-  int odom_port = 5600;
+  std::string odom_bind;
+  int odom_port = 0;
   bool no_lidar_setup = false;
-  cli.add_option("--odom-bind", odom_bind, "linux: address the external odometry messages arrive on");
-  cli.add_option("--odom-port", odom_port, "linux: UDP port of the external odometry messages")
+  cli.add_option("--odom-bind", odom_bind,
+                 "linux: address the external odometry messages arrive on (default: odometry.bind_ip)");
+  cli.add_option("--odom-port", odom_port, "linux: UDP port of the external odometry messages (default: odometry.port)")
       ->check(CLI::Range(1, 65535));
   cli.add_flag("--no-lidar-setup", no_lidar_setup, "linux: the MID-360 is already configured and streaming to us");
   CLI11_PARSE(cli, argc, argv);
@@ -200,8 +201,9 @@ int main(int argc, char** argv) {
     }
     if (err.empty()) {
       lo.goal = Vec3(gx, gy, gz);
-      lo.odom_bind = odom_bind;
-      lo.odom_port = odom_port;
+      lo.odometry = fc.odometry;
+      if (!odom_bind.empty()) lo.odometry.bind_ip = odom_bind;
+      if (odom_port != 0) lo.odometry.port = odom_port;
       lo.setup_lidar = !no_lidar_setup;
       backend = make_linux_backend(lo, fc, clock, err);
     }

@@ -53,6 +53,20 @@ class InlineEscBus final : public hal::EscBus {
   hal::DroneCanEscBus& bus_;
 };
 
+/// "unsigned 3, bad_mac 1" over the refused verdicts that occurred.
+std::string auth_summary(const lx::UdpOdometryCounters& c) {
+  using hal::odometry_udp::AuthVerdict;
+  std::string s;
+  for (std::size_t v = 1; v < c.auth.size(); ++v) {
+    if (c.auth[v] == 0) continue;
+    if (!s.empty()) s += ", ";
+    s += hal::odometry_udp::to_string(static_cast<AuthVerdict>(v));
+    s += " ";
+    s += std::to_string(c.auth[v]);
+  }
+  return s;
+}
+
 class LinuxBackend final : public FlightBackend {
  public:
   LinuxBackend(const hal::Clock& clock, const LinuxBackendOptions& opt) : clock_(clock), opt_(opt) {}
@@ -82,12 +96,17 @@ class LinuxBackend final : public FlightBackend {
     }
 
     // ---- odometry: wait for the first accepted estimate (it places the global map) ------------
+    const OdometryConfig& od = opt_.odometry;
     lx::UdpOdometryConfig oc;
-    oc.bind_ip = opt_.odom_bind;
-    oc.port = opt_.odom_port;
+    oc.bind_ip = od.bind_ip;
+    oc.port = od.port;
+    oc.source_ip = od.source_ip;
+    oc.source_port = od.source_port;
+    oc.key_file = od.key_file;
     odom_ = std::make_unique<lx::UdpOdometrySource>(oc, clock_);
     if (!odom_->open_error().empty()) {
-      err = "odometry: " + odom_->open_error();
+      err = "odometry: " + odom_->open_error() +
+            (odom_->key_error() != lx::KeyFileError::kOk ? " (odometry.key_file)" : "");
       return false;
     }
     hal::OdometrySample first;
@@ -99,8 +118,16 @@ class LinuxBackend final : public FlightBackend {
       if (!got) std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     if (!got) {
-      err = "odometry: no valid message on " + opt_.odom_bind + ":" + std::to_string(opt_.odom_port) + " within " +
+      const lx::UdpOdometryCounters& c = odom_->counters();
+      err = "odometry: no valid message on " + od.bind_ip + ":" + std::to_string(od.port) + " within " +
             std::to_string(opt_.first_odometry_timeout_s) + " s (is the odometry process running?)";
+      if (c.foreign_source + c.wrong_port > 0) {
+        err += "; " + std::to_string(c.foreign_source + c.wrong_port) + " datagrams from another sender than " +
+               od.source_ip + (od.source_port ? ":" + std::to_string(od.source_port) : "") + " dropped";
+      }
+      if (const std::string refused = auth_summary(c); !refused.empty()) {
+        err += "; refused by odometry.key_file: " + refused;
+      }
       return false;
     }
     for (auto& ch : fanout_) ch.publish(first);
@@ -191,6 +218,21 @@ class LinuxBackend final : public FlightBackend {
                   {"rejected_bus_down", es.rejected_bus_down},
                   {"status_received", es.status_received},
                   {"bus_off_events", es.bus_off_events}};
+    {
+      const lx::UdpOdometryCounters& c = odom_->counters();
+      using hal::odometry_udp::AuthVerdict;
+      rep["odometry_input"] = {{"authenticated", odom_->authenticated()},
+                               {"datagrams", c.datagrams},
+                               {"foreign_source", c.foreign_source},
+                               {"wrong_port", c.wrong_port},
+                               {"signed_unchecked", c.signed_unchecked},
+                               {"verified", c.auth_count(AuthVerdict::kOk)},
+                               {"unsigned", c.auth_count(AuthVerdict::kUnsigned)},
+                               {"bad_mac", c.auth_count(AuthVerdict::kBadMac)},
+                               {"replay", c.auth_count(AuthVerdict::kReplay)},
+                               {"truncated", c.auth_count(AuthVerdict::kTruncated)},
+                               {"malformed", c.auth_count(AuthVerdict::kMalformed)}};
+    }
     rep["odometry_fault_polls"] = faults_.load();
     rep["odometry_integrity_faults"] = integrity_.load();
     rep["goal"] = {mission_.goal.x(), mission_.goal.y(), mission_.goal.z()};

@@ -22,8 +22,9 @@ namespace irbl::app {
 
 struct LinuxBackendOptions {
   Vec3 goal = Vec3::Zero();        ///< mission goal in the odometry frame (required)
-  std::string odom_bind = "127.0.0.1";
-  int odom_port = 5600;            ///< external odometry message port (hal/odometry_udp)
+  /// The external odometry input (hal/odometry_udp): the config's [odometry], with the command
+  /// line's --odom-bind / --odom-port applied.
+  OdometryConfig odometry;
   bool setup_lidar = true;         ///< discovery + host address/ports + start sampling at init
   double first_odometry_timeout_s = 3.0;  ///< init waits this long for the first odometry
 };
