@@ -66,7 +66,10 @@ add_subdirectory(esc_sim)  # irbl-esc-sim, irbl-can-loadtest, irbl-candump-tool
 
 # ---- irbl-odom-send (external odometry UDP sender for tests) --------------------------------------
 add_executable(irbl-odom-send odom_send_main.cpp)
-target_link_libraries(irbl-odom-send PRIVATE irbl_app_common irbl_hal_odometry_udp)
+target_link_libraries(irbl-odom-send PRIVATE irbl_app_common irbl_hal_odometry_udp irbl_hal_linux_odometry)
+if(TARGET irbl_hal_odometry_auth)  # --key: signed messages
+  target_compile_definitions(irbl-odom-send PRIVATE IRBL_HAVE_ODOMETRY_AUTH=1)
+endif()
 irbl_warnings(irbl-odom-send)
 add_subdirectory(livox)  # Livox MID-360 tools
 # Optional ROS 1 tools: only when hal/ros found Debian's ROS packages.

@@ -7,3 +7,10 @@ if(TARGET irbl_hal_odometry_auth)
   irbl_add_test(test_odometry_auth SOURCES odometry_auth_test.cpp LIBS irbl_hal_odometry_auth LABEL unit)
   irbl_add_test(test_udp_odometry_auth SOURCES udp_odometry_auth_test.cpp LIBS irbl_hal_linux_odometry LABEL unit)
 endif()
+# irbl-odom-send --key, read by an independent verifier (Python hmac/hashlib, struct, zlib).
+if(TARGET irbl_hal_odometry_auth AND TARGET irbl-odom-send AND NOT CMAKE_CROSSCOMPILING)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME odometry_signed_sender_python_check
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_signed_sender.py $<TARGET_FILE:irbl-odom-send>)
+  set_tests_properties(odometry_signed_sender_python_check PROPERTIES LABELS unit TIMEOUT 60)
+endif()
