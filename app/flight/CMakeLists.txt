@@ -19,10 +19,14 @@ install(TARGETS irbl-flight RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # ---- preflight self-test (--preflight) and systemd notify/watchdog --------------------------------
 add_library(irbl_flight_deploy STATIC preflight/preflight.cpp preflight/preflight_rt.cpp preflight/preflight_lidar.cpp
                                       preflight/preflight_can.cpp preflight/preflight_system.cpp
-                                      preflight/net_link.cpp sd_notify.cpp)
+                                      preflight/preflight_inputs.cpp preflight/net_link.cpp sd_notify.cpp)
 target_include_directories(irbl_flight_deploy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# The LiDAR discovery row uses the flight binary's own control client.
-target_link_libraries(irbl_flight_deploy PUBLIC irbl_flight_config irbl_hal_linux_livox Threads::Threads)
+# The LiDAR discovery row uses the flight binary's own control client; odom_auth its key reader.
+target_link_libraries(irbl_flight_deploy PUBLIC irbl_flight_config irbl_hal_linux_livox irbl_hal_linux_odometry
+                      Threads::Threads)
+if(TARGET irbl_hal_odometry_auth)
+  target_compile_definitions(irbl_flight_deploy PRIVATE IRBL_HAVE_ODOMETRY_AUTH=1)
+endif()
 irbl_warnings(irbl_flight_deploy)
 target_link_libraries(irbl-flight PRIVATE irbl_flight_deploy)
 # --hal replay: MID-360 capture + ground-truth trajectory, open loop.

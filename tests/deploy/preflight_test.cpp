@@ -269,6 +269,105 @@ TEST(Preflight, ConfigRowAndTable) {
   fs::remove(bad);
 }
 
+// ---- inputs: authentication and reachability, decided on injected interface data --------------
+constexpr const char* kProcNetRoute =
+    "Iface\tDestination\tGateway \tFlags\tRefCnt\tUse\tMetric\tMask\t\tMTU\tWindow\tIRTT\n"
+    "wan0\t00000000\t0101A8C0\t0003\t0\t0\t100\t00000000\t0\t0\t0\n"      // default via 192.168.1.1
+    "wan0\t0001A8C0\t00000000\t0001\t0\t0\t100\t00FFFFFF\t0\t0\t0\n"
+    "wlan0\t00000A0A\t01020A0A\t0003\t0\t0\t600\t0000FFFF\t0\t0\t0\n"     // 10.10/16 via a gateway
+    "lidar0\t0001A8C0\t00000000\t0001\t0\t0\t0\t00FFFFFF\t0\t0\t0\n";   // on-link only
+
+NetView injected_net() {
+  NetView n;
+  n.addresses = {{"lo", 0x7F000001}, {"wan0", 0xC0A80164}, {"wlan0", 0x0A0A0005}, {"lidar0", 0xC0A80132}};
+  n.routed = routed_interfaces(kProcNetRoute);
+  return n;
+}
+
+TEST(PreflightInputs, RoutedInterfacesFromProcNetRoute) {
+  EXPECT_EQ(routed_interfaces(kProcNetRoute), (std::vector<std::string>{"wan0", "wlan0"}));
+  EXPECT_TRUE(routed_interfaces("").empty());
+  EXPECT_TRUE(routed_interfaces("Iface\tDestination\nbroken line\n").empty());
+}
+
+TEST(PreflightInputs, ExposureRows) {
+  const NetView n = injected_net();
+  struct Case {
+    const char* ip;
+    Status want;
+    const char* says;
+  };
+  const Case cases[] = {
+      {"0.0.0.0", Status::kWarn, "reachable from every interface, routed ones included (wan0,wlan0)"},
+      {"127.0.0.1", Status::kPass, "on loopback"},
+      {"127.0.0.5", Status::kPass, "on loopback"},
+      {"192.168.1.100", Status::kWarn, "on wan0, which has a default or gateway route"},
+      {"10.10.0.5", Status::kWarn, "on wlan0"},
+      {"192.168.1.50", Status::kPass, "on lidar0 (no default or gateway route)"},
+      {"203.0.113.7", Status::kFail, "not an address of this machine"},
+      {"eth0", Status::kFail, "not an IPv4 address"},
+  };
+  for (const Case& c : cases) {
+    const CheckResult r = exposure_row("odom_bind", "odometry.bind_ip", c.ip, n);
+    EXPECT_EQ(r.name, "odom_bind");
+    EXPECT_EQ(r.status, c.want) << c.ip << ": " << r.detail;
+    EXPECT_NE(r.detail.find(c.says), std::string::npos) << c.ip << ": " << r.detail;
+  }
+  NetView unrouted = n;
+  unrouted.routed.clear();
+  EXPECT_EQ(exposure_row("x", "x", "192.168.1.100", unrouted).status, Status::kPass);
+  EXPECT_EQ(exposure_row("x", "x", "0.0.0.0", unrouted).status, Status::kWarn) << "0.0.0.0 warns regardless";
+}
+
+TEST(PreflightInputs, AuthAndSourceRows) {
+  EXPECT_EQ(odometry_auth_row("", 0, "", "").status, Status::kWarn);
+  EXPECT_NE(odometry_auth_row("", 0, "", "").detail.find("not authenticated"), std::string::npos);
+  const CheckResult bad = odometry_auth_row("/k", 3, "group or other may access it (chmod 600)", "mode 0644");
+  EXPECT_EQ(bad.status, Status::kFail);
+  EXPECT_NE(bad.detail.find("mode 0644"), std::string::npos) << bad.detail;
+  EXPECT_EQ(odometry_auth_row("/k", 0, "ok", "mode 0600, 32 bytes").status, Status::kPass);
+  EXPECT_EQ(odometry_source_row("0.0.0.0", 0).status, Status::kWarn);
+  EXPECT_EQ(odometry_source_row("127.0.0.1", 0).status, Status::kPass);
+  EXPECT_NE(odometry_source_row("10.0.0.2", 5601).detail.find("10.0.0.2:5601"), std::string::npos);
+  EXPECT_EQ(odometry_source_row("nope", 0).status, Status::kFail);
+}
+
+TEST(PreflightInputs, RowsFromTheConfig) {
+  FakeRoot r;
+  r.put("proc/net/route", kProcNetRoute);
+  FlightConfig c;  // defaults: odometry on 127.0.0.1 from 127.0.0.1, no key; lidar.host_ip on no interface here
+  auto rows = check_inputs(c, r.env());
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(row(rows, "odom_auth").status, Status::kWarn);
+  EXPECT_EQ(row(rows, "odom_source").status, Status::kPass);
+  EXPECT_EQ(row(rows, "odom_bind").status, Status::kPass) << row(rows, "odom_bind").detail;
+  c.odometry.bind_ip = "0.0.0.0";
+  c.odometry.source_ip = "0.0.0.0";
+  fs::create_directories(r.root);
+  const fs::path key = r.root / "odom.key";
+  std::ofstream(key, std::ios::binary) << std::string(32, 'k');
+  fs::permissions(key, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
+  c.odometry.key_file = key.string();
+  rows = check_inputs(c, r.env());
+  EXPECT_EQ(row(rows, "odom_auth").status, Status::kFail) << row(rows, "odom_auth").detail;
+  EXPECT_NE(row(rows, "odom_auth").detail.find("mode 0640"), std::string::npos) << row(rows, "odom_auth").detail;
+  EXPECT_EQ(row(rows, "odom_source").status, Status::kWarn);
+  EXPECT_EQ(row(rows, "odom_bind").status, Status::kWarn);
+  EXPECT_NE(row(rows, "odom_bind").detail.find("wan0,wlan0"), std::string::npos) << row(rows, "odom_bind").detail;
+  fs::permissions(key, fs::perms::owner_read | fs::perms::owner_write);
+  rows = check_inputs(c, r.env());
+  EXPECT_EQ(row(rows, "odom_auth").status, Status::kPass) << row(rows, "odom_auth").detail;
+  EXPECT_NE(row(rows, "odom_auth").detail.find("mode 0600, 32 bytes"), std::string::npos) << row(rows, "odom_auth").detail;
+  // The group runs alone under --only, like the others.
+  Request req;
+  req.only = {"odom_auth"};
+  req.env = r.env();
+  const auto only = run(req);
+  ASSERT_EQ(only.size(), 1u);
+  EXPECT_EQ(only[0].name, "odom_auth");
+  EXPECT_EQ(only[0].status, Status::kWarn);  // built-in defaults: no key
+}
+
 TEST(Preflight, CpuListParser) {
   std::vector<int> v;
   ASSERT_TRUE(parse_cpu_list("0-2,5,7-8", v));

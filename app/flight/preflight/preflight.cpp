@@ -17,10 +17,11 @@ const char* to_string(Status s) {
 }
 
 const std::vector<std::string>& check_names() {
-  static const std::vector<std::string> names{"config",       "sched_fifo",  "mlockall",        "cpu_affinity",
-                                              "cpu_governor", "isolated_cpus", "lidar_link",    "lidar_discovery",
-                                              "can_link",     "can_bitrate", "esc_nodestatus",  "clocksource",
-                                              "log_disk"};
+  static const std::vector<std::string> names{"config",       "sched_fifo",    "mlockall",        "cpu_affinity",
+                                              "cpu_governor", "isolated_cpus", "lidar_link",      "lidar_discovery",
+                                              "can_link",     "can_bitrate",   "esc_nodestatus",  "clocksource",
+                                              "log_disk",     "odom_auth",     "odom_source",     "odom_bind",
+                                              "lidar_bind"};
   return names;
 }
 
@@ -68,7 +69,7 @@ std::vector<CheckResult> run(const Request& req) {
       rows.push_back({"config", Status::kFail, err + " (other checks use the defaults)"});
     }
   }
-  for (auto* group : {&check_rt, &check_lidar, &check_can, &check_system}) {
+  for (auto* group : {&check_rt, &check_lidar, &check_can, &check_system, &check_inputs}) {
     // Skip a whole group when none of its rows is wanted (the LiDAR probe waits for answers).
     std::vector<CheckResult> g;
     if (req.only.empty()) {
@@ -78,8 +79,13 @@ std::vector<CheckResult> run(const Request& req) {
           {"sched_fifo", "mlockall", "cpu_affinity", "cpu_governor", "isolated_cpus"},
           {"lidar_link", "lidar_discovery"},
           {"can_link", "can_bitrate", "esc_nodestatus"},
-          {"clocksource", "log_disk"}};
-      const std::size_t gi = group == &check_rt ? 0 : group == &check_lidar ? 1 : group == &check_can ? 2 : 3;
+          {"clocksource", "log_disk"},
+          {"odom_auth", "odom_source", "odom_bind", "lidar_bind"}};
+      const std::size_t gi = group == &check_rt      ? 0
+                             : group == &check_lidar ? 1
+                             : group == &check_can   ? 2
+                             : group == &check_system ? 3
+                                                      : 4;
       bool wanted = false;
       for (const auto& m : members[gi]) wanted = wanted || std::find(req.only.begin(), req.only.end(), m) != req.only.end();
       if (wanted) g = group(cfg, req.env);

@@ -50,6 +50,32 @@ std::vector<CheckResult> check_rt(const FlightConfig& cfg, const Environment& en
 std::vector<CheckResult> check_lidar(const FlightConfig& cfg, const Environment& env);   // preflight_lidar.cpp
 std::vector<CheckResult> check_can(const FlightConfig& cfg, const Environment& env);     // preflight_can.cpp
 std::vector<CheckResult> check_system(const FlightConfig& cfg, const Environment& env);  // preflight_system.cpp
+std::vector<CheckResult> check_inputs(const FlightConfig& cfg, const Environment& env);  // preflight_inputs.cpp
+
+// ---- inputs: who can reach them (pure decisions on injected interface data) -------------------
+struct NetAddress {
+  std::string ifname;
+  std::uint32_t ip = 0;  ///< host order
+};
+struct NetView {
+  std::vector<NetAddress> addresses;  ///< this machine's IPv4 addresses
+  std::vector<std::string> routed;    ///< interfaces with a default route or a route via a gateway
+};
+/// The routed interfaces of /proc/net/route text (a default route, or the gateway flag).
+std::vector<std::string> routed_interfaces(const std::string& proc_net_route);
+/// getifaddrs() + routed_interfaces(sys_root/proc/net/route).
+NetView read_net_view(const Environment& env);
+/// Row `name` for an input (`what`, e.g. "odometry.bind_ip") bound to `bind_ip`: WARN when bound
+/// to 0.0.0.0 or to an address of a routed interface, PASS on loopback or an unrouted interface,
+/// FAIL when no interface holds it (the flight could not bind it).
+CheckResult exposure_row(const std::string& name, const std::string& what, const std::string& bind_ip,
+                         const NetView& net);
+/// odom_auth: WARN without odometry.key_file (unauthenticated), FAIL when the key would be refused
+/// at start (`key_error` non-zero: KeyFileError, `detail` its text), PASS otherwise.
+CheckResult odometry_auth_row(const std::string& key_file, int key_error, const std::string& key_error_text,
+                              const std::string& detail);
+/// odom_source: WARN when odometry.source_ip takes any sender ("0.0.0.0"), PASS otherwise.
+CheckResult odometry_source_row(const std::string& source_ip, int source_port);
 
 /// Reads a whole small file (sysfs attribute); false when absent. Trailing newline stripped.
 bool read_text(const std::string& path, std::string& out);
