@@ -90,7 +90,8 @@ irbl_fuzz_target(dronecan_esc_status UNDER_TEST irbl_hal_dronecan
 irbl_fuzz_target(dronecan_node_status UNDER_TEST irbl_hal_dronecan
   COVERS hal/dronecan/src/messages.cpp hal/dronecan/src/bit_stream.cpp)
 # External odometry: one datagram, and a stream of them through the stream checks.
-irbl_fuzz_target(odometry_message UNDER_TEST irbl_hal_odometry_udp COVERS hal/odometry_udp/src/odometry_message.cpp)
+irbl_fuzz_target(odometry_message UNDER_TEST irbl_hal_odometry_udp irbl_hal_odometry_auth
+  COVERS hal/odometry_udp/src/odometry_message.cpp hal/odometry_udp/src/odometry_auth.cpp)
 irbl_fuzz_target(odometry_stream UNDER_TEST irbl_hal_odometry_udp
   COVERS hal/odometry_udp/src/odometry_stream_check.cpp hal/odometry_udp/src/odometry_message.cpp)
 # Files: the flight config (TOML), the simulator world (JSON), pcap captures, candump logs, flight logs.
