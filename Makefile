@@ -106,6 +106,13 @@ bench-report: bench
 fault-matrix: release
 	@python3 tests/flight/fault_matrix.py build/release/bin/irbl-flight docs/fault-matrix.md --work build/release/fault_matrix
 
+# An hour of SITL missions with the fault matrix cycling (not in make test): SOAK_SECONDS, SOAK_ARGS
+# (e.g. --lockstep). Report in build/release/soak/soak-report.md.
+SOAK_SECONDS ?= 3600
+.PHONY: soak
+soak: release
+	@python3 scripts/soak.py build/release/bin build/release/soak --seconds $(SOAK_SECONDS) $(SOAK_ARGS)
+
 # docs/config-reference.md from the flight config's key tables (a unit test checks it is current).
 .PHONY: config-reference
 config-reference: dev
