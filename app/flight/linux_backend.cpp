@@ -122,8 +122,16 @@ class LinuxBackend final : public FlightBackend {
       err = "odometry: no valid message on " + od.bind_ip + ":" + std::to_string(od.port) + " within " +
             std::to_string(opt_.first_odometry_timeout_s) + " s (is the odometry process running?)";
       if (c.foreign_source + c.wrong_port > 0) {
-        err += "; " + std::to_string(c.foreign_source + c.wrong_port) + " datagrams from another sender than " +
-               od.source_ip + (od.source_port ? ":" + std::to_string(od.source_port) : "") + " dropped";
+        // Appended piecewise: GCC 12's -Wrestrict misfires on a literal + std::string rvalue at -O3.
+        err += "; ";
+        err += std::to_string(c.foreign_source + c.wrong_port);
+        err += " datagrams from another sender than ";
+        err += od.source_ip;
+        if (od.source_port != 0) {
+          err += ":";
+          err += std::to_string(od.source_port);
+        }
+        err += " dropped";
       }
       if (const std::string refused = auth_summary(c); !refused.empty()) {
         err += "; refused by odometry.key_file: " + refused;

@@ -38,28 +38,10 @@ void prefault_stack() {
 
 RtExecutive::~RtExecutive() { stop(); }
 
-int RtExecutive::add_group(const RateGroupConfig& cfg) {
-  if (started_ || group_count_ >= kMaxGroups || cfg.period_ns <= 0) return -1;
-  Group& g = groups_[group_count_];
-  g.cfg = cfg;
-  g.perf = PerfCounter(cfg.name, cfg.period_ns, cfg.budget_ns);
-  return static_cast<int>(group_count_++);
-}
-
-bool RtExecutive::add_task(int group, Task& task, const char* name, std::uint32_t divider, std::int64_t budget_ns) {
-  if (started_ || group < 0 || static_cast<std::size_t>(group) >= group_count_ || divider == 0) return false;
-  Group& g = groups_[static_cast<std::size_t>(group)];
-  TaskSlot slot;
-  slot.task = &task;
-  slot.divider = divider;
-  slot.perf = PerfCounter(name, g.cfg.period_ns * divider, budget_ns);
-  return g.tasks.push_back(slot) == ContainerStatus::kOk;
-}
-
 RtSetupReport RtExecutive::start() {
   RtSetupReport rep;
-  if (started_) return rep;
-  started_ = true;
+  if (groups_.frozen()) return rep;
+  groups_.freeze();
   if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
     rep.memory_locked = true;
   } else {
@@ -68,17 +50,17 @@ RtSetupReport RtExecutive::start() {
   }
   running_.store(true);
   const std::int64_t origin = now_ns() + 20'000'000;  // common phase for all groups, 20 ms ahead
-  for (std::size_t i = 0; i < group_count_; ++i) {
+  for (std::size_t i = 0; i < groups_.size(); ++i) {
     groups_[i].thread = std::thread([this, i, origin] { thread_main(i, origin); });
   }
   // Wait until every thread has tried its scheduling setup (they do it before the first sleep);
   // a loaded machine may start them late, so count them rather than guess a delay (2 s cap).
   const std::int64_t until = now_ns() + 2'000'000'000;
-  while (setup_done_.load() < static_cast<int>(group_count_) && now_ns() < until) std::this_thread::yield();
+  while (setup_done_.load() < static_cast<int>(groups_.size()) && now_ns() < until) std::this_thread::yield();
   rep.groups_fifo = fifo_ok_.load();
   rep.groups_pinned = pinned_ok_.load();
   int wanted_fifo = 0;
-  for (std::size_t i = 0; i < group_count_; ++i) wanted_fifo += groups_[i].cfg.priority > 0;
+  for (std::size_t i = 0; i < groups_.size(); ++i) wanted_fifo += groups_[i].cfg.priority > 0;
   if (rep.groups_fifo < wanted_fifo) {
     rep.warnings += "SCHED_FIFO refused for " + std::to_string(wanted_fifo - rep.groups_fifo) +
                     " rate group(s) (not root, no CAP_SYS_NICE or RLIMIT_RTPRIO): running at normal priority\n";
@@ -88,7 +70,7 @@ RtSetupReport RtExecutive::start() {
 
 void RtExecutive::stop() {
   running_.store(false);
-  for (std::size_t i = 0; i < group_count_; ++i) {
+  for (std::size_t i = 0; i < groups_.size(); ++i) {
     if (groups_[i].thread.joinable()) groups_[i].thread.join();
   }
 }
@@ -122,7 +104,7 @@ void RtExecutive::thread_main(std::size_t index, std::int64_t origin_ns) {
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
     }
     const std::int64_t woke = now_ns();
-    for (TaskSlot& slot : g.tasks) {
+    for (ScheduledTask& slot : g.tasks) {
       if (cycle % slot.divider != 0) continue;
       const std::int64_t t0 = now_ns();
       slot.task->run(woke);

@@ -4,28 +4,9 @@
 
 namespace irbl::hal::sim {
 
-int LockstepExecutive::add_group(const RateGroupConfig& cfg) {
-  if (started_ || group_count_ >= kMaxGroups || cfg.period_ns <= 0) return -1;
-  Group& g = groups_[group_count_];
-  g.cfg = cfg;
-  g.perf = PerfCounter(cfg.name, cfg.period_ns, cfg.budget_ns);
-  return static_cast<int>(group_count_++);
-}
-
-bool LockstepExecutive::add_task(int group, Task& task, const char* name, std::uint32_t divider,
-                                 std::int64_t budget_ns) {
-  if (started_ || group < 0 || static_cast<std::size_t>(group) >= group_count_ || divider == 0) return false;
-  Group& g = groups_[static_cast<std::size_t>(group)];
-  TaskSlot slot;
-  slot.task = &task;
-  slot.divider = divider;
-  slot.perf = PerfCounter(name, g.cfg.period_ns * divider, budget_ns);
-  return g.tasks.push_back(slot) == ContainerStatus::kOk;
-}
-
 bool LockstepExecutive::inject_overrun(std::size_t group, std::int64_t from_ns, std::int64_t until_ns,
                                        std::int64_t cost_ns) {
-  if (group >= group_count_ || until_ns < from_ns || cost_ns < 0) return false;
+  if (group >= groups_.size() || until_ns < from_ns || cost_ns < 0) return false;
   Group& g = groups_[group];
   g.overrun_from_ns = from_ns;
   g.overrun_until_ns = until_ns;
@@ -34,14 +15,14 @@ bool LockstepExecutive::inject_overrun(std::size_t group, std::int64_t from_ns, 
 }
 
 void LockstepExecutive::run_until(std::int64_t until_ns) {
-  if (!started_) {
-    started_ = true;
-    for (std::size_t i = 0; i < group_count_; ++i) groups_[i].deadline_ns = clock_.now_ns();
+  if (!groups_.frozen()) {
+    groups_.freeze();
+    for (std::size_t i = 0; i < groups_.size(); ++i) groups_[i].deadline_ns = clock_.now_ns();
   }
   for (;;) {
     // The earliest due cycle; on a tie the group added first (the table's data-flow order).
     Group* next = nullptr;
-    for (std::size_t i = 0; i < group_count_; ++i) {
+    for (std::size_t i = 0; i < groups_.size(); ++i) {
       if (!next || groups_[i].deadline_ns < next->deadline_ns) next = &groups_[i];
     }
     if (!next || next->deadline_ns > until_ns) break;
@@ -55,7 +36,7 @@ void LockstepExecutive::run_cycle(Group& g) {
   const std::int64_t woke = g.deadline_ns;  // on time: nothing else competes for simulated time
   const bool slow = g.overrun_cost_ns > 0 && woke >= g.overrun_from_ns && woke < g.overrun_until_ns;
   const std::int64_t exec = slow ? g.overrun_cost_ns : 0;
-  for (TaskSlot& slot : g.tasks) {
+  for (ScheduledTask& slot : g.tasks) {
     if (g.cycle % slot.divider != 0) continue;
     slot.task->run(woke);
     slot.perf.record(exec, 0, 0);

@@ -109,8 +109,15 @@ CheckResult odometry_source_row(const std::string& source_ip, int source_port) {
     return {"odom_source", Status::kFail, "odometry.source_ip " + source_ip + " is not an IPv4 address"};
   }
   if (ip == 0) return {"odom_source", Status::kWarn, "odometry.source_ip 0.0.0.0: datagrams from any sender are taken"};
-  return {"odom_source", Status::kPass,
-          "only datagrams from " + source_ip + (source_port ? ":" + std::to_string(source_port) : " (any port)")};
+  // Appended piecewise: GCC 12's -Wrestrict misfires on a literal + std::string rvalue at -O3.
+  std::string what = "only datagrams from " + source_ip;
+  if (source_port != 0) {
+    what += ":";
+    what += std::to_string(source_port);
+  } else {
+    what += " (any port)";
+  }
+  return {"odom_source", Status::kPass, what};
 }
 
 std::vector<CheckResult> check_inputs(const FlightConfig& cfg, const Environment& env) {

@@ -10,12 +10,12 @@
 #include <string>
 #include <thread>
 
+#include "irbl/hal/rate_group_table.hpp"
 #include "irbl/hal/scheduler.hpp"
 #include "irbl/support/perf_counter.hpp"
 #include "irbl/support/static_vector.hpp"
 
 namespace irbl::hal::linux_backend {
-
 
 /// What start() managed to apply (each item falls back with a warning, never aborts).
 struct RtSetupReport {
@@ -30,14 +30,9 @@ class RtExecutive final : public Scheduler {
   static constexpr std::size_t kMaxGroups = 8;
   static constexpr std::size_t kMaxTasksPerGroup = 4;
 
-  struct TaskSlot {
-    Task* task = nullptr;
-    std::uint32_t divider = 1;
-    PerfCounter perf;
-  };
   struct Group {
     RateGroupConfig cfg;
-    StaticVector<TaskSlot, kMaxTasksPerGroup> tasks;
+    StaticVector<ScheduledTask, kMaxTasksPerGroup> tasks;
     PerfCounter perf;
     std::atomic<std::uint32_t> consecutive_misses{0};
     std::atomic<std::uint64_t> deadline_misses{0};
@@ -49,8 +44,10 @@ class RtExecutive final : public Scheduler {
   RtExecutive& operator=(const RtExecutive&) = delete;
   ~RtExecutive();
 
-  int add_group(const RateGroupConfig& cfg) override;
-  bool add_task(int group, Task& task, const char* name, std::uint32_t divider, std::int64_t budget_ns) override;
+  int add_group(const RateGroupConfig& cfg) override { return groups_.add_group(cfg); }
+  bool add_task(int group, Task& task, const char* name, std::uint32_t divider, std::int64_t budget_ns) override {
+    return groups_.add_task(group, task, name, divider, budget_ns);
+  }
 
   /// Init only: called first thing in every group thread (e.g. to mark it for allocation counting).
   void set_thread_start_hook(void (*hook)()) { thread_start_hook_ = hook; }
@@ -59,7 +56,7 @@ class RtExecutive final : public Scheduler {
   /// Asks every thread to finish its cycle and joins them.
   void stop();
 
-  [[nodiscard]] std::size_t group_count() const override { return group_count_; }
+  [[nodiscard]] std::size_t group_count() const override { return groups_.size(); }
   [[nodiscard]] const Group& group(std::size_t i) const { return groups_[i]; }
   [[nodiscard]] std::uint32_t consecutive_misses(std::size_t i) const override {
     return groups_[i].consecutive_misses.load(std::memory_order_relaxed);
@@ -73,13 +70,11 @@ class RtExecutive final : public Scheduler {
  private:
   void thread_main(std::size_t index, std::int64_t origin_ns);
 
-  std::array<Group, kMaxGroups> groups_{};
-  std::size_t group_count_ = 0;
+  RateGroupTable<Group, kMaxGroups> groups_;
   std::atomic<bool> running_{false};
   std::atomic<int> fifo_ok_{0};
   std::atomic<int> pinned_ok_{0};
   std::atomic<int> setup_done_{0};  ///< threads that have tried their scheduling setup
-  bool started_ = false;
   void (*thread_start_hook_)() = nullptr;
 };
 

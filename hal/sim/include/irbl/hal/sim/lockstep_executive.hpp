@@ -11,6 +11,7 @@
 #include <array>
 #include <cstdint>
 
+#include "irbl/hal/rate_group_table.hpp"
 #include "irbl/hal/scheduler.hpp"
 #include "irbl/hal/sim/sim_clock.hpp"
 #include "irbl/support/perf_counter.hpp"
@@ -26,8 +27,10 @@ class LockstepExecutive final : public Scheduler {
   /// Groups start at the clock's time when the first run_until() is called.
   explicit LockstepExecutive(SimClock& clock) : clock_(clock) {}
 
-  int add_group(const RateGroupConfig& cfg) override;
-  bool add_task(int group, Task& task, const char* name, std::uint32_t divider, std::int64_t budget_ns) override;
+  int add_group(const RateGroupConfig& cfg) override { return groups_.add_group(cfg); }
+  bool add_task(int group, Task& task, const char* name, std::uint32_t divider, std::int64_t budget_ns) override {
+    return groups_.add_task(group, task, name, divider, budget_ns);
+  }
 
   /// Runs every cycle due up to and including `until_ns`; the clock ends at `until_ns`.
   void run_until(std::int64_t until_ns);
@@ -36,7 +39,7 @@ class LockstepExecutive final : public Scheduler {
   /// simulated time (a slow task). One window per group; a later call replaces it.
   bool inject_overrun(std::size_t group, std::int64_t from_ns, std::int64_t until_ns, std::int64_t cost_ns);
 
-  [[nodiscard]] std::size_t group_count() const override { return group_count_; }
+  [[nodiscard]] std::size_t group_count() const override { return groups_.size(); }
   [[nodiscard]] std::uint32_t consecutive_misses(std::size_t i) const override {
     return groups_[i].consecutive_misses;
   }
@@ -48,14 +51,9 @@ class LockstepExecutive final : public Scheduler {
   [[nodiscard]] std::uint64_t deadline_misses(std::size_t i) const { return groups_[i].deadline_misses; }
 
  private:
-  struct TaskSlot {
-    Task* task = nullptr;
-    std::uint32_t divider = 1;
-    PerfCounter perf;
-  };
   struct Group {
     RateGroupConfig cfg;
-    StaticVector<TaskSlot, kMaxTasksPerGroup> tasks;
+    StaticVector<ScheduledTask, kMaxTasksPerGroup> tasks;
     PerfCounter perf;
     std::int64_t deadline_ns = 0;
     std::uint64_t cycle = 0;
@@ -68,9 +66,7 @@ class LockstepExecutive final : public Scheduler {
   void run_cycle(Group& g);
 
   SimClock& clock_;
-  std::array<Group, kMaxGroups> groups_{};
-  std::size_t group_count_ = 0;
-  bool started_ = false;
+  RateGroupTable<Group, kMaxGroups> groups_;
 };
 
 }  // namespace irbl::hal::sim
