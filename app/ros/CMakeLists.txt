@@ -28,3 +28,18 @@ target_link_libraries(irbl-ros-bridge PRIVATE irbl_ros_pipeline irbl_ros_fig6 ir
 irbl_warnings(irbl-ros-bridge)
 install(TARGETS irbl-ros-bridge RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES irbl.rviz DESTINATION ${CMAKE_INSTALL_DATADIR}/irbl)
+
+# irbl-odom-forward: Point-LIO's nav_msgs/Odometry to irbl-flight's UDP odometry message (the
+# forwarder is C++20 and ROS-free; the node is C++17 for the ROS 1 message headers).
+add_library(irbl_ros_odom_forward STATIC odometry_forwarder.cpp)
+target_include_directories(irbl_ros_odom_forward PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(irbl_ros_odom_forward PUBLIC irbl_hal Eigen3::Eigen PRIVATE irbl_hal_odometry_udp irbl_hal_linux_odometry)
+if(TARGET irbl_hal_odometry_auth)  # --key: signed messages
+  target_compile_definitions(irbl_ros_odom_forward PRIVATE IRBL_HAVE_ODOMETRY_AUTH=1)
+endif()
+irbl_warnings(irbl_ros_odom_forward)
+add_executable(irbl-odom-forward odom_forward_main.cpp)
+set_target_properties(irbl-odom-forward PROPERTIES CXX_STANDARD 17)
+target_link_libraries(irbl-odom-forward PRIVATE irbl_ros_odom_forward irbl_hal_ros_io CLI11::CLI11)
+irbl_warnings(irbl-odom-forward)
+install(TARGETS irbl-odom-forward RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -27,3 +27,14 @@ if(TARGET irbl-flight AND TARGET irbl-sim)
             ${CMAKE_CURRENT_BINARY_DIR}/flight_rosbag)
   set_tests_properties(ros_flight_rosbag PROPERTIES LABELS ros TIMEOUT 240 RUN_SERIAL ON)
 endif()
+
+if(TARGET irbl_ros_odom_forward)
+  irbl_add_test(test_ros_odometry_forwarder SOURCES odometry_forwarder_test.cpp LIBS irbl_ros_odom_forward LABEL ros)
+endif()
+# irbl-odom-forward on a played bag, checked by an independent decoder and transform (tests/ros/odom_forward_test.sh).
+if(TARGET irbl-odom-forward AND TARGET irbl-sim)
+  add_test(NAME ros_odom_forward
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/odom_forward_test.sh $<TARGET_FILE:irbl-sim> $<TARGET_FILE:irbl-odom-forward>
+            ${CMAKE_CURRENT_BINARY_DIR}/odom_forward)
+  set_tests_properties(ros_odom_forward PROPERTIES LABELS ros TIMEOUT 240 SKIP_RETURN_CODE 77 RUN_SERIAL ON)
+endif()
