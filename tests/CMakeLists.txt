@@ -27,7 +27,7 @@ target_link_libraries(irbl_test_support INTERFACE GTest::gtest Eigen3::Eigen)
 # lists): "core" = core unit tests, also run on the cross targets under qemu; "unit" = host-only
 # unit tests; "property" (RapidCheck, host-only); "timing"; "e2e".
 function(irbl_add_test name)
-  cmake_parse_arguments(T "PROPERTY;TIMING_SUITES" "LABEL" "SOURCES;LIBS;ENV" ${ARGN})
+  cmake_parse_arguments(T "PROPERTY;TIMING_SUITES" "LABEL;LOCK" "SOURCES;LIBS;ENV" ${ARGN})
   if(T_PROPERTY AND NOT TARGET rapidcheck_gtest)
     return()
   endif()
@@ -49,6 +49,10 @@ function(irbl_add_test name)
   if(T_ENV)
     list(APPEND props ENVIRONMENT "${T_ENV}")
     list(APPEND timing_props ENVIRONMENT "${T_ENV}")
+  endif()
+  if(T_LOCK)  # the binary's tests share a resource (fixed ports): ctest runs them one at a time
+    list(APPEND props RESOURCE_LOCK ${T_LOCK})
+    list(APPEND timing_props RESOURCE_LOCK ${T_LOCK})
   endif()
   if(T_TIMING_SUITES)
     # Its suites named *Timing hold wall-clock bounds on a real clock: they run under the timing

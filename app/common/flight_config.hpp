@@ -40,6 +40,9 @@ struct LidarConfig {
   Vec3 offset = Vec3(0.0, 0.0, 0.1);    ///< sensor origin in the body frame (m)
   std::string host_ip = "192.168.1.50";
   std::string sensor_ip = "192.168.1.12";
+  /// "" (unicast to host_ip) or a group in 224.0.0.0/4 the sensor streams points and IMU to, so the
+  /// odometry's driver and the flight both receive them (Livox-SDK2's multicast_ip).
+  std::string multicast_group;
   int point_port = 56300;               ///< Livox SDK2 default ports (see shared/specs)
   int imu_port = 56400;
   int control_port = 56100;

@@ -217,6 +217,8 @@ const Key kLidar[] = {
     IRBL_KEY("offset", lidar.offset, {}, "sensor origin in the body frame (m)"),
     IRBL_KEY("host_ip", lidar.host_ip, {}, "our address on the LiDAR's network"),
     IRBL_KEY("sensor_ip", lidar.sensor_ip, {}, "the MID-360's address"),
+    IRBL_KEY("multicast_group", lidar.multicast_group, {},
+             "\"\" or a group (224.0.0.0/4) the points and IMU are streamed to, for a second consumer"),
     IRBL_KEY("point_port", lidar.point_port, in(1, 65535), "UDP port of the point datagrams"),
     IRBL_KEY("imu_port", lidar.imu_port, in(1, 65535), "UDP port of the IMU datagrams"),
     IRBL_KEY("control_port", lidar.control_port, in(1, 65535), "UDP port of the control frames"),

@@ -22,6 +22,10 @@ std::string lidar_link_from_config(const FlightConfig& fc, LidarLink& out) {
   out = LidarLink{};
   if (!parse_ipv4(l.host_ip, out.host_ip)) return "lidar.host_ip: not an IPv4 address";
   if (!parse_ipv4(l.sensor_ip, out.sensor_ip)) return "lidar.sensor_ip: not an IPv4 address";
+  if (!l.multicast_group.empty() &&
+      (!parse_ipv4(l.multicast_group, out.multicast_group) || (out.multicast_group >> 28) != 0xE)) {
+    return "lidar.multicast_group: not an IPv4 multicast address (224.0.0.0/4)";
+  }
   // The host listens on each sensor port + 1 (SDK2 convention, fact sheet A1), so + 1 must fit.
   for (auto [name, port] : {std::pair{"point_port", l.point_port}, std::pair{"imu_port", l.imu_port},
                             std::pair{"control_port", l.control_port}}) {
@@ -33,6 +37,7 @@ std::string lidar_link_from_config(const FlightConfig& fc, LidarLink& out) {
   lx::LivoxReceiverConfig& rc = out.receiver;
   rc.host_ip = out.host_ip;
   rc.sensor_ip = out.sensor_ip;
+  rc.multicast_group = out.multicast_group;
   rc.point_port = static_cast<std::uint16_t>(l.point_port + 1);
   rc.imu_port = static_cast<std::uint16_t>(l.imu_port + 1);
   rc.sensor_point_port = static_cast<std::uint16_t>(l.point_port);  // as SDK2: only from the sensor's own ports
@@ -50,8 +55,10 @@ lx::ControlError bring_up_lidar(const LidarLink& link, lx::DiscoveredSensor& fou
                      link.discovery_resend_ms);
   }
   if (e == lx::ControlError::kOk) {
-    e = ctl.set_host(link.sensor_ip, link.host_ip, link.receiver.point_port, link.receiver.imu_port,
-                     link.command_timeout_ms, &message, link.receiver.sensor_point_port, link.receiver.sensor_imu_port);
+    // Points and IMU go to the group when there is one (SDK2 sets its multicast_ip there too).
+    const std::uint32_t data_ip = link.multicast_group != 0 ? link.multicast_group : link.host_ip;
+    e = ctl.set_host(link.sensor_ip, data_ip, link.receiver.point_port, link.receiver.imu_port, link.command_timeout_ms,
+                     &message, link.receiver.sensor_point_port, link.receiver.sensor_imu_port);
   }
   if (e == lx::ControlError::kOk) e = ctl.start_sampling(link.sensor_ip, link.command_timeout_ms, &message);
   return e;

@@ -15,6 +15,7 @@ namespace irbl::app {
 
 struct LidarLink {
   std::uint32_t host_ip = 0, sensor_ip = 0;  ///< host order
+  std::uint32_t multicast_group = 0;         ///< 0: the sensor streams to host_ip
   hal::linux_backend::ControlPorts ports;    ///< discovery (A1 56000), command ports from the config
   hal::linux_backend::LivoxReceiverConfig receiver;
   std::uint32_t discovery_target = 0xFFFFFFFFu;  ///< SDK2 broadcasts to 255.255.255.255
@@ -23,7 +24,7 @@ struct LidarLink {
   int command_timeout_ms = 1000;   ///< per 0x0100 request
 };
 
-/// From `[lidar]`: host and sensor addresses, the sensor's point/IMU/command ports (the host's are
+/// From `[lidar]`: host and sensor addresses, the multicast group, the sensor's point/IMU/command ports (the host's are
 /// each + 1), the CRC mode and the discovery timeout. "" or an error naming the key.
 std::string lidar_link_from_config(const FlightConfig& fc, LidarLink& out);
 

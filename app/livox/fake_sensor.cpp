@@ -42,6 +42,11 @@ int bind_udp(std::uint32_t ip, std::uint16_t port, bool pktinfo, std::string* er
     ::close(fd);
     return -1;
   }
+  if (ip != 0) {  // datagrams to a multicast group (set_host gave one) leave on our address's interface
+    in_addr ifa{};
+    ifa.s_addr = htonl(ip);
+    (void)::setsockopt(fd, IPPROTO_IP, IP_MULTICAST_IF, &ifa, sizeof ifa);
+  }
   return fd;
 }
 std::int64_t mono_ns() {

@@ -32,7 +32,13 @@ LivoxReceiver::~LivoxReceiver() {
 }
 
 namespace {
-int open_socket(std::uint32_t host_ip, std::uint16_t port, int rcvbuf, std::string* error) {
+bool is_multicast(std::uint32_t ip) { return (ip >> 28) == 0xE; }
+
+int open_socket(std::uint32_t host_ip, std::uint32_t group, std::uint16_t port, int rcvbuf, std::string* error) {
+  if (group != 0 && !is_multicast(group)) {
+    if (error) *error = "the multicast group is not in 224.0.0.0/4";
+    return -1;
+  }
   const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (fd < 0) {
     if (error) *error = std::string("socket: ") + std::strerror(errno);
@@ -52,7 +58,9 @@ int open_socket(std::uint32_t host_ip, std::uint16_t port, int rcvbuf, std::stri
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_port = htons(port);
-  a.sin_addr.s_addr = htonl(host_ip);
+  // A group socket binds the group's address: it takes the group's datagrams and no unicast ones.
+  // SO_REUSEADDR (above) lets the other consumers bind the same group and port; each gets a copy.
+  a.sin_addr.s_addr = htonl(group != 0 ? group : host_ip);
   if (::bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
     if (error) {
       char ip[INET_ADDRSTRLEN];
@@ -61,6 +69,16 @@ int open_socket(std::uint32_t host_ip, std::uint16_t port, int rcvbuf, std::stri
     }
     ::close(fd);
     return -1;
+  }
+  if (group != 0) {
+    ip_mreq m{};
+    m.imr_multiaddr.s_addr = htonl(group);
+    m.imr_interface.s_addr = htonl(host_ip);  // the interface of our address on the LiDAR's network
+    if (::setsockopt(fd, IPPROTO_IP, IP_ADD_MEMBERSHIP, &m, sizeof m) != 0) {
+      if (error) *error = std::string("joining the multicast group (IP_ADD_MEMBERSHIP): ") + std::strerror(errno);
+      ::close(fd);
+      return -1;
+    }
   }
   return fd;
 }
@@ -76,7 +94,7 @@ bool LivoxReceiver::open(const LivoxReceiverConfig& cfg, const Clock& clock, std
   mapped_ = false;
   published_seen_ = 0;
   ovfl_points_ = ovfl_imu_ = 0;
-  fd_points_ = open_socket(cfg.host_ip, cfg.point_port, cfg.rcvbuf_bytes, error);
+  fd_points_ = open_socket(cfg.host_ip, cfg.multicast_group, cfg.point_port, cfg.rcvbuf_bytes, error);
   if (fd_points_ < 0) return false;
   int rcvbuf = 0;
   socklen_t rl = sizeof rcvbuf;
@@ -88,7 +106,7 @@ bool LivoxReceiver::open(const LivoxReceiverConfig& cfg, const Clock& clock, std
   burst_.frames = (burst_.datagrams + burst_.datagrams_per_window - 1) / burst_.datagrams_per_window + 1 +
                   (kWindowsPerBatch - 1) + 1;
   burst_.pool = livox::FrameAssembler::kPool;
-  fd_imu_ = open_socket(cfg.host_ip, cfg.imu_port, cfg.rcvbuf_bytes, error);
+  fd_imu_ = open_socket(cfg.host_ip, cfg.multicast_group, cfg.imu_port, cfg.rcvbuf_bytes, error);
   if (fd_imu_ < 0) {
     ::close(fd_points_);
     fd_points_ = -1;

@@ -18,6 +18,7 @@
 #include "fake_sensor.hpp"
 #include "flight_config.hpp"
 #include "irbl/hal/linux/monotonic_clock.hpp"
+#include "private_netns.hpp"
 
 using namespace irbl;
 using namespace irbl::app;
@@ -66,6 +67,26 @@ TEST(FlightLidarLink, ConfigReachesClientAndReceiver) {
   d = FlightConfig{};
   d.lidar.sensor_ip = "192.168.1";
   EXPECT_EQ(lidar_link_from_config(d, l), "lidar.sensor_ip: not an IPv4 address");
+}
+
+// [lidar] multicast_group: "" streams to host_ip; a group in 224.0.0.0/4 reaches the receiver
+// (which binds and joins it); anything else is refused naming the key.
+TEST(FlightLidarLink, MulticastGroupReachesTheReceiver) {
+  FlightConfig fc;
+  LidarLink l;
+  ASSERT_EQ(lidar_link_from_config(fc, l), "");
+  EXPECT_EQ(l.multicast_group, 0u);
+  EXPECT_EQ(l.receiver.multicast_group, 0u);
+  ASSERT_EQ(parse_flight_config("[lidar]\nmulticast_group = \"224.1.1.5\"\n", fc), "");  // SDK2's sample group
+  ASSERT_EQ(lidar_link_from_config(fc, l), "");
+  EXPECT_EQ(l.multicast_group, 0xE0010105u);
+  EXPECT_EQ(l.receiver.multicast_group, 0xE0010105u);
+  EXPECT_EQ(l.receiver.host_ip, l.host_ip) << "the group is joined on the host address's interface";
+  for (const char* bad : {"192.168.1.5", "240.0.0.1", "224.1.1", "group"}) {
+    fc.lidar.multicast_group = bad;
+    EXPECT_EQ(lidar_link_from_config(fc, l), "lidar.multicast_group: not an IPv4 multicast address (224.0.0.0/4)")
+        << bad;
+  }
 }
 
 // The fake MID-360 stays silent for 1.5 s, then answers; the bring-up's once-a-second discovery
@@ -196,4 +217,75 @@ TEST(FlightLidarLinkTiming, SilentSensorRefusalComesOnTime) {
   EXPECT_EQ(r.rc, lx::ControlError::kNoAnswer) << r.err;
   EXPECT_LT(r.seconds, 3.0);
   EXPECT_NE(r.err.find("within 1500 ms (2 requests"), std::string::npos) << r.err;
+}
+
+// The sensor streams to a multicast group: after the real bring-up (set_host gives the group as
+// the data address), irbl-flight's receiver and a second consumer (the odometry's driver) on the
+// same host both receive every point of the capture. In a private network namespace with
+// multicast on lo (the host at 127.0.0.2); skipped without the rights to make one.
+TEST(FlightLidarLink, MulticastStreamReachesTwoConsumers) {
+  irbl::test::PrivateNetns ns;
+  IRBL_SKIP_WITHOUT_NETNS(ns);
+  ASSERT_TRUE(ns.enable_multicast());
+  std::ifstream in(std::string(IRBL_HIL_CAPTURES) + "/forest_flight.truth.json");
+  const nlohmann::json truth = nlohmann::json::parse(in);
+  FlightConfig fc;
+  fc.lidar.host_ip = "127.0.0.2";  // the fake answers discovery from 127.0.0.1, lo's source address
+  fc.lidar.sensor_ip = "127.0.0.1";
+  fc.lidar.multicast_group = "224.1.1.5";
+  LidarLink link;
+  ASSERT_EQ(lidar_link_from_config(fc, link), "");
+  link.discovery_target = kLo;  // lo has no broadcast: ask the sensor directly
+
+  FakeSensorConfig sc;
+  sc.ip = kLo;
+  sc.pcap = std::string(IRBL_HIL_CAPTURES) + "/forest_flight.pcap";
+  sc.speed = 2.0;
+  sc.push_period_ms = 0;
+  FakeSensor fake;
+  std::string err;
+  ASSERT_TRUE(fake.open(sc, &err)) << err;
+  lx::MonotonicClock clock;
+  lx::LivoxReceiver flight, driver;
+  ASSERT_TRUE(flight.open(link.receiver, clock, &err)) << err;
+  ASSERT_TRUE(driver.open(link.receiver, clock, &err)) << err;
+  fake.start();
+  lx::DiscoveredSensor found;
+  ASSERT_EQ(bring_up_lidar(link, found, err), lx::ControlError::kOk) << err;
+  EXPECT_EQ(fake.params().point.ip, 0xE0010105u) << "the sensor streams to the group";
+  EXPECT_EQ(fake.params().imu.ip, 0xE0010105u);
+
+  flight.start();
+  driver.start();
+  std::uint64_t points[2] = {0, 0};
+  auto drain = [&]() {
+    lx::LivoxReceiver* rx[2] = {&flight, &driver};
+    for (int i = 0; i < 2; ++i) {
+      while (const hal::LidarFrame* f = rx[i]->acquire_next_frame()) {
+        points[i] += f->count;
+        rx[i]->release_frame(f);
+      }
+      hal::ImuSample s;
+      while (rx[i]->poll(s)) {
+      }
+    }
+  };
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!fake.stats().done_streaming && std::chrono::steady_clock::now() < deadline) {
+    drain();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the last datagrams in flight
+  flight.stop();
+  driver.stop();
+  drain();
+  fake.stop();
+  ASSERT_TRUE(fake.stats().done_streaming.load());
+  for (int i = 0; i < 2; ++i) {
+    const nlohmann::json rep = lidar_report(i == 0 ? flight : driver);
+    EXPECT_EQ(points[i], truth["points"].get<std::uint64_t>()) << (i == 0 ? "flight" : "driver");
+    EXPECT_EQ(rep["datagrams"], fake.stats().sent.load());
+    EXPECT_EQ(rep["rejected"], 0);
+    EXPECT_EQ(rep["foreign_sensor"], 0);
+  }
 }

@@ -53,6 +53,20 @@ class PrivateNetns {
   PrivateNetns(const PrivateNetns&) = delete;
   PrivateNetns& operator=(const PrivateNetns&) = delete;
 
+  /// Multicast on lo (off by default): group datagrams sent through lo loop back to local members.
+  bool enable_multicast() {
+    const int s = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    ifreq ifr{};
+    std::strncpy(ifr.ifr_name, "lo", IFNAMSIZ - 1);
+    bool ok = up_ && s >= 0 && ::ioctl(s, SIOCGIFFLAGS, &ifr) == 0;
+    if (ok) {
+      ifr.ifr_flags = static_cast<short>(ifr.ifr_flags | IFF_MULTICAST);
+      ok = ::ioctl(s, SIOCSIFFLAGS, &ifr) == 0;
+    }
+    if (s >= 0) ::close(s);
+    return ok;
+  }
+
   [[nodiscard]] bool ready() const { return up_; }
   [[nodiscard]] const std::string& why() const { return why_; }
 

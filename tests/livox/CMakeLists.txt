@@ -56,7 +56,8 @@ if(TARGET irbl_livox_fake_sensor AND TARGET nlohmann_json::nlohmann_json AND NOT
   target_compile_definitions(test_livox_live_loopback PRIVATE IRBL_HIL_CAPTURES="${PROJECT_SOURCE_DIR}/hil/captures")
   # The capture at full speed, once and ten times, into the receiver: nothing the kernel delivered is lost.
   irbl_add_test(test_livox_burst SOURCES burst_test.cpp
-                LIBS irbl_hal_linux_livox irbl_hal_linux irbl_hal_replay_pcap nlohmann_json::nlohmann_json LABEL unit)
+                LIBS irbl_hal_linux_livox irbl_hal_linux irbl_hal_replay_pcap nlohmann_json::nlohmann_json LABEL unit
+                LOCK livox_burst_ports)
   target_compile_definitions(test_livox_burst PRIVATE IRBL_HIL_CAPTURES="${PROJECT_SOURCE_DIR}/hil/captures")
 endif()
 
@@ -64,6 +65,9 @@ endif()
 # namespace; skipped without root or CAP_SYS_ADMIN).
 if(TARGET irbl_hal_linux_livox AND NOT CMAKE_CROSSCOMPILING)
   irbl_add_test(test_livox_source_filter SOURCES source_filter_netns_test.cpp
+                LIBS irbl_hal_linux_livox irbl_hal_linux LABEL unit)
+  # Streaming to a multicast group: two consumers each receive every datagram.
+  irbl_add_test(test_livox_multicast SOURCES multicast_netns_test.cpp
                 LIBS irbl_hal_linux_livox irbl_hal_linux LABEL unit)
 endif()
 

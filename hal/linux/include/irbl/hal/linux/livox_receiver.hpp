@@ -27,6 +27,10 @@ struct LivoxReceiverConfig {
   std::uint16_t point_port = 56301;  ///< A1 host point-cloud port
   std::uint16_t imu_port = 56401;    ///< A1 host IMU port
   std::uint32_t sensor_ip = 0;       ///< accepted source, host order; 0 = any
+  /// A group in 224.0.0.0/4 (host order) the sensor streams to, so that several consumers (the
+  /// odometry's driver and this one) get every datagram: both sockets bind group:port and join it
+  /// on host_ip's interface, as Livox-SDK2 does with its multicast_ip. 0 = unicast to host_ip.
+  std::uint32_t multicast_group = 0;
   /// Accepted source ports on the point / IMU socket (A1 LiDAR side); 0 = any.
   std::uint16_t sensor_point_port = livox::kLidarPointPort;
   std::uint16_t sensor_imu_port = livox::kLidarImuPort;
