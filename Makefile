@@ -26,7 +26,8 @@ dev release clang aarch64 armhf: deps
 # ---- demo ---------------------------------------------------------------------------------------
 # Only the simulator: the demo must take under 3 min with the build on a fresh 2-core machine
 # (irbl-sim alone builds in about 1.5 min without ccache; the whole release preset takes far longer).
-demo: deps
+demo:
+	@toolchain/install-deps.sh --demo
 	cmake --preset release >/dev/null
 	cmake --build --preset release -j $(JOBS) --target irbl-sim
 	@scripts/demo.sh

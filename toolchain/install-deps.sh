@@ -1,32 +1,41 @@
 #!/usr/bin/env bash
 # Installs the Debian bookworm packages this project needs, and only the missing ones.
 # Idempotent: a second run installs nothing. Works as root or through sudo.
-# Usage: toolchain/install-deps.sh [--ros] [--check]
+# Usage: toolchain/install-deps.sh [--demo] [--ros] [--check]
+#   --demo   only what the release build of irbl-sim and its plot need (make demo): no clang, fuzz,
+#            cross, qemu, VM, packaging or ROS packages
 #   --ros    adds the optional ROS 1 bridge packages
 #   --check  installs nothing: names the missing packages and exits 1 when there are any
 set -euo pipefail
-ros=0 check=0
+ros=0 check=0 demo=0
 for arg in "$@"; do
   case $arg in
+    --demo) demo=1 ;;
     --ros) ros=1 ;;
     --check) check=1 ;;
-    *) echo "install-deps: unknown option $arg (usage: install-deps.sh [--ros] [--check])" >&2; exit 2 ;;
+    *) echo "install-deps: unknown option $arg (usage: install-deps.sh [--demo] [--ros] [--check])" >&2; exit 2 ;;
   esac
 done
 
+# What configuring the release preset needs (its tests and benchmarks are configured too) and the
+# demo's plot: the whole of make demo.
 packages=(
   # compilers and build
-  build-essential g++ clang clang-tidy clang-format cmake ninja-build ccache make file git pkg-config
+  build-essential g++ cmake ninja-build ccache make file git pkg-config
   # core and reference solver
   libeigen3-dev libnlopt-cxx-dev libnlopt-dev
   # signed odometry messages: HMAC-SHA256
   libsodium-dev
   # tests and benchmarks
   googletest libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
-  # peers measured side by side in benchmarks
-  liboctomap-dev
   # app side: command line, config, reports, captures, plots
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libpcap-dev python3 python3-matplotlib libsystemd-dev
+)
+[[ $demo == 1 ]] || packages+=(
+  # the clang preset, lint and format
+  clang clang-tidy clang-format
+  # peers measured side by side in benchmarks
+  liboctomap-dev
   # fuzzing (scripts/fuzz.sh): libFuzzer and the sanitizer runtimes, llvm-profdata-14 / llvm-cov-14
   libclang-rt-14-dev llvm-14
   # Debian package checks (scripts/check-packages.sh)
