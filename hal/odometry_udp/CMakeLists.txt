@@ -1,6 +1,7 @@
 # External odometry over UDP: the message codec and the stream checks. Pure code on
 # byte spans (no OS headers, no allocation), so its tests are "core" and run on the ARM targets.
-add_library(irbl_hal_odometry_udp STATIC src/odometry_message.cpp src/odometry_stream_check.cpp)
+add_library(irbl_hal_odometry_udp STATIC src/odometry_message.cpp src/odometry_stream_check.cpp
+                                         src/odometry_auth_verdict.cpp)
 target_include_directories(irbl_hal_odometry_udp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(irbl_hal_odometry_udp PUBLIC cxx_std_20)
 irbl_warnings(irbl_hal_odometry_udp)

@@ -47,19 +47,6 @@ void encode_signed(const OdometryMessage& m, std::uint64_t counter, const Odomet
   seal(key, out);
 }
 
-const char* to_string(AuthVerdict v) {
-  switch (v) {
-    case AuthVerdict::kOk: return "ok";
-    case AuthVerdict::kUnsigned: return "unsigned";
-    case AuthVerdict::kTruncated: return "truncated";
-    case AuthVerdict::kMalformed: return "malformed";
-    case AuthVerdict::kBadMac: return "bad_mac";
-    case AuthVerdict::kReplay: return "replay";
-    case AuthVerdict::kCount: break;
-  }
-  return "unknown";
-}
-
 std::uint64_t OdometryAuthenticator::rejected() const {
   std::uint64_t n = 0;
   for (std::size_t i = 1; i < counts_.size(); ++i) n += counts_[i];
