@@ -12,12 +12,12 @@
 #include <cstdio>
 #include <string>
 
-#include "esc_motor_model.hpp"
 #include "irbl/config/capacities.hpp"
 #include "irbl/dronecan/messages.hpp"
 #include "irbl/dronecan/reassembler.hpp"
 #include "irbl/dronecan/transfer_encoder.hpp"
 #include "irbl/hal/linux/socketcan_transport.hpp"
+#include "irbl/models/esc_motor_model.hpp"
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -47,9 +47,9 @@ int main(int argc, char** argv) {
   irbl::hal::SocketCanTransport t(iface.c_str(), filters, false);
   dc::Reassembler rx;
   (void)rx.accept_type({dc::TransferKind::kMessage, dc::kRawCommandId, dc::kRawCommandSignature, 35});
-  irbl::app::EscMotorParams mp;
+  irbl::models::EscMotorParams mp;
   mp.tau_s = tau;
-  std::array<irbl::app::EscMotorState, irbl::cap::kMaxMotors> state{};
+  std::array<irbl::models::EscMotorState, irbl::cap::kMaxMotors> state{};
   std::array<std::uint8_t, irbl::cap::kMaxMotors> status_tid{}, node_tid{};
   std::array<std::uint32_t, irbl::cap::kMaxMotors> errors{};
   std::uint64_t commands = 0, status_sent = 0, node_status_sent = 0, write_retries = 0, reopens = 0, rx_rejected = 0;
@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
       for (int m = 0; m < motors; ++m) {
         const std::int16_t cmd = m < rc.count ? rc.cmd[static_cast<std::size_t>(m)] : std::int16_t{0};
         auto& ms = state[static_cast<std::size_t>(m)];
-        irbl::app::step_motor(mp, cmd, dt, ms);
+        irbl::models::step_motor(mp, cmd, dt, ms);
         dc::EscStatus st;
         st.error_count = errors[static_cast<std::size_t>(m)];
         st.voltage = static_cast<float>(ms.voltage);

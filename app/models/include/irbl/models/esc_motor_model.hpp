@@ -1,10 +1,11 @@
 #pragma once
-// First-order ESC + motor model for irbl-esc-sim: rpm follows the commanded fraction of max rpm
+// First-order ESC + motor model of the simulated DroneCAN ESCs (irbl-esc-sim on a real CAN
+// interface, the SITL's in-process ESC nodes): rpm follows the commanded fraction of max rpm
 // with time constant tau; current grows with the cube of speed (propeller load); the battery sags
 // under current; temperature rises with current and relaxes to ambient.
 #include <cstdint>
 
-namespace irbl::app {
+namespace irbl::models {
 
 struct EscMotorParams {
   double max_rpm = 20000.0;
@@ -32,4 +33,4 @@ inline void step_motor(const EscMotorParams& p, std::int16_t raw_cmd, double dt,
   s.temperature_k += (p.heat_k_per_a2s * s.current * s.current - p.cool_per_s * (s.temperature_k - p.ambient_k)) * dt;
 }
 
-}  // namespace irbl::app
+}  // namespace irbl::models
