@@ -1,7 +1,8 @@
 #pragma once
 // FaultInjector: switches the --fault specs of a SITL flight on and off at their times, through
-// the backend (sensor faults) or the lockstep executive (overruns, set at init). Polled by the
-// main thread in real time, or run as a task on the lockstep clock; update() allocates nothing.
+// the backend (sensor and bus faults), the host (the CPU hog, real time) or the lockstep executive
+// (overruns, set at init). Polled by the main thread in real time, or run as a task on the
+// lockstep clock; update() allocates nothing.
 #include <cstdint>
 #include <vector>
 
@@ -11,6 +12,14 @@
 #include "irbl/support/static_vector.hpp"
 
 namespace irbl::app {
+
+/// Faults of the machine rather than the world (the CPU hog): switched like the backend's.
+class HostFaults {
+ public:
+  virtual ~HostFaults() = default;
+  /// False when this host cannot inject the fault.
+  virtual bool set_fault(const FaultSpec& fault, bool active) = 0;
+};
 
 class FaultInjector final : public hal::Task {
  public:
@@ -22,8 +31,9 @@ class FaultInjector final : public hal::Task {
   };
   static constexpr std::size_t kMaxEvents = 64;
 
-  FaultInjector(FlightBackend& backend, std::vector<FaultSpec> faults, std::int64_t start_ns)
-      : backend_(backend), faults_(std::move(faults)), on_(faults_.size(), false), start_ns_(start_ns) {}
+  FaultInjector(FlightBackend& backend, std::vector<FaultSpec> faults, std::int64_t start_ns,
+                HostFaults* host = nullptr)
+      : backend_(backend), host_(host), faults_(std::move(faults)), on_(faults_.size(), false), start_ns_(start_ns) {}
 
   void run(std::int64_t now_ns) override { update(now_ns); }
   void update(std::int64_t now_ns) {
@@ -34,7 +44,8 @@ class FaultInjector final : public hal::Task {
       const bool want = f.active_at(t);
       if (want == on_[i]) continue;
       on_[i] = want;
-      const bool ok = backend_.set_fault(f, want);
+      const bool ok = f.kind == FaultKind::kCpuHog ? host_ != nullptr && host_->set_fault(f, want)
+                                                   : backend_.set_fault(f, want);
       if (events_.push_back(Event{t, static_cast<std::uint32_t>(i), want, ok}) != ContainerStatus::kOk) ++events_lost_;
     }
   }
@@ -46,6 +57,7 @@ class FaultInjector final : public hal::Task {
 
  private:
   FlightBackend& backend_;
+  HostFaults* host_;
   std::vector<FaultSpec> faults_;
   std::vector<bool> on_;
   std::int64_t start_ns_;

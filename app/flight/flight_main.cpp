@@ -98,11 +98,10 @@ int main(int argc, char** argv) {
   cli.add_option("--log", log_path, "binary flight log (convert with irbl-logconv)");
   cli.add_flag("--lockstep", lockstep,
                "sim: run on simulated time under the lockstep executive (deterministic, as fast as it computes)");
-  cli.add_option("--fault", fault_texts,
-                 "sim: inject KIND@START[+DURATION][/VALUE], repeatable. Kinds: lidar-silent, imu-silent, "
-                 "odometry-silent, esc-silent[/MOTOR]; lidar-loss|burst|reorder|duplicate|corrupt/RATE; odometry-nan, "
-                 "odometry-jump/M, odometry-stale/S, odometry-rate/HZ, odometry-corrupt|duplicate/RATE; "
-                 "overrun-GROUP[/PERIODS] (--lockstep)");
+  const std::string fault_help =
+      "sim: inject KIND@START[+DURATION][/VALUE] (seconds after the start; no DURATION: to the end), "
+      "repeatable. Kinds:\n" + fault_kinds_help();
+  cli.add_option("--fault", fault_texts, fault_help);
   // ---- preflight self-test ----
   bool preflight = false;
   std::string preflight_only, sys_root;
@@ -155,8 +154,15 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "irbl-flight: %s\n", e.c_str());
       return 2;
     }
-    if (f.kind == FaultKind::kOverrun && !lockstep) {
+    if (fault_executive(f.kind) == FaultExecutive::kLockstepOnly && !lockstep) {
       std::fprintf(stderr, "irbl-flight: --fault %s: overruns are injected by the lockstep executive (--lockstep)\n",
+                   t.c_str());
+      return 2;
+    }
+    if (fault_executive(f.kind) == FaultExecutive::kRealTimeOnly && lockstep) {
+      std::fprintf(stderr,
+                   "irbl-flight: --fault %s: a CPU hog needs real time (no --lockstep; there overrun-GROUP stands "
+                   "for it)\n",
                    t.c_str());
       return 2;
     }

@@ -105,8 +105,13 @@ class SimBackend final : public FlightBackend {
           if (f.motor < 0 || static_cast<std::size_t>(f.motor) == m) sitl_->set_esc_motor_reporting(m, !active);
         }
         return true;
+      case FaultKind::kCanBusOff:
+      case FaultKind::kCanEnobufs:
+      case FaultKind::kClockStep:
+        return false;
       case FaultKind::kOverrun:
-        return false;  // the executive's, not the world's
+      case FaultKind::kCpuHog:
+        return false;  // the executive's or the host's, not the world's
     }
     return false;
   }

@@ -34,8 +34,24 @@ TEST(FaultSpec, ParsesKindsWindowsAndRates) {
   EXPECT_EQ(f.motor, 2);
   ASSERT_EQ(parse_fault_spec("esc-silent@7", f), "");
   EXPECT_EQ(f.motor, -1);
-  for (const char* k : {"lidar-silent", "odometry-silent", "odometry-nan"}) {
-    ASSERT_EQ(parse_fault_spec(std::string(k) + "@1", f), "") << k;
+  ASSERT_EQ(parse_fault_spec("can-bus-off@3+0.5", f), "");
+  EXPECT_EQ(f.kind, FaultKind::kCanBusOff);
+  EXPECT_DOUBLE_EQ(f.duration_s, 0.5);
+  ASSERT_EQ(parse_fault_spec("can-enobufs@3+2/0.25", f), "");
+  EXPECT_EQ(f.kind, FaultKind::kCanEnobufs);
+  EXPECT_DOUBLE_EQ(f.rate, 0.25);
+  ASSERT_EQ(parse_fault_spec("clock-step@3/-2.5", f), "");
+  EXPECT_EQ(f.kind, FaultKind::kClockStep);
+  EXPECT_DOUBLE_EQ(f.rate, -2.5) << "signed: a backward step";
+  EXPECT_LT(f.duration_s, 0.0) << "a step stays";
+  ASSERT_EQ(parse_fault_spec("cpu-hog@3+0.2", f), "");
+  EXPECT_EQ(f.kind, FaultKind::kCpuHog);
+  EXPECT_DOUBLE_EQ(f.duration_s, 0.2);
+  EXPECT_EQ(fault_executive(FaultKind::kCpuHog), FaultExecutive::kRealTimeOnly);
+  EXPECT_EQ(fault_executive(FaultKind::kOverrun), FaultExecutive::kLockstepOnly);
+  EXPECT_EQ(fault_executive(FaultKind::kClockStep), FaultExecutive::kAny);
+  for (const char* k : {"lidar-silent", "odometry-silent", "odometry-nan", "can-bus-off", "cpu-hog"}) {
+    ASSERT_EQ(parse_fault_spec(std::string(k) + "@1+1", f), "") << k;
     EXPECT_STREQ(to_string(f.kind), k);
   }
 }
@@ -59,13 +75,23 @@ TEST(FaultSpec, RefusesBadSpecsWithAReason) {
       {"odometry-stale@1/-2", "needs /SECONDS"},
       {"odometry-rate@1/0", "needs /HZ"},
       {"lidar-loss@1/1.5", "needs /RATE"},
-      {"lidar-silent@1/0.5", "takes no /RATE"},
+      {"lidar-silent@1/0.5", "takes no /VALUE"},
       {"esc-silent@1/9", "motor index"},
       {"esc-silent@1/1.5", "motor index"},
       {"overrun-map@1/0", "overrun RATE"},
       {"overrun-map@1/", "overrun RATE"},
-      {"lidar-silent@1/", "takes no /RATE"},
+      {"lidar-silent@1/", "takes no /VALUE"},
       {"esc-silent@1/", "motor index"},
+      {"can-bus-off@1/0.5", "takes no /VALUE"},
+      {"can-enobufs@1+2", "needs /RATE"},
+      {"can-enobufs@1/0", "needs /RATE"},
+      {"clock-step@1", "needs /SECONDS"},
+      {"clock-step@1/0", "needs /SECONDS"},
+      {"clock-step@1/1e6", "needs /SECONDS"},
+      {"clock-step@1+2/1", "takes no +DURATION"},
+      {"cpu-hog@1", "needs +DURATION"},
+      {"cpu-hog@1+11", "needs +DURATION, at most 10 s"},
+      {"cpu-hog@1+1/2", "takes no /VALUE"},
   };
   for (const auto& [spec, why] : bad) {
     const std::string e = parse_fault_spec(spec, f);
@@ -73,6 +99,16 @@ TEST(FaultSpec, RefusesBadSpecsWithAReason) {
     EXPECT_NE(e.find(spec), std::string::npos) << "names the spec: " << e;
   }
   EXPECT_DOUBLE_EQ(f.start_s, 42.0) << "a refused spec leaves the output alone";
+}
+
+// The help lists every kind the parser knows, with its value.
+TEST(FaultSpec, HelpListsEveryKind) {
+  const std::string h = fault_kinds_help();
+  for (const char* k : {"lidar-silent", "lidar-loss/RATE", "esc-silent[/MOTOR]", "overrun-GROUP[/PERIODS]",
+                        "odometry-jump/METRES", "can-bus-off", "can-enobufs/RATE", "clock-step/SECONDS",
+                        "cpu-hog +DURATION"}) {
+    EXPECT_NE(h.find(k), std::string::npos) << k << " in:\n" << h;
+  }
 }
 
 }  // namespace
