@@ -143,7 +143,8 @@ int main(int argc, char** argv) {
   const h::EscBusStats s = esc.stats();
   const auto& lat = esc.confirm_latency();
   const std::uint64_t outcomes =
-      s.sent + s.dropped_stale + s.dropped_partial + s.dropped_bus_down + s.dropped_queue_full + s.failed_write + s.in_queue;
+      s.sent + s.dropped_stale + s.dropped_partial + s.dropped_bus_down + s.dropped_queue_full + s.dropped_superseded +
+      s.failed_write + s.in_queue;
   const bool accounting_ok = attempted == queued + refused_full + refused_stale + refused_down &&
                              queued == s.accepted && outcomes == s.accepted && s.confirmed <= s.sent;
   const bool status_ok = s.status_received >= static_cast<std::uint64_t>(min_status);
@@ -154,7 +155,8 @@ int main(int argc, char** argv) {
       "{\"iface\": \"%s\", \"io\": \"%s\", \"rt_priority\": %d, \"rate_hz\": %.0f, \"duration_s\": %.1f, \"motors\": %d,\n"
       " \"commands\": {\"attempted\": %llu, \"queued\": %llu, \"refused_queue_full\": %llu, \"refused_stale\": %llu, "
       "\"refused_bus_down\": %llu,\n  \"sent\": %llu, \"confirmed\": %llu, \"dropped_stale\": %llu, \"dropped_partial\": %llu, "
-      "\"dropped_bus_down\": %llu, \"dropped_queue_full\": %llu, \"failed_write\": %llu, \"in_queue\": %llu},\n"
+      "\"dropped_bus_down\": %llu, \"dropped_queue_full\": %llu, \"dropped_superseded\": %llu, \"failed_write\": %llu, "
+      "\"in_queue\": %llu},\n"
       " \"io_counters\": {\"write_retries_enobufs_eagain\": %llu, \"write_errors\": %llu, \"confirm_timeouts\": %llu, "
       "\"confirm_mismatch\": %llu, \"down_events\": %llu, \"reopen_ok\": %llu, \"reopen_failed\": %llu, \"bus_off_events\": %llu},\n"
       " \"rx\": {\"frames\": %llu, \"rejected\": %llu, \"status\": %llu, \"status_bad\": %llu, \"node_status\": %llu},\n"
@@ -167,7 +169,7 @@ int main(int argc, char** argv) {
       static_cast<unsigned long long>(s.sent), static_cast<unsigned long long>(s.confirmed),
       static_cast<unsigned long long>(s.dropped_stale), static_cast<unsigned long long>(s.dropped_partial),
       static_cast<unsigned long long>(s.dropped_bus_down), static_cast<unsigned long long>(s.dropped_queue_full),
-      static_cast<unsigned long long>(s.failed_write), static_cast<unsigned long long>(s.in_queue),
+      static_cast<unsigned long long>(s.dropped_superseded), static_cast<unsigned long long>(s.failed_write), static_cast<unsigned long long>(s.in_queue),
       static_cast<unsigned long long>(s.write_retries), static_cast<unsigned long long>(s.write_errors),
       static_cast<unsigned long long>(s.confirm_timeouts), static_cast<unsigned long long>(s.confirm_mismatch),
       static_cast<unsigned long long>(s.down_events), static_cast<unsigned long long>(s.reopen_ok),

@@ -75,7 +75,8 @@ hal::EscCommand command(std::int64_t now, float a, float b, float c, float d, st
 }
 
 std::uint64_t outcomes(const hal::EscBusStats& s) {
-  return s.sent + s.dropped_stale + s.dropped_partial + s.dropped_bus_down + s.dropped_queue_full + s.failed_write +
+  return s.sent + s.dropped_stale + s.dropped_partial + s.dropped_bus_down + s.dropped_queue_full +
+         s.dropped_superseded + s.failed_write +
          s.in_queue;
 }
 
@@ -221,23 +222,65 @@ TEST_F(EscBusTest, EnobufsMeansRetryNextCycle) {
   EXPECT_EQ(esc.stats().sent, 1U);
 }
 
+// ENOBUFS on one cycle's command: the next cycle's supersedes it (counted) and goes out alone, so
+// the ESCs never get a command a cycle late.
+TEST_F(EscBusTest, EnobufsCommandIsSupersededByTheNextCycles) {
+  ASSERT_TRUE(esc.start());
+  bus.tx_budget = 0;
+  ASSERT_EQ(esc.send(command(bus.now, 0.2F, 0.2F, 0.2F, 0.2F)), hal::EscSendStatus::kQueued);
+  esc.poll();
+  EXPECT_TRUE(bus.wire.empty());
+  bus.tx_budget = -1;
+  bus.now += 2'500'000;
+  ASSERT_EQ(esc.send(command(bus.now, 0.6F, 0.6F, 0.6F, 0.6F)), hal::EscSendStatus::kQueued);
+  esc.poll();
+  ASSERT_EQ(bus.wire.size(), 1U);
+  dc::Reassembler rx{dc::ReassemblerConfig{}};
+  (void)rx.accept_type({dc::TransferKind::kMessage, dc::kRawCommandId, dc::kRawCommandSignature, 35});
+  ASSERT_EQ(rx.accept(bus.wire[0], bus.now), dc::RxResult::kComplete);
+  dc::RawCommand rc;
+  ASSERT_EQ(dc::decode_raw_command(rx.transfer().payload, rc), dc::CodecError::kOk);
+  EXPECT_EQ(rc.cmd[0], dc::throttle_to_raw(0.6F)) << "the newer command";
+  const auto s = esc.stats();
+  EXPECT_EQ(s.write_retries, 1U);
+  EXPECT_EQ(s.dropped_superseded, 1U);
+  EXPECT_EQ(s.sent, 1U);
+  EXPECT_EQ(outcomes(s), s.accepted);
+}
+
 TEST_F(EscBusTest, AtMostMaxInFlightUnconfirmedFrames) {
   flight_t.echo_own = false;  // no confirmations: the bus may not put more than 2 frames in flight
   ASSERT_TRUE(esc.start());
-  for (int k = 0; k < 5; ++k) ASSERT_EQ(esc.send(command(bus.now, 0.3F, 0.3F, 0.3F, 0.3F, 200)), hal::EscSendStatus::kQueued);
-  esc.poll();
+  for (int k = 0; k < 5; ++k) {  // one command a cycle, each polled
+    ASSERT_EQ(esc.send(command(bus.now, 0.3F, 0.3F, 0.3F, 0.3F, 200)), hal::EscSendStatus::kQueued);
+    esc.poll();
+  }
   EXPECT_EQ(bus.wire.size(), 2U);
+  // The third and fourth waited for a place and were superseded by the next; the fifth waits.
+  EXPECT_EQ(esc.stats().dropped_superseded, 2U);
   bus.now += 60 * kMs;  // past confirm_timeout: the places are freed and counted
   esc.poll();
-  EXPECT_EQ(bus.wire.size(), 4U);
+  EXPECT_EQ(bus.wire.size(), 3U);
   EXPECT_EQ(esc.stats().confirm_timeouts, 1U);
   EXPECT_EQ(esc.stats().confirmed, 0U);
+  EXPECT_EQ(outcomes(esc.stats()), esc.stats().accepted);
+}
+
+// Several commands between two polls: only the newest goes out.
+TEST_F(EscBusTest, ABurstBetweenPollsSendsOnlyTheNewest) {
+  ASSERT_TRUE(esc.start());
+  for (int k = 0; k < 4; ++k) ASSERT_EQ(esc.send(command(bus.now, 0.3F, 0.3F, 0.3F, 0.3F)), hal::EscSendStatus::kQueued);
+  esc.poll();
+  EXPECT_EQ(bus.wire.size(), 1U);
+  EXPECT_EQ(esc.stats().dropped_superseded, 3U);
+  EXPECT_EQ(outcomes(esc.stats()), esc.stats().accepted);
 }
 
 TEST_F(EscBusTest, WriteErrorFailsTheCommandAndIsCounted) {
   ASSERT_TRUE(esc.start());
   bus.fail_next_writes = 1;
   ASSERT_EQ(esc.send(command(bus.now, 0.3F, 0.3F, 0.3F, 0.3F)), hal::EscSendStatus::kQueued);
+  esc.poll();
   ASSERT_EQ(esc.send(command(bus.now, 0.4F, 0.4F, 0.4F, 0.4F)), hal::EscSendStatus::kQueued);
   esc.poll();
   const auto s = esc.stats();

@@ -149,9 +149,14 @@ void DroneCanEscBus::drain_handoff(std::int64_t /*now*/) {
     taken_from_handoff_.fetch_add(1, std::memory_order_relaxed);
     if (!up_) {
       ++st_.dropped_bus_down;
-    } else if (!queue_.push(e)) {
-      ++st_.dropped_queue_full;
+      continue;
     }
+    // The newest RawCommand supersedes a queued one none of whose frames went out yet (one the
+    // kernel refused with ENOBUFS, or one of a burst): the ESCs would only be given it to be
+    // overwritten, a cycle late.
+    queue_.drop_if([&](const CanTxEntry& q) { return q.next == 0 && q.frames[0].id == e.frames[0].id; },
+                   [&](const CanTxEntry&) { ++st_.dropped_superseded; });
+    if (!queue_.push(e)) ++st_.dropped_queue_full;
   }
 }
 
@@ -169,7 +174,7 @@ void DroneCanEscBus::write_some(std::int64_t now) {
     if (e == nullptr) return;
     const CanFrame& f = e->frames[e->next];
     const CanIoStatus s = t_.write(f);
-    if (s == CanIoStatus::kWouldBlock) {  // EAGAIN/ENOBUFS: kernel queue full, retry next cycle
+    if (s == CanIoStatus::kWouldBlock) {  // EAGAIN/ENOBUFS: kernel queue full, retry next cycle (or superseded)
       ++st_.write_retries;
       return;
     }

@@ -68,6 +68,17 @@ class CanTxQueue {
       }
     }
   }
+  /// Removes the entries `pred(entry)` selects; `on_drop(entry)` is called for each.
+  template <typename P, typename F>
+  void drop_if(P&& pred, F&& on_drop) {
+    for (auto& s : slots_) {
+      if (s.used && pred(s.e)) {
+        on_drop(s.e);
+        s.used = false;
+        --size_;
+      }
+    }
+  }
   template <typename F>
   void clear(F&& on_drop) {
     for (auto& s : slots_) {

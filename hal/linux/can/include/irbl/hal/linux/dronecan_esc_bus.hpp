@@ -8,14 +8,16 @@
 // same thread, since every transport call is non-blocking. The poll moves commands into a
 // priority TX queue with per-command deadlines (stale commands are dropped, never sent late),
 // keeps at most `max_in_flight` frames in the kernel until their own echo (CAN_RAW_RECV_OWN_MSGS,
-// MSG_CONFIRM) confirms them, treats EAGAIN/ENOBUFS as "retry next cycle" (counted), reads Status
+// MSG_CONFIRM) confirms them, treats EAGAIN/ENOBUFS as "retry next cycle" (counted; a newer
+// command arriving first supersedes the refused one: motor commands are state), reads Status
 // and NodeStatus through the reassembler, watches error frames (bus-off, error-passive, TX
 // timeout), detects the interface going down and re-opens it. Telemetry goes back to the RT side
 // through a triple buffer. (Pattern: ArduPilot AP_HAL_Linux CANSocketIface, spec sec. C.)
 //
 // Accounting: every command handed to send() ends in exactly one of: rejected at send() (queue
 // full / stale / bus down), sent (all frames written; then confirmed or not), dropped stale in the
-// queue, dropped because the bus went down, or failed by a write error. stats() has the counts.
+// queue, superseded in the queue by a newer command before its first frame went out, dropped
+// because the bus went down, or failed by a write error. stats() has the counts.
 #include <array>
 #include <atomic>
 #include <cstddef>
@@ -59,7 +61,7 @@ struct EscBusStats {
   std::uint64_t accepted = 0, rejected_queue_full = 0, rejected_stale = 0, rejected_bus_down = 0, rejected_encode = 0;
   // poll() side
   std::uint64_t sent = 0, confirmed = 0, dropped_stale = 0, dropped_partial = 0, dropped_bus_down = 0,
-                dropped_queue_full = 0, failed_write = 0;
+                dropped_queue_full = 0, dropped_superseded = 0, failed_write = 0;
   std::uint64_t write_retries = 0, write_errors = 0, read_errors = 0, confirm_timeouts = 0, confirm_mismatch = 0;
   std::uint64_t rx_frames = 0, rx_rejected = 0, status_received = 0, status_bad = 0, node_status_received = 0;
   std::uint64_t status_unmapped = 0;  ///< Status from an ESC index no motor is mapped to
