@@ -13,6 +13,7 @@
 #include "fake_can_bus.hpp"
 #include "irbl/dronecan/messages.hpp"
 #include "irbl/dronecan/reassembler.hpp"
+#include "irbl/dronecan/tail_byte.hpp"
 #include "irbl/dronecan/transfer_encoder.hpp"
 #include "irbl/hal/linux/dronecan_esc_bus.hpp"
 #include "irbl/pipeline/failsafe_monitor.hpp"
@@ -246,6 +247,32 @@ TEST_F(EscBusTest, EnobufsCommandIsSupersededByTheNextCycles) {
   EXPECT_EQ(s.dropped_superseded, 1U);
   EXPECT_EQ(s.sent, 1U);
   EXPECT_EQ(outcomes(s), s.accepted);
+}
+
+// Twenty cycles refused by ENOBUFS (a gap a receiver would read as a stale transfer ID if the
+// TIDs had been given at send()): the next command on the bus carries the next TID, and an ESC
+// takes it.
+TEST_F(EscBusTest, TransferIdsCountTransfersOnTheBusNotCommandsDropped) {
+  FakeEscNode node(bus);
+  ASSERT_TRUE(esc.start());
+  const auto cycle = [&] {
+    ASSERT_EQ(esc.send(command(bus.now, 0.3F, 0.3F, 0.3F, 0.3F)), hal::EscSendStatus::kQueued);
+    esc.poll();
+    node.poll();
+    bus.now += 2'500'000;
+  };
+  cycle();
+  bus.tx_budget = 0;
+  for (int k = 0; k < 20; ++k) cycle();
+  bus.tx_budget = -1;
+  cycle();
+  std::vector<std::uint8_t> tids;  // of the RawCommands on the wire (the rest is the ESCs' Status)
+  for (const hal::CanFrame& f : bus.wire) {
+    if (f.id == bus.wire[0].id) tids.push_back(dc::TailByte::decode(f.data[f.len - 1]).transfer_id);
+  }
+  EXPECT_EQ(tids, (std::vector<std::uint8_t>{0, 1}));
+  EXPECT_EQ(node.commands.size(), 2U) << "the ESC took the command after the gap";
+  EXPECT_EQ(esc.stats().dropped_superseded, 20U);
 }
 
 TEST_F(EscBusTest, AtMostMaxInFlightUnconfirmedFrames) {

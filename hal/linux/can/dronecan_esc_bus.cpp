@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "irbl/dronecan/can_id.hpp"
+#include "irbl/dronecan/tail_byte.hpp"
 #include "irbl/dronecan/transfer_encoder.hpp"
 
 namespace irbl::hal {
@@ -64,7 +65,7 @@ EscSendStatus DroneCanEscBus::send(const EscCommand& cmd) {
   std::size_t frames = 0;
   if (dc::encode_raw_command(rc, payload, size) != dc::CodecError::kOk ||
       dc::encode_transfer({dc::CanId{cfg_.priority, dc::TransferKind::kMessage, dc::kRawCommandId, cfg_.node_id, 0, 0},
-                           next_tid_, dc::kRawCommandSignature},
+                           0, dc::kRawCommandSignature},  // the TID is set when it goes out (write_some)
                           std::span<const std::uint8_t>(payload.data(), size), e.frames, frames) != dc::EncodeError::kOk) {
     rejected_encode_.fetch_add(1, std::memory_order_relaxed);
     return EscSendStatus::kQueueFull;
@@ -78,7 +79,6 @@ EscSendStatus DroneCanEscBus::send(const EscCommand& cmd) {
     return EscSendStatus::kQueueFull;
   }
   ++next_seq_;
-  next_tid_ = static_cast<std::uint8_t>((next_tid_ + 1U) & 0x1FU);  // one TID per transfer (B3)
   accepted_.fetch_add(1, std::memory_order_relaxed);
   return EscSendStatus::kQueued;
 }
@@ -172,6 +172,14 @@ void DroneCanEscBus::write_some(std::int64_t now) {
   while (in_flight_.size() < cfg_.max_in_flight) {
     CanTxEntry* e = queue_.front();
     if (e == nullptr) return;
+    // One TID per transfer on the bus (B3): given when the first frame goes out, so commands that
+    // never did (stale, superseded, refused) leave no gap a receiver could read as a stale TID.
+    if (e->next == 0) {
+      for (std::uint8_t i = 0; i < e->count; ++i) {
+        CanFrame& fr = e->frames[i];
+        if (fr.len > 0) fr.data[fr.len - 1] = static_cast<std::uint8_t>((fr.data[fr.len - 1] & 0xE0U) | tx_tid_);
+      }
+    }
     const CanFrame& f = e->frames[e->next];
     const CanIoStatus s = t_.write(f);
     if (s == CanIoStatus::kWouldBlock) {  // EAGAIN/ENOBUFS: kernel queue full, retry next cycle (or superseded)
@@ -189,6 +197,7 @@ void DroneCanEscBus::write_some(std::int64_t now) {
       continue;
     }
     const bool last = e->next + 1U == e->count;
+    if (e->next == 0) tx_tid_ = dc::next_transfer_id(tx_tid_);
     (void)in_flight_.push(InFlight{f, e->seq, e->stamp_ns, now, last});
     ++e->next;
     if (last) {

@@ -136,7 +136,6 @@ class DroneCanEscBus final : public EscBus {
   // RT -> I/O
   SpscQueue<CanTxEntry, 16> handoff_;
   std::uint64_t next_seq_ = 0;          // RT thread only
-  std::uint8_t next_tid_ = 0;           // RT thread only
   std::atomic<bool> bus_up_{false};
   std::atomic<std::uint64_t> accepted_{0}, rejected_queue_full_{0}, rejected_stale_{0}, rejected_bus_down_{0},
       rejected_encode_{0};
@@ -147,6 +146,7 @@ class DroneCanEscBus final : public EscBus {
   dronecan::Reassembler rx_;
   Snapshot snap_{};
   bool up_ = false;
+  std::uint8_t tx_tid_ = 0;  // the RawCommand TID of the next transfer on the bus
   std::int64_t next_reopen_ns_ = 0, next_link_check_ns_ = 0;
   EscBusStats st_{};
   LatencyHistogram latency_;
