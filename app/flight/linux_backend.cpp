@@ -10,6 +10,7 @@
 #include "irbl/hal/linux/socketcan_transport.hpp"
 #include "irbl/hal/linux/udp_odometry_source.hpp"
 #include "irbl/support/triple_buffer.hpp"
+#include "inline_esc_bus.hpp"  // the bus I/O inline in the attitude group (linux_backend.hpp: the measurement)
 #include "lidar_link.hpp"
 
 namespace irbl::app {
@@ -35,22 +36,6 @@ class OdometryFanout final : public hal::OdometrySource {
  private:
   TripleBuffer<hal::OdometrySample> buf_;
   std::atomic<std::int64_t> last_ns_{0};
-};
-
-/// The attitude group's view of the ESC bus: send() enqueues and then runs the bus's I/O cycle
-/// inline (the HAL's own non-blocking socket calls; see linux_backend.hpp for the measurement).
-class InlineEscBus final : public hal::EscBus {
- public:
-  explicit InlineEscBus(hal::DroneCanEscBus& bus) : bus_(bus) {}
-  [[nodiscard]] hal::EscSendStatus send(const hal::EscCommand& cmd) override {
-    const hal::EscSendStatus st = bus_.send(cmd);
-    bus_.poll();
-    return st;
-  }
-  [[nodiscard]] hal::EscTelemetry telemetry(std::uint8_t motor) const override { return bus_.telemetry(motor); }
-
- private:
-  hal::DroneCanEscBus& bus_;
 };
 
 class LinuxBackend final : public FlightBackend {

@@ -1,5 +1,6 @@
 #include "sim_backend.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <numbers>
@@ -106,7 +107,13 @@ class SimBackend final : public FlightBackend {
         }
         return true;
       case FaultKind::kCanBusOff:
+        if (!quadrotor()) return false;  // the reference vehicle has no ESC bus
+        sitl_->set_can_bus_off(active);
+        return true;
       case FaultKind::kCanEnobufs:
+        if (!quadrotor()) return false;
+        sitl_->set_can_enobufs(active ? f.rate : 0.0);
+        return true;
       case FaultKind::kClockStep:
         return false;
       case FaultKind::kOverrun:
@@ -125,8 +132,11 @@ class SimBackend final : public FlightBackend {
     rep["lidar_frames_dropped"] = sitl_->frames_dropped();
     links_report(rep);
     rep["esc_stale_dropped"] = sitl_->esc_stale_dropped();
+    esc_report(rep);
     const SitlFlightStats& st = sitl_->flight_stats();
+    const double cos_tilt = std::clamp((truth.q * Vec3::UnitZ()).z(), -1.0, 1.0);
     rep["flight"] = {{"start", {mission_.start.x(), mission_.start.y(), mission_.start.z()}},
+                     {"tilt_deg", std::acos(cos_tilt) * 180.0 / std::numbers::pi},  // now (the end, after a run)
                      {"min_obstacle_distance_m", st.min_obstacle_distance},
                      {"min_height_m", st.min_height},
                      {"max_tilt_deg", st.max_tilt_deg},
@@ -163,6 +173,41 @@ class SimBackend final : public FlightBackend {
                             {"rejected", rejected},
                             {"integrity_faults", o.integrity_faults()}};
   }
+
+  /// The CAN path of the quadrotor: the bus's accounting, the transport's faults, the ESC nodes.
+  void esc_report(nlohmann::json& rep) const {
+    const hal::DroneCanEscBus* bus = sitl_->esc_bus();
+    if (bus == nullptr) return;
+    const hal::EscBusStats s = bus->stats();
+    const hal::EscFaults f = bus->faults(bus_now_ns());
+    rep["esc_bus"] = {{"accepted", s.accepted},
+                      {"sent", s.sent},
+                      {"confirmed", s.confirmed},
+                      {"dropped_stale", s.dropped_stale},
+                      {"dropped_superseded", s.dropped_superseded},
+                      {"dropped_partial", s.dropped_partial},
+                      {"dropped_bus_down", s.dropped_bus_down},
+                      {"dropped_queue_full", s.dropped_queue_full},
+                      {"failed_write", s.failed_write},
+                      {"in_queue", s.in_queue},
+                      {"rejected_bus_down", s.rejected_bus_down},
+                      {"rejected_queue_full", s.rejected_queue_full},
+                      {"write_retries", s.write_retries},
+                      {"confirm_timeouts", s.confirm_timeouts},
+                      {"status_received", s.status_received},
+                      {"rx_rejected", s.rx_rejected},
+                      {"bus_off_events", s.bus_off_events},
+                      {"bus_off", f.bus_off},
+                      {"down_events", s.down_events}};
+    const SitlCanCounters c = sitl_->can()->counters();
+    rep["can"] = {{"frames_out", c.frames_out},         {"frames_in", c.frames_in},
+                  {"enobufs", c.enobufs},               {"writes_bus_off", c.writes_bus_off},
+                  {"missed_bus_off", c.missed_bus_off}, {"queue_full", c.queue_full},
+                  {"bus_off_events", c.bus_off_events}, {"restarts", c.restarts}};
+    const SitlEscCounters e = sitl_->esc_nodes()->counters();
+    rep["esc_nodes"] = {{"commands", e.commands}, {"rx_rejected", e.rx_rejected}, {"status_sent", e.status_sent}};
+  }
+  [[nodiscard]] std::int64_t bus_now_ns() const { return sitl_->can()->now_ns(); }
 
   [[nodiscard]] bool quadrotor() const { return sitl_->vehicle() == SitlVehicle::kQuadrotor; }
 

@@ -1,7 +1,9 @@
 #pragma once
 // --hal sim: SITL backend. One simulated robot in a generated (or loaded) world, flown in real
 // time by SitlWorld's physics and LiDAR threads. The default vehicle is the quadrotor model behind
-// an in-process IMU and ESC bus, so the attitude group runs Mahony + SE(3) + mixer as on the robot.
+// an in-process IMU and the robot's DroneCAN ESC bus over an in-process CAN transport to simulated
+// ESC nodes (sitl_can.hpp), so the attitude group runs Mahony + SE(3) + mixer and the CAN path as on
+// the robot.
 #include <cstdint>
 #include <memory>
 #include <string>

@@ -16,7 +16,7 @@ constexpr std::int64_t kPhysicsPeriodNs = rates::group(rates::GroupId::kAttitude
 constexpr std::int64_t kLidarPeriodNs = rates::group(rates::GroupId::kMap).period_ns;
 constexpr double kGyroNoise = 0.003;                  // rad/s per sample (MEMS class, as the simulator's IMU)
 constexpr double kAccelNoise = 0.05;                  // m/s^2 per sample
-constexpr double kMaxRpm = 9000.0;                    // telemetry scale of the normalised rotor speed
+constexpr double kMaxRpm = 9000.0;                    // the ESCs' rpm at full command (telemetry scale)
 
 void sleep_until_ns(const hal::Clock& clock, std::int64_t t) {
   const std::int64_t now = clock.now_ns();
@@ -28,21 +28,6 @@ bool SitlWorld::OdometryChannel::poll(hal::OdometrySample& out) {
   if (!buf_.update()) return false;
   out = buf_.read();
   return true;
-}
-
-hal::EscSendStatus SitlWorld::EscBus::send(const hal::EscCommand& cmd) {
-  cmd_.write_slot() = cmd;
-  cmd_.publish();
-  return hal::EscSendStatus::kQueued;
-}
-
-hal::EscTelemetry SitlWorld::EscBus::telemetry(std::uint8_t motor) const {
-  hal::EscTelemetry t;
-  if (motor >= cap::kMaxMotors) return t;
-  t.stamp_ns = stamp_[motor].load();
-  t.rpm = rpm_[motor].load();
-  t.voltage = 22.2f;  // 6S pack, nominal
-  return t;
 }
 
 SitlWorld::SitlWorld(const models::World& world, const hal::Clock& clock, const models::VehicleState& start,
@@ -65,6 +50,20 @@ SitlWorld::SitlWorld(const models::World& world, const hal::Clock& clock, const 
   x.rotor.fill(quad_.hover_command());  // airborne in hover at the start position
   quad_.reset(x);
   motor_cmd_.fill(quad_.hover_command());
+  if (kind_ == SitlVehicle::kQuadrotor) {
+    const std::size_t n = quad_.params().geometry.count;
+    models::EscMotorParams mp;  // the quadrotor's rotors: their time constant, a 6S pack
+    mp.max_rpm = kMaxRpm;
+    mp.tau_s = quad_.params().motor_time_constant;
+    mp.battery_v = 22.2;
+    can_ = std::make_unique<SitlCanTransport>(clock_, seed);
+    escs_ = std::make_unique<SitlEscNodes>(*can_, n, quad_.hover_command(), mp);
+    hal::DroneCanEscBusConfig bc;
+    bc.motor_count = static_cast<std::uint8_t>(n);
+    esc_bus_ = std::make_unique<hal::DroneCanEscBus>(*can_, bc);
+    (void)esc_bus_->start();  // the in-process transport is always there
+    esc_view_ = std::make_unique<InlineEscBus>(*esc_bus_);
+  }
   lidar_pose_.write_slot() = start;
   lidar_pose_.publish();
 }
@@ -165,15 +164,9 @@ void SitlWorld::update_stats(const models::VehicleState& s) {
 }
 
 void SitlWorld::step_quadrotor(double dt, std::int64_t now) {
-  if (esc_.cmd_.update()) {
-    const hal::EscCommand& c = esc_.cmd_.read();
-    if (c.deadline_ns != 0 && now > c.deadline_ns) {
-      esc_.stale_.fetch_add(1);  // late on the "bus": the motors keep the previous command
-    } else {
-      for (std::size_t m = 0; m < c.motor_count && m < cap::kMaxMotors; ++m) motor_cmd_[m] = c.throttle[m];
-    }
-  }
+  // The ESC nodes take the RawCommands on the bus (the newest wins) and answer them with Status.
   const std::size_t n = quad_.params().geometry.count;
+  escs_->tick(dt, std::span<double>(motor_cmd_.data(), n));
   const Vec3 v_before = quad_.state().v;
   (void)quad_.step(dt, std::span<const double>(motor_cmd_.data(), n));
   // Ground contact (the model has none): a vehicle at or below the ground rests on it, and its
@@ -204,11 +197,6 @@ void SitlWorld::step_quadrotor(double dt, std::int64_t now) {
   if (imu_enabled_.load()) {
     if (imu_.q_.try_push(s) != ContainerStatus::kOk) imu_.overflows_.fetch_add(1);
     imu_.last_ns_.store(now);
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    if (esc_.silent_[i].load()) continue;  // this ESC's telemetry is lost
-    esc_.rpm_[i].store(static_cast<float>(x.rotor[i] * kMaxRpm));
-    esc_.stamp_[i].store(now);
   }
 }
 

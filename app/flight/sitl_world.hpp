@@ -8,9 +8,12 @@
 // that runs before the flight groups (add_tasks()). Each sensor can be silenced and resumed.
 // Two vehicles:
 //   kReference  flies the position reference exactly (command());
-//   kQuadrotor  the core's rigid-body quadrotor model driven by ESC commands from an in-process
-//               ESC bus (hal::EscBus), with a noisy IMU (hal::ImuSource): the attitude group runs
-//               the real Mahony + SE(3) + mixer chain, exactly as on the robot.
+//   kQuadrotor  the core's rigid-body quadrotor model, with a noisy IMU (hal::ImuSource), driven
+//               by the robot's DroneCAN ESC bus (hal::DroneCanEscBus, run inline by the attitude
+//               group) over an in-process CAN transport to simulated ESC nodes (sitl_can.hpp): the
+//               attitude group runs the real Mahony + SE(3) + mixer chain and CAN path, exactly as
+//               on the robot, and the CAN faults (bus-off, ENOBUFS) meet the bus's own code.
+// The reference vehicle has no ESC bus (it flies the position reference).
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -22,6 +25,7 @@
 #include "irbl/hal/esc_bus.hpp"
 #include "irbl/hal/imu_source.hpp"
 #include "irbl/hal/lidar_source.hpp"
+#include "irbl/hal/linux/dronecan_esc_bus.hpp"
 #include "irbl/hal/odometry_source.hpp"
 #include "irbl/hal/scheduler.hpp"
 #include "irbl/models/lidar_sim.hpp"
@@ -31,6 +35,8 @@
 #include "irbl/pipeline/robot_pipeline.hpp"
 #include "irbl/support/spsc_queue.hpp"
 #include "irbl/support/triple_buffer.hpp"
+#include "inline_esc_bus.hpp"
+#include "sitl_can.hpp"
 #include "sitl_links.hpp"
 
 namespace irbl::app {
@@ -61,22 +67,6 @@ class SitlWorld final : public hal::LidarSource {
     std::atomic<std::int64_t> last_ns_{0};
     std::atomic<std::uint64_t> overflows_{0};
   };
-  /// In-process ESC bus: the attitude group enqueues, the physics thread applies the newest
-  /// command still inside its deadline (a stale one is dropped and counted, as on the CAN bus).
-  class EscBus final : public hal::EscBus {
-   public:
-    [[nodiscard]] hal::EscSendStatus send(const hal::EscCommand& cmd) override;
-    [[nodiscard]] hal::EscTelemetry telemetry(std::uint8_t motor) const override;
-
-   private:
-    friend class SitlWorld;
-    TripleBuffer<hal::EscCommand> cmd_;
-    std::array<std::atomic<std::int64_t>, cap::kMaxMotors> stamp_{};
-    std::array<std::atomic<float>, cap::kMaxMotors> rpm_{};
-    std::atomic<std::uint64_t> stale_{0};
-    std::array<std::atomic<bool>, cap::kMaxMotors> silent_{};  ///< per motor: telemetry stopped
-  };
-
   /// One odometry reader (TripleBuffers have one reader each; every rate group gets its own).
   class OdometryChannel final : public hal::OdometrySource {
    public:
@@ -109,9 +99,16 @@ class SitlWorld final : public hal::LidarSource {
   void set_lidar(bool on) { lidar_enabled_.store(on); }
   void set_odometry(bool on) { odom_enabled_.store(on); }
   void set_imu(bool on) { imu_enabled_.store(on); }
-  /// One motor's ESC stops reporting (it still spins on its commands).
+  /// One motor's ESC stops reporting (it still spins on its commands). Quadrotor only.
   void set_esc_motor_reporting(std::size_t motor, bool on) {
-    if (motor < cap::kMaxMotors) esc_.silent_[motor].store(!on);
+    if (escs_) escs_->set_reporting(motor, on);
+  }
+  /// The CAN transport's faults (quadrotor only): the controller bus-off, ENOBUFS on writes.
+  void set_can_bus_off(bool on) {
+    if (can_) can_->set_bus_off(on);
+  }
+  void set_can_enobufs(double rate) {
+    if (can_) can_->set_enobufs(rate);
   }
   SitlLidarLink& lidar_link() { return lidar_link_; }
   SitlOdometryLink& odometry_link() { return odom_link_; }
@@ -131,8 +128,14 @@ class SitlWorld final : public hal::LidarSource {
   /// True when the physics thread runs SCHED_FIFO (needs root, CAP_SYS_NICE or RLIMIT_RTPRIO).
   [[nodiscard]] bool physics_realtime() const { return physics_rt_; }
   Imu& imu() { return imu_; }
-  EscBus& esc() { return esc_; }
-  [[nodiscard]] std::uint64_t esc_stale_dropped() const { return esc_.stale_.load(); }
+  /// The attitude group's ESC bus (quadrotor only).
+  hal::EscBus& esc() { return *esc_view_; }
+  /// The bus, its transport and the ESC nodes (null on the reference vehicle).
+  [[nodiscard]] const hal::DroneCanEscBus* esc_bus() const { return esc_bus_.get(); }
+  [[nodiscard]] const SitlCanTransport* can() const { return can_.get(); }
+  [[nodiscard]] const SitlEscNodes* esc_nodes() const { return escs_.get(); }
+  /// Commands the bus dropped past their deadline (never sent late).
+  [[nodiscard]] std::uint64_t esc_stale_dropped() const { return esc_bus_ ? esc_bus_->stats().dropped_stale : 0; }
   [[nodiscard]] std::uint64_t imu_overflows() const { return imu_.overflows_.load(); }
 
   /// True vehicle state; valid after stop().
@@ -168,7 +171,10 @@ class SitlWorld final : public hal::LidarSource {
   control::QuadrotorModel quad_;
   models::SimRng imu_rng_;
   Imu imu_;
-  EscBus esc_;
+  std::unique_ptr<SitlCanTransport> can_;
+  std::unique_ptr<SitlEscNodes> escs_;
+  std::unique_ptr<hal::DroneCanEscBus> esc_bus_;
+  std::unique_ptr<InlineEscBus> esc_view_;
   std::array<double, cap::kMaxMotors> motor_cmd_{};
 
   const models::World& world_;

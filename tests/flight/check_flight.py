@@ -3,8 +3,8 @@
 
 Run 1, nominal: `irbl-flight --hal sim --vehicle quadrotor` for 10 s over a forest world. The
 attitude group runs the real Mahony + SE(3) + mixer chain and drives the quadrotor model through
-the in-process ESC bus. Checks: zero heap allocations in RT threads after init, the attitude and
-position groups' p99 within their budgets and overruns only as isolated host hiccups (a shared VM's
+the robot's DroneCAN ESC bus over the SITL's in-process CAN transport. Checks: zero heap allocations
+in RT threads after init, the attitude and position groups' p99 within their budgets and overruns only as isolated host hiccups (a shared VM's
 hypervisor can hold a SCHED_FIFO thread for a millisecond: at most 0.1 % of the runs, and a run
 with any overrun is repeated, twice at most, before that tolerance is used), every task ran, and the
 vehicle flew (truth from the physics thread, an independent oracle of the controller): it made

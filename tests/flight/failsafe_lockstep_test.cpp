@@ -5,6 +5,7 @@
 // and the vehicle's hover and descent against its true state.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -33,6 +34,7 @@ constexpr std::int64_t kFrame = rates::group(rates::GroupId::kMap).period_ns;
 struct Sample {
   double t_s;
   Vec3 p;
+  double tilt_deg;  ///< angle between body z and world z
 };
 
 /// One SITL flight (scenario "single", quadrotor) on the lockstep clock with the given faults.
@@ -68,7 +70,8 @@ class LockstepFlight {
       nlohmann::json rep;
       backend_->report(rep);
       const auto& p = rep["final_position"];
-      track_.push_back({rel(clock_.now_ns()), Vec3(p[0].get<double>(), p[1].get<double>(), p[2].get<double>())});
+      track_.push_back({rel(clock_.now_ns()), Vec3(p[0].get<double>(), p[1].get<double>(), p[2].get<double>()),
+                        rep["flight"]["tilt_deg"].get<double>()});
       max_tilt_deg_ = rep["flight"]["max_tilt_deg"].get<double>();
     }
   }
@@ -89,6 +92,20 @@ class LockstepFlight {
     return p;
   }
   [[nodiscard]] const std::vector<Sample>& track() const { return track_; }
+  /// The backend's report now (truth, link and bus counters).
+  [[nodiscard]] nlohmann::json report() const {
+    nlohmann::json rep;
+    backend_->report(rep);
+    return rep;
+  }
+  /// Largest tilt over the samples in [from_s, to_s].
+  [[nodiscard]] double max_tilt_deg(double from_s, double to_s) const {
+    double m = 0.0;
+    for (const Sample& s : track_) {
+      if (s.t_s >= from_s - 1e-9 && s.t_s <= to_s + 1e-9) m = std::max(m, s.tilt_deg);
+    }
+    return m;
+  }
   [[nodiscard]] double max_tilt_deg() const { return max_tilt_deg_; }
   [[nodiscard]] const FlightConfig& config() const { return fc_; }
   FlightStack& stack() { return stack_; }
@@ -282,6 +299,99 @@ TEST(FailsafeLockstep, ReferenceVehicleLidarSilenceLands) {
                     {VehicleMode::kLand, FailsafeReason::kNone, land},
                     {VehicleMode::kLanded, FailsafeReason::kNone, land + 1e-9 * fs.land_duration_ns}});
   expect_hover_then_descent(f, hover, land, 1.0);
+}
+
+// The quadrotor's ESC bus is the robot's DroneCAN bus over the SITL's CAN transport: a nominal
+// flight puts every command on the bus, each confirmed, taken by the ESC nodes and answered with
+// one Status per motor.
+TEST(FailsafeLockstep, NominalFlightRunsTheCanPath) {
+  LockstepFlight f({});
+  f.run_to(2.0);
+  const nlohmann::json r = f.report();
+  const auto& b = r["esc_bus"];
+  const std::uint64_t ticks = static_cast<std::uint64_t>(std::llround(2.0 / (1e-9 * kTick)));
+  EXPECT_NEAR(b["accepted"].get<double>(), static_cast<double>(ticks), 1.0) << "one command a tick";
+  EXPECT_EQ(b["sent"], b["accepted"]);
+  EXPECT_EQ(b["confirmed"], b["sent"]);
+  EXPECT_EQ(b["dropped_superseded"], 0);
+  EXPECT_EQ(b["dropped_stale"], 0);
+  EXPECT_EQ(r["esc_nodes"]["rx_rejected"], 0);
+  // The ESCs take each command at the next physics tick (the last one not yet), and the bus gets
+  // their Status in the same tick's poll: one per motor for every command they took.
+  const std::uint64_t motors = pipeline_config(f.config(), Vec3::Zero()).motors.count;
+  const std::uint64_t taken = r["esc_nodes"]["commands"].get<std::uint64_t>();
+  EXPECT_EQ(taken + 1, b["sent"].get<std::uint64_t>());
+  EXPECT_EQ(b["status_received"].get<std::uint64_t>(), taken * motors);
+}
+
+// Bus-off for 0.1 s (a controller that restarts itself after 100 ms): each tick's command is
+// refused by the stopped queue and superseded by the next one, never sent late; ESC telemetry
+// pauses for less than the ESC silence limit, so the flight goes on; both error frames counted.
+TEST(FailsafeLockstep, ShortCanBusOffIsCountedAndFlown) {
+  LockstepFlight f({"can-bus-off@3+0.1"});
+  f.run_to(3.05);
+  EXPECT_TRUE(f.report()["esc_bus"]["bus_off"].get<bool>()) << "the bus reports bus-off";
+  f.run_to(8.0);
+  EXPECT_TRUE(f.events().empty());
+  EXPECT_EQ(f.stack().state().mode.load(), VehicleMode::kNominal);
+  const nlohmann::json r = f.report();
+  const auto& b = r["esc_bus"];
+  const std::uint64_t refused = static_cast<std::uint64_t>(std::llround(0.1 / (1e-9 * kTick)));  // 3.0 .. 3.0975
+  EXPECT_FALSE(b["bus_off"].get<bool>()) << "cleared by the restart";
+  EXPECT_EQ(b["bus_off_events"], 1);
+  EXPECT_EQ(r["can"]["restarts"], 1);
+  EXPECT_EQ(r["can"]["writes_bus_off"].get<std::uint64_t>(), refused);
+  EXPECT_EQ(b["write_retries"].get<std::uint64_t>(), refused);
+  EXPECT_EQ(b["dropped_superseded"].get<std::uint64_t>(), refused);
+  EXPECT_EQ(b["dropped_stale"], 0) << "superseded first, never left to go stale";
+  EXPECT_EQ(b["sent"].get<std::uint64_t>() + refused, b["accepted"].get<std::uint64_t>());
+  EXPECT_EQ(r["esc_nodes"]["rx_rejected"], 0) << "no transfer-ID gap after the restart";
+  EXPECT_GT(f.at(8.0).x() - f.at(0.0).x(), 2.5) << "flies on toward the goal";
+}
+
+// Bus-off for 0.5 s: ESC telemetry stops with it, so the monitor lands at the ESC silence limit
+// (its last Status came one tick before the bus-off); the motors hold their last command until
+// the controller restarts at 3.5 s; then the commands reach them again and the landing is flown
+// under control: level again, descending at the landing speed, down on the ground.
+TEST(FailsafeLockstep, CanBusOffLandsAtTheEscSilenceLimitAndRecovers) {
+  LockstepFlight f({"can-bus-off@3+0.5"});
+  f.run_to(15.0);
+  const auto& fs = f.config().failsafe;
+  const double land = first_tick_after(3.0 - 1e-9 * kTick + 1e-9 * fs.esc_silence_ns);
+  expect_events(f, {{VehicleMode::kLand, FailsafeReason::kEscSilent, land},
+                    {VehicleMode::kLanded, FailsafeReason::kNone, land + 1e-9 * fs.land_duration_ns}});
+  const nlohmann::json r = f.report();
+  EXPECT_EQ(r["esc_bus"]["bus_off_events"], 1);
+  EXPECT_EQ(r["can"]["restarts"], 1);
+  EXPECT_EQ(r["esc_bus"]["dropped_superseded"].get<std::uint64_t>(),
+            static_cast<std::uint64_t>(std::llround(0.5 / (1e-9 * kTick))));
+  EXPECT_EQ(r["esc_nodes"]["rx_rejected"], 0);
+  EXPECT_LT(f.max_tilt_deg(3.0, 3.5), 90.0) << "the held command tilts it, never over";
+  EXPECT_LT(f.max_tilt_deg(4.5, 15.0), 10.0) << "level once the commands are back";
+  const pipeline::PipelineConfig pc = pipeline_config(f.config(), Vec3::Zero());
+  EXPECT_NEAR(f.at(5.5).z() - f.at(6.5).z(), pc.landing_speed * 1.0, 0.12) << "descent rate";
+  EXPECT_LT((f.at(6.5) - f.at(4.5)).head<2>().norm(), 1.0) << "descends in place";
+  EXPECT_LT(f.track().back().p.z(), pc.ground_z + 0.15) << "on the ground";
+}
+
+// A fraction of the CAN writes fails with ENOBUFS for 3 s: each refused write is one command
+// dropped, superseded by the next tick's (none is sent late), telemetry keeps coming, the flight
+// goes on.
+TEST(FailsafeLockstep, EnobufsStormIsCountedAndFlown) {
+  LockstepFlight f({"can-enobufs@3+3/0.3"});
+  f.run_to(8.0);
+  EXPECT_TRUE(f.events().empty());
+  const nlohmann::json r = f.report();
+  const auto& b = r["esc_bus"];
+  const std::uint64_t refused = r["can"]["enobufs"].get<std::uint64_t>();
+  const double window = 3.0 / (1e-9 * kTick);  // one write a tick while it lasts
+  EXPECT_NEAR(static_cast<double>(refused) / window, 0.3, 0.05);
+  EXPECT_EQ(b["write_retries"].get<std::uint64_t>(), refused);
+  EXPECT_EQ(b["dropped_superseded"].get<std::uint64_t>(), refused);
+  EXPECT_EQ(b["dropped_stale"], 0);
+  EXPECT_EQ(b["sent"].get<std::uint64_t>() + refused, b["accepted"].get<std::uint64_t>());
+  EXPECT_EQ(r["esc_nodes"]["rx_rejected"], 0);
+  EXPECT_GT(f.at(8.0).x() - f.at(0.0).x(), 2.5) << "flies on toward the goal";
 }
 
 // Same faults, same flight: the lockstep run is deterministic to the bit.
