@@ -76,7 +76,10 @@ nlohmann::json lidar_report(const lx::LivoxReceiver& rx) {
           {"held_for_room", rc.held_for_room.load()},
           {"frames", ac.frames_published},
           {"frames_no_buffer", ac.frames_no_buffer},
-          {"points_no_buffer", ac.points_no_buffer}};
+          {"points_no_buffer", ac.points_no_buffer},
+          {"points_late", ac.points_late},
+          {"time_steps", ac.time_steps},
+          {"packets_time_suspect", ac.packets_time_suspect}};
 }
 
 }  // namespace irbl::app

@@ -73,7 +73,6 @@ bool LivoxReceiver::open(const LivoxReceiverConfig& cfg, const Clock& clock, std
   decoder_ = std::make_unique<livox::PacketDecoder>(cfg.crc);
   deskew_ = cfg.deskew ? std::make_unique<livox::GyroDeskew>(cfg.window_ns) : nullptr;
   assembler_ = std::make_unique<livox::FrameAssembler>(cfg.window_ns, deskew_.get());
-  mapped_ = false;
   published_seen_ = 0;
   ovfl_points_ = ovfl_imu_ = 0;
   fd_points_ = open_socket(cfg.host_ip, cfg.point_port, cfg.rcvbuf_bytes, error);
@@ -116,9 +115,15 @@ void LivoxReceiver::handle(const std::uint8_t* data, std::size_t len, std::uint3
     counters_.rejected.fetch_add(1, std::memory_order_relaxed);
     return;
   }
-  if (!mapped_) {
-    assembler_->set_time_offset(clock_->now_ns() - static_cast<std::int64_t>(pkt_->header.timestamp_ns));
-    mapped_ = true;
+  // The first packet anchors sensor time to ours. IMU packets follow steps of the sensor clock
+  // (PTP or GPS re-sync): the assembler re-anchors the offset and publishes the open frame; an IMU
+  // sample stamped off its arrival but not (yet) a step is dropped, never handed on with a stamp
+  // that would hide a silent IMU (all counted in the assembler).
+  const auto stamp = static_cast<std::int64_t>(pkt_->header.timestamp_ns);
+  if (pkt_->is_imu() && cfg_.track_clock_steps) {
+    if (!assembler_->check_time(stamp, clock_->now_ns())) return;
+  } else {
+    assembler_->anchor_time(stamp, clock_->now_ns());
   }
   if (pkt_->is_imu()) {
     assembler_->add_imu(pkt_->imu);

@@ -99,6 +99,21 @@ void FrameAssembler::flush() {
   if (open_) publish();
 }
 
+bool FrameAssembler::check_time(std::int64_t sensor_ns, std::int64_t arrival_ns) {
+  const SensorTime t = clock_.observe(sensor_ns, arrival_ns);
+  if (t == SensorTime::kSuspect) {
+    ++counters_.packets_time_suspect;
+    return false;
+  }
+  if (t == SensorTime::kStepped) {
+    flush();  // the open window is in the old sensor time: publish it as it is
+    ++counters_.time_steps;
+    counters_.last_time_step_ns = clock_.last_step_ns();
+  }
+  offset_ns_ = clock_.offset_ns();
+  return true;
+}
+
 const hal::LidarFrame* FrameAssembler::acquire_frame() {
   hal::LidarFrame* newest = nullptr;
   hal::LidarFrame* f = nullptr;

@@ -99,6 +99,7 @@ TEST(FlightLidarLink, BringUpFindsALateSensorAndTakesOnlyItsPorts) {
   ASSERT_TRUE(fake.open(sc, &err)) << err;
   lx::MonotonicClock clock;
   lx::LivoxReceiver rx;
+  link.receiver.track_clock_steps = false;  // a replay at twice real time: its clock runs at half ours
   ASSERT_TRUE(rx.open(link.receiver, clock, &err)) << err;
   fake.start();
 

@@ -164,6 +164,7 @@ LivoxReceiverConfig config() {
   rc.sensor_point_port = kSrcPoint;
   rc.sensor_imu_port = kSrcImu;
   rc.crc = livox::CrcMode::kRequire;
+  rc.track_clock_steps = false;  // replays at full speed: their stamps cannot follow our clock
   return rc;
 }
 

@@ -112,6 +112,52 @@ TEST(LivoxFrameAssembler, BackwardTimeJumpResets) {
   EXPECT_EQ(fa->counters().frames_published, 1u);
 }
 
+// The sensor clock runs 4 s ahead of ours and its packets (one point each, every 10 ms) arrive 1 ms
+// after their stamp; at packet 20 it steps by S (a PTP or GPS re-sync). The first packet anchors
+// the offset; packets 20 and 21 are suspect (dropped, counted); packet 22 confirms the step: the
+// open frame is published as it was, the offset re-anchored, and the frames go on stamped on our
+// clock, one window after the other, nothing late, nothing reset.
+TEST(LivoxFrameAssembler, SensorClockStepIsReanchoredAndCounted) {
+  for (const std::int64_t step : {2'000 * kMs, -2'000 * kMs, -300 * kMs, 300 * kMs}) {
+    auto fa = std::make_unique<FrameAssembler>(100 * kMs);
+    std::vector<std::int64_t> stamps;
+    std::uint64_t points = 0;
+    for (int i = 0; i < 60; ++i) {
+      const std::int64_t host = 1'000 * kMs + i * 10 * kMs;
+      const std::int64_t sensor = host + 4'000 * kMs + (i >= 20 ? step : 0);
+      if (!fa->check_time(sensor, host + kMs)) continue;
+      const Point p[1] = {pt(sensor)};
+      fa->add_points(p);
+      while (const LidarFrame* f = fa->acquire_next_frame()) {
+        stamps.push_back(f->stamp_ns);
+        points += f->count;
+        fa->release_frame(f);
+      }
+    }
+    const AssemblerCounters& c = fa->counters();
+    EXPECT_EQ(c.time_steps, 1U) << step;
+    EXPECT_EQ(c.last_time_step_ns, step);
+    EXPECT_EQ(c.packets_time_suspect, 2U);
+    EXPECT_EQ(c.points_late, 0U);
+    EXPECT_EQ(c.time_resets, 0U);
+    // Our clock: windows of 100 ms from 1.0 s, 1 ms late (the anchor takes the first packet's
+    // arrival as its stamp).
+    const std::vector<std::int64_t> want{1'001 * kMs, 1'101 * kMs, 1'201 * kMs, 1'301 * kMs, 1'401 * kMs};
+    EXPECT_EQ(stamps, want) << step;
+    EXPECT_EQ(points, 50U - 2U) << "packets 0..49 published but the two suspects";
+  }
+}
+
+TEST(LivoxFrameAssembler, ALoneOffStampIsDroppedNotAStep) {
+  auto fa = std::make_unique<FrameAssembler>(100 * kMs);
+  ASSERT_TRUE(fa->check_time(5'000 * kMs, 1'000 * kMs));
+  EXPECT_FALSE(fa->check_time(9'000 * kMs, 1'010 * kMs));  // one wild stamp
+  EXPECT_TRUE(fa->check_time(5'020 * kMs, 1'020 * kMs));
+  EXPECT_EQ(fa->counters().time_steps, 0U);
+  EXPECT_EQ(fa->counters().packets_time_suspect, 1U);
+  EXPECT_EQ(fa->time_offset(), -4'000 * kMs);
+}
+
 TEST(LivoxFrameAssembler, AssemblyDoesNotAllocate) {
   auto fa = std::make_unique<FrameAssembler>(100 * kMs);
   std::vector<Point> pts;

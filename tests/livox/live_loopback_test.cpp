@@ -77,6 +77,7 @@ TEST(LivoxLiveLoopback, ControlThenEveryPointOfTheCaptureArrives) {
   rc.sensor_point_port = fc.src_point_port;
   rc.sensor_imu_port = fc.src_imu_port;
   rc.crc = livox::CrcMode::kRequire;
+  rc.track_clock_steps = false;  // a replay at twice real time: its clock runs at half ours
   ASSERT_TRUE(rx.open(rc, clock, &err)) << err;
   rx.start();
 
@@ -405,6 +406,51 @@ TEST(LivoxControlClient, AgainstTheSensorSideOfTheSdk2Exchange) {
   ::close(s_cmd);
   EXPECT_EQ(step.load(), 3) << sensor_error;
   EXPECT_TRUE(sensor_error.empty()) << sensor_error;
+}
+
+// The sensor clock steps 2 s ahead (a PTP re-sync) in the middle of an IMU stream at 200 Hz: two
+// samples are stamped off their arrival and dropped, the third re-anchors the offset, and the IMU
+// stamps the attitude group and the failsafe see go on on our clock, never 2 s in the future.
+TEST(LivoxReceiver, SensorClockStepOnTheImuStreamIsReanchored) {
+  struct TestClock final : hal::Clock {
+    std::int64_t t = 10'000'000'000;
+    [[nodiscard]] std::int64_t now_ns() const override { return t; }
+  } clock;
+  LivoxReceiver rx;
+  LivoxReceiverConfig rc;
+  rc.host_ip = kLo;
+  rc.point_port = 46701;
+  rc.imu_port = 46702;
+  rc.sensor_ip = kLo;
+  rc.sensor_point_port = 0;
+  rc.sensor_imu_port = 0;
+  std::string err;
+  ASSERT_TRUE(rx.open(rc, clock, &err)) << err;
+  const int fd = udp_from(0);
+  std::vector<std::int64_t> stamps;
+  constexpr std::int64_t kPeriod = 5'000'000;
+  for (int i = 0; i < 40; ++i) {
+    livox::EncodeHeader h;
+    h.udp_cnt = static_cast<std::uint16_t>(i);
+    h.timestamp_ns = static_cast<std::uint64_t>(77'000'000'000 + i * kPeriod + (i >= 20 ? 2'000'000'000 : 0));
+    std::array<std::uint8_t, livox::kMaxPacketSize> pkt{};
+    const std::size_t n = livox::encode_imu(h, livox::ImuRaw{{0.0F, 0.0F, 0.0F}, {0.0F, 0.0F, 1.0F}}, pkt);
+    clock.t = 10'000'000'000 + i * kPeriod;  // it arrives as it is stamped
+    send_lo(fd, rc.imu_port, std::span<const std::uint8_t>(pkt.data(), n));
+    for (int k = 0; k < 50 && rx.poll_once(20) == 0; ++k) {
+    }
+    hal::ImuSample s;
+    while (rx.poll(s)) stamps.push_back(s.stamp_ns);
+  }
+  ::close(fd);
+  std::vector<std::int64_t> want;
+  for (int i = 0; i < 40; ++i) {
+    if (i != 20 && i != 21) want.push_back(10'000'000'000 + i * kPeriod);
+  }
+  EXPECT_EQ(stamps, want);
+  EXPECT_EQ(rx.assembler().time_steps, 1u);
+  EXPECT_EQ(rx.assembler().last_time_step_ns, 2'000'000'000);
+  EXPECT_EQ(rx.assembler().packets_time_suspect, 2u);
 }
 
 // The fake as SDK2 configures it (0x0100 as in the recorded bring-up, on loopback): points in

@@ -39,6 +39,12 @@ struct LivoxReceiverConfig {
   /// ~period x 2,083 packets/s) instead of waking per datagram: fewer syscalls per packet, at
   /// most one period of added latency (5 ms against 100 ms frames).
   std::int64_t batch_period_ns = 5'000'000;
+  /// Follow steps of the sensor clock (a PTP or GPS re-sync), seen on the IMU stream, whose socket
+  /// is drained as it comes (point reads wait for frame room, so their arrival says nothing of
+  /// their stamp): re-anchor, and drop the IMU samples stamped off their arrival meanwhile. Off:
+  /// the first packet anchors the offset for good (a replay faster than real time, whose stamps
+  /// cannot follow our clock).
+  bool track_clock_steps = true;
 };
 
 /// Kernel memory one 1380-byte point datagram charges to its socket's buffer (skb truesize: a
@@ -146,7 +152,6 @@ class LivoxReceiver final : public LidarSource, public ImuSource {
   ReceiverCounters counters_;
   BurstCapacity burst_;
   std::uint32_t ovfl_points_ = 0, ovfl_imu_ = 0;  // last SO_RXQ_OVFL totals per socket
-  bool mapped_ = false;
   std::uint64_t published_seen_ = 0;
   std::atomic<std::int64_t> last_frame_ns_{0}, last_imu_ns_{0};
   std::atomic<bool> running_{false};
