@@ -52,9 +52,10 @@ class FlightBackend {
   /// controller and mixer and sends ESC commands. Null: the backend flies the position reference.
   virtual hal::ImuSource* imu() { return nullptr; }
   virtual hal::EscBus* esc() { return nullptr; }
-  /// Estimator-integrity faults of the odometry stream so far (NaN, impossible values, jumps):
-  /// each new one is a sensor fault for the failsafe (hover, then land). Malformed, late or
-  /// duplicate datagrams are counted drops, not faults; silence is the monitor's own timeout.
+  /// Estimator-integrity faults of the odometry stream so far (NaN, impossible values, jumps, steps
+  /// of the sender's clock): each new one is a sensor fault for the failsafe (hover, then land).
+  /// Malformed, late or duplicate datagrams are counted drops, not faults; silence is the monitor's
+  /// own timeout.
   [[nodiscard]] virtual std::uint64_t odometry_integrity_faults() const { return 0; }
   virtual void command_reference(const pipeline::PositionReference& ref) { (void)ref; }
 

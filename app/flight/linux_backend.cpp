@@ -148,11 +148,7 @@ class LinuxBackend final : public FlightBackend {
           for (auto& ch : fanout_) ch.publish(s);
         }
         if (odom_->fault() != hal::odometry_udp::OdometryFault::kNone) faults_.fetch_add(1, std::memory_order_relaxed);
-        using hal::odometry_udp::OdometryFault;
-        const auto& sc = odom_->stream();
-        integrity_.store(
-            sc.count(OdometryFault::kNotFinite) + sc.count(OdometryFault::kBadValue) + sc.count(OdometryFault::kJump),
-            std::memory_order_release);
+        integrity_.store(odom_->stream().integrity_faults(), std::memory_order_release);
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
       }
     });

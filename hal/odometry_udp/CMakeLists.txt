@@ -3,5 +3,6 @@
 add_library(irbl_hal_odometry_udp STATIC src/odometry_message.cpp src/odometry_stream_check.cpp)
 target_include_directories(irbl_hal_odometry_udp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(irbl_hal_odometry_udp PUBLIC cxx_std_20)
+target_link_libraries(irbl_hal_odometry_udp PUBLIC irbl_hal)  # sensor_clock.hpp (header only)
 irbl_warnings(irbl_hal_odometry_udp)
 irbl_rt_code(irbl_hal_odometry_udp)

@@ -11,8 +11,9 @@
 //   8  i16  x, y, z steps, cm
 //  14  u16  roll, 0.1 mrad
 // Invariants: every datagram gets exactly one counted verdict, accepted exactly when it decodes
-// and passes the stream rules; what is accepted has a newer sequence, a later stamp within the
-// age window of its arrival, and no jump beyond the speed and rate limits.
+// and passes the stream rules; what is accepted has a newer sequence, a later stamp (on our clock,
+// after any re-anchored time step) within the age window of its arrival, and no jump beyond the
+// speed and rate limits.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -103,8 +104,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                     f != odo::OdometryFault::kBadValue && f != odo::OdometryFault::kTimeout);
     if (f != odo::OdometryFault::kNone) continue;
 
+    // The stamp comes out on our clock: the wire's plus the offset a time step re-anchored.
     IRBL_FUZZ_CHECK(std::memcmp(&out.position, &decoded.position, sizeof out.position) == 0 &&
-                    out.sequence == decoded.sequence && out.stamp_ns == decoded.stamp_ns);
+                    out.sequence == decoded.sequence && out.stamp_ns == decoded.stamp_ns + check.time_offset_ns());
     IRBL_FUZZ_CHECK(out.stamp_ns >= arrival - lim.max_age_ns && out.stamp_ns <= arrival + lim.max_future_ns);
     if (have_accepted) {
       const std::uint32_t ahead = out.sequence - accepted.sequence;

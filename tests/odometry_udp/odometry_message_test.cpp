@@ -4,6 +4,7 @@
 // jumping streams with the fault each must produce.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -158,6 +159,41 @@ TEST(OdometryStream, StampsAtTheInt64EndsAreStaleNotOverflow) {
   EXPECT_EQ(c.on_message(at(1, t - 100 * kMs, 0), t), odo::OdometryFault::kNone);  // exactly max_age: taken
   EXPECT_EQ(c.on_message(at(2, t + 5 * kMs, 0), t), odo::OdometryFault::kNone);    // exactly max_future
   EXPECT_EQ(c.count(odo::OdometryFault::kStale), 2u);
+}
+
+// The sender's clock steps (forward and backward) at message 20 of a 100 Hz stream that arrives
+// 2 ms after its stamps: two messages are stale, the third is the time step (re-anchored,
+// dropped, an integrity fault), and the stream goes on, its stamps on our clock again.
+TEST(OdometryStream, ClockStepIsATypedFaultAndReanchored) {
+  for (const std::int64_t step : {2'000 * kMs, -2'000 * kMs, -300 * kMs, 50 * kMs}) {
+    odo::OdometryStreamCheck c;
+    std::vector<odo::OdometryFault> got;
+    std::int64_t last_stamp = 0;
+    for (std::uint32_t i = 0; i < 40; ++i) {
+      const std::int64_t t = 1000 * kMs + i * 10 * kMs;
+      odo::OdometryMessage out;
+      const odo::OdometryMessage m = at(i, t + (i >= 20 ? step : 0), 0.01 * i);
+      std::array<std::uint8_t, odo::kMessageSize> dg{};
+      odo::encode(m, dg);
+      got.push_back(c.on_datagram(dg, t + 2 * kMs, out));
+      if (got.back() == odo::OdometryFault::kNone) {
+        EXPECT_EQ(out.stamp_ns, t) << "on our clock, " << step;
+        EXPECT_GT(out.stamp_ns, last_stamp);
+        last_stamp = out.stamp_ns;
+      }
+    }
+    for (std::uint32_t i = 0; i < 40; ++i) {
+      const odo::OdometryFault want = i == 20 || i == 21 ? odo::OdometryFault::kStale
+                                      : i == 22         ? odo::OdometryFault::kTimeStep
+                                                        : odo::OdometryFault::kNone;
+      EXPECT_EQ(got[i], want) << "message " << i << ", step " << step;
+    }
+    EXPECT_EQ(c.count(odo::OdometryFault::kTimeStep), 1u);
+    EXPECT_EQ(c.last_time_step_ns(), step);
+    EXPECT_EQ(c.integrity_faults(), 1u) << "a step is not to be trusted";
+    EXPECT_TRUE(odo::OdometryStreamCheck::is_integrity_fault(odo::OdometryFault::kTimeStep));
+    EXPECT_FALSE(odo::OdometryStreamCheck::is_integrity_fault(odo::OdometryFault::kStale));
+  }
 }
 
 TEST(OdometryStream, PositionAndAttitudeJumpsRejected) {

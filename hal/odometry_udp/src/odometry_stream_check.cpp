@@ -14,6 +14,7 @@ const char* to_string(OdometryFault f) {
     case OdometryFault::kStale: return "stale";
     case OdometryFault::kJump: return "jump";
     case OdometryFault::kTimeout: return "timeout";
+    case OdometryFault::kTimeStep: return "time_step";
     case OdometryFault::kCount: break;
   }
   return "unknown";
@@ -33,16 +34,20 @@ OdometryFault OdometryStreamCheck::on_datagram(std::span<const std::uint8_t> dat
   if (e == DecodeError::kBadQuaternion || e == DecodeError::kBadCovariance) return record(OdometryFault::kBadValue);
   if (e != DecodeError::kOk) return record(OdometryFault::kMalformed);
   const OdometryFault f = on_message(m, arrival_ns);
-  if (f == OdometryFault::kNone) out = m;
+  if (f == OdometryFault::kNone) out = last_;
   return f;
 }
 
-OdometryFault OdometryStreamCheck::on_message(const OdometryMessage& m, std::int64_t arrival_ns) {
-  // The stamp comes from the wire (any int64): compare it against the window around the arrival
-  // time, never subtract it (arrival - stamp overflows for a stamp near INT64_MIN).
-  if (m.stamp_ns < arrival_ns - lim_.max_age_ns || m.stamp_ns > arrival_ns + lim_.max_future_ns) {
-    return record(OdometryFault::kStale);
+OdometryFault OdometryStreamCheck::on_message(const OdometryMessage& in, std::int64_t arrival_ns) {
+  // The stamp comes from the wire (any int64): the clock checks it against the window around the
+  // arrival without overflowing, and tells a lone late stamp from a step of the sender's clock.
+  switch (clock_.observe(in.stamp_ns, arrival_ns)) {
+    case SensorTime::kSuspect: return record(OdometryFault::kStale);
+    case SensorTime::kStepped: return record(OdometryFault::kTimeStep);
+    case SensorTime::kOk: break;
   }
+  OdometryMessage m = in;
+  m.stamp_ns = clock_.to_host(in.stamp_ns);
   if (have_last_) {
     // Sequence arithmetic modulo 2^32: newer means 1..max_sequence_gap ahead.
     const std::uint32_t ahead = m.sequence - last_.sequence;
