@@ -114,8 +114,10 @@ class SimBackend final : public FlightBackend {
         if (!quadrotor()) return false;
         sitl_->set_can_enobufs(active ? f.rate : 0.0);
         return true;
-      case FaultKind::kClockStep:
-        return false;
+      case FaultKind::kClockStep:  // one time source for both sensors, as PTP on the robot
+        sitl_->lidar_link().set_clock_step(active ? f.rate : 0.0);
+        sitl_->odometry_link().set_clock_step(active ? f.rate : 0.0);
+        return true;
       case FaultKind::kOverrun:
       case FaultKind::kCpuHog:
         return false;  // the executive's or the host's, not the world's
@@ -158,12 +160,14 @@ class SimBackend final : public FlightBackend {
                          {"corrupted", l.faults().corrupted}, {"accepted", d.accepted},
                          {"bad_crc", d.bad_crc},               {"out_of_order", d.out_of_order},
                          {"gaps", d.gaps},                     {"lost_packets", d.lost_packets},
-                         {"frames_published", a.frames_published}, {"points_late", a.points_late}};
+                         {"frames_published", a.frames_published}, {"points_late", a.points_late},
+                         {"time_resets", a.time_resets}, {"time_steps", a.time_steps},
+                         {"last_time_step_ns", a.last_time_step_ns}, {"packets_time_suspect", a.packets_time_suspect}};
     const SitlOdometryLink& o = sitl_->odometry_link();
     using hal::odometry_udp::OdometryFault;
     nlohmann::json rejected;
     for (auto k : {OdometryFault::kMalformed, OdometryFault::kNotFinite, OdometryFault::kBadValue,
-                   OdometryFault::kReordered, OdometryFault::kStale, OdometryFault::kJump}) {
+                   OdometryFault::kReordered, OdometryFault::kStale, OdometryFault::kJump, OdometryFault::kTimeStep}) {
       rejected[hal::odometry_udp::to_string(k)] = o.stream().count(k);
     }
     rep["odometry_link"] = {{"sent", o.faults().sent},
@@ -171,6 +175,8 @@ class SimBackend final : public FlightBackend {
                             {"duplicated", o.faults().duplicated},
                             {"accepted", o.stream().accepted()},
                             {"rejected", rejected},
+                            {"time_offset_ns", o.stream().time_offset_ns()},
+                            {"last_time_step_ns", o.stream().last_time_step_ns()},
                             {"integrity_faults", o.integrity_faults()}};
   }
 

@@ -12,8 +12,10 @@ namespace {
 constexpr std::size_t kDatagramBytes = 1500;
 }  // namespace
 
-void SitlLidarLink::deliver(const std::uint8_t* data, std::size_t size) {
+void SitlLidarLink::deliver(const std::uint8_t* data, std::size_t size, std::int64_t arrival_ns) {
   if (decoder_.decode(std::span<const std::uint8_t>(data, size), parsed_) != hal::livox::ParseStatus::kOk) return;
+  // As the live receiver: the stamp against the arrival, then the frame.
+  if (!assembler_.check_time(static_cast<std::int64_t>(parsed_.header.timestamp_ns), arrival_ns)) return;
   assembler_.add_packet(parsed_);
 }
 
@@ -22,9 +24,11 @@ void SitlLidarLink::send(const models::LidarScan& scan) {
   std::array<lx::CartesianHighRaw, lx::kPointsPerPacket> raw{};
   std::array<std::uint8_t, kDatagramBytes> pkt{}, held{};
   std::size_t held_size = 0;
+  std::int64_t arrival = 0;  // on the SITL's clock: when the packet's last point was measured
   const double loss = loss_.load(), burst = burst_.load(), reorder = reorder_.load(), duplicate = duplicate_.load(),
                corrupt = corrupt_.load();
   std::uint16_t udp_cnt = 0;
+  const std::int64_t clock_step = clock_step_ns_.load();
   for (std::size_t first = 0; first < scan.size; first += lx::kPointsPerPacket) {
     const std::size_t n = std::min<std::size_t>(lx::kPointsPerPacket, scan.size - first);
     for (std::size_t i = 0; i < n; ++i) {
@@ -35,13 +39,14 @@ void SitlLidarLink::send(const models::LidarScan& scan) {
     lx::EncodeHeader h;
     h.udp_cnt = udp_cnt++;
     h.frame_cnt = frame_cnt_;
-    h.timestamp_ns = static_cast<std::uint64_t>(scan.sensor[first].t_ns);
+    h.timestamp_ns = static_cast<std::uint64_t>(scan.sensor[first].t_ns + clock_step);
     // Points are evenly spaced in time within a packet (A2: time_interval, 0.1 us units).
     const std::int64_t span_ns = n > 1 ? scan.sensor[first + n - 1].t_ns - scan.sensor[first].t_ns : 0;
     h.time_interval = static_cast<std::uint16_t>(
         std::clamp<std::int64_t>(n > 1 ? span_ns / static_cast<std::int64_t>(n - 1) / 100 : 0, 0, 65535));
     const std::size_t size = lx::encode_cartesian_high(h, std::span<const lx::CartesianHighRaw>(raw.data(), n), pkt);
     if (size == 0) continue;
+    arrival = scan.sensor[first + n - 1].t_ns;
     ++counters_.sent;
     // Loss: independent, or in bursts of kBurstLength (a burst starts at rate/length per datagram).
     if (burst_left_ > 0 || (burst > 0.0 && rng_.uniform() < burst / kBurstLength)) {
@@ -65,13 +70,13 @@ void SitlLidarLink::send(const models::LidarScan& scan) {
       ++counters_.reordered;
       continue;
     }
-    for (int c = 0; c < copies; ++c) deliver(pkt.data(), size);
+    for (int c = 0; c < copies; ++c) deliver(pkt.data(), size, arrival);
     if (held_size > 0) {
-      deliver(held.data(), held_size);
+      deliver(held.data(), held_size, arrival);
       held_size = 0;
     }
   }
-  if (held_size > 0) deliver(held.data(), held_size);
+  if (held_size > 0) deliver(held.data(), held_size, arrival);
   ++frame_cnt_;
   assembler_.flush();
 }
@@ -81,9 +86,7 @@ bool SitlOdometryLink::deliver(const std::uint8_t* data, std::size_t size, std::
   namespace ou = hal::odometry_udp;
   ou::OdometryMessage m;
   const ou::OdometryFault f = check_.on_datagram(std::span<const std::uint8_t>(data, size), now, m);
-  if (f == ou::OdometryFault::kNotFinite || f == ou::OdometryFault::kBadValue || f == ou::OdometryFault::kJump) {
-    integrity_.fetch_add(1);
-  }
+  if (ou::OdometryStreamCheck::is_integrity_fault(f)) integrity_.fetch_add(1);
   if (f != ou::OdometryFault::kNone) return false;
   out.stamp_ns = m.stamp_ns;
   out.position = Vec3(m.position[0], m.position[1], m.position[2]);
@@ -99,7 +102,7 @@ bool SitlOdometryLink::send(const hal::OdometrySample& s, std::int64_t now, hal:
   last_sent_ns_ = now;
   ou::OdometryMessage m;
   m.sequence = ++sequence_;
-  m.stamp_ns = now - static_cast<std::int64_t>(stale_s_.load() * 1e9);
+  m.stamp_ns = now - static_cast<std::int64_t>(stale_s_.load() * 1e9) + clock_step_ns_.load();
   const double jump = jump_.load();
   for (std::size_t i = 0; i < 3; ++i) m.position[i] = s.position[static_cast<Eigen::Index>(i)] + (i == 0 ? jump : 0.0);
   if (nan_.load()) m.position[0] = std::nan("");

@@ -3,8 +3,8 @@
 // travels as MID-360 point datagrams through the Livox decoder and frame assembler the linux
 // receiver uses (hal/livox), and each odometry sample as an odometry datagram through the codec
 // and stream check of the UDP odometry source (hal/odometry_udp). So packet loss, bursts,
-// reordering, duplicates, bad CRCs, NaN, jumps, stale stamps and rate drops meet the code that
-// meets them on the robot, and its counters.
+// reordering, duplicates, bad CRCs, NaN, jumps, stale stamps, clock steps and rate drops meet the
+// code that meets them on the robot, and its counters.
 //
 // Threads: send() runs on one producer (the LiDAR or physics tick); the fault setters may be
 // called from another thread (atomics); the assembler's consumer side is the map group.
@@ -47,6 +47,8 @@ class SitlLidarLink {
   void set_reorder(double rate) { reorder_.store(rate); }
   void set_duplicate(double rate) { duplicate_.store(rate); }
   void set_corrupt(double rate) { corrupt_.store(rate); }
+  /// The sensor's clock is off by this much from now on (a time-source step: + forward).
+  void set_clock_step(double seconds) { clock_step_ns_.store(static_cast<std::int64_t>(seconds * 1e9)); }
 
   hal::livox::FrameAssembler& assembler() { return assembler_; }
   [[nodiscard]] const hal::livox::AssemblerCounters& assembler_counters() const { return assembler_.counters(); }
@@ -54,13 +56,14 @@ class SitlLidarLink {
   [[nodiscard]] const LinkFaultCounters& faults() const { return counters_; }
 
  private:
-  void deliver(const std::uint8_t* data, std::size_t size);
+  void deliver(const std::uint8_t* data, std::size_t size, std::int64_t arrival_ns);
 
   hal::livox::PacketDecoder decoder_{hal::livox::CrcMode::kRequire};
   hal::livox::FrameAssembler assembler_;
   hal::livox::ParsedPacket parsed_;
   models::SimRng rng_;
   std::atomic<double> loss_{0.0}, burst_{0.0}, reorder_{0.0}, duplicate_{0.0}, corrupt_{0.0};
+  std::atomic<std::int64_t> clock_step_ns_{0};
   int burst_left_ = 0;
   std::uint8_t frame_cnt_ = 0;
   LinkFaultCounters counters_;
@@ -83,6 +86,8 @@ class SitlOdometryLink {
   void set_rate(double hz) { rate_hz_.store(hz); }
   void set_corrupt(double rate) { corrupt_.store(rate); }
   void set_duplicate(double rate) { duplicate_.store(rate); }
+  /// The sender's clock is off by this much from now on (a time-source step: + forward).
+  void set_clock_step(double seconds) { clock_step_ns_.store(static_cast<std::int64_t>(seconds * 1e9)); }
 
   [[nodiscard]] const hal::odometry_udp::OdometryStreamCheck& stream() const { return check_; }
   /// The failsafe's integrity faults: NaN, impossible values, jumps (as the linux backend counts).
@@ -96,6 +101,7 @@ class SitlOdometryLink {
   models::SimRng rng_;
   std::atomic<bool> nan_{false};
   std::atomic<double> jump_{0.0}, stale_s_{0.0}, rate_hz_{0.0}, corrupt_{0.0}, duplicate_{0.0};
+  std::atomic<std::int64_t> clock_step_ns_{0};
   std::atomic<std::uint64_t> integrity_{0};
   std::uint32_t sequence_ = 0;
   std::int64_t last_sent_ns_ = 0;

@@ -17,6 +17,9 @@
 #include "flight_config.hpp"
 #include "flight_stack.hpp"
 #include "irbl/config/rate_groups.hpp"
+#include "irbl/hal/livox/frame_assembler.hpp"
+#include "irbl/hal/odometry_udp/odometry_stream_check.hpp"
+#include "irbl/hal/sensor_clock.hpp"
 #include "irbl/hal/sim/lockstep_executive.hpp"
 #include "irbl/hal/sim/sim_clock.hpp"
 #include "lockstep_flight.hpp"
@@ -392,6 +395,53 @@ TEST(FailsafeLockstep, EnobufsStormIsCountedAndFlown) {
   EXPECT_EQ(b["sent"].get<std::uint64_t>() + refused, b["accepted"].get<std::uint64_t>());
   EXPECT_EQ(r["esc_nodes"]["rx_rejected"], 0);
   EXPECT_GT(f.at(8.0).x() - f.at(0.0).x(), 2.5) << "flies on toward the goal";
+}
+
+// The sensors' clock steps by `step_s` at 3 s (one time source for the LiDAR packet stamps and the
+// odometry stamps, as a PTP or GPS re-sync). The LiDAR link drops the first packets off their
+// arrival time, the next re-anchors its offset, the frames go on (no LiDAR silence). The odometry
+// check rejects the first messages as stale, the next is the time step: re-anchored (the stream is
+// accepted again, nothing stuck) and an integrity fault, since an estimator whose clock jumped is
+// not to be trusted: hover in that tick, then land, holding on the re-anchored odometry.
+void expect_clock_step(const std::string& spec, double step_s) {
+  LockstepFlight f({spec});
+  f.run_to(19.0);
+  const auto& fs = f.config().failsafe;
+  const hal::odometry_udp::StreamLimits odo;  // the stream check's own limits
+  const hal::SensorClockLimits lidar = hal::livox::FrameAssembler::kSensorClock;
+  const double hover = 3.0 + (odo.time_step_confirm - 1) * 1e-9 * static_cast<double>(kTick);  // one message a tick
+  const double land = hover + 1e-9 * fs.hover_before_land_ns;
+  expect_events(f, {{VehicleMode::kHover, FailsafeReason::kSensorFault, hover},
+                    {VehicleMode::kLand, FailsafeReason::kNone, land},
+                    {VehicleMode::kLanded, FailsafeReason::kNone, land + 1e-9 * fs.land_duration_ns}});
+  EXPECT_EQ(f.events()[0].source, static_cast<std::uint8_t>(pipeline::Sensor::kOdometry));
+  const nlohmann::json r = f.report();
+  const auto& o = r["odometry_link"];
+  EXPECT_EQ(o["rejected"]["stale"].get<std::uint64_t>(), odo.time_step_confirm - 1) << spec;
+  EXPECT_EQ(o["rejected"]["time_step"], 1);
+  // The SITL stamps its odometry at its send time: the re-anchored offset is the step exactly.
+  EXPECT_EQ(o["time_offset_ns"].get<std::int64_t>(), -std::llround(step_s * 1e9));
+  EXPECT_EQ(o["last_time_step_ns"].get<std::int64_t>(), std::llround(step_s * 1e9));
+  EXPECT_EQ(o["accepted"].get<std::uint64_t>() + odo.time_step_confirm, o["sent"].get<std::uint64_t>())
+      << "every later message accepted again";
+  const auto& l = r["lidar_link"];
+  EXPECT_EQ(l["time_steps"], 1);
+  EXPECT_EQ(l["packets_time_suspect"].get<std::uint64_t>(), lidar.confirm - 1);
+  // A packet arrives after its last point: the step is known to within a packet's span.
+  EXPECT_NEAR(1e-9 * l["last_time_step_ns"].get<double>(), step_s, 1e-9 * static_cast<double>(lidar.agree_ns));
+  EXPECT_EQ(l["points_late"], 0);
+  EXPECT_EQ(l["time_resets"], 0);
+  EXPECT_EQ(l["frames_published"].get<std::uint64_t>(), static_cast<std::uint64_t>(std::llround(19.0 / (1e-9 * kFrame))) + 1)
+      << "one frame a LiDAR tick, none lost";
+  expect_hover_then_descent(f, hover, land, 1.0);
+}
+
+TEST(FailsafeLockstep, ClockStepForwardIsReanchoredAndHovers) { expect_clock_step("clock-step@3/2", 2.0); }
+TEST(FailsafeLockstep, ClockStepBackwardIsReanchoredAndHovers) { expect_clock_step("clock-step@3/-2", -2.0); }
+// Backward by less than the LiDAR assembler's one-second reset: before the sensor clock was
+// re-anchored, every point was late until sensor time caught up.
+TEST(FailsafeLockstep, SmallClockStepBackwardIsReanchoredAndHovers) {
+  expect_clock_step("clock-step@3/-0.3", -0.3);
 }
 
 // Same faults, same flight: the lockstep run is deterministic to the bit.
