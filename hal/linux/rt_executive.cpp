@@ -135,7 +135,10 @@ void RtExecutive::thread_main(std::size_t index, std::int64_t origin_ns) {
     deadline = acc.next_deadline_ns;
     missed = acc.skipped;
     if (acc.miss) {
-      g.consecutive_misses.fetch_add(1, std::memory_order_relaxed);
+      const std::uint32_t run = g.consecutive_misses.fetch_add(1, std::memory_order_relaxed) + 1;
+      if (run > g.max_consecutive_misses.load(std::memory_order_relaxed)) {
+        g.max_consecutive_misses.store(run, std::memory_order_relaxed);  // this group's thread only writes it
+      }
       g.deadline_misses.fetch_add(1, std::memory_order_relaxed);
     } else {
       g.consecutive_misses.store(0, std::memory_order_relaxed);

@@ -67,6 +67,7 @@ void LockstepExecutive::run_cycle(Group& g) {
   if (acc.miss) {
     ++g.consecutive_misses;
     ++g.deadline_misses;
+    if (g.consecutive_misses > g.max_consecutive_misses) g.max_consecutive_misses = g.consecutive_misses;
   } else {
     g.consecutive_misses = 0;
   }

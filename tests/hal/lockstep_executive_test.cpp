@@ -95,6 +95,8 @@ TEST(LockstepExecutive, InjectedOverrunMissesAndSkipsLikeTheRtExecutive) {
   EXPECT_EQ(t.times.back(), 130'000'000);
   ex.run_until(140'000'000);
   EXPECT_EQ(ex.consecutive_misses(0), 0u);
+  EXPECT_EQ(ex.deadline_misses(0), 1u + 3u);
+  EXPECT_EQ(ex.max_consecutive_misses(0), 3u) << "the longest run is kept";
 }
 
 }  // namespace

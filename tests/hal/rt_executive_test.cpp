@@ -56,6 +56,8 @@ TEST(RtExecutive, DividersAndOverrunsAreCounted) {
   EXPECT_EQ(slow_div.runs.load(), (fast.runs.load() + 4) / 5);
   EXPECT_GE(ex.group(1).perf.missed_wakeups(), overrun.runs.load() - 1);
   EXPECT_GE(ex.consecutive_misses(1), overrun.runs.load() - 1);
+  EXPECT_EQ(ex.deadline_misses(1), overrun.runs.load()) << "every cycle of it";
+  EXPECT_EQ(ex.max_consecutive_misses(1), ex.consecutive_misses(1)) << "one run of misses, never broken";
   EXPECT_GE(ex.group(1).perf.overruns(), 1u);
   EXPECT_EQ(ex.group(0).tasks[0].perf.runs(), fast.runs.load());
 }

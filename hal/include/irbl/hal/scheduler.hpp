@@ -36,6 +36,9 @@ class Scheduler {
   [[nodiscard]] virtual std::size_t group_count() const = 0;
   /// Cycles in a row that overran the group's budget or period (0 after a good cycle).
   [[nodiscard]] virtual std::uint32_t consecutive_misses(std::size_t group) const = 0;
+  /// Missed deadlines of the group so far, and the longest run of them in a row.
+  [[nodiscard]] virtual std::uint64_t deadline_misses(std::size_t group) const = 0;
+  [[nodiscard]] virtual std::uint32_t max_consecutive_misses(std::size_t group) const = 0;
   /// Perf counters (read after the run: not synchronised with the group threads).
   [[nodiscard]] virtual const PerfCounter& group_perf(std::size_t group) const = 0;
   [[nodiscard]] virtual std::size_t task_count(std::size_t group) const = 0;

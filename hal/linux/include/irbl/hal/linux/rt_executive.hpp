@@ -41,6 +41,7 @@ class RtExecutive final : public Scheduler {
     PerfCounter perf;
     std::atomic<std::uint32_t> consecutive_misses{0};
     std::atomic<std::uint64_t> deadline_misses{0};
+    std::atomic<std::uint32_t> max_consecutive_misses{0};
     std::thread thread;
   };
 
@@ -63,6 +64,12 @@ class RtExecutive final : public Scheduler {
   [[nodiscard]] const Group& group(std::size_t i) const { return groups_[i]; }
   [[nodiscard]] std::uint32_t consecutive_misses(std::size_t i) const override {
     return groups_[i].consecutive_misses.load(std::memory_order_relaxed);
+  }
+  [[nodiscard]] std::uint64_t deadline_misses(std::size_t i) const override {
+    return groups_[i].deadline_misses.load(std::memory_order_relaxed);
+  }
+  [[nodiscard]] std::uint32_t max_consecutive_misses(std::size_t i) const override {
+    return groups_[i].max_consecutive_misses.load(std::memory_order_relaxed);
   }
   [[nodiscard]] const PerfCounter& group_perf(std::size_t i) const override { return groups_[i].perf; }
   [[nodiscard]] std::size_t task_count(std::size_t i) const override { return groups_[i].tasks.size(); }

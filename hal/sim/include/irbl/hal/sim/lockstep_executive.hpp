@@ -45,7 +45,10 @@ class LockstepExecutive final : public Scheduler {
   [[nodiscard]] const PerfCounter& task_perf(std::size_t i, std::size_t t) const override {
     return groups_[i].tasks[t].perf;
   }
-  [[nodiscard]] std::uint64_t deadline_misses(std::size_t i) const { return groups_[i].deadline_misses; }
+  [[nodiscard]] std::uint64_t deadline_misses(std::size_t i) const override { return groups_[i].deadline_misses; }
+  [[nodiscard]] std::uint32_t max_consecutive_misses(std::size_t i) const override {
+    return groups_[i].max_consecutive_misses;
+  }
 
  private:
   struct TaskSlot {
@@ -62,6 +65,7 @@ class LockstepExecutive final : public Scheduler {
     std::uint32_t missed = 0;  ///< periods skipped before this cycle
     std::uint32_t consecutive_misses = 0;
     std::uint64_t deadline_misses = 0;
+    std::uint32_t max_consecutive_misses = 0;
     std::int64_t overrun_from_ns = 0, overrun_until_ns = 0, overrun_cost_ns = 0;
   };
 
