@@ -2,8 +2,8 @@
 # SITL backend: the flight binary and the lockstep failsafe tests link the same code.
 # The SITL's ESC bus is the robot's DroneCAN bus (irbl_hal_linux_can, no OS headers in its logic)
 # over an in-process transport (sitl_can.cpp).
-add_library(irbl_flight_stack STATIC flight_stack.cpp fault_spec.cpp lockstep_flight.cpp sim_backend.cpp sitl_can.cpp
-                                      sitl_links.cpp sitl_world.cpp)
+add_library(irbl_flight_stack STATIC cpu_hog.cpp flight_stack.cpp fault_spec.cpp lockstep_flight.cpp sim_backend.cpp
+                                      sitl_can.cpp sitl_links.cpp sitl_world.cpp)
 target_include_directories(irbl_flight_stack PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(irbl_flight_stack PUBLIC irbl_flight_config irbl_app_common irbl_hal_sim irbl_sim_models irbl_hal_livox irbl_hal_odometry_udp
                                         irbl_hal_linux_can irbl_hal_dronecan irbl_core nlohmann_json::nlohmann_json Threads::Threads)

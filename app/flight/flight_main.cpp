@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "build_info.hpp"
+#include "cpu_hog.hpp"
 #include "flight_backend.hpp"
 #include "flight_config.hpp"
 #include "flight_config_keys.hpp"
@@ -148,6 +149,7 @@ int main(int argc, char** argv) {
   }
 
   std::vector<FaultSpec> faults;
+  bool cpu_hog = false;
   for (const std::string& t : fault_texts) {
     FaultSpec f;
     if (std::string e = parse_fault_spec(t, f); !e.empty()) {
@@ -166,7 +168,13 @@ int main(int argc, char** argv) {
                    t.c_str());
       return 2;
     }
+    cpu_hog = cpu_hog || f.kind == FaultKind::kCpuHog;
     faults.push_back(std::move(f));
+  }
+  if (cpu_hog && fc.attitude.cpu < 0) {
+    std::fprintf(stderr, "irbl-flight: --fault cpu-hog: the flight groups have no CPU to hog: pin them "
+                         "([rates.attitude] cpu in --config)\n");
+    return 2;
   }
   if ((lockstep || !faults.empty()) && hal_name != "sim") {
     std::fprintf(stderr, "irbl-flight: --lockstep and --fault need --hal sim\n");
@@ -257,7 +265,11 @@ int main(int argc, char** argv) {
   hal::sim::LockstepExecutive lockstep_exec(sim_clock);
   hal::Scheduler& exec = lockstep ? static_cast<hal::Scheduler&>(lockstep_exec) : rt_exec;
   const std::int64_t start_ns = clock.now_ns();
-  FaultInjector injector(*backend, faults, start_ns);
+  // The CPU hog: one SCHED_FIFO priority above every flight group, on the attitude group's CPU.
+  const int hog_priority =
+      std::min(99, std::max({fc.map.priority, fc.cell.priority, fc.position.priority, fc.attitude.priority}) + 1);
+  CpuHog hog(fc.attitude.cpu, hog_priority);
+  FaultInjector injector(*backend, faults, start_ns, &hog);
   err = lockstep ? wire_lockstep(lockstep_exec, *backend, *stack, injector)
                  : (stack->wire(rt_exec) ? std::string() : std::string("the RT executive refused the groups"));
   if (!err.empty()) {
@@ -300,6 +312,7 @@ int main(int argc, char** argv) {
                   fs.heartbeat.load(std::memory_order_relaxed));
   }
   notifier.stopping();
+  hog.join();
   rt_exec.stop();
   backend->stop();
   if (!log_path.empty()) logw.stop();
@@ -332,7 +345,10 @@ int main(int argc, char** argv) {
   nlohmann::json tasks = nlohmann::json::array();
   nlohmann::json groups = nlohmann::json::array();
   for (std::size_t g = 0; g < exec.group_count(); ++g) {
-    groups.push_back(perf_json(exec.group_perf(g)));
+    nlohmann::json gj = perf_json(exec.group_perf(g));
+    gj["deadline_misses"] = exec.deadline_misses(g);
+    gj["max_consecutive_misses"] = exec.max_consecutive_misses(g);
+    groups.push_back(gj);
     for (std::size_t t = 0; t < exec.task_count(g); ++t) tasks.push_back(perf_json(exec.task_perf(g, t)));
   }
   rep["tasks"] = tasks;
@@ -346,6 +362,17 @@ int main(int argc, char** argv) {
                       {"reason", pipeline::to_string(e->reason)}});
   }
   rep["failsafe_events"] = events;
+  rep["max_consecutive_misses_limit"] = fc.failsafe.max_consecutive_misses;  // the deadline rule's threshold
+  if (cpu_hog) {
+    const CpuHogReport& h = hog.report();
+    rep["cpu_hog"] = {{"started", h.started},
+                      {"fifo", h.fifo},
+                      {"pinned", h.pinned},
+                      {"cpu", h.cpu},
+                      {"priority", h.priority},
+                      {"spun_ms", h.spun_ms},
+                      {"t_s", h.start_s - 1e-9 * static_cast<double>(start_ns)}};
+  }
   rep["final_mode"] = pipeline::to_string(failsafe.mode());
   rep["esc_commands_rejected"] = stack->esc_commands_rejected();
   backend->report(rep);
