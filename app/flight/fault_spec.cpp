@@ -129,15 +129,22 @@ FaultExecutive fault_executive(FaultKind k) {
 std::string fault_kinds_help() {
   std::string out;
   for (const KindEntry& e : kKinds) {
+    // Appended piecewise: GCC 12 at -O3 misreads operator+ chains on strings (-Wrestrict).
     std::string head(e.name);
     if (e.kind == FaultKind::kOverrun) head += "-GROUP";
-    if (e.value.need == Need::kRequired) head += "/" + std::string(e.value.placeholder);
-    if (e.value.need == Need::kOptional) head += "[/" + std::string(e.value.placeholder) + "]";
+    if (e.value.need != Need::kNone) {
+      head += e.value.need == Need::kOptional ? "[/" : "/";
+      head += e.value.placeholder;
+      if (e.value.need == Need::kOptional) head += "]";
+    }
     if (e.duration == DurationRule::kRequired) head += " +DURATION";
     if (e.duration == DurationRule::kForbidden) head += " (no DURATION)";
     if (head.size() < 34) head.resize(34, ' ');
     if (!out.empty()) out += "\n";
-    out += "  " + head + " " + std::string(e.help);
+    out += "  ";
+    out += head;
+    out += " ";
+    out += e.help;
     if (e.executive == FaultExecutive::kLockstepOnly) out += " [--lockstep]";
     if (e.executive == FaultExecutive::kRealTimeOnly) out += " [real time]";
   }
