@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "build_info.hpp"
+#include "cpu_hog.hpp"
 #include "flight_backend.hpp"
 #include "flight_config.hpp"
 #include "flight_config_keys.hpp"
@@ -98,11 +99,10 @@ int main(int argc, char** argv) {
   cli.add_option("--log", log_path, "binary flight log (convert with irbl-logconv)");
   cli.add_flag("--lockstep", lockstep,
                "sim: run on simulated time under the lockstep executive (deterministic, as fast as it computes)");
-  cli.add_option("--fault", fault_texts,
-                 "sim: inject KIND@START[+DURATION][/VALUE], repeatable. Kinds: lidar-silent, imu-silent, "
-                 "odometry-silent, esc-silent[/MOTOR]; lidar-loss|burst|reorder|duplicate|corrupt/RATE; odometry-nan, "
-                 "odometry-jump/M, odometry-stale/S, odometry-rate/HZ, odometry-corrupt|duplicate/RATE; "
-                 "overrun-GROUP[/PERIODS] (--lockstep)");
+  const std::string fault_help =
+      "sim: inject KIND@START[+DURATION][/VALUE] (seconds after the start; no DURATION: to the end), "
+      "repeatable. Kinds:\n" + fault_kinds_help();
+  cli.add_option("--fault", fault_texts, fault_help);
   // ---- preflight self-test ----
   bool preflight = false;
   std::string preflight_only, sys_root;
@@ -150,18 +150,32 @@ int main(int argc, char** argv) {
   }
 
   std::vector<FaultSpec> faults;
+  bool cpu_hog = false;
   for (const std::string& t : fault_texts) {
     FaultSpec f;
     if (std::string e = parse_fault_spec(t, f); !e.empty()) {
       std::fprintf(stderr, "irbl-flight: %s\n", e.c_str());
       return 2;
     }
-    if (f.kind == FaultKind::kOverrun && !lockstep) {
+    if (fault_executive(f.kind) == FaultExecutive::kLockstepOnly && !lockstep) {
       std::fprintf(stderr, "irbl-flight: --fault %s: overruns are injected by the lockstep executive (--lockstep)\n",
                    t.c_str());
       return 2;
     }
+    if (fault_executive(f.kind) == FaultExecutive::kRealTimeOnly && lockstep) {
+      std::fprintf(stderr,
+                   "irbl-flight: --fault %s: a CPU hog needs real time (no --lockstep; there overrun-GROUP stands "
+                   "for it)\n",
+                   t.c_str());
+      return 2;
+    }
+    cpu_hog = cpu_hog || f.kind == FaultKind::kCpuHog;
     faults.push_back(std::move(f));
+  }
+  if (cpu_hog && fc.attitude.cpu < 0) {
+    std::fprintf(stderr, "irbl-flight: --fault cpu-hog: the flight groups have no CPU to hog: pin them "
+                         "([rates.attitude] cpu in --config)\n");
+    return 2;
   }
   if ((lockstep || !faults.empty()) && hal_name != "sim") {
     std::fprintf(stderr, "irbl-flight: --lockstep and --fault need --hal sim\n");
@@ -253,7 +267,11 @@ int main(int argc, char** argv) {
   hal::sim::LockstepExecutive lockstep_exec(sim_clock);
   hal::Scheduler& exec = lockstep ? static_cast<hal::Scheduler&>(lockstep_exec) : rt_exec;
   const std::int64_t start_ns = clock.now_ns();
-  FaultInjector injector(*backend, faults, start_ns);
+  // The CPU hog: one SCHED_FIFO priority above every flight group, on the attitude group's CPU.
+  const int hog_priority =
+      std::min(99, std::max({fc.map.priority, fc.cell.priority, fc.position.priority, fc.attitude.priority}) + 1);
+  CpuHog hog(fc.attitude.cpu, hog_priority);
+  FaultInjector injector(*backend, faults, start_ns, &hog);
   err = lockstep ? wire_lockstep(lockstep_exec, *backend, *stack, injector)
                  : (stack->wire(rt_exec) ? std::string() : std::string("the RT executive refused the groups"));
   if (!err.empty()) {
@@ -296,6 +314,7 @@ int main(int argc, char** argv) {
                   fs.heartbeat.load(std::memory_order_relaxed));
   }
   notifier.stopping();
+  hog.join();
   rt_exec.stop();
   backend->stop();
   if (!log_path.empty()) logw.stop();
@@ -328,7 +347,10 @@ int main(int argc, char** argv) {
   nlohmann::json tasks = nlohmann::json::array();
   nlohmann::json groups = nlohmann::json::array();
   for (std::size_t g = 0; g < exec.group_count(); ++g) {
-    groups.push_back(perf_json(exec.group_perf(g)));
+    nlohmann::json gj = perf_json(exec.group_perf(g));
+    gj["deadline_misses"] = exec.deadline_misses(g);
+    gj["max_consecutive_misses"] = exec.max_consecutive_misses(g);
+    groups.push_back(gj);
     for (std::size_t t = 0; t < exec.task_count(g); ++t) tasks.push_back(perf_json(exec.task_perf(g, t)));
   }
   rep["tasks"] = tasks;
@@ -342,6 +364,17 @@ int main(int argc, char** argv) {
                       {"reason", pipeline::to_string(e->reason)}});
   }
   rep["failsafe_events"] = events;
+  rep["max_consecutive_misses_limit"] = fc.failsafe.max_consecutive_misses;  // the deadline rule's threshold
+  if (cpu_hog) {
+    const CpuHogReport& h = hog.report();
+    rep["cpu_hog"] = {{"started", h.started},
+                      {"fifo", h.fifo},
+                      {"pinned", h.pinned},
+                      {"cpu", h.cpu},
+                      {"priority", h.priority},
+                      {"spun_ms", h.spun_ms},
+                      {"t_s", h.start_s - 1e-9 * static_cast<double>(start_ns)}};
+  }
   rep["final_mode"] = pipeline::to_string(failsafe.mode());
   rep["esc_commands_rejected"] = stack->esc_commands_rejected();
   backend->report(rep);

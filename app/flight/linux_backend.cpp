@@ -10,6 +10,7 @@
 #include "irbl/hal/linux/socketcan_transport.hpp"
 #include "irbl/hal/linux/udp_odometry_source.hpp"
 #include "irbl/support/triple_buffer.hpp"
+#include "inline_esc_bus.hpp"  // the bus I/O inline in the attitude group (linux_backend.hpp: the measurement)
 #include "lidar_link.hpp"
 
 namespace irbl::app {
@@ -35,22 +36,6 @@ class OdometryFanout final : public hal::OdometrySource {
  private:
   TripleBuffer<hal::OdometrySample> buf_;
   std::atomic<std::int64_t> last_ns_{0};
-};
-
-/// The attitude group's view of the ESC bus: send() enqueues and then runs the bus's I/O cycle
-/// inline (the HAL's own non-blocking socket calls; see linux_backend.hpp for the measurement).
-class InlineEscBus final : public hal::EscBus {
- public:
-  explicit InlineEscBus(hal::DroneCanEscBus& bus) : bus_(bus) {}
-  [[nodiscard]] hal::EscSendStatus send(const hal::EscCommand& cmd) override {
-    const hal::EscSendStatus st = bus_.send(cmd);
-    bus_.poll();
-    return st;
-  }
-  [[nodiscard]] hal::EscTelemetry telemetry(std::uint8_t motor) const override { return bus_.telemetry(motor); }
-
- private:
-  hal::DroneCanEscBus& bus_;
 };
 
 /// "unsigned 3, bad_mac 1" over the refused verdicts that occurred.
@@ -198,11 +183,7 @@ class LinuxBackend final : public FlightBackend {
           for (auto& ch : fanout_) ch.publish(s);
         }
         if (odom_->fault() != hal::odometry_udp::OdometryFault::kNone) faults_.fetch_add(1, std::memory_order_relaxed);
-        using hal::odometry_udp::OdometryFault;
-        const auto& sc = odom_->stream();
-        integrity_.store(
-            sc.count(OdometryFault::kNotFinite) + sc.count(OdometryFault::kBadValue) + sc.count(OdometryFault::kJump),
-            std::memory_order_release);
+        integrity_.store(odom_->stream().integrity_faults(), std::memory_order_release);
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
       }
     });

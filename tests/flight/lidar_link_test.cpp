@@ -120,6 +120,7 @@ TEST(FlightLidarLink, BringUpFindsALateSensorAndTakesOnlyItsPorts) {
   ASSERT_TRUE(fake.open(sc, &err)) << err;
   lx::MonotonicClock clock;
   lx::LivoxReceiver rx;
+  link.receiver.track_clock_steps = false;  // a replay at twice real time: its clock runs at half ours
   ASSERT_TRUE(rx.open(link.receiver, clock, &err)) << err;
   fake.start();
 
@@ -236,6 +237,7 @@ TEST(FlightLidarLink, MulticastStreamReachesTwoConsumers) {
   LidarLink link;
   ASSERT_EQ(lidar_link_from_config(fc, link), "");
   link.discovery_target = kLo;  // lo has no broadcast: ask the sensor directly
+  link.receiver.track_clock_steps = false;  // a replay at twice real time: its clock runs at half ours
 
   FakeSensorConfig sc;
   sc.ip = kLo;

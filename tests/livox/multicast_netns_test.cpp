@@ -59,6 +59,7 @@ LivoxReceiverConfig group_config() {
   rc.sensor_ip = kSensor;
   rc.multicast_group = kGroup;
   rc.crc = livox::CrcMode::kRequire;
+  rc.track_clock_steps = false;  // a burst far faster than the stamps say: their clock cannot follow ours
   return rc;
 }
 
