@@ -19,7 +19,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "flight"))
-from fault_matrix import ROWS  # noqa: E402  the same faults and expected reactions
+from fault_matrix import ROWS, pinned_config  # noqa: E402  the same faults and expected reactions
 
 
 def arg(name, default):
@@ -36,16 +36,24 @@ def main():
     seconds, mission_s, lockstep = arg("--seconds", 3600.0), arg("--mission", 120.0), "--lockstep" in sys.argv
     flight, logconv = os.path.join(bindir, "irbl-flight"), os.path.join(bindir, "irbl-logconv")
     os.makedirs(out, exist_ok=True)
-    faults = [r[0] for r in ROWS if lockstep or not r[0].startswith("overrun-")]
+    # Real time: not the lockstep-only overruns (the CPU hog stands for them); lockstep: not the
+    # real-time-only rows. The CPU hog needs the flight groups pinned to its CPU.
+    def real_time_only(r):
+        return len(r) > 4 and r[4].get("rt", False)
+    faults = [(r[0], real_time_only(r)) for r in ROWS
+              if (not real_time_only(r) if lockstep else not r[0].startswith("overrun-"))]
     missions, problems = [], []
     flown = 0.0
     t_wall = time.monotonic()
     k = 0
     while flown < seconds:
-        fault = mission_fault(faults[k % len(faults)])
+        spec, pinned = faults[k % len(faults)]
+        fault = mission_fault(spec)
         rep, log = os.path.join(out, f"m{k:03d}.json"), os.path.join(out, f"m{k:03d}.log")
         cmd = [flight, "--hal", "sim", "--scenario", "forest", "--seed", str(k + 1), "--duration", str(mission_s),
                "--timing-report", rep, "--log", log, "--fault", fault] + (["--lockstep"] if lockstep else [])
+        if pinned:
+            cmd += ["--config", pinned_config(out)]
         p = subprocess.run(cmd, capture_output=True, text=True, timeout=mission_s * 20 + 120)
         row = {"mission": k, "fault": fault, "exit": p.returncode}
         if p.returncode != 0 or not os.path.exists(rep):
