@@ -7,8 +7,8 @@ overruns per group, failsafe events, flight-log records written, dropped and rec
 
 Real time by default (the RT executive at SCHED_FIFO where permitted, so overruns are the host's);
 --lockstep flies the same missions on simulated time. Each mission is a forest world with its own
-seed; the fault starts 20 s in with the matrix's duration (those that stop a sensor hold to the end). Writes
-OUT_DIR/soak-report.md and OUT_DIR/soak.json; exits 1 when an allocation after init, a lost log
+seed; the fault starts 20 s in with the matrix's duration (those that stop a sensor hold to the
+end). Writes OUT_DIR/soak-report.md and OUT_DIR/soak.json; exits 1 when an allocation after init, a lost log
 record (written but not recovered, and not counted as dropped) or a crash is seen."""
 import datetime
 import json
