@@ -18,6 +18,7 @@
 #include "irbl/dronecan/transfer_encoder.hpp"
 #include "irbl/hal/linux/socketcan_transport.hpp"
 #include "irbl/models/esc_motor_model.hpp"
+#include "irbl/models/esc_status_report.hpp"
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -113,14 +114,8 @@ int main(int argc, char** argv) {
         const std::int16_t cmd = m < rc.count ? rc.cmd[static_cast<std::size_t>(m)] : std::int16_t{0};
         auto& ms = state[static_cast<std::size_t>(m)];
         irbl::models::step_motor(mp, cmd, dt, ms);
-        dc::EscStatus st;
+        dc::EscStatus st = irbl::models::esc_status_report(mp, ms, static_cast<std::uint8_t>(m));
         st.error_count = errors[static_cast<std::size_t>(m)];
-        st.voltage = static_cast<float>(ms.voltage);
-        st.current = static_cast<float>(ms.current);
-        st.temperature = static_cast<float>(ms.temperature_k);
-        st.rpm = static_cast<std::int32_t>(ms.rpm);
-        st.power_rating_pct = static_cast<std::uint8_t>(ms.rpm / mp.max_rpm * 100.0);
-        st.esc_index = static_cast<std::uint8_t>(m);
         std::array<std::uint8_t, dc::kEscStatusSize> p{};
         std::size_t size = 0;
         if (dc::encode_esc_status(st, p, size) == dc::CodecError::kOk &&

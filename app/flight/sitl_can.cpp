@@ -2,6 +2,7 @@
 
 #include "irbl/dronecan/messages.hpp"
 #include "irbl/dronecan/transfer_encoder.hpp"
+#include "irbl/models/esc_status_report.hpp"
 
 namespace irbl::app {
 
@@ -77,14 +78,7 @@ SitlEscNodes::SitlEscNodes(SitlCanTransport& bus, std::size_t motors, double ini
 }
 
 void SitlEscNodes::answer(std::size_t m) {
-  const models::EscMotorState& s = state_[m];
-  dc::EscStatus st;
-  st.voltage = static_cast<float>(s.voltage);
-  st.current = static_cast<float>(s.current);
-  st.temperature = static_cast<float>(s.temperature_k);
-  st.rpm = static_cast<std::int32_t>(s.rpm);
-  st.power_rating_pct = static_cast<std::uint8_t>(s.rpm / params_.max_rpm * 100.0);
-  st.esc_index = static_cast<std::uint8_t>(m);
+  const dc::EscStatus st = models::esc_status_report(params_, state_[m], static_cast<std::uint8_t>(m));
   std::array<std::uint8_t, dc::kEscStatusSize> p{};
   std::size_t size = 0;
   std::array<hal::CanFrame, 3> frames{};

@@ -17,6 +17,7 @@
 #include "irbl/hal/linux/monotonic_clock.hpp"
 #include "irbl/hal/livox/packet_encoder.hpp"
 #include "private_netns.hpp"
+#include "udp_test_socket.hpp"
 
 using namespace irbl::hal::linux_backend;
 namespace livox = irbl::hal::livox;
@@ -30,12 +31,7 @@ constexpr std::uint32_t kGroup = 0xEFFF0007;    // 239.255.0.7: administratively
 
 // A sender at ip:port whose group datagrams leave through lo and loop back to local members.
 int sender_at(std::uint32_t ip, std::uint16_t port) {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(port);
-  a.sin_addr.s_addr = htonl(ip);
-  EXPECT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  const int fd = irbl::test::udp_at(ip, port);
   in_addr ifa{};
   ifa.s_addr = htonl(kHost);
   EXPECT_EQ(::setsockopt(fd, IPPROTO_IP, IP_MULTICAST_IF, &ifa, sizeof ifa), 0);
@@ -43,15 +39,7 @@ int sender_at(std::uint32_t ip, std::uint16_t port) {
   EXPECT_EQ(::setsockopt(fd, IPPROTO_IP, IP_MULTICAST_LOOP, &loop, sizeof loop), 0);
   return fd;
 }
-
-void send_to(int fd, std::uint32_t ip, std::uint16_t port, std::span<const std::uint8_t> b) {
-  sockaddr_in to{};
-  to.sin_family = AF_INET;
-  to.sin_port = htons(port);
-  to.sin_addr.s_addr = htonl(ip);
-  ASSERT_EQ(::sendto(fd, b.data(), b.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to),
-            static_cast<ssize_t>(b.size()));
-}
+using irbl::test::send_to;
 
 LivoxReceiverConfig group_config() {
   LivoxReceiverConfig rc;  // A1 ports: ours 56301 / 56401, the sensor's 56300 / 56400

@@ -22,6 +22,7 @@
 #include "irbl/hal/livox/control_frame.hpp"
 #include "irbl/hal/livox/packet_encoder.hpp"
 #include "private_netns.hpp"
+#include "udp_test_socket.hpp"
 
 using namespace irbl::hal::linux_backend;
 namespace livox = irbl::hal::livox;
@@ -31,22 +32,9 @@ namespace {
 constexpr std::uint32_t kSensor = 0x7F000001;   // 127.0.0.1: the configured sensor (and our host)
 constexpr std::uint32_t kForeign = 0x7F000002;  // 127.0.0.2: anyone else
 
-int udp_at(std::uint32_t ip, std::uint16_t port) {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(port);
-  a.sin_addr.s_addr = htonl(ip);
-  EXPECT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0) << std::hex << ip << std::dec << ":" << port;
-  return fd;
-}
-void send_to(int fd, std::uint32_t ip, std::uint16_t port, std::span<const std::uint8_t> b) {
-  sockaddr_in to{};
-  to.sin_family = AF_INET;
-  to.sin_port = htons(port);
-  to.sin_addr.s_addr = htonl(ip);
-  ASSERT_EQ(::sendto(fd, b.data(), b.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to), static_cast<ssize_t>(b.size()));
-}
+using irbl::test::send_to;
+using irbl::test::udp_at;
+
 std::vector<std::uint8_t> recv_from(int fd, sockaddr_in& from) {
   pollfd p{fd, POLLIN, 0};
   if (::poll(&p, 1, 2000) <= 0) return {};
