@@ -2,13 +2,12 @@
 // UDP sockets for tests that play a sender on loopback (or inside a PrivateNetns): one bound to
 // ip:port (host order), and a send that must go out whole.
 #include <arpa/inet.h>
+#include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 
 #include <cstdint>
 #include <span>
-
-#include <gtest/gtest.h>
 
 namespace irbl::test {
 
@@ -27,7 +26,8 @@ inline void send_to(int fd, std::uint32_t ip, std::uint16_t port, std::span<cons
   to.sin_family = AF_INET;
   to.sin_port = htons(port);
   to.sin_addr.s_addr = htonl(ip);
-  ASSERT_EQ(::sendto(fd, b.data(), b.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to), static_cast<ssize_t>(b.size()));
+  ASSERT_EQ(::sendto(fd, b.data(), b.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to),
+            static_cast<ssize_t>(b.size()));
 }
 
 }  // namespace irbl::test

@@ -5,12 +5,11 @@
 // sockets and the control client's command and discovery sockets. Skipped without the rights to
 // make a namespace.
 #include <arpa/inet.h>
+#include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include <array>
 #include <thread>
